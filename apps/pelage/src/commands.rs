@@ -1,0 +1,7 @@
+//! One module per subcommand.
+
+pub mod adapters;
+pub mod bake;
+pub mod info;
+pub mod pose;
+pub mod render;

@@ -1,0 +1,75 @@
+//! The `pelage` command-line application as a library: one module per subcommand, each a thin
+//! layer over pelage-core, pelage-asset and pelage-render. Errors travel as `anyhow::Error`;
+//! [`exit_code`] maps the few that have their own exit status.
+
+use clap::{Parser, Subcommand};
+use std::ffi::OsString;
+use std::process::ExitCode;
+
+pub mod commands;
+
+/// Real-time fur on animated characters.
+#[derive(Debug, Parser)]
+#[command(name = "pelage", version, about, propagate_version = true)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Render a built-in mesh or a glTF asset to a PNG image.
+    Render(commands::render::RenderArgs),
+    /// Bake a fur preset into a tiling fur volume, fin texture and preview.
+    Bake(commands::bake::BakeArgs),
+    /// Describe a glTF asset: meshes, skins, clips, materials and warnings.
+    Info(commands::info::InfoArgs),
+    /// Write the posed meshes of a glTF asset in world space as JSON.
+    Pose(commands::pose::PoseArgs),
+    /// List the GPU adapters wgpu can see and which one pelage would choose.
+    Adapters(commands::adapters::AdaptersArgs),
+}
+
+/// Exit status for an error: 2 when no GPU adapter could be had, 1 otherwise.
+pub fn exit_code(err: &anyhow::Error) -> u8 {
+    for cause in err.chain() {
+        if let Some(pelage_render::RenderError::NoAdapter { .. }) = cause.downcast_ref() {
+            return 2;
+        }
+    }
+    1
+}
+
+/// Runs one subcommand.
+pub fn run(cli: Cli) -> anyhow::Result<()> {
+    match cli.command {
+        Command::Render(a) => commands::render::run(a),
+        Command::Bake(a) => commands::bake::run(a),
+        Command::Info(a) => commands::info::run(a),
+        Command::Pose(a) => commands::pose::run(a),
+        Command::Adapters(a) => commands::adapters::run(a),
+    }
+}
+
+/// Parses `args`, runs the command and reports errors on stderr; the process's entry point.
+pub fn main_with_args(args: impl IntoIterator<Item = OsString>) -> ExitCode {
+    let cli = match Cli::try_parse_from(args) {
+        Ok(cli) => cli,
+        Err(e) => {
+            // clap prints help/version to stdout with exit 0, usage errors to stderr with 2.
+            let _ = e.print();
+            return ExitCode::from(e.exit_code().clamp(0, 255) as u8);
+        }
+    };
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            for cause in e.chain().skip(1) {
+                eprintln!("  caused by: {cause}");
+            }
+            ExitCode::from(exit_code(&e))
+        }
+    }
+}

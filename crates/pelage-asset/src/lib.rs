@@ -1,0 +1,5 @@
+//! pelage-asset: files in and out. glTF 2.0 scenes become pelage-core types here, and textures
+//! leave as PNG and KTX2. This is the only crate that names `gltf::` types; nothing here touches
+//! the GPU.
+
+pub mod output;

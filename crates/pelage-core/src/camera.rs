@@ -1,0 +1,91 @@
+//! Cameras and lights as plain data, with the WebGPU clip-space convention (depth 0..1, y up,
+//! right-handed view space looking down -Z).
+
+use crate::mesh::Aabb;
+use glam::{Mat4, Vec3};
+
+/// A perspective camera given by eye, target and up.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Camera {
+    pub eye: Vec3,
+    pub target: Vec3,
+    pub up: Vec3,
+    /// Vertical field of view in radians.
+    pub fov_y: f32,
+    pub near: f32,
+    pub far: f32,
+}
+
+impl Camera {
+    /// A camera at `eye` looking at `target`, 40 degrees vertical field of view.
+    pub fn look_at(eye: Vec3, target: Vec3) -> Camera {
+        let d = (target - eye).length().max(1e-3);
+        Camera { eye, target, up: Vec3::Y, fov_y: 40f32.to_radians(), near: d * 0.01, far: d * 100.0 }
+    }
+
+    /// Frames `bounds` from the direction `from` (pointing from the target to the eye), so that
+    /// the bounding sphere fits the vertical field of view with a small margin.
+    pub fn framing(bounds: &Aabb, from: Vec3, fov_y: f32) -> Camera {
+        let center = if bounds.is_empty() { Vec3::ZERO } else { bounds.center() };
+        let radius = (bounds.diagonal() * 0.5).max(1e-3);
+        let distance = radius * 1.1 / (fov_y * 0.5).sin();
+        let dir = from.try_normalize().unwrap_or(Vec3::Z);
+        Camera {
+            eye: center + dir * distance,
+            target: center,
+            up: Vec3::Y,
+            fov_y,
+            near: (distance - radius * 1.5).max(distance * 0.01),
+            far: distance + radius * 1.5,
+        }
+    }
+
+    pub fn view(&self) -> Mat4 {
+        glam::camera::rh::view::look_at_mat4(self.eye, self.target, self.up)
+    }
+
+    /// Projection for `aspect` = width / height, depth mapped to 0..1.
+    pub fn projection(&self, aspect: f32) -> Mat4 {
+        glam::camera::rh::proj::directx::perspective(self.fov_y, aspect.max(1e-6), self.near, self.far)
+    }
+
+    pub fn view_projection(&self, aspect: f32) -> Mat4 {
+        self.projection(aspect) * self.view()
+    }
+}
+
+/// A directional light: `direction` points from the scene toward the light.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DirectionalLight {
+    pub direction: Vec3,
+    /// Linear RGB colour times intensity.
+    pub color: Vec3,
+}
+
+impl Default for DirectionalLight {
+    fn default() -> Self {
+        DirectionalLight { direction: Vec3::new(-0.4, 0.8, 0.6).normalize(), color: Vec3::splat(1.0) }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn framed_bounds_project_inside_the_image() {
+        let b = Aabb { min: Vec3::splat(-1.0), max: Vec3::new(1.0, 3.0, 2.0) };
+        let cam = Camera::framing(&b, Vec3::new(1.0, 0.5, 2.0), 40f32.to_radians());
+        let vp = cam.view_projection(1.0);
+        for i in 0..8 {
+            let p = Vec3::new(
+                if i & 1 == 0 { b.min.x } else { b.max.x },
+                if i & 2 == 0 { b.min.y } else { b.max.y },
+                if i & 4 == 0 { b.min.z } else { b.max.z },
+            );
+            let c = vp.project_point3(p);
+            assert!(c.x.abs() <= 1.0 && c.y.abs() <= 1.0, "{p} -> {c}");
+            assert!((0.0..=1.0).contains(&c.z), "depth {c}");
+        }
+    }
+}

@@ -1,0 +1,10 @@
+//! pelage-core: everything in pelage that needs no GPU, no file format and no window.
+//!
+//! It owns the plain CPU types (meshes, cameras, lights, skeletons, clips, fur parameters) and
+//! the algorithms that act on them (procedural meshes, animation sampling, reference skinning,
+//! the fur particle system and its voxel bake). It must not depend on wgpu, gltf, image or
+//! winit: the renderer and the asset loaders depend on it, never the other way round.
+
+pub mod camera;
+pub mod mesh;
+pub mod procedural;

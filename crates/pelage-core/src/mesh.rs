@@ -1,0 +1,188 @@
+//! Indexed triangle meshes as plain CPU data: the one vertex layout every part of pelage shares.
+//!
+//! A [`Mesh`] keeps each attribute in its own array (structure of arrays), as glTF stores them;
+//! the renderer interleaves or packs them as its passes need. Optional attributes are empty
+//! vectors rather than `Option`s so that code can test `is_empty()` and index uniformly.
+
+use glam::{Vec2, Vec3, Vec4};
+
+/// Axis-aligned bounding box.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Aabb {
+    pub min: Vec3,
+    pub max: Vec3,
+}
+
+impl Aabb {
+    /// The empty box: `min` at +inf, `max` at -inf, so that any point extends it.
+    pub const EMPTY: Aabb = Aabb { min: Vec3::INFINITY, max: Vec3::NEG_INFINITY };
+
+    /// Box around `points`; [`Aabb::EMPTY`] for no points.
+    pub fn from_points<'a>(points: impl IntoIterator<Item = &'a Vec3>) -> Aabb {
+        points.into_iter().fold(Aabb::EMPTY, |b, p| b.including(*p))
+    }
+
+    /// This box grown to contain `p`.
+    pub fn including(self, p: Vec3) -> Aabb {
+        Aabb { min: self.min.min(p), max: self.max.max(p) }
+    }
+
+    /// The smallest box containing both.
+    pub fn union(self, other: Aabb) -> Aabb {
+        Aabb { min: self.min.min(other.min), max: self.max.max(other.max) }
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.min.cmpgt(self.max).any()
+    }
+
+    pub fn center(&self) -> Vec3 {
+        (self.min + self.max) * 0.5
+    }
+
+    /// Length of the diagonal (0 for an empty box).
+    pub fn diagonal(&self) -> f32 {
+        if self.is_empty() { 0.0 } else { (self.max - self.min).length() }
+    }
+}
+
+/// An indexed triangle list with per-vertex attributes.
+///
+/// Invariants (checked by [`Mesh::validate`]): every non-empty attribute has one entry per
+/// position; `indices.len()` is a multiple of 3 and every index is below the vertex count.
+/// Tangents are glTF-style: xyz the tangent, w = +-1 the handedness of the bitangent
+/// (B = w * N x T).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Mesh {
+    pub positions: Vec<Vec3>,
+    pub normals: Vec<Vec3>,
+    pub tangents: Vec<Vec4>,
+    pub uvs: Vec<Vec2>,
+    pub colors: Vec<Vec4>,
+    /// Joint indices into the skin's joint list, four per vertex (empty when unskinned).
+    pub joints: Vec<[u16; 4]>,
+    /// Weights matching `joints`, summing to 1 per vertex.
+    pub weights: Vec<[f32; 4]>,
+    pub indices: Vec<u32>,
+}
+
+/// What is wrong with a mesh that breaks its invariants.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum MeshError {
+    #[error("attribute {attribute} has {actual} entries, expected {expected} (one per position)")]
+    AttributeCount { attribute: &'static str, expected: usize, actual: usize },
+    #[error("index count {0} is not a multiple of 3")]
+    IndexCount(usize),
+    #[error("index {index} at position {at} is out of range (vertex count {vertex_count})")]
+    IndexOutOfRange { at: usize, index: u32, vertex_count: usize },
+    #[error("vertex {vertex} has a non-finite position")]
+    NonFinite { vertex: usize },
+}
+
+impl Mesh {
+    pub fn vertex_count(&self) -> usize {
+        self.positions.len()
+    }
+
+    pub fn triangle_count(&self) -> usize {
+        self.indices.len() / 3
+    }
+
+    pub fn bounds(&self) -> Aabb {
+        Aabb::from_points(&self.positions)
+    }
+
+    /// Iterator over triangles as index triples.
+    pub fn triangles(&self) -> impl Iterator<Item = [u32; 3]> + '_ {
+        self.indices.chunks_exact(3).map(|t| [t[0], t[1], t[2]])
+    }
+
+    /// Checks the invariants listed on [`Mesh`].
+    pub fn validate(&self) -> Result<(), MeshError> {
+        let n = self.positions.len();
+        let check = |attribute: &'static str, actual: usize| {
+            if actual != 0 && actual != n {
+                Err(MeshError::AttributeCount { attribute, expected: n, actual })
+            } else {
+                Ok(())
+            }
+        };
+        check("normals", self.normals.len())?;
+        check("tangents", self.tangents.len())?;
+        check("uvs", self.uvs.len())?;
+        check("colors", self.colors.len())?;
+        check("joints", self.joints.len())?;
+        check("weights", self.weights.len())?;
+        if self.indices.len() % 3 != 0 {
+            return Err(MeshError::IndexCount(self.indices.len()));
+        }
+        if let Some((at, &index)) = self.indices.iter().enumerate().find(|(_, i)| **i as usize >= n) {
+            return Err(MeshError::IndexOutOfRange { at, index, vertex_count: n });
+        }
+        if let Some(vertex) = self.positions.iter().position(|p| !p.is_finite()) {
+            return Err(MeshError::NonFinite { vertex });
+        }
+        Ok(())
+    }
+
+    /// Smooth vertex normals: the area-weighted sum of adjacent face normals (the cross product
+    /// of two edges is twice the face area times its normal, so summing it weights by area).
+    /// Vertices touched by no non-degenerate face get +Y.
+    pub fn compute_normals(&mut self) {
+        let mut acc = vec![Vec3::ZERO; self.positions.len()];
+        for [a, b, c] in self.triangles() {
+            let (pa, pb, pc) =
+                (self.positions[a as usize], self.positions[b as usize], self.positions[c as usize]);
+            let n = (pb - pa).cross(pc - pa);
+            acc[a as usize] += n;
+            acc[b as usize] += n;
+            acc[c as usize] += n;
+        }
+        self.normals = acc.into_iter().map(|n| n.try_normalize().unwrap_or(Vec3::Y)).collect();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn quad() -> Mesh {
+        Mesh {
+            positions: vec![Vec3::ZERO, Vec3::X, Vec3::new(1.0, 0.0, -1.0), Vec3::NEG_Z],
+            indices: vec![0, 1, 2, 0, 2, 3],
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn normals_of_a_flat_quad_point_up() {
+        let mut m = quad();
+        m.compute_normals();
+        for n in &m.normals {
+            assert!((*n - Vec3::Y).length() < 1e-6, "{n}");
+        }
+    }
+
+    #[test]
+    fn validate_catches_bad_indices_and_counts() {
+        let mut m = quad();
+        assert_eq!(m.validate(), Ok(()));
+        m.indices.push(9);
+        assert_eq!(m.validate(), Err(MeshError::IndexCount(7)));
+        m.indices.extend([0, 1]);
+        assert!(matches!(m.validate(), Err(MeshError::IndexOutOfRange { index: 9, .. })));
+        let mut m = quad();
+        m.uvs = vec![Vec2::ZERO];
+        assert!(matches!(m.validate(), Err(MeshError::AttributeCount { attribute: "uvs", .. })));
+    }
+
+    #[test]
+    fn bounds_and_diagonal() {
+        let b = quad().bounds();
+        assert_eq!(b.min, Vec3::new(0.0, 0.0, -1.0));
+        assert_eq!(b.max, Vec3::new(1.0, 0.0, 0.0));
+        assert!((b.diagonal() - 2f32.sqrt()).abs() < 1e-6);
+        assert!(Aabb::EMPTY.is_empty());
+        assert_eq!(Aabb::EMPTY.diagonal(), 0.0);
+    }
+}

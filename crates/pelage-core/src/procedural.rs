@@ -1,0 +1,188 @@
+//! Built-in procedural meshes (sphere, torus, cube) with normals, tangents and UVs.
+//!
+//! They are the renderer's first test subjects and the shapes that fur is tried on before any
+//! character is loaded. Every mesh is deterministic, counter-clockwise front faces, +Y up.
+
+use crate::mesh::Mesh;
+use glam::{Vec2, Vec3, Vec4};
+use std::f32::consts::{PI, TAU};
+
+/// The built-in shapes, as named on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Shape {
+    Sphere,
+    Torus,
+    Cube,
+}
+
+impl Shape {
+    pub const ALL: [Shape; 3] = [Shape::Sphere, Shape::Torus, Shape::Cube];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Shape::Sphere => "sphere",
+            Shape::Torus => "torus",
+            Shape::Cube => "cube",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<Shape> {
+        Shape::ALL.into_iter().find(|s| s.name() == name)
+    }
+
+    /// The shape at a default tessellation, unit-sized around the origin.
+    pub fn build(self) -> Mesh {
+        match self {
+            Shape::Sphere => uv_sphere(1.0, 64, 32),
+            Shape::Torus => torus(0.7, 0.3, 64, 32),
+            Shape::Cube => cube(1.6),
+        }
+    }
+}
+
+/// A UV sphere of `radius` with `segments` around the equator and `rings` pole to pole.
+/// The seam column is duplicated so that UVs run 0..1 without wrapping.
+pub fn uv_sphere(radius: f32, segments: u32, rings: u32) -> Mesh {
+    let segments = segments.max(3);
+    let rings = rings.max(2);
+    let mut m = Mesh::default();
+    for r in 0..=rings {
+        let v = r as f32 / rings as f32;
+        let theta = v * PI; // polar angle from +Y
+        for s in 0..=segments {
+            let u = s as f32 / segments as f32;
+            let phi = u * TAU;
+            let n = Vec3::new(theta.sin() * phi.cos(), theta.cos(), -theta.sin() * phi.sin());
+            // d(position)/d(u) direction: along increasing phi.
+            let t = Vec3::new(-phi.sin(), 0.0, -phi.cos());
+            m.positions.push(n * radius);
+            m.normals.push(n);
+            m.tangents.push(t.extend(1.0));
+            m.uvs.push(Vec2::new(u, v));
+        }
+    }
+    let row = segments + 1;
+    for r in 0..rings {
+        for s in 0..segments {
+            let a = r * row + s;
+            let b = a + row;
+            if r != 0 {
+                m.indices.extend([a, b, a + 1]);
+            }
+            if r != rings - 1 {
+                m.indices.extend([a + 1, b, b + 1]);
+            }
+        }
+    }
+    m
+}
+
+/// A torus around +Y: ring radius `major`, tube radius `minor`.
+pub fn torus(major: f32, minor: f32, segments: u32, sides: u32) -> Mesh {
+    let segments = segments.max(3);
+    let sides = sides.max(3);
+    let mut m = Mesh::default();
+    for s in 0..=segments {
+        let u = s as f32 / segments as f32;
+        let phi = u * TAU;
+        let ring_dir = Vec3::new(phi.cos(), 0.0, -phi.sin());
+        let t = Vec3::new(-phi.sin(), 0.0, -phi.cos());
+        for k in 0..=sides {
+            let v = k as f32 / sides as f32;
+            let psi = v * TAU;
+            let n = ring_dir * psi.cos() + Vec3::Y * psi.sin();
+            m.positions.push(ring_dir * major + n * minor);
+            m.normals.push(n);
+            m.tangents.push(t.extend(1.0));
+            m.uvs.push(Vec2::new(u * 4.0, v));
+        }
+    }
+    let row = sides + 1;
+    for s in 0..segments {
+        for k in 0..sides {
+            let a = s * row + k;
+            let b = a + row;
+            m.indices.extend([a, b, a + 1, a + 1, b, b + 1]);
+        }
+    }
+    m
+}
+
+/// An axis-aligned cube of edge `size`, 24 vertices so that each face has its own normal.
+pub fn cube(size: f32) -> Mesh {
+    let h = size * 0.5;
+    let mut m = Mesh::default();
+    // (normal, tangent = +u direction)
+    let faces = [
+        (Vec3::X, Vec3::NEG_Z),
+        (Vec3::NEG_X, Vec3::Z),
+        (Vec3::Y, Vec3::X),
+        (Vec3::NEG_Y, Vec3::X),
+        (Vec3::Z, Vec3::X),
+        (Vec3::NEG_Z, Vec3::NEG_X),
+    ];
+    for (n, t) in faces {
+        let b = n.cross(t); // +v direction (uv v runs down, so positions use -b for v)
+        let base = m.positions.len() as u32;
+        for (u, v) in [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)] {
+            let p = n * h + t * (u - 0.5) * size + b * (0.5 - v) * size;
+            m.positions.push(p);
+            m.normals.push(n);
+            m.tangents.push(Vec4::from((t, 1.0)));
+            m.uvs.push(Vec2::new(u, v));
+        }
+        m.indices.extend([base, base + 3, base + 1, base + 1, base + 3, base + 2]);
+    }
+    m
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every triangle's winding must agree with the stored normals (front faces CCW, outward).
+    fn assert_outward(m: &Mesh) {
+        assert_eq!(m.validate(), Ok(()));
+        for [a, b, c] in m.triangles() {
+            let (pa, pb, pc) =
+                (m.positions[a as usize], m.positions[b as usize], m.positions[c as usize]);
+            let face = (pb - pa).cross(pc - pa);
+            if face.length() < 1e-9 {
+                continue;
+            }
+            let n = m.normals[a as usize] + m.normals[b as usize] + m.normals[c as usize];
+            assert!(face.dot(n) > 0.0, "triangle {a},{b},{c} winds inward");
+        }
+    }
+
+    #[test]
+    fn shapes_are_valid_and_outward() {
+        for s in Shape::ALL {
+            let m = s.build();
+            assert!(m.triangle_count() >= 12, "{}", s.name());
+            assert_outward(&m);
+            assert_eq!(Shape::from_name(s.name()), Some(s));
+        }
+    }
+
+    #[test]
+    fn tangents_are_perpendicular_to_normals() {
+        for s in Shape::ALL {
+            let m = s.build();
+            for (n, t) in m.normals.iter().zip(&m.tangents) {
+                assert!(n.dot(t.truncate()).abs() < 1e-5, "{}", s.name());
+                assert!((t.truncate().length() - 1.0).abs() < 1e-5);
+            }
+        }
+    }
+
+    #[test]
+    fn tangent_follows_increasing_u() {
+        // On the sphere's equator, moving +u along the stored tangent must increase u.
+        let m = uv_sphere(1.0, 16, 8);
+        let i = 4 * 17 + 3; // ring 4 (equator), segment 3
+        let j = i + 1;
+        let dp = m.positions[j] - m.positions[i];
+        assert!(dp.dot(m.tangents[i].truncate()) > 0.0);
+    }
+}
