@@ -1,0 +1,26 @@
+//! pelage-render: the wgpu renderer.
+//!
+//! One [`Renderer`] draws a [`Scene`](frame::FrameScene) into either an offscreen texture (read
+//! back as RGBA8 for PNG files and golden tests) or a window surface; only the target differs.
+//! The frame function in `renderer.rs` reads top to bottom as the pass order. GPU-free data
+//! (meshes, cameras, fur parameters) comes from pelage-core; nothing here reads files.
+
+pub mod context;
+pub mod error;
+pub mod frame;
+pub mod gpu_mesh;
+pub mod layouts;
+pub mod material;
+pub mod passes;
+pub mod renderer;
+pub mod shaders;
+pub mod target;
+pub mod uniforms;
+
+pub use context::{AdapterChoice, GpuContext};
+pub use error::RenderError;
+pub use frame::{FrameScene, SceneObject};
+pub use gpu_mesh::GpuMesh;
+pub use material::{GpuMaterial, ImageRef, MaterialDesc};
+pub use renderer::{FrameStats, Renderer, RendererSettings, TargetViews};
+pub use target::{OffscreenTarget, COLOR_FORMAT, DEPTH_FORMAT, SAMPLE_COUNT};

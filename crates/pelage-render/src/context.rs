@@ -1,0 +1,177 @@
+//! The GPU context: instance, chosen adapter, device and queue, plus the error sink that turns
+//! wgpu's asynchronous errors (uncaptured validation errors, device loss) into [`RenderError`]s.
+//!
+//! Adapter choice honours wgpu's environment variables: `WGPU_BACKEND` limits the backends,
+//! `WGPU_ADAPTER_NAME` picks by (case-insensitive) name substring, `WGPU_POWER_PREF` is passed
+//! through. Otherwise a hardware adapter is preferred, then a software Vulkan driver
+//! (lavapipe), then GL (llvmpipe through EGL), then anything else.
+
+use crate::error::RenderError;
+use std::sync::{Arc, Mutex};
+
+/// How an adapter ranked, for `pelage adapters` and logs.
+#[derive(Debug, Clone)]
+pub struct AdapterChoice {
+    pub name: String,
+    pub backend: wgpu::Backend,
+    pub device_type: wgpu::DeviceType,
+    pub driver: String,
+    /// Lower is preferred.
+    pub rank: u32,
+}
+
+impl AdapterChoice {
+    fn of(info: &wgpu::AdapterInfo) -> AdapterChoice {
+        let hardware = matches!(
+            info.device_type,
+            wgpu::DeviceType::DiscreteGpu | wgpu::DeviceType::IntegratedGpu | wgpu::DeviceType::VirtualGpu
+        );
+        let rank = match (hardware, info.backend) {
+            (true, wgpu::Backend::Gl) => 1,
+            (true, _) => 0,
+            (false, wgpu::Backend::Vulkan) => 2,
+            (false, wgpu::Backend::Gl) => 3,
+            (false, _) => 4,
+        };
+        AdapterChoice {
+            name: info.name.clone(),
+            backend: info.backend,
+            device_type: info.device_type,
+            driver: format!("{} {}", info.driver, info.driver_info).trim().to_owned(),
+            rank,
+        }
+    }
+}
+
+impl std::fmt::Display for AdapterChoice {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} ({:?}, {:?}", self.name, self.backend, self.device_type)?;
+        if !self.driver.is_empty() {
+            write!(f, ", {}", self.driver)?;
+        }
+        write!(f, ")")
+    }
+}
+
+/// Errors reported by wgpu callbacks, drained by [`GpuContext::check`].
+#[derive(Debug, Default)]
+struct ErrorSink {
+    errors: Vec<String>,
+    lost: Option<String>,
+}
+
+/// Instance, adapter, device and queue, shared by every target and pass.
+pub struct GpuContext {
+    pub instance: wgpu::Instance,
+    pub adapter: wgpu::Adapter,
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+    pub choice: AdapterChoice,
+    sink: Arc<Mutex<ErrorSink>>,
+}
+
+impl std::fmt::Debug for GpuContext {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("GpuContext").field("adapter", &self.choice).finish()
+    }
+}
+
+/// The instance descriptor used everywhere: defaults overridden by wgpu's environment
+/// variables (WGPU_BACKEND, WGPU_DEBUG, WGPU_VALIDATION, ...).
+pub fn instance_descriptor() -> wgpu::InstanceDescriptor {
+    wgpu::InstanceDescriptor::new_without_display_handle_from_env()
+}
+
+/// All adapters the instance can see, best first, after `WGPU_ADAPTER_NAME` filtering.
+pub fn ranked_adapters(instance: &wgpu::Instance, surface: Option<&wgpu::Surface<'_>>) -> Vec<(wgpu::Adapter, AdapterChoice)> {
+    let wanted = std::env::var("WGPU_ADAPTER_NAME").ok().map(|s| s.to_lowercase());
+    let mut adapters: Vec<_> = pollster::block_on(instance.enumerate_adapters(wgpu::Backends::all()))
+        .into_iter()
+        .filter(|a| surface.is_none_or(|s| a.is_surface_supported(s)))
+        .map(|a| {
+            let c = AdapterChoice::of(&a.get_info());
+            (a, c)
+        })
+        .filter(|(_, c)| wanted.as_ref().is_none_or(|w| c.name.to_lowercase().contains(w)))
+        .collect();
+    // Stable sort keeps the instance's own order among equals.
+    adapters.sort_by_key(|(_, c)| c.rank);
+    adapters
+}
+
+impl GpuContext {
+    /// A context with no window, for offscreen rendering and tests.
+    pub fn headless() -> Result<GpuContext, RenderError> {
+        let instance = wgpu::Instance::new(instance_descriptor());
+        Self::with_instance(instance, None)
+    }
+
+    /// A context on `instance` whose adapter can present to `surface` (when given).
+    pub fn with_instance(instance: wgpu::Instance, surface: Option<&wgpu::Surface<'_>>) -> Result<GpuContext, RenderError> {
+        let mut ranked = ranked_adapters(&instance, surface);
+        if ranked.is_empty() {
+            let backends = std::env::var("WGPU_BACKEND").unwrap_or_else(|_| "all backends".into());
+            let mut tried = format!("searched {backends}");
+            if let Ok(name) = std::env::var("WGPU_ADAPTER_NAME") {
+                tried.push_str(&format!(", adapter name containing '{name}'"));
+            }
+            return Err(RenderError::NoAdapter { tried });
+        }
+        let (adapter, choice) = ranked.remove(0);
+        log::info!("adapter: {choice}");
+        let limits = wgpu::Limits::default().using_resolution(adapter.limits());
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("GpuContext::device"),
+            required_features: wgpu::Features::empty(),
+            required_limits: limits,
+            ..Default::default()
+        }))
+        .map_err(|e| RenderError::RequestDevice { adapter: choice.name.clone(), message: e.to_string() })?;
+
+        let sink = Arc::new(Mutex::new(ErrorSink::default()));
+        let s = sink.clone();
+        device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
+            log::error!("wgpu: {e}");
+            if let Ok(mut s) = s.lock() {
+                s.errors.push(e.to_string());
+            }
+        }));
+        let s = sink.clone();
+        device.set_device_lost_callback(move |reason, message| {
+            // Dropping the device on purpose also reports a loss; that is not an error.
+            if reason != wgpu::DeviceLostReason::Destroyed {
+                if let Ok(mut s) = s.lock() {
+                    s.lost = Some(format!("{reason:?}: {message}"));
+                }
+            }
+        });
+        Ok(GpuContext { instance, adapter, device, queue, choice, sink })
+    }
+
+    /// Returns the first error wgpu reported since the last check (device loss first), clearing
+    /// the list. Call after each frame; a frame with errors must not be trusted.
+    pub fn check(&self) -> Result<(), RenderError> {
+        let mut s = self.sink.lock().map_err(|_| RenderError::Gpu("error sink poisoned".into()))?;
+        if let Some(lost) = s.lost.clone() {
+            return Err(RenderError::DeviceLost(lost));
+        }
+        if !s.errors.is_empty() {
+            let all = std::mem::take(&mut s.errors);
+            return Err(RenderError::Gpu(all.join("\n")));
+        }
+        Ok(())
+    }
+
+    /// Blocks until the GPU has finished all submitted work.
+    pub fn wait_idle(&self) -> Result<(), RenderError> {
+        self.device
+            .poll(wgpu::PollType::Wait { submission_index: None, timeout: None })
+            .map_err(|e| RenderError::DeviceLost(e.to_string()))?;
+        Ok(())
+    }
+
+    /// True when the adapter is a software rasteriser (lavapipe, llvmpipe).
+    pub fn is_software(&self) -> bool {
+        self.choice.device_type == wgpu::DeviceType::Cpu
+    }
+}

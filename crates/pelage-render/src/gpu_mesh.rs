@@ -1,0 +1,113 @@
+//! GPU copies of [`pelage_core::mesh::Mesh`].
+//!
+//! Vertex data is split in two buffers: `vertices` holds what skinning changes (position,
+//! normal, tangent; 48 bytes a vertex, usable as a storage buffer so that a compute pass can
+//! write skinned vertices once per frame for every later pass), `attributes` holds what it does
+//! not (UV, colour).
+
+use bytemuck::{Pod, Zeroable};
+use pelage_core::mesh::{Aabb, Mesh};
+use wgpu::util::DeviceExt;
+
+/// One skinnable vertex as stored on the GPU (WGSL: three vec4<f32>).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+pub struct GpuVertex {
+    /// xyz position, w = 1.
+    pub position: [f32; 4],
+    /// xyz unit normal, w = 0.
+    pub normal: [f32; 4],
+    /// xyz unit tangent, w = bitangent sign.
+    pub tangent: [f32; 4],
+}
+
+/// Static per-vertex attributes.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+pub struct GpuAttributes {
+    pub uv: [f32; 2],
+    pub color: [f32; 4],
+}
+
+impl GpuVertex {
+    pub const LAYOUT: wgpu::VertexBufferLayout<'static> = wgpu::VertexBufferLayout {
+        array_stride: size_of::<GpuVertex>() as u64,
+        step_mode: wgpu::VertexStepMode::Vertex,
+        attributes: &wgpu::vertex_attr_array![0 => Float32x4, 1 => Float32x4, 2 => Float32x4],
+    };
+}
+
+impl GpuAttributes {
+    pub const LAYOUT: wgpu::VertexBufferLayout<'static> = wgpu::VertexBufferLayout {
+        array_stride: size_of::<GpuAttributes>() as u64,
+        step_mode: wgpu::VertexStepMode::Vertex,
+        attributes: &wgpu::vertex_attr_array![3 => Float32x2, 4 => Float32x4],
+    };
+}
+
+/// Packs a mesh's skinnable attributes; missing normals become +Y, missing tangents a vector
+/// perpendicular to the normal.
+pub fn pack_vertices(mesh: &Mesh) -> Vec<GpuVertex> {
+    (0..mesh.vertex_count())
+        .map(|i| {
+            let p = mesh.positions[i];
+            let n = mesh.normals.get(i).copied().unwrap_or(glam::Vec3::Y);
+            let t = mesh.tangents.get(i).copied().unwrap_or_else(|| n.any_orthonormal_vector().extend(1.0));
+            GpuVertex { position: [p.x, p.y, p.z, 1.0], normal: [n.x, n.y, n.z, 0.0], tangent: t.to_array() }
+        })
+        .collect()
+}
+
+/// Packs UVs and colours; missing UVs are 0, missing colours white.
+pub fn pack_attributes(mesh: &Mesh) -> Vec<GpuAttributes> {
+    (0..mesh.vertex_count())
+        .map(|i| GpuAttributes {
+            uv: mesh.uvs.get(i).copied().unwrap_or_default().to_array(),
+            color: mesh.colors.get(i).copied().unwrap_or(glam::Vec4::ONE).to_array(),
+        })
+        .collect()
+}
+
+/// A mesh uploaded for drawing.
+#[derive(Debug)]
+pub struct GpuMesh {
+    pub vertices: wgpu::Buffer,
+    pub attributes: wgpu::Buffer,
+    pub indices: wgpu::Buffer,
+    pub index_count: u32,
+    pub vertex_count: u32,
+    /// Bounds of the rest-pose positions in model space.
+    pub bounds: Aabb,
+}
+
+impl GpuMesh {
+    pub fn new(device: &wgpu::Device, mesh: &Mesh) -> GpuMesh {
+        let vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("GpuMesh::vertices"),
+            contents: bytemuck::cast_slice(&pack_vertices(mesh)),
+            usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+        });
+        let attributes = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("GpuMesh::attributes"),
+            contents: bytemuck::cast_slice(&pack_attributes(mesh)),
+            usage: wgpu::BufferUsages::VERTEX,
+        });
+        let indices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("GpuMesh::indices"),
+            contents: bytemuck::cast_slice(&mesh.indices),
+            usage: wgpu::BufferUsages::INDEX,
+        });
+        GpuMesh {
+            vertices,
+            attributes,
+            indices,
+            index_count: mesh.indices.len() as u32,
+            vertex_count: mesh.vertex_count() as u32,
+            bounds: mesh.bounds(),
+        }
+    }
+
+    pub fn triangle_count(&self) -> u32 {
+        self.index_count / 3
+    }
+}

@@ -1,0 +1,4 @@
+//! One struct per pass, owning its pipeline: new / record. The frame function in
+//! `renderer.rs` calls them in pass order.
+
+pub mod mesh;

@@ -1,0 +1,208 @@
+//! The Renderer: owns the passes and per-frame buffers, and draws a [`FrameScene`] into any
+//! target. [`Renderer::render`] reads top to bottom as the pass order.
+
+use crate::context::GpuContext;
+use crate::error::RenderError;
+use crate::frame::FrameScene;
+use crate::layouts::Layouts;
+use crate::material::{GpuMaterial, MaterialDesc};
+use crate::passes::mesh::MeshPass;
+use crate::target::{FrameBuffers, OffscreenTarget};
+use crate::uniforms::{FrameUniforms, ObjectUniforms};
+use glam::Vec4;
+
+/// Choices fixed when the renderer is made.
+#[derive(Debug, Clone, Copy)]
+pub struct RendererSettings {
+    /// Format of the resolve target (offscreen: [`crate::COLOR_FORMAT`]; window: the surface's).
+    pub color_format: wgpu::TextureFormat,
+}
+
+impl Default for RendererSettings {
+    fn default() -> Self {
+        RendererSettings { color_format: crate::target::COLOR_FORMAT }
+    }
+}
+
+/// Counts of what a frame drew.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct FrameStats {
+    pub objects: u32,
+    pub triangles: u64,
+    pub draw_calls: u32,
+}
+
+/// Where a frame goes: the multisampled buffers and the view they resolve into.
+#[derive(Debug, Clone, Copy)]
+pub struct TargetViews<'a> {
+    pub buffers: &'a FrameBuffers,
+    pub resolve: &'a wgpu::TextureView,
+}
+
+impl<'a> From<&'a OffscreenTarget> for TargetViews<'a> {
+    fn from(t: &'a OffscreenTarget) -> Self {
+        TargetViews { buffers: &t.buffers, resolve: &t.color_view }
+    }
+}
+
+#[derive(Debug)]
+pub struct Renderer {
+    pub layouts: Layouts,
+    pub settings: RendererSettings,
+    mesh_pass: MeshPass,
+    frame_buffer: wgpu::Buffer,
+    frame_bind_group: wgpu::BindGroup,
+    object_buffer: wgpu::Buffer,
+    object_bind_group: wgpu::BindGroup,
+    object_stride: u64,
+    object_capacity: u64,
+    default_material: GpuMaterial,
+}
+
+impl Renderer {
+    pub fn new(ctx: &GpuContext, settings: RendererSettings) -> Renderer {
+        let device = &ctx.device;
+        let layouts = Layouts::new(device);
+        let mesh_pass = MeshPass::new(device, &layouts, settings.color_format);
+        let frame_buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("Renderer::frame_uniforms"),
+            size: size_of::<FrameUniforms>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let frame_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("Renderer::frame_bind_group"),
+            layout: &layouts.frame,
+            entries: &[wgpu::BindGroupEntry { binding: 0, resource: frame_buffer.as_entire_binding() }],
+        });
+        let align = device.limits().min_uniform_buffer_offset_alignment as u64;
+        let object_stride = (size_of::<ObjectUniforms>() as u64).div_ceil(align) * align;
+        let (object_buffer, object_bind_group) = Self::object_slots(device, &layouts, object_stride, 16);
+        let default_material = GpuMaterial::new(device, &ctx.queue, &layouts, &MaterialDesc::default(), None);
+        Renderer {
+            layouts,
+            settings,
+            mesh_pass,
+            frame_buffer,
+            frame_bind_group,
+            object_buffer,
+            object_bind_group,
+            object_stride,
+            object_capacity: 16,
+            default_material,
+        }
+    }
+
+    fn object_slots(device: &wgpu::Device, layouts: &Layouts, stride: u64, capacity: u64) -> (wgpu::Buffer, wgpu::BindGroup) {
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("Renderer::object_uniforms"),
+            size: stride * capacity,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("Renderer::object_bind_group"),
+            layout: &layouts.object,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                    buffer: &buffer,
+                    offset: 0,
+                    size: wgpu::BufferSize::new(size_of::<ObjectUniforms>() as u64),
+                }),
+            }],
+        });
+        (buffer, bind_group)
+    }
+
+    /// Makes a material in this renderer's layouts.
+    pub fn material(&self, ctx: &GpuContext, desc: &MaterialDesc, base_color: Option<crate::ImageRef<'_>>) -> GpuMaterial {
+        GpuMaterial::new(&ctx.device, &ctx.queue, &self.layouts, desc, base_color)
+    }
+
+    fn frame_uniforms(scene: &FrameScene<'_>, buffers: &FrameBuffers) -> FrameUniforms {
+        let (w, h) = (buffers.width as f32, buffers.height as f32);
+        FrameUniforms {
+            view_proj: scene.camera.view_projection(buffers.aspect()),
+            view: scene.camera.view(),
+            camera_pos: scene.camera.eye.extend(scene.time),
+            light_dir: scene.light.direction.normalize_or(glam::Vec3::Y).extend(0.0),
+            light_color: scene.light.color.extend(0.0),
+            sky_color: scene.sky.extend(0.0),
+            ground_color: scene.ground.extend(0.0),
+            fog: Vec4::ZERO,
+            viewport: Vec4::new(w, h, 1.0 / w, 1.0 / h),
+        }
+    }
+
+    /// Draws one frame of `scene` into `target` and submits it. Errors wgpu reported while
+    /// recording or before are returned (see [`GpuContext::check`]).
+    pub fn render(&mut self, ctx: &GpuContext, scene: &FrameScene<'_>, target: TargetViews<'_>) -> Result<FrameStats, RenderError> {
+        let mut stats = FrameStats::default();
+        let n = scene.objects.len() as u64;
+        if n > self.object_capacity {
+            let capacity = n.next_power_of_two();
+            (self.object_buffer, self.object_bind_group) = Self::object_slots(&ctx.device, &self.layouts, self.object_stride, capacity);
+            self.object_capacity = capacity;
+        }
+        ctx.queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&Self::frame_uniforms(scene, target.buffers)));
+        if n > 0 {
+            let mut staging = vec![0u8; (self.object_stride * n) as usize];
+            for (i, o) in scene.objects.iter().enumerate() {
+                let at = i * self.object_stride as usize;
+                let u = ObjectUniforms::new(o.transform);
+                staging[at..at + size_of::<ObjectUniforms>()].copy_from_slice(bytemuck::bytes_of(&u));
+            }
+            ctx.queue.write_buffer(&self.object_buffer, 0, &staging);
+        }
+
+        let mut enc = ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("Renderer::frame") });
+        // Pass order: opaque surfaces. (Skinning, shadows, fins and shells join here.)
+        {
+            let c = scene.clear;
+            let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("MeshPass::render_pass"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &target.buffers.msaa_view,
+                    depth_slice: None,
+                    resolve_target: Some(target.resolve),
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color { r: c.x as f64, g: c.y as f64, b: c.z as f64, a: 1.0 }),
+                        store: wgpu::StoreOp::Discard,
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &target.buffers.depth_view,
+                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_pipeline(&self.mesh_pass.pipeline);
+            pass.set_bind_group(0, &self.frame_bind_group, &[]);
+            for (i, o) in scene.objects.iter().enumerate() {
+                let material = o.material.unwrap_or(&self.default_material);
+                pass.set_bind_group(1, &material.bind_group, &[]);
+                pass.set_bind_group(2, &self.object_bind_group, &[(i as u64 * self.object_stride) as u32]);
+                pass.set_vertex_buffer(0, o.mesh.vertices.slice(..));
+                pass.set_vertex_buffer(1, o.mesh.attributes.slice(..));
+                pass.set_index_buffer(o.mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..o.mesh.index_count, 0, 0..1);
+                stats.objects += 1;
+                stats.draw_calls += 1;
+                stats.triangles += o.mesh.triangle_count() as u64;
+            }
+        }
+        ctx.queue.submit([enc.finish()]);
+        ctx.check()?;
+        Ok(stats)
+    }
+
+    /// Renders into an offscreen target and reads the image back (RGBA8, sRGB, top row first).
+    pub fn render_to_rgba8(&mut self, ctx: &GpuContext, scene: &FrameScene<'_>, target: &OffscreenTarget) -> Result<Vec<u8>, RenderError> {
+        self.render(ctx, scene, target.into())?;
+        target.read_rgba8(ctx)
+    }
+}

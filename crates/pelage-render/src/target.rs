@@ -1,0 +1,155 @@
+//! Render targets. Every frame draws into 4x multisampled colour and depth buffers
+//! ([`FrameBuffers`]) and resolves into a single-sample view: an offscreen texture that can be
+//! read back ([`OffscreenTarget`]) or a window surface's current texture. The passes never know
+//! which.
+
+use crate::context::GpuContext;
+use crate::error::RenderError;
+
+/// The offscreen colour format: sRGB-encoded 8-bit RGBA, so shaders write linear values and the
+/// stored bytes are display-ready (what a PNG expects).
+pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+/// MSAA sample count: 4 is the one count every WebGPU adapter supports beside 1.
+pub const SAMPLE_COUNT: u32 = 4;
+
+/// Largest side accepted for a target; also bounded by the device's 2D texture limit.
+pub const MAX_TARGET_SIDE: u32 = 16384;
+
+/// Multisampled colour and depth attachments of one size and format.
+#[derive(Debug)]
+pub struct FrameBuffers {
+    pub width: u32,
+    pub height: u32,
+    pub format: wgpu::TextureFormat,
+    pub msaa_view: wgpu::TextureView,
+    pub depth_view: wgpu::TextureView,
+}
+
+/// Checks a requested size against [`MAX_TARGET_SIDE`] and the device limit.
+pub fn check_size(ctx: &GpuContext, width: u32, height: u32) -> Result<(), RenderError> {
+    let max = MAX_TARGET_SIDE.min(ctx.device.limits().max_texture_dimension_2d);
+    if width == 0 || height == 0 || width > max || height > max {
+        return Err(RenderError::TargetSize { width, height, max });
+    }
+    Ok(())
+}
+
+impl FrameBuffers {
+    pub fn new(ctx: &GpuContext, width: u32, height: u32, format: wgpu::TextureFormat) -> Result<FrameBuffers, RenderError> {
+        check_size(ctx, width, height)?;
+        let size = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
+        let msaa = ctx.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("FrameBuffers::msaa"),
+            size,
+            mip_level_count: 1,
+            sample_count: SAMPLE_COUNT,
+            dimension: wgpu::TextureDimension::D2,
+            format,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            view_formats: &[],
+        });
+        let depth = ctx.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("FrameBuffers::depth"),
+            size,
+            mip_level_count: 1,
+            sample_count: SAMPLE_COUNT,
+            dimension: wgpu::TextureDimension::D2,
+            format: DEPTH_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            view_formats: &[],
+        });
+        Ok(FrameBuffers {
+            width,
+            height,
+            format,
+            msaa_view: msaa.create_view(&Default::default()),
+            depth_view: depth.create_view(&Default::default()),
+        })
+    }
+
+    pub fn aspect(&self) -> f32 {
+        self.width as f32 / self.height as f32
+    }
+}
+
+/// An offscreen target: frame buffers plus a single-sample resolve texture that can be copied
+/// back to the CPU.
+#[derive(Debug)]
+pub struct OffscreenTarget {
+    pub buffers: FrameBuffers,
+    pub color: wgpu::Texture,
+    pub color_view: wgpu::TextureView,
+}
+
+impl OffscreenTarget {
+    pub fn new(ctx: &GpuContext, width: u32, height: u32) -> Result<OffscreenTarget, RenderError> {
+        let buffers = FrameBuffers::new(ctx, width, height, COLOR_FORMAT)?;
+        let color = ctx.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("OffscreenTarget::color"),
+            size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: COLOR_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let color_view = color.create_view(&Default::default());
+        Ok(OffscreenTarget { buffers, color, color_view })
+    }
+
+    pub fn width(&self) -> u32 {
+        self.buffers.width
+    }
+
+    pub fn height(&self) -> u32 {
+        self.buffers.height
+    }
+
+    /// Copies the resolved image back as tightly packed RGBA8 (sRGB-encoded) rows, top row first.
+    pub fn read_rgba8(&self, ctx: &GpuContext) -> Result<Vec<u8>, RenderError> {
+        let (w, h) = (self.width(), self.height());
+        let unpadded = w * 4;
+        let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let padded = unpadded.div_ceil(align) * align;
+        let buffer = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("OffscreenTarget::readback"),
+            size: padded as u64 * h as u64,
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        let mut enc = ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("OffscreenTarget::readback"),
+        });
+        enc.copy_texture_to_buffer(
+            self.color.as_image_copy(),
+            wgpu::TexelCopyBufferInfo {
+                buffer: &buffer,
+                layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(padded), rows_per_image: Some(h) },
+            },
+            wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
+        );
+        let index = ctx.queue.submit([enc.finish()]);
+        let slice = buffer.slice(..);
+        let (tx, rx) = std::sync::mpsc::channel();
+        slice.map_async(wgpu::MapMode::Read, move |r| {
+            let _ = tx.send(r);
+        });
+        ctx.device
+            .poll(wgpu::PollType::Wait { submission_index: Some(index), timeout: None })
+            .map_err(|e| RenderError::Readback(e.to_string()))?;
+        rx.recv()
+            .map_err(|e| RenderError::Readback(e.to_string()))?
+            .map_err(|e| RenderError::Readback(e.to_string()))?;
+        ctx.check()?;
+        let data = slice.get_mapped_range().map_err(|e| RenderError::Readback(e.to_string()))?;
+        let mut out = Vec::with_capacity((unpadded * h) as usize);
+        for row in data.chunks_exact(padded as usize) {
+            out.extend_from_slice(&row[..unpadded as usize]);
+        }
+        drop(data);
+        buffer.unmap();
+        Ok(out)
+    }
+}

@@ -1,0 +1,52 @@
+//! `#[repr(C)]` mirrors of the WGSL uniform structs in `shaders/common.wgsl`. Each size is
+//! checked against naga's layout of the WGSL struct by a test, so the two cannot drift apart.
+
+use bytemuck::{Pod, Zeroable};
+use glam::{Mat4, Vec4};
+
+/// Group 0, binding 0: per-view data. Mirrors WGSL `FrameUniforms`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+pub struct FrameUniforms {
+    pub view_proj: Mat4,
+    pub view: Mat4,
+    /// xyz eye position in world space, w time in seconds.
+    pub camera_pos: Vec4,
+    /// xyz unit vector toward the light, w unused.
+    pub light_dir: Vec4,
+    /// rgb light colour (linear), w unused.
+    pub light_color: Vec4,
+    /// rgb ambient from above, w unused.
+    pub sky_color: Vec4,
+    /// rgb ambient from below, w unused.
+    pub ground_color: Vec4,
+    /// rgb fog colour, w fog density per unit distance (0 = no fog).
+    pub fog: Vec4,
+    /// width, height, 1/width, 1/height of the target in pixels.
+    pub viewport: Vec4,
+}
+
+/// Group 1, binding 0: surface material. Mirrors WGSL `MaterialUniforms`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+pub struct MaterialUniforms {
+    /// Linear RGBA multiplied with the base colour texture.
+    pub base_color: Vec4,
+    /// rgb specular colour, w Blinn-Phong exponent.
+    pub specular: Vec4,
+}
+
+/// Group 2, binding 0 (dynamic offset): per-object data. Mirrors WGSL `ObjectUniforms`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+pub struct ObjectUniforms {
+    pub model: Mat4,
+    /// Inverse transpose of `model` (only the upper 3x3 is used).
+    pub normal_matrix: Mat4,
+}
+
+impl ObjectUniforms {
+    pub fn new(model: Mat4) -> ObjectUniforms {
+        ObjectUniforms { model, normal_matrix: model.inverse().transpose() }
+    }
+}
