@@ -8,3 +8,11 @@
 pub mod camera;
 pub mod mesh;
 pub mod procedural;
+pub mod animation;
+pub mod material;
+pub mod model;
+pub mod scene;
+pub mod skeleton;
+pub mod skinning;
+pub mod tangents;
+pub mod transform;

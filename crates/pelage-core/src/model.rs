@@ -1,0 +1,349 @@
+//! A whole character or scene as plain CPU data — nodes, meshes, skins, clips, materials,
+//! textures, cameras and lights — and the evaluation path from (model, clip, time) to world
+//! matrices, joint matrices and skinned vertices.
+//!
+//! How to pose a model (the same steps a GPU skinning pass takes, minus the last):
+//! 1. [`Model::pose`] (or [`Pose::rest`]/[`Pose::sample`]): local TRS per node at a time.
+//! 2. [`Model::evaluate`]: [`PoseMatrices::world`] (one world matrix per node) and
+//!    [`PoseMatrices::joints`] (per skin, J_j = jointWorld_j * inverseBind_j).
+//! 3. [`Model::pose_node`]: for a node with a mesh, its primitives' vertices in world space —
+//!    skinned with its skin's joint matrices (the node's own transform is NOT applied,
+//!    glTF 2.0 §3.7.3.1), or placed rigidly by the node's world matrix when it has no skin.
+//!
+//! [`Model::validate`] checks every cross-reference once, so the steps above index freely.
+//! Format-neutral: pelage-asset's glTF importer and procedural code build the same type.
+
+use glam::Mat4;
+
+use crate::animation::{Clip, ClipError, Pose};
+use crate::material::{Image, Material, Texture};
+use crate::mesh::{Mesh, MeshError};
+use crate::scene::{Hierarchy, HierarchyError, Light, Scene, SceneCamera};
+use crate::skeleton::{Skin, SkinError};
+use crate::skinning::{self, SkinnedVertices};
+
+/// One drawable part of a mesh with its material.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Primitive {
+    pub mesh: Mesh,
+    /// Index into [`Model::materials`]; None = the default material.
+    pub material: Option<usize>,
+}
+
+/// A mesh as a list of primitives (glTF 2.0 §3.7.2).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ModelMesh {
+    pub name: Option<String>,
+    pub primitives: Vec<Primitive>,
+}
+
+/// A complete model.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Model {
+    pub name: Option<String>,
+    pub hierarchy: Hierarchy,
+    pub scenes: Vec<Scene>,
+    /// The scene to show; [`Model::scene`] falls back to scene 0.
+    pub default_scene: Option<usize>,
+    pub meshes: Vec<ModelMesh>,
+    pub skins: Vec<Skin>,
+    pub clips: Vec<Clip>,
+    pub materials: Vec<Material>,
+    pub textures: Vec<Texture>,
+    pub images: Vec<Image>,
+    pub cameras: Vec<SceneCamera>,
+    pub lights: Vec<Light>,
+    /// Things the source did that were tolerated or dropped, for the user to see.
+    pub warnings: Vec<String>,
+}
+
+/// A cross-reference in a model that points nowhere.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum ModelError {
+    #[error(transparent)]
+    Hierarchy(#[from] HierarchyError),
+    #[error("skin {skin}: {source}")]
+    Skin { skin: usize, source: SkinError },
+    #[error("clip {clip}: {source}")]
+    Clip { clip: usize, source: ClipError },
+    #[error("mesh {mesh} primitive {primitive}: {source}")]
+    Mesh {
+        mesh: usize,
+        primitive: usize,
+        source: MeshError,
+    },
+    #[error("node {node} refers to {what} {index}, but there are only {count}")]
+    Reference {
+        node: usize,
+        what: &'static str,
+        index: usize,
+        count: usize,
+    },
+    #[error(
+        "node {node} skins mesh {mesh} with skin {skin} ({joint_count} joints), but primitive {primitive} \
+         vertex {vertex} uses joint {joint}"
+    )]
+    Joint {
+        node: usize,
+        mesh: usize,
+        skin: usize,
+        joint_count: usize,
+        primitive: usize,
+        vertex: usize,
+        joint: u16,
+    },
+    #[error("default scene {index} does not exist (there are {count})")]
+    DefaultScene { index: usize, count: usize },
+}
+
+/// World and joint matrices of one pose.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PoseMatrices {
+    /// One per node.
+    pub world: Vec<Mat4>,
+    /// One list per skin: jointWorld_j * inverseBind_j for each of its joints.
+    pub joints: Vec<Vec<Mat4>>,
+}
+
+impl Model {
+    /// Checks every index between the parts (see [`ModelError`]).
+    pub fn validate(&self) -> Result<(), ModelError> {
+        let count = self.hierarchy.len();
+        for s in &self.scenes {
+            self.hierarchy.check_scene(s)?;
+        }
+        if let Some(index) = self.default_scene.filter(|&i| i >= self.scenes.len()) {
+            return Err(ModelError::DefaultScene {
+                index,
+                count: self.scenes.len(),
+            });
+        }
+        for (skin, s) in self.skins.iter().enumerate() {
+            s.validate(count)
+                .map_err(|source| ModelError::Skin { skin, source })?;
+        }
+        for (clip, c) in self.clips.iter().enumerate() {
+            c.validate(count)
+                .map_err(|source| ModelError::Clip { clip, source })?;
+        }
+        for (mesh, m) in self.meshes.iter().enumerate() {
+            for (primitive, p) in m.primitives.iter().enumerate() {
+                p.mesh.validate().map_err(|source| ModelError::Mesh {
+                    mesh,
+                    primitive,
+                    source,
+                })?;
+            }
+        }
+        for (node, n) in self.hierarchy.nodes().iter().enumerate() {
+            let check = |what, index: Option<usize>, count: usize| match index {
+                Some(index) if index >= count => Err(ModelError::Reference {
+                    node,
+                    what,
+                    index,
+                    count,
+                }),
+                _ => Ok(()),
+            };
+            check("mesh", n.mesh, self.meshes.len())?;
+            check("skin", n.skin, self.skins.len())?;
+            check("camera", n.camera, self.cameras.len())?;
+            check("light", n.light, self.lights.len())?;
+            if let (Some(mesh), Some(skin)) = (n.mesh, n.skin) {
+                let joint_count = self.skins[skin].joint_count();
+                for (primitive, p) in self.meshes[mesh].primitives.iter().enumerate() {
+                    let bad = p
+                        .mesh
+                        .joints
+                        .iter()
+                        .zip(&p.mesh.weights)
+                        .enumerate()
+                        .find_map(|(v, (j, w))| {
+                            (0..4)
+                                .find(|&i| w[i] != 0.0 && j[i] as usize >= joint_count)
+                                .map(|i| (v, j[i]))
+                        });
+                    if let Some((vertex, joint)) = bad {
+                        return Err(ModelError::Joint {
+                            node,
+                            mesh,
+                            skin,
+                            joint_count,
+                            primitive,
+                            vertex,
+                            joint,
+                        });
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The default scene, else scene 0, else None.
+    pub fn scene(&self) -> Option<&Scene> {
+        self.default_scene
+            .and_then(|i| self.scenes.get(i))
+            .or_else(|| self.scenes.first())
+    }
+
+    /// Nodes of the shown scene that draw a mesh, depth-first in child order.
+    pub fn drawn_nodes(&self) -> Vec<usize> {
+        let Some(scene) = self.scene() else {
+            return Vec::new();
+        };
+        self.hierarchy
+            .traverse(scene)
+            .into_iter()
+            .filter(|&n| self.hierarchy.nodes()[n].mesh.is_some())
+            .collect()
+    }
+
+    /// The rest pose, or clip `clip` sampled at `time` seconds over it.
+    ///
+    /// # Panics
+    /// If `clip` is out of range.
+    pub fn pose(&self, clip: Option<usize>, time: f32) -> Pose {
+        match clip {
+            Some(c) => Pose::sample(&self.hierarchy, &self.clips[c], time),
+            None => Pose::rest(&self.hierarchy),
+        }
+    }
+
+    /// World matrices of every node and joint matrices of every skin for `pose`.
+    pub fn evaluate(&self, pose: &Pose) -> PoseMatrices {
+        let mut out = PoseMatrices::default();
+        self.evaluate_into(pose, &mut out);
+        out
+    }
+
+    /// [`Model::evaluate`] reusing `out`'s allocations (for per-frame use).
+    pub fn evaluate_into(&self, pose: &Pose, out: &mut PoseMatrices) {
+        self.hierarchy.world_matrices(&pose.local, &mut out.world);
+        out.joints.resize_with(self.skins.len(), Vec::new);
+        for (skin, m) in self.skins.iter().zip(&mut out.joints) {
+            skin.joint_matrices(&out.world, m);
+        }
+    }
+
+    /// Whether `node`'s mesh is drawn skinned: it has a skin and the primitive has joints.
+    pub fn is_skinned(&self, node: usize, primitive: &Primitive) -> bool {
+        let n = &self.hierarchy.nodes()[node];
+        n.skin.is_some() && !primitive.mesh.joints.is_empty() && !primitive.mesh.weights.is_empty()
+    }
+
+    /// World-space vertices of every primitive of `node`'s mesh (empty if it has none).
+    pub fn pose_node(&self, node: usize, matrices: &PoseMatrices) -> Vec<SkinnedVertices> {
+        let n = &self.hierarchy.nodes()[node];
+        let Some(mesh) = n.mesh else {
+            return Vec::new();
+        };
+        self.meshes[mesh]
+            .primitives
+            .iter()
+            .map(|p| {
+                let mut out = SkinnedVertices::default();
+                match n.skin {
+                    Some(skin) if self.is_skinned(node, p) => {
+                        skinning::skin(&p.mesh, &matrices.joints[skin], &mut out)
+                    }
+                    _ => skinning::transform_rigid(&p.mesh, &matrices.world[node], &mut out),
+                }
+                out
+            })
+            .collect()
+    }
+
+    pub fn triangle_count(&self) -> usize {
+        self.meshes
+            .iter()
+            .flat_map(|m| &m.primitives)
+            .map(|p| p.mesh.triangle_count())
+            .sum()
+    }
+
+    pub fn vertex_count(&self) -> usize {
+        self.meshes
+            .iter()
+            .flat_map(|m| &m.primitives)
+            .map(|p| p.mesh.vertex_count())
+            .sum()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::Node;
+    use crate::transform::{LocalTransform, Transform};
+    use glam::Vec3;
+
+    /// Node 0 (translated by +10 x) holds the skinned mesh; node 1 is the joint at +1 y.
+    fn model() -> Model {
+        let nodes = vec![
+            Node {
+                mesh: Some(0),
+                skin: Some(0),
+                transform: LocalTransform::Trs(Transform::from_translation(Vec3::X * 10.0)),
+                ..Default::default()
+            },
+            Node {
+                transform: LocalTransform::Trs(Transform::from_translation(Vec3::Y)),
+                ..Default::default()
+            },
+        ];
+        let mesh = Mesh {
+            positions: vec![Vec3::ZERO, Vec3::Z],
+            joints: vec![[0; 4]; 2],
+            weights: vec![[1.0, 0.0, 0.0, 0.0]; 2],
+            ..Default::default()
+        };
+        Model {
+            hierarchy: Hierarchy::new(nodes).unwrap(),
+            scenes: vec![Scene {
+                name: None,
+                roots: vec![0, 1],
+            }],
+            meshes: vec![ModelMesh {
+                name: None,
+                primitives: vec![Primitive {
+                    mesh,
+                    material: None,
+                }],
+            }],
+            skins: vec![Skin {
+                joints: vec![1],
+                inverse_bind: vec![Mat4::IDENTITY],
+                ..Default::default()
+            }],
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn skinned_node_transform_is_not_applied() {
+        let m = model();
+        m.validate().unwrap();
+        let mats = m.evaluate(&m.pose(None, 0.0));
+        let v = m.pose_node(0, &mats);
+        assert_eq!(v[0].positions, vec![Vec3::Y, Vec3::new(0.0, 1.0, 1.0)]);
+        assert_eq!(m.drawn_nodes(), vec![0]);
+    }
+
+    #[test]
+    fn validate_catches_joint_past_the_skin() {
+        let mut m = model();
+        m.meshes[0].primitives[0].mesh.joints[1] = [3, 0, 0, 0];
+        assert!(matches!(
+            m.validate(),
+            Err(ModelError::Joint {
+                joint: 3,
+                vertex: 1,
+                ..
+            })
+        ));
+        // A zero-weight influence on a bad joint is harmless.
+        m.meshes[0].primitives[0].mesh.weights[1] = [0.0, 1.0, 0.0, 0.0];
+        assert!(m.validate().is_ok());
+    }
+}
