@@ -6,6 +6,7 @@
 //! winit: the renderer and the asset loaders depend on it, never the other way round.
 
 pub mod camera;
+pub mod fur;
 pub mod mesh;
 pub mod procedural;
 pub mod animation;
