@@ -29,7 +29,7 @@ pub fn fin_texture(hairs: &Hairs, width: u32, height: u32, depth: f32) -> RgbaIm
     let in_slab = |y: f32| (y - 0.5 - (y - 0.5).round()).abs() <= half;
     let pph = hairs.points_per_hair;
     for j in 0..hairs.points.len() {
-        if (j + 1) % pph == 0 {
+        if (j + 1).is_multiple_of(pph) {
             continue; // the last point of a hair starts no segment
         }
         let (p0, p1) = (hairs.points[j], hairs.points[j + 1]);
