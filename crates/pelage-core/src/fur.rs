@@ -93,13 +93,24 @@ pub fn bake_hairs(
         width: params.width,
         height: params.height,
     };
-    let level0 = volume::voxelize(hairs, size, &|| progress(BakeStep::Slice));
-    let levels = mips::mip_chain(level0, params.width, params.height, params.slices);
-    progress(BakeStep::Mips);
-    let fin = fin::fin_texture(hairs, params.fin_width, params.fin_height, params.fin_depth);
-    progress(BakeStep::Fin);
-    let preview = preview::preview(hairs, params);
-    progress(BakeStep::Preview);
+    // The fin and the preview are sequential and independent of the volume: run them beside
+    // the slices (work stealing balances them in), not after.
+    let (levels, (fin, preview)) = rayon::join(
+        || {
+            let level0 = volume::voxelize(hairs, size, &|| progress(BakeStep::Slice));
+            let levels = mips::mip_chain(level0, params.width, params.height, params.slices);
+            progress(BakeStep::Mips);
+            levels
+        },
+        || {
+            let fin =
+                fin::fin_texture(hairs, params.fin_width, params.fin_height, params.fin_depth);
+            progress(BakeStep::Fin);
+            let preview = preview::preview(hairs, params);
+            progress(BakeStep::Preview);
+            (fin, preview)
+        },
+    );
     FurBake {
         params: params.clone(),
         volume: FurVolume {

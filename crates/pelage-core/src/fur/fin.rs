@@ -12,7 +12,7 @@
 
 use super::RgbaImage;
 use super::hairs::Hairs;
-use super::splat::{SegmentSteps, clamped_box, wrapped_box};
+use super::splat::{SegmentSteps, clamped_box, wrap_offset, wrapped_box};
 use super::volume::encode_cell;
 use glam::Vec3;
 
@@ -26,7 +26,7 @@ pub fn fin_texture(hairs: &Hairs, width: u32, height: u32, depth: f32) -> RgbaIm
     let half = 0.5 * depth;
     // Texel area in isotropic units: (1 / W) tile widths by (shell_height / H).
     let inv_texel_area = width as f32 * height as f32 / sh;
-    let in_slab = |y: f32| (y - 0.5 - (y - 0.5).round()).abs() <= half;
+    let in_slab = |y: f32| wrap_offset(y - 0.5).abs() <= half;
     let pph = hairs.points_per_hair;
     for j in 0..hairs.points.len() {
         if (j + 1).is_multiple_of(pph) {

@@ -108,11 +108,17 @@ pub fn generate(params: &FurParams) -> Hairs {
     }
 }
 
-/// Grows hair `index` into `pts` / `rs` (one entry per point).
+/// Grows hair `index` (of `p.density`) into `pts` / `rs` (one entry per point).
 fn grow_hair(p: &FurParams, index: u64, pts: &mut [Vec3], rs: &mut [f32]) {
     let segs = pts.len() - 1;
     let mut rng = SplitMix64::for_item(p.seed, STREAM_HAIR, index);
-    let root = Vec2::new(rng.next_f32(), rng.next_f32());
+    // Roots are stratified in y (hair i in the band [i/n, (i+1)/n)) and uniform in x: as even
+    // a cover as uniform sampling or better, and hairs come out sorted by row, which keeps the
+    // voxelizer's writes local in memory.
+    let root = Vec2::new(
+        rng.next_f32(),
+        ((index as f32 + rng.next_f32()) / p.density as f32).min(0.999_999_9),
+    );
     let length = p.length * p.shell_height * (1.0 + p.length_jitter * rng.signed()).max(0.05);
     let r_root = 0.5 * p.thickness * (1.0 + p.thickness_jitter * rng.signed()).max(0.05);
 

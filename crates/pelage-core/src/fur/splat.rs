@@ -1,7 +1,10 @@
 //! Shared rasterisation of hair segments: cutting a segment into short steps and spreading
 //! each step's hair volume over the cells its footprint overlaps.
 //!
-//! A step is a piece of the segment no longer than half a cell along any axis. Its footprint is
+//! A step is a piece of the segment no longer than half a cell across (x, y) and one cell up
+//! (z). Spreading a step's volume evenly over its own z extent is exact for a straight
+//! segment, so z needs no finer steps; x and y need them because the footprint there is
+//! centred on the step's midpoint. Its footprint is
 //! a box: half-width max(radius, half a cell, half the step's extent) across each axis, so a
 //! thin hair is prefiltered to at least one cell (antialiased) and a thick one covers as many
 //! cells as it is wide. The box's weights over the cells are the exact 1D overlaps divided by
@@ -66,6 +69,20 @@ impl SegmentSteps {
     }
 }
 
+/// floor() without a libm call (x86-64's baseline has no rounding instruction); exact for
+/// the small magnitudes of cell coordinates.
+#[inline]
+pub(crate) fn fast_floor(v: f32) -> i64 {
+    let i = v as i64;
+    if (i as f32) > v { i - 1 } else { i }
+}
+
+/// `v` minus the nearest whole number, in [-0.5, 0.5]: the wrapped offset on the tile.
+#[inline]
+pub(crate) fn wrap_offset(v: f32) -> f32 {
+    v - fast_floor(v + 0.5) as f32
+}
+
 /// Calls `f(index, weight)` for each of the `res` wrapping cells (cell i covers
 /// [i/res, (i+1)/res)) overlapped by the box [c - h, c + h], with weights summing to one.
 #[inline]
@@ -73,8 +90,8 @@ pub(crate) fn wrapped_box(c: f32, h: f32, res: u32, mut f: impl FnMut(usize, f32
     let a = (c - h) * res as f32;
     let b = (c + h) * res as f32;
     let inv = 1.0 / (b - a);
-    let i0 = a.floor() as i64;
-    let i1 = b.floor() as i64;
+    let i0 = fast_floor(a);
+    let i1 = fast_floor(b);
     for i in i0..=i1 {
         let lo = a.max(i as f32);
         let hi = b.min((i + 1) as f32);
@@ -91,8 +108,8 @@ pub(crate) fn clamped_box(c: f32, h: f32, res: u32, mut f: impl FnMut(usize, f32
     let b = (c + h) * res as f32;
     let inv = 1.0 / (b - a);
     let last = i64::from(res) - 1;
-    let i0 = (a.floor() as i64).clamp(0, last);
-    let i1 = (b.floor() as i64).clamp(0, last);
+    let i0 = fast_floor(a).clamp(0, last);
+    let i1 = fast_floor(b).clamp(0, last);
     for i in i0..=i1 {
         let lo = if i == 0 { a } else { a.max(i as f32) };
         let hi = if i == last { b } else { b.min((i + 1) as f32) };
@@ -122,6 +139,18 @@ mod tests {
             sum += w;
         });
         assert!((sum - 1.0).abs() < 1e-5);
+    }
+
+    #[test]
+    fn fast_floor_and_wrap_match_std() {
+        for v in [-2.5f32, -1.0, -0.3, 0.0, 0.2, 0.999, 1.0, 7.5, 63.99] {
+            assert_eq!(fast_floor(v), v.floor() as i64, "{v}");
+            assert!(
+                (wrap_offset(v) - (v - v.round())).abs() < 1e-6
+                    || (wrap_offset(v).abs() - 0.5).abs() < 1e-6,
+                "{v}"
+            );
+        }
     }
 
     #[test]

@@ -124,6 +124,7 @@ fn rasterise_slice(hairs: &Hairs, bin: &[u32], k: u32, size: VolumeSize, cells: 
     };
     let z_hi = (k + 1) as f32 / cells.z;
     let half_cell = Vec3::splat(0.5) / cells;
+    let inv_sh = 1.0 / sh;
     for &j in bin {
         let j = j as usize;
         let seg = SegmentSteps::new(
@@ -136,16 +137,31 @@ fn rasterise_slice(hairs: &Hairs, bin: &[u32], k: u32, size: VolumeSize, cells: 
         );
         let ext = seg.step_half_extent();
         let t = seg.tangent;
-        for s in 0..seg.n {
+        // Alpha of one step per unit squared radius: pi r^2 * step length * alpha per volume.
+        let volume_scale = std::f32::consts::PI * seg.step_len * alpha_per_volume;
+        // Only the steps whose footprint can reach this slice: z is linear along the segment,
+        // so they form one run of step indices (found conservatively, checked exactly below).
+        let reach = seg.r0.max(seg.r1) * inv_sh + ext.z;
+        let (first, last) = if seg.d.z.abs() > 1e-12 {
+            let ta = (z_lo - reach - seg.p0.z) / seg.d.z;
+            let tb = (z_hi + reach - seg.p0.z) / seg.d.z;
+            let n = seg.n as f32;
+            let lo = (ta.min(tb) * n - 1.0).max(0.0);
+            let hi = (ta.max(tb) * n + 1.0).min(n);
+            (lo as u32, hi as u32)
+        } else {
+            (0, seg.n)
+        };
+        for s in first..last.min(seg.n) {
             let (c, r) = seg.step(s);
             // Vertical footprint: the hair's thickness or the step's own rise, whichever is more.
-            let hz = (r / sh).max(ext.z).max(1e-7);
+            let hz = (r * inv_sh).max(ext.z).max(1e-7);
             let overlap = (c.z + hz).min(z_hi) - (c.z - hz).max(z_lo);
             if overlap <= 0.0 {
                 continue;
             }
             let wz = overlap / (2.0 * hz);
-            let base = std::f32::consts::PI * r * r * seg.step_len * alpha_per_volume * wz;
+            let base = volume_scale * r * r * wz;
             let hx = r.max(half_cell.x).max(ext.x);
             let hy = r.max(half_cell.y).max(ext.y);
             wrapped_box(c.y, hy, h, |iy, wy| {
