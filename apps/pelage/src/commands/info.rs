@@ -1,10 +1,229 @@
-//! `pelage info`.
+//! `pelage info`: what a glTF asset holds — meshes, primitives, triangles, vertices, skins,
+//! joints, clips with durations, materials, textures, cameras, lights — and the importer's
+//! warnings, as text or (with --json) as a JSON object.
+
+use std::path::PathBuf;
 
 use clap::Args;
+use pelage_asset::gltf::ImportOptions;
+use pelage_core::material::AlphaMode;
+use pelage_core::model::Model;
+use serde::Serialize;
 
 #[derive(Debug, Args)]
-pub struct InfoArgs {}
+pub struct InfoArgs {
+    /// The .gltf or .glb file.
+    pub asset: PathBuf,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
 
-pub fn run(_args: InfoArgs) -> anyhow::Result<()> {
-    anyhow::bail!("pelage info is not built yet")
+#[derive(Debug, Serialize)]
+pub struct Info {
+    pub model: String,
+    pub nodes: usize,
+    pub scenes: usize,
+    pub meshes: Vec<MeshInfo>,
+    pub primitives: usize,
+    pub triangles: usize,
+    pub vertices: usize,
+    /// Triangles over every scene node that draws a mesh.
+    pub drawn_triangles: usize,
+    pub skins: Vec<SkinInfo>,
+    pub joints: usize,
+    pub clips: Vec<ClipInfo>,
+    pub materials: Vec<MaterialInfo>,
+    pub textures: usize,
+    pub images: Vec<[u32; 2]>,
+    pub cameras: usize,
+    pub lights: usize,
+    pub warnings: Vec<String>,
+}
+
+#[derive(Debug, Serialize)]
+pub struct MeshInfo {
+    pub name: Option<String>,
+    pub primitives: usize,
+    pub triangles: usize,
+    pub vertices: usize,
+    pub skinned: bool,
+}
+
+#[derive(Debug, Serialize)]
+pub struct SkinInfo {
+    pub name: Option<String>,
+    pub joints: usize,
+}
+
+#[derive(Debug, Serialize)]
+pub struct ClipInfo {
+    pub name: Option<String>,
+    pub channels: usize,
+    pub duration: f32,
+}
+
+#[derive(Debug, Serialize)]
+pub struct MaterialInfo {
+    pub name: Option<String>,
+    pub alpha_mode: String,
+    pub base_color_texture: bool,
+    pub normal_texture: bool,
+    pub metallic_roughness_texture: bool,
+}
+
+pub fn describe(model: &Model, name: String) -> Info {
+    let meshes: Vec<MeshInfo> = model
+        .meshes
+        .iter()
+        .map(|m| MeshInfo {
+            name: m.name.clone(),
+            primitives: m.primitives.len(),
+            triangles: m.primitives.iter().map(|p| p.mesh.triangle_count()).sum(),
+            vertices: m.primitives.iter().map(|p| p.mesh.vertex_count()).sum(),
+            skinned: m.primitives.iter().any(|p| !p.mesh.joints.is_empty()),
+        })
+        .collect();
+    let drawn_triangles = model
+        .drawn_nodes()
+        .iter()
+        .filter_map(|&n| model.hierarchy.nodes()[n].mesh)
+        .map(|m| meshes[m].triangles)
+        .sum();
+    Info {
+        model: name,
+        nodes: model.hierarchy.len(),
+        scenes: model.scenes.len(),
+        primitives: meshes.iter().map(|m| m.primitives).sum(),
+        triangles: model.triangle_count(),
+        vertices: model.vertex_count(),
+        drawn_triangles,
+        meshes,
+        skins: model
+            .skins
+            .iter()
+            .map(|s| SkinInfo {
+                name: s.name.clone(),
+                joints: s.joint_count(),
+            })
+            .collect(),
+        joints: model.skins.iter().map(|s| s.joint_count()).sum(),
+        clips: model
+            .clips
+            .iter()
+            .map(|c| ClipInfo {
+                name: c.name.clone(),
+                channels: c.channels.len(),
+                duration: c.duration(),
+            })
+            .collect(),
+        materials: model
+            .materials
+            .iter()
+            .map(|m| MaterialInfo {
+                name: m.name.clone(),
+                alpha_mode: match m.alpha_mode {
+                    AlphaMode::Opaque => "opaque".into(),
+                    AlphaMode::Mask { cutoff } => format!("mask {cutoff}"),
+                    AlphaMode::Blend => "blend".into(),
+                },
+                base_color_texture: m.base_color_texture.is_some(),
+                normal_texture: m.normal_texture.is_some(),
+                metallic_roughness_texture: m.metallic_roughness_texture.is_some(),
+            })
+            .collect(),
+        textures: model.textures.len(),
+        images: model.images.iter().map(|i| [i.width, i.height]).collect(),
+        cameras: model.cameras.len(),
+        lights: model.lights.len(),
+        warnings: model.warnings.clone(),
+    }
+}
+
+fn text(i: &Info) -> String {
+    use std::fmt::Write;
+    let mut s = String::new();
+    let name = |n: &Option<String>| n.clone().unwrap_or_else(|| "(unnamed)".into());
+    let _ = writeln!(s, "model      {}", i.model);
+    let _ = writeln!(s, "nodes      {} in {} scene(s)", i.nodes, i.scenes);
+    let _ = writeln!(
+        s,
+        "meshes     {} ({} primitives, {} triangles, {} vertices; {} triangles drawn)",
+        i.meshes.len(),
+        i.primitives,
+        i.triangles,
+        i.vertices,
+        i.drawn_triangles
+    );
+    for (k, m) in i.meshes.iter().enumerate() {
+        let skinned = if m.skinned { ", skinned" } else { "" };
+        let _ = writeln!(
+            s,
+            "  {k}: {}: {} primitives, {} triangles, {} vertices{skinned}",
+            name(&m.name),
+            m.primitives,
+            m.triangles,
+            m.vertices
+        );
+    }
+    let _ = writeln!(s, "skins      {} ({} joints)", i.skins.len(), i.joints);
+    for (k, sk) in i.skins.iter().enumerate().take(16) {
+        let _ = writeln!(s, "  {k}: {}: {} joints", name(&sk.name), sk.joints);
+    }
+    if i.skins.len() > 16 {
+        let _ = writeln!(s, "  ... {} more", i.skins.len() - 16);
+    }
+    let _ = writeln!(s, "clips      {}", i.clips.len());
+    for (k, c) in i.clips.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "  {k}: {}: {:.6} s, {} channels",
+            name(&c.name),
+            c.duration,
+            c.channels
+        );
+    }
+    let _ = writeln!(s, "materials  {}", i.materials.len());
+    for (k, m) in i.materials.iter().enumerate() {
+        let maps: Vec<&str> = [
+            (m.base_color_texture, "base colour"),
+            (m.normal_texture, "normal"),
+            (m.metallic_roughness_texture, "metallic-roughness"),
+        ]
+        .into_iter()
+        .filter(|(on, _)| *on)
+        .map(|(_, n)| n)
+        .collect();
+        let _ = writeln!(
+            s,
+            "  {k}: {}: {}, maps: [{}]",
+            name(&m.name),
+            m.alpha_mode,
+            maps.join(", ")
+        );
+    }
+    let _ = writeln!(s, "textures   {} ({} images)", i.textures, i.images.len());
+    let _ = writeln!(s, "cameras    {}", i.cameras);
+    let _ = writeln!(s, "lights     {}", i.lights);
+    let _ = writeln!(s, "warnings   {}", i.warnings.len());
+    for w in &i.warnings {
+        let _ = writeln!(s, "  {w}");
+    }
+    s
+}
+
+pub fn run(args: InfoArgs) -> anyhow::Result<()> {
+    let model = pelage_asset::gltf::import(&args.asset, &ImportOptions::default())?;
+    let name = args
+        .asset
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let info = describe(&model, name);
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&info)?);
+    } else {
+        print!("{}", text(&info));
+    }
+    Ok(())
 }
