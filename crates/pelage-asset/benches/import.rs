@@ -7,7 +7,7 @@ use pelage_asset::gltf::{ImportOptions, import_slice};
 use std::path::Path;
 
 fn push(bin: &mut Vec<u8>, views: &mut Vec<String>, bytes: &[u8]) -> usize {
-    while bin.len() % 4 != 0 {
+    while !bin.len().is_multiple_of(4) {
         bin.push(0);
     }
     views.push(format!(
@@ -82,9 +82,10 @@ fn generate() -> Vec<u8> {
     let vw = push(&mut bin, &mut views, &wgt);
     let vi = push(&mut bin, &mut views, &idx);
     let vb = push(&mut bin, &mut views, &ibm);
-    while bin.len() % 4 != 0 {
+    while !bin.len().is_multiple_of(4) {
         bin.push(0);
     }
+    let step = 0.5 / (joints - 1) as f32;
     let nodes: Vec<String> = (0..joints)
         .map(|j| {
             let child = if j + 1 < joints {
@@ -92,15 +93,8 @@ fn generate() -> Vec<u8> {
             } else {
                 String::new()
             };
-            format!(
-                r#"{{"translation":[0,{}{}]}}"#,
-                if j == 0 {
-                    "0".into()
-                } else {
-                    format!("{}", 0.5 / (joints - 1) as f32)
-                } + ",0",
-                child
-            )
+            let y = if j == 0 { 0.0 } else { step };
+            format!(r#"{{"translation":[0,{y},0]{child}}}"#)
         })
         .collect();
     let joint_list: Vec<String> = (1..=joints).map(|j| j.to_string()).collect();
@@ -124,7 +118,7 @@ fn generate() -> Vec<u8> {
         bin.len()
     );
     let mut json = json.into_bytes();
-    while json.len() % 4 != 0 {
+    while !json.len().is_multiple_of(4) {
         json.push(b' ');
     }
     let total = 12 + 8 + json.len() + 8 + bin.len();

@@ -188,9 +188,7 @@ fn strided<'b>(
         available,
     };
     // The view itself must lie inside the buffer.
-    let view_end = (view.offset() as u64)
-        .checked_add(view.length() as u64)
-        .unwrap_or(u64::MAX);
+    let view_end = (view.offset() as u64).saturating_add(view.length() as u64);
     if view_end > data.len() as u64 {
         return Err(oob(view_end, data.len() as u64));
     }
@@ -391,10 +389,8 @@ fn sparse_parts<'b>(
             view: view.index(),
             buffer,
         })?;
-        let start = (view.offset() as u64)
-            .checked_add(offset as u64)
-            .unwrap_or(u64::MAX);
-        let needed = (n as u64).checked_mul(size as u64).unwrap_or(u64::MAX);
+        let start = (view.offset() as u64).saturating_add(offset as u64);
+        let needed = (n as u64).saturating_mul(size as u64);
         let view_end = (view.offset() as u64)
             .saturating_add(view.length() as u64)
             .min(data.len() as u64);

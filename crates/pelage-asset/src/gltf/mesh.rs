@@ -145,7 +145,7 @@ fn primitive(
     }
     mesh.indices = match p.mode() {
         Mode::Triangles => {
-            if order.len() % 3 != 0 {
+            if !order.len().is_multiple_of(3) {
                 warnings.push(format!(
                     "{}: {} indices is not a multiple of 3; the rest is dropped",
                     place(""),
@@ -158,7 +158,7 @@ fn primitive(
         Mode::TriangleStrip => (2..order.len())
             .flat_map(|i| {
                 // Every other triangle is flipped to keep the winding (§3.7.2.1).
-                if i % 2 == 0 {
+                if i.is_multiple_of(2) {
                     [order[i - 2], order[i - 1], order[i]]
                 } else {
                     [order[i - 1], order[i - 2], order[i]]

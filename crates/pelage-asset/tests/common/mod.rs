@@ -54,7 +54,7 @@ pub struct Builder {
 
 impl Builder {
     fn push_view(&mut self, bytes: &[u8]) -> usize {
-        while self.bin.len() % 4 != 0 {
+        while !self.bin.len().is_multiple_of(4) {
             self.bin.push(0);
         }
         let offset = self.bin.len();
@@ -217,11 +217,11 @@ pub fn write_embedded(dir: &Path, name: &str, mut doc: Value, bin: &[u8]) -> Pat
 /// Packs `doc` and `bin` as a GLB (JSON chunk + BIN chunk).
 pub fn glb(doc: &Value, bin: &[u8]) -> Vec<u8> {
     let mut json = serde_json::to_vec(doc).unwrap();
-    while json.len() % 4 != 0 {
+    while !json.len().is_multiple_of(4) {
         json.push(b' ');
     }
     let mut bin = bin.to_vec();
-    while bin.len() % 4 != 0 {
+    while !bin.len().is_multiple_of(4) {
         bin.push(0);
     }
     let total = 12 + 8 + json.len() + 8 + bin.len();
