@@ -1,10 +1,113 @@
-//! `pelage bake`.
+//! `pelage bake`: the fur design tool's command line. Reads a preset (a TOML file or a
+//! built-in name), bakes it with pelage-core's fur engine under a progress bar and writes the
+//! folder with pelage-asset's `fur_output`. This module only wires those together: no fur
+//! logic and no file format lives here.
 
+use anyhow::{Context, bail};
 use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use pelage_asset::fur_output;
+use pelage_core::fur::{self, BakeStep, FurParams, presets};
+use std::path::{Path, PathBuf};
 
 #[derive(Debug, Args)]
-pub struct BakeArgs {}
+pub struct BakeArgs {
+    /// Preset to bake: a TOML file of fur parameters, or the name of a built-in preset.
+    #[arg(required_unless_present = "list")]
+    pub preset: Option<String>,
+    /// Folder to write the bake into (created if missing).
+    #[arg(long, short, required_unless_present = "list")]
+    pub out: Option<PathBuf>,
+    /// Overwrite an output folder that already holds files.
+    #[arg(long)]
+    pub force: bool,
+    /// Seed of the hair particle system, replacing the preset's.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// List the built-in presets and exit.
+    #[arg(long)]
+    pub list: bool,
+}
 
-pub fn run(_args: BakeArgs) -> anyhow::Result<()> {
-    anyhow::bail!("pelage bake is not built yet")
+/// The first comment line of a preset, as its one-line description.
+fn describe(text: &str) -> &str {
+    text.lines()
+        .find_map(|l| l.strip_prefix('#'))
+        .map(str::trim)
+        .unwrap_or("")
+}
+
+/// Reads the preset named on the command line: (where it came from, its TOML text).
+fn load_preset(preset: &str) -> anyhow::Result<(String, String)> {
+    let path = Path::new(preset);
+    if path.exists() {
+        let text = std::fs::read_to_string(path)
+            .with_context(|| format!("{}: cannot read preset", path.display()))?;
+        return Ok((path.display().to_string(), text));
+    }
+    if let Some(text) = presets::builtin(preset) {
+        return Ok((format!("built-in preset `{preset}`"), text.to_owned()));
+    }
+    let names: Vec<&str> = presets::builtin_names().collect();
+    bail!(
+        "{preset}: no such preset file, and no built-in preset of that name (built-ins: {})",
+        names.join(", ")
+    )
+}
+
+pub fn run(args: BakeArgs) -> anyhow::Result<()> {
+    if args.list {
+        for (name, text) in presets::BUILTIN {
+            println!("{name:<10} {}", describe(text));
+        }
+        return Ok(());
+    }
+    let (Some(preset), Some(out)) = (args.preset.as_deref(), args.out.as_deref()) else {
+        bail!("pelage bake needs a PRESET and --out DIR (or --list)");
+    };
+    let (source, text) = load_preset(preset)?;
+    let mut params: FurParams =
+        toml::from_str(&text).map_err(|e| anyhow::anyhow!("{source}: {e}"))?;
+    if let Some(seed) = args.seed {
+        params.seed = seed;
+    }
+    params
+        .validate()
+        .map_err(|e| anyhow::anyhow!("{source}: {e}"))?;
+    // Refuse a non-empty folder before the work, not after it.
+    fur_output::prepare_dir(out, args.force)?;
+
+    let bar = ProgressBar::new(params.bake_steps());
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} baking {msg:<8} [{bar:30}] {pos}/{len} {elapsed}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    bar.set_message("starting");
+    let started = std::time::Instant::now();
+    let baked = fur::bake_with_progress(&params, &|step| {
+        // Steps finish in parallel (the fin and preview beside the slices): show the latest.
+        bar.set_message(match step {
+            BakeStep::Hairs => "hairs",
+            BakeStep::Slice => "slices",
+            BakeStep::Mips => "mips",
+            BakeStep::Fin => "fin",
+            BakeStep::Preview => "preview",
+        });
+        bar.inc(1);
+    })
+    .map_err(|e| anyhow::anyhow!("{source}: {e}"))?;
+    let files = fur_output::write_bake(out, &baked, args.force)?;
+    bar.finish_and_clear();
+    println!(
+        "baked {source}: {} hairs into {} slices of {}x{} in {:.2} s; wrote {} files to {}",
+        params.density,
+        params.slices,
+        params.width,
+        params.height,
+        started.elapsed().as_secs_f64(),
+        files.len(),
+        out.display()
+    );
+    Ok(())
 }
