@@ -189,10 +189,9 @@ fn every_sample_model_every_clip_matches_the_reference() {
     std::thread::scope(|s| {
         for _ in 0..2 {
             s.spawn(|| {
-                while let Some(m) = {
+                loop {
                     let next = models.lock().unwrap().pop();
-                    next
-                } {
+                    let Some(m) = next else { break };
                     check_asset(&m);
                 }
             });
