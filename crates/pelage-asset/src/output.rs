@@ -9,21 +9,38 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, thiserror::Error)]
 pub enum OutputError {
     #[error("{path}: {source}")]
-    Io { path: PathBuf, source: std::io::Error },
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
     #[error("{path}: PNG encoding failed: {message}")]
     Encode { path: PathBuf, message: String },
-    #[error("{path}: image is {width}x{height} but {actual} bytes were given (expected {expected})")]
-    Size { path: PathBuf, width: u32, height: u32, expected: usize, actual: usize },
+    #[error(
+        "{path}: image is {width}x{height} but {actual} bytes were given (expected {expected})"
+    )]
+    Size {
+        path: PathBuf,
+        width: u32,
+        height: u32,
+        expected: usize,
+        actual: usize,
+    },
 }
 
 fn temp_name(path: &Path) -> PathBuf {
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
     path.with_file_name(format!(".{name}.tmp-{}", std::process::id()))
 }
 
 /// Writes `bytes` to `path` through a temporary file and a rename.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
-    let io = |source| OutputError::Io { path: path.to_owned(), source };
+    let io = |source| OutputError::Io {
+        path: path.to_owned(),
+        source,
+    };
     let tmp = temp_name(path);
     let result = (|| {
         let mut f = std::fs::File::create(&tmp)?;
@@ -38,20 +55,45 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
 }
 
 /// Encodes tightly packed RGBA8 pixels as PNG bytes.
-pub fn encode_png_rgba8(path: &Path, width: u32, height: u32, rgba: &[u8]) -> Result<Vec<u8>, OutputError> {
+pub fn encode_png_rgba8(
+    path: &Path,
+    width: u32,
+    height: u32,
+    rgba: &[u8],
+) -> Result<Vec<u8>, OutputError> {
     let expected = width as usize * height as usize * 4;
     if rgba.len() != expected {
-        return Err(OutputError::Size { path: path.to_owned(), width, height, expected, actual: rgba.len() });
+        return Err(OutputError::Size {
+            path: path.to_owned(),
+            width,
+            height,
+            expected,
+            actual: rgba.len(),
+        });
     }
     let mut out = Vec::new();
     let encoder = image::codecs::png::PngEncoder::new(&mut out);
-    image::ImageEncoder::write_image(encoder, rgba, width, height, image::ExtendedColorType::Rgba8)
-        .map_err(|e| OutputError::Encode { path: path.to_owned(), message: e.to_string() })?;
+    image::ImageEncoder::write_image(
+        encoder,
+        rgba,
+        width,
+        height,
+        image::ExtendedColorType::Rgba8,
+    )
+    .map_err(|e| OutputError::Encode {
+        path: path.to_owned(),
+        message: e.to_string(),
+    })?;
     Ok(out)
 }
 
 /// Writes RGBA8 pixels to `path` as a PNG, atomically.
-pub fn write_png_rgba8(path: &Path, width: u32, height: u32, rgba: &[u8]) -> Result<(), OutputError> {
+pub fn write_png_rgba8(
+    path: &Path,
+    width: u32,
+    height: u32,
+    rgba: &[u8],
+) -> Result<(), OutputError> {
     let bytes = encode_png_rgba8(path, width, height, rgba)?;
     write_atomic(path, &bytes)
 }
@@ -69,7 +111,10 @@ mod tests {
         let img = image::open(&path).unwrap().to_rgba8();
         assert_eq!(img.dimensions(), (3, 2));
         assert_eq!(img.into_raw(), px);
-        let names: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+        let names: Vec<_> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
         assert_eq!(names.len(), 1, "{names:?}");
     }
 

@@ -20,13 +20,24 @@ impl Camera {
     /// A camera at `eye` looking at `target`, 40 degrees vertical field of view.
     pub fn look_at(eye: Vec3, target: Vec3) -> Camera {
         let d = (target - eye).length().max(1e-3);
-        Camera { eye, target, up: Vec3::Y, fov_y: 40f32.to_radians(), near: d * 0.01, far: d * 100.0 }
+        Camera {
+            eye,
+            target,
+            up: Vec3::Y,
+            fov_y: 40f32.to_radians(),
+            near: d * 0.01,
+            far: d * 100.0,
+        }
     }
 
     /// Frames `bounds` from the direction `from` (pointing from the target to the eye), so that
     /// the bounding sphere fits the vertical field of view with a small margin.
     pub fn framing(bounds: &Aabb, from: Vec3, fov_y: f32) -> Camera {
-        let center = if bounds.is_empty() { Vec3::ZERO } else { bounds.center() };
+        let center = if bounds.is_empty() {
+            Vec3::ZERO
+        } else {
+            bounds.center()
+        };
         let radius = (bounds.diagonal() * 0.5).max(1e-3);
         let distance = radius * 1.1 / (fov_y * 0.5).sin();
         let dir = from.try_normalize().unwrap_or(Vec3::Z);
@@ -46,7 +57,12 @@ impl Camera {
 
     /// Projection for `aspect` = width / height, depth mapped to 0..1.
     pub fn projection(&self, aspect: f32) -> Mat4 {
-        glam::camera::rh::proj::directx::perspective(self.fov_y, aspect.max(1e-6), self.near, self.far)
+        glam::camera::rh::proj::directx::perspective(
+            self.fov_y,
+            aspect.max(1e-6),
+            self.near,
+            self.far,
+        )
     }
 
     pub fn view_projection(&self, aspect: f32) -> Mat4 {
@@ -64,7 +80,10 @@ pub struct DirectionalLight {
 
 impl Default for DirectionalLight {
     fn default() -> Self {
-        DirectionalLight { direction: Vec3::new(-0.4, 0.8, 0.6).normalize(), color: Vec3::splat(1.0) }
+        DirectionalLight {
+            direction: Vec3::new(-0.4, 0.8, 0.6).normalize(),
+            color: Vec3::splat(1.0),
+        }
     }
 }
 
@@ -74,7 +93,10 @@ mod tests {
 
     #[test]
     fn framed_bounds_project_inside_the_image() {
-        let b = Aabb { min: Vec3::splat(-1.0), max: Vec3::new(1.0, 3.0, 2.0) };
+        let b = Aabb {
+            min: Vec3::splat(-1.0),
+            max: Vec3::new(1.0, 3.0, 2.0),
+        };
         let cam = Camera::framing(&b, Vec3::new(1.0, 0.5, 2.0), 40f32.to_radians());
         let vp = cam.view_projection(1.0);
         for i in 0..8 {

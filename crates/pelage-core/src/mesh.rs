@@ -15,7 +15,10 @@ pub struct Aabb {
 
 impl Aabb {
     /// The empty box: `min` at +inf, `max` at -inf, so that any point extends it.
-    pub const EMPTY: Aabb = Aabb { min: Vec3::INFINITY, max: Vec3::NEG_INFINITY };
+    pub const EMPTY: Aabb = Aabb {
+        min: Vec3::INFINITY,
+        max: Vec3::NEG_INFINITY,
+    };
 
     /// Box around `points`; [`Aabb::EMPTY`] for no points.
     pub fn from_points<'a>(points: impl IntoIterator<Item = &'a Vec3>) -> Aabb {
@@ -24,12 +27,18 @@ impl Aabb {
 
     /// This box grown to contain `p`.
     pub fn including(self, p: Vec3) -> Aabb {
-        Aabb { min: self.min.min(p), max: self.max.max(p) }
+        Aabb {
+            min: self.min.min(p),
+            max: self.max.max(p),
+        }
     }
 
     /// The smallest box containing both.
     pub fn union(self, other: Aabb) -> Aabb {
-        Aabb { min: self.min.min(other.min), max: self.max.max(other.max) }
+        Aabb {
+            min: self.min.min(other.min),
+            max: self.max.max(other.max),
+        }
     }
 
     pub fn is_empty(&self) -> bool {
@@ -42,7 +51,11 @@ impl Aabb {
 
     /// Length of the diagonal (0 for an empty box).
     pub fn diagonal(&self) -> f32 {
-        if self.is_empty() { 0.0 } else { (self.max - self.min).length() }
+        if self.is_empty() {
+            0.0
+        } else {
+            (self.max - self.min).length()
+        }
     }
 }
 
@@ -70,11 +83,19 @@ pub struct Mesh {
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum MeshError {
     #[error("attribute {attribute} has {actual} entries, expected {expected} (one per position)")]
-    AttributeCount { attribute: &'static str, expected: usize, actual: usize },
+    AttributeCount {
+        attribute: &'static str,
+        expected: usize,
+        actual: usize,
+    },
     #[error("index count {0} is not a multiple of 3")]
     IndexCount(usize),
     #[error("index {index} at position {at} is out of range (vertex count {vertex_count})")]
-    IndexOutOfRange { at: usize, index: u32, vertex_count: usize },
+    IndexOutOfRange {
+        at: usize,
+        index: u32,
+        vertex_count: usize,
+    },
     #[error("vertex {vertex} has a non-finite position")]
     NonFinite { vertex: usize },
 }
@@ -102,7 +123,11 @@ impl Mesh {
         let n = self.positions.len();
         let check = |attribute: &'static str, actual: usize| {
             if actual != 0 && actual != n {
-                Err(MeshError::AttributeCount { attribute, expected: n, actual })
+                Err(MeshError::AttributeCount {
+                    attribute,
+                    expected: n,
+                    actual,
+                })
             } else {
                 Ok(())
             }
@@ -116,8 +141,17 @@ impl Mesh {
         if self.indices.len() % 3 != 0 {
             return Err(MeshError::IndexCount(self.indices.len()));
         }
-        if let Some((at, &index)) = self.indices.iter().enumerate().find(|(_, i)| **i as usize >= n) {
-            return Err(MeshError::IndexOutOfRange { at, index, vertex_count: n });
+        if let Some((at, &index)) = self
+            .indices
+            .iter()
+            .enumerate()
+            .find(|(_, i)| **i as usize >= n)
+        {
+            return Err(MeshError::IndexOutOfRange {
+                at,
+                index,
+                vertex_count: n,
+            });
         }
         if let Some(vertex) = self.positions.iter().position(|p| !p.is_finite()) {
             return Err(MeshError::NonFinite { vertex });
@@ -131,14 +165,20 @@ impl Mesh {
     pub fn compute_normals(&mut self) {
         let mut acc = vec![Vec3::ZERO; self.positions.len()];
         for [a, b, c] in self.triangles() {
-            let (pa, pb, pc) =
-                (self.positions[a as usize], self.positions[b as usize], self.positions[c as usize]);
+            let (pa, pb, pc) = (
+                self.positions[a as usize],
+                self.positions[b as usize],
+                self.positions[c as usize],
+            );
             let n = (pb - pa).cross(pc - pa);
             acc[a as usize] += n;
             acc[b as usize] += n;
             acc[c as usize] += n;
         }
-        self.normals = acc.into_iter().map(|n| n.try_normalize().unwrap_or(Vec3::Y)).collect();
+        self.normals = acc
+            .into_iter()
+            .map(|n| n.try_normalize().unwrap_or(Vec3::Y))
+            .collect();
     }
 }
 
@@ -170,10 +210,19 @@ mod tests {
         m.indices.push(9);
         assert_eq!(m.validate(), Err(MeshError::IndexCount(7)));
         m.indices.extend([0, 1]);
-        assert!(matches!(m.validate(), Err(MeshError::IndexOutOfRange { index: 9, .. })));
+        assert!(matches!(
+            m.validate(),
+            Err(MeshError::IndexOutOfRange { index: 9, .. })
+        ));
         let mut m = quad();
         m.uvs = vec![Vec2::ZERO];
-        assert!(matches!(m.validate(), Err(MeshError::AttributeCount { attribute: "uvs", .. })));
+        assert!(matches!(
+            m.validate(),
+            Err(MeshError::AttributeCount {
+                attribute: "uvs",
+                ..
+            })
+        ));
     }
 
     #[test]

@@ -52,7 +52,11 @@ pub fn uv_sphere(radius: f32, segments: u32, rings: u32) -> Mesh {
         for s in 0..=segments {
             let u = s as f32 / segments as f32;
             let phi = u * TAU;
-            let n = Vec3::new(theta.sin() * phi.cos(), theta.cos(), -theta.sin() * phi.sin());
+            let n = Vec3::new(
+                theta.sin() * phi.cos(),
+                theta.cos(),
+                -theta.sin() * phi.sin(),
+            );
             // d(position)/d(u) direction: along increasing phi.
             let t = Vec3::new(-phi.sin(), 0.0, -phi.cos());
             m.positions.push(n * radius);
@@ -131,7 +135,8 @@ pub fn cube(size: f32) -> Mesh {
             m.tangents.push(Vec4::from((t, 1.0)));
             m.uvs.push(Vec2::new(u, v));
         }
-        m.indices.extend([base, base + 3, base + 1, base + 1, base + 3, base + 2]);
+        m.indices
+            .extend([base, base + 3, base + 1, base + 1, base + 3, base + 2]);
     }
     m
 }
@@ -144,8 +149,11 @@ mod tests {
     fn assert_outward(m: &Mesh) {
         assert_eq!(m.validate(), Ok(()));
         for [a, b, c] in m.triangles() {
-            let (pa, pb, pc) =
-                (m.positions[a as usize], m.positions[b as usize], m.positions[c as usize]);
+            let (pa, pb, pc) = (
+                m.positions[a as usize],
+                m.positions[b as usize],
+                m.positions[c as usize],
+            );
             let face = (pb - pa).cross(pc - pa);
             if face.length() < 1e-9 {
                 continue;

@@ -24,7 +24,9 @@ impl AdapterChoice {
     fn of(info: &wgpu::AdapterInfo) -> AdapterChoice {
         let hardware = matches!(
             info.device_type,
-            wgpu::DeviceType::DiscreteGpu | wgpu::DeviceType::IntegratedGpu | wgpu::DeviceType::VirtualGpu
+            wgpu::DeviceType::DiscreteGpu
+                | wgpu::DeviceType::IntegratedGpu
+                | wgpu::DeviceType::VirtualGpu
         );
         let rank = match (hardware, info.backend) {
             (true, wgpu::Backend::Gl) => 1,
@@ -37,7 +39,9 @@ impl AdapterChoice {
             name: info.name.clone(),
             backend: info.backend,
             device_type: info.device_type,
-            driver: format!("{} {}", info.driver, info.driver_info).trim().to_owned(),
+            driver: format!("{} {}", info.driver, info.driver_info)
+                .trim()
+                .to_owned(),
             rank,
         }
     }
@@ -45,7 +49,11 @@ impl AdapterChoice {
 
 impl std::fmt::Display for AdapterChoice {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{} ({:?}, {:?}", self.name, self.backend, self.device_type)?;
+        write!(
+            f,
+            "{} ({:?}, {:?}",
+            self.name, self.backend, self.device_type
+        )?;
         if !self.driver.is_empty() {
             write!(f, ", {}", self.driver)?;
         }
@@ -72,7 +80,9 @@ pub struct GpuContext {
 
 impl std::fmt::Debug for GpuContext {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("GpuContext").field("adapter", &self.choice).finish()
+        f.debug_struct("GpuContext")
+            .field("adapter", &self.choice)
+            .finish()
     }
 }
 
@@ -83,17 +93,27 @@ pub fn instance_descriptor() -> wgpu::InstanceDescriptor {
 }
 
 /// All adapters the instance can see, best first, after `WGPU_ADAPTER_NAME` filtering.
-pub fn ranked_adapters(instance: &wgpu::Instance, surface: Option<&wgpu::Surface<'_>>) -> Vec<(wgpu::Adapter, AdapterChoice)> {
-    let wanted = std::env::var("WGPU_ADAPTER_NAME").ok().map(|s| s.to_lowercase());
-    let mut adapters: Vec<_> = pollster::block_on(instance.enumerate_adapters(wgpu::Backends::all()))
-        .into_iter()
-        .filter(|a| surface.is_none_or(|s| a.is_surface_supported(s)))
-        .map(|a| {
-            let c = AdapterChoice::of(&a.get_info());
-            (a, c)
-        })
-        .filter(|(_, c)| wanted.as_ref().is_none_or(|w| c.name.to_lowercase().contains(w)))
-        .collect();
+pub fn ranked_adapters(
+    instance: &wgpu::Instance,
+    surface: Option<&wgpu::Surface<'_>>,
+) -> Vec<(wgpu::Adapter, AdapterChoice)> {
+    let wanted = std::env::var("WGPU_ADAPTER_NAME")
+        .ok()
+        .map(|s| s.to_lowercase());
+    let mut adapters: Vec<_> =
+        pollster::block_on(instance.enumerate_adapters(wgpu::Backends::all()))
+            .into_iter()
+            .filter(|a| surface.is_none_or(|s| a.is_surface_supported(s)))
+            .map(|a| {
+                let c = AdapterChoice::of(&a.get_info());
+                (a, c)
+            })
+            .filter(|(_, c)| {
+                wanted
+                    .as_ref()
+                    .is_none_or(|w| c.name.to_lowercase().contains(w))
+            })
+            .collect();
     // Stable sort keeps the instance's own order among equals.
     adapters.sort_by_key(|(_, c)| c.rank);
     adapters
@@ -107,11 +127,16 @@ impl GpuContext {
     }
 
     /// A context on `instance` whose adapter can present to `surface` (when given).
-    pub fn with_instance(instance: wgpu::Instance, surface: Option<&wgpu::Surface<'_>>) -> Result<GpuContext, RenderError> {
+    pub fn with_instance(
+        instance: wgpu::Instance,
+        surface: Option<&wgpu::Surface<'_>>,
+    ) -> Result<GpuContext, RenderError> {
         let mut ranked = ranked_adapters(&instance, surface);
         if ranked.is_empty() {
-            let backends = std::env::var("WGPU_BACKEND").unwrap_or_else(|_| "all backends".into());
-            let mut tried = format!("searched {backends}");
+            let mut tried = match std::env::var("WGPU_BACKEND") {
+                Ok(b) => format!("searched WGPU_BACKEND={b}"),
+                Err(_) => "searched all backends".to_owned(),
+            };
             if let Ok(name) = std::env::var("WGPU_ADAPTER_NAME") {
                 tried.push_str(&format!(", adapter name containing '{name}'"));
             }
@@ -126,7 +151,10 @@ impl GpuContext {
             required_limits: limits,
             ..Default::default()
         }))
-        .map_err(|e| RenderError::RequestDevice { adapter: choice.name.clone(), message: e.to_string() })?;
+        .map_err(|e| RenderError::RequestDevice {
+            adapter: choice.name.clone(),
+            message: e.to_string(),
+        })?;
 
         let sink = Arc::new(Mutex::new(ErrorSink::default()));
         let s = sink.clone();
@@ -145,13 +173,23 @@ impl GpuContext {
                 }
             }
         });
-        Ok(GpuContext { instance, adapter, device, queue, choice, sink })
+        Ok(GpuContext {
+            instance,
+            adapter,
+            device,
+            queue,
+            choice,
+            sink,
+        })
     }
 
     /// Returns the first error wgpu reported since the last check (device loss first), clearing
     /// the list. Call after each frame; a frame with errors must not be trusted.
     pub fn check(&self) -> Result<(), RenderError> {
-        let mut s = self.sink.lock().map_err(|_| RenderError::Gpu("error sink poisoned".into()))?;
+        let mut s = self
+            .sink
+            .lock()
+            .map_err(|_| RenderError::Gpu("error sink poisoned".into()))?;
         if let Some(lost) = s.lost.clone() {
             return Err(RenderError::DeviceLost(lost));
         }
@@ -165,7 +203,10 @@ impl GpuContext {
     /// Blocks until the GPU has finished all submitted work.
     pub fn wait_idle(&self) -> Result<(), RenderError> {
         self.device
-            .poll(wgpu::PollType::Wait { submission_index: None, timeout: None })
+            .poll(wgpu::PollType::Wait {
+                submission_index: None,
+                timeout: None,
+            })
             .map_err(|e| RenderError::DeviceLost(e.to_string()))?;
         Ok(())
     }

@@ -52,8 +52,16 @@ pub fn pack_vertices(mesh: &Mesh) -> Vec<GpuVertex> {
         .map(|i| {
             let p = mesh.positions[i];
             let n = mesh.normals.get(i).copied().unwrap_or(glam::Vec3::Y);
-            let t = mesh.tangents.get(i).copied().unwrap_or_else(|| n.any_orthonormal_vector().extend(1.0));
-            GpuVertex { position: [p.x, p.y, p.z, 1.0], normal: [n.x, n.y, n.z, 0.0], tangent: t.to_array() }
+            let t = mesh
+                .tangents
+                .get(i)
+                .copied()
+                .unwrap_or_else(|| n.any_orthonormal_vector().extend(1.0));
+            GpuVertex {
+                position: [p.x, p.y, p.z, 1.0],
+                normal: [n.x, n.y, n.z, 0.0],
+                tangent: t.to_array(),
+            }
         })
         .collect()
 }
@@ -63,7 +71,12 @@ pub fn pack_attributes(mesh: &Mesh) -> Vec<GpuAttributes> {
     (0..mesh.vertex_count())
         .map(|i| GpuAttributes {
             uv: mesh.uvs.get(i).copied().unwrap_or_default().to_array(),
-            color: mesh.colors.get(i).copied().unwrap_or(glam::Vec4::ONE).to_array(),
+            color: mesh
+                .colors
+                .get(i)
+                .copied()
+                .unwrap_or(glam::Vec4::ONE)
+                .to_array(),
         })
         .collect()
 }
@@ -85,7 +98,9 @@ impl GpuMesh {
         let vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("GpuMesh::vertices"),
             contents: bytemuck::cast_slice(&pack_vertices(mesh)),
-            usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+            usage: wgpu::BufferUsages::VERTEX
+                | wgpu::BufferUsages::STORAGE
+                | wgpu::BufferUsages::COPY_DST,
         });
         let attributes = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("GpuMesh::attributes"),

@@ -55,6 +55,10 @@ impl Layouts {
             label: Some("Layouts::object"),
             entries: &[uniform_entry(0, size_of::<ObjectUniforms>(), true)],
         });
-        Layouts { frame, material, object }
+        Layouts {
+            frame,
+            material,
+            object,
+        }
     }
 }

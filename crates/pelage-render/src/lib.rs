@@ -23,4 +23,4 @@ pub use frame::{FrameScene, SceneObject};
 pub use gpu_mesh::GpuMesh;
 pub use material::{GpuMaterial, ImageRef, MaterialDesc};
 pub use renderer::{FrameStats, Renderer, RendererSettings, TargetViews};
-pub use target::{OffscreenTarget, COLOR_FORMAT, DEPTH_FORMAT, SAMPLE_COUNT};
+pub use target::{COLOR_FORMAT, DEPTH_FORMAT, OffscreenTarget, SAMPLE_COUNT};

@@ -16,7 +16,11 @@ pub struct MaterialDesc {
 
 impl Default for MaterialDesc {
     fn default() -> Self {
-        MaterialDesc { base_color: Vec4::new(0.8, 0.8, 0.8, 1.0), specular: Vec3::splat(0.25), shininess: 32.0 }
+        MaterialDesc {
+            base_color: Vec4::new(0.8, 0.8, 0.8, 1.0),
+            specular: Vec3::splat(0.25),
+            shininess: 32.0,
+        }
     }
 }
 
@@ -35,17 +39,37 @@ pub struct GpuMaterial {
 }
 
 impl GpuMaterial {
-    pub fn new(device: &wgpu::Device, queue: &wgpu::Queue, layouts: &Layouts, desc: &MaterialDesc, base_color: Option<ImageRef<'_>>) -> GpuMaterial {
-        let white = ImageRef { width: 1, height: 1, rgba: &[255, 255, 255, 255] };
+    pub fn new(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        layouts: &Layouts,
+        desc: &MaterialDesc,
+        base_color: Option<ImageRef<'_>>,
+    ) -> GpuMaterial {
+        let white = ImageRef {
+            width: 1,
+            height: 1,
+            rgba: &[255, 255, 255, 255],
+        };
         let img = match base_color {
-            Some(i) if i.width > 0 && i.height > 0 && i.rgba.len() == (i.width * i.height * 4) as usize => i,
+            Some(i)
+                if i.width > 0
+                    && i.height > 0
+                    && i.rgba.len() == (i.width * i.height * 4) as usize =>
+            {
+                i
+            }
             _ => white,
         };
         let texture = device.create_texture_with_data(
             queue,
             &wgpu::TextureDescriptor {
                 label: Some("GpuMaterial::base_color"),
-                size: wgpu::Extent3d { width: img.width, height: img.height, depth_or_array_layers: 1 },
+                size: wgpu::Extent3d {
+                    width: img.width,
+                    height: img.height,
+                    depth_or_array_layers: 1,
+                },
                 mip_level_count: 1,
                 sample_count: 1,
                 dimension: wgpu::TextureDimension::D2,
@@ -64,7 +88,10 @@ impl GpuMaterial {
             min_filter: wgpu::FilterMode::Linear,
             ..Default::default()
         });
-        let u = MaterialUniforms { base_color: desc.base_color, specular: desc.specular.extend(desc.shininess) };
+        let u = MaterialUniforms {
+            base_color: desc.base_color,
+            specular: desc.specular.extend(desc.shininess),
+        };
         let uniforms = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("GpuMaterial::uniforms"),
             contents: bytemuck::bytes_of(&u),
@@ -75,11 +102,23 @@ impl GpuMaterial {
             label: Some("GpuMaterial::bind_group"),
             layout: &layouts.material,
             entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: uniforms.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&view) },
-                wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::Sampler(&sampler) },
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: uniforms.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(&view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::Sampler(&sampler),
+                },
             ],
         });
-        GpuMaterial { bind_group, uniforms }
+        GpuMaterial {
+            bind_group,
+            uniforms,
+        }
     }
 }

@@ -20,7 +20,9 @@ pub struct RendererSettings {
 
 impl Default for RendererSettings {
     fn default() -> Self {
-        RendererSettings { color_format: crate::target::COLOR_FORMAT }
+        RendererSettings {
+            color_format: crate::target::COLOR_FORMAT,
+        }
     }
 }
 
@@ -41,7 +43,10 @@ pub struct TargetViews<'a> {
 
 impl<'a> From<&'a OffscreenTarget> for TargetViews<'a> {
     fn from(t: &'a OffscreenTarget) -> Self {
-        TargetViews { buffers: &t.buffers, resolve: &t.color_view }
+        TargetViews {
+            buffers: &t.buffers,
+            resolve: &t.color_view,
+        }
     }
 }
 
@@ -73,12 +78,17 @@ impl Renderer {
         let frame_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("Renderer::frame_bind_group"),
             layout: &layouts.frame,
-            entries: &[wgpu::BindGroupEntry { binding: 0, resource: frame_buffer.as_entire_binding() }],
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: frame_buffer.as_entire_binding(),
+            }],
         });
         let align = device.limits().min_uniform_buffer_offset_alignment as u64;
         let object_stride = (size_of::<ObjectUniforms>() as u64).div_ceil(align) * align;
-        let (object_buffer, object_bind_group) = Self::object_slots(device, &layouts, object_stride, 16);
-        let default_material = GpuMaterial::new(device, &ctx.queue, &layouts, &MaterialDesc::default(), None);
+        let (object_buffer, object_bind_group) =
+            Self::object_slots(device, &layouts, object_stride, 16);
+        let default_material =
+            GpuMaterial::new(device, &ctx.queue, &layouts, &MaterialDesc::default(), None);
         Renderer {
             layouts,
             settings,
@@ -93,7 +103,12 @@ impl Renderer {
         }
     }
 
-    fn object_slots(device: &wgpu::Device, layouts: &Layouts, stride: u64, capacity: u64) -> (wgpu::Buffer, wgpu::BindGroup) {
+    fn object_slots(
+        device: &wgpu::Device,
+        layouts: &Layouts,
+        stride: u64,
+        capacity: u64,
+    ) -> (wgpu::Buffer, wgpu::BindGroup) {
         let buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("Renderer::object_uniforms"),
             size: stride * capacity,
@@ -116,7 +131,12 @@ impl Renderer {
     }
 
     /// Makes a material in this renderer's layouts.
-    pub fn material(&self, ctx: &GpuContext, desc: &MaterialDesc, base_color: Option<crate::ImageRef<'_>>) -> GpuMaterial {
+    pub fn material(
+        &self,
+        ctx: &GpuContext,
+        desc: &MaterialDesc,
+        base_color: Option<crate::ImageRef<'_>>,
+    ) -> GpuMaterial {
         GpuMaterial::new(&ctx.device, &ctx.queue, &self.layouts, desc, base_color)
     }
 
@@ -126,7 +146,11 @@ impl Renderer {
             view_proj: scene.camera.view_projection(buffers.aspect()),
             view: scene.camera.view(),
             camera_pos: scene.camera.eye.extend(scene.time),
-            light_dir: scene.light.direction.normalize_or(glam::Vec3::Y).extend(0.0),
+            light_dir: scene
+                .light
+                .direction
+                .normalize_or(glam::Vec3::Y)
+                .extend(0.0),
             light_color: scene.light.color.extend(0.0),
             sky_color: scene.sky.extend(0.0),
             ground_color: scene.ground.extend(0.0),
@@ -137,26 +161,41 @@ impl Renderer {
 
     /// Draws one frame of `scene` into `target` and submits it. Errors wgpu reported while
     /// recording or before are returned (see [`GpuContext::check`]).
-    pub fn render(&mut self, ctx: &GpuContext, scene: &FrameScene<'_>, target: TargetViews<'_>) -> Result<FrameStats, RenderError> {
+    pub fn render(
+        &mut self,
+        ctx: &GpuContext,
+        scene: &FrameScene<'_>,
+        target: TargetViews<'_>,
+    ) -> Result<FrameStats, RenderError> {
         let mut stats = FrameStats::default();
         let n = scene.objects.len() as u64;
         if n > self.object_capacity {
             let capacity = n.next_power_of_two();
-            (self.object_buffer, self.object_bind_group) = Self::object_slots(&ctx.device, &self.layouts, self.object_stride, capacity);
+            (self.object_buffer, self.object_bind_group) =
+                Self::object_slots(&ctx.device, &self.layouts, self.object_stride, capacity);
             self.object_capacity = capacity;
         }
-        ctx.queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&Self::frame_uniforms(scene, target.buffers)));
+        ctx.queue.write_buffer(
+            &self.frame_buffer,
+            0,
+            bytemuck::bytes_of(&Self::frame_uniforms(scene, target.buffers)),
+        );
         if n > 0 {
             let mut staging = vec![0u8; (self.object_stride * n) as usize];
             for (i, o) in scene.objects.iter().enumerate() {
                 let at = i * self.object_stride as usize;
                 let u = ObjectUniforms::new(o.transform);
-                staging[at..at + size_of::<ObjectUniforms>()].copy_from_slice(bytemuck::bytes_of(&u));
+                staging[at..at + size_of::<ObjectUniforms>()]
+                    .copy_from_slice(bytemuck::bytes_of(&u));
             }
             ctx.queue.write_buffer(&self.object_buffer, 0, &staging);
         }
 
-        let mut enc = ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("Renderer::frame") });
+        let mut enc = ctx
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("Renderer::frame"),
+            });
         // Pass order: opaque surfaces. (Skinning, shadows, fins and shells join here.)
         {
             let c = scene.clear;
@@ -167,13 +206,21 @@ impl Renderer {
                     depth_slice: None,
                     resolve_target: Some(target.resolve),
                     ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color { r: c.x as f64, g: c.y as f64, b: c.z as f64, a: 1.0 }),
+                        load: wgpu::LoadOp::Clear(wgpu::Color {
+                            r: c.x as f64,
+                            g: c.y as f64,
+                            b: c.z as f64,
+                            a: 1.0,
+                        }),
                         store: wgpu::StoreOp::Discard,
                     },
                 })],
                 depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                     view: &target.buffers.depth_view,
-                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Discard,
+                    }),
                     stencil_ops: None,
                 }),
                 timestamp_writes: None,
@@ -185,7 +232,11 @@ impl Renderer {
             for (i, o) in scene.objects.iter().enumerate() {
                 let material = o.material.unwrap_or(&self.default_material);
                 pass.set_bind_group(1, &material.bind_group, &[]);
-                pass.set_bind_group(2, &self.object_bind_group, &[(i as u64 * self.object_stride) as u32]);
+                pass.set_bind_group(
+                    2,
+                    &self.object_bind_group,
+                    &[(i as u64 * self.object_stride) as u32],
+                );
                 pass.set_vertex_buffer(0, o.mesh.vertices.slice(..));
                 pass.set_vertex_buffer(1, o.mesh.attributes.slice(..));
                 pass.set_index_buffer(o.mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
@@ -201,7 +252,12 @@ impl Renderer {
     }
 
     /// Renders into an offscreen target and reads the image back (RGBA8, sRGB, top row first).
-    pub fn render_to_rgba8(&mut self, ctx: &GpuContext, scene: &FrameScene<'_>, target: &OffscreenTarget) -> Result<Vec<u8>, RenderError> {
+    pub fn render_to_rgba8(
+        &mut self,
+        ctx: &GpuContext,
+        scene: &FrameScene<'_>,
+        target: &OffscreenTarget,
+    ) -> Result<Vec<u8>, RenderError> {
         self.render(ctx, scene, target.into())?;
         target.read_rgba8(ctx)
     }

@@ -36,9 +36,18 @@ pub fn check_size(ctx: &GpuContext, width: u32, height: u32) -> Result<(), Rende
 }
 
 impl FrameBuffers {
-    pub fn new(ctx: &GpuContext, width: u32, height: u32, format: wgpu::TextureFormat) -> Result<FrameBuffers, RenderError> {
+    pub fn new(
+        ctx: &GpuContext,
+        width: u32,
+        height: u32,
+        format: wgpu::TextureFormat,
+    ) -> Result<FrameBuffers, RenderError> {
         check_size(ctx, width, height)?;
-        let size = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
+        let size = wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        };
         let msaa = ctx.device.create_texture(&wgpu::TextureDescriptor {
             label: Some("FrameBuffers::msaa"),
             size,
@@ -87,7 +96,11 @@ impl OffscreenTarget {
         let buffers = FrameBuffers::new(ctx, width, height, COLOR_FORMAT)?;
         let color = ctx.device.create_texture(&wgpu::TextureDescriptor {
             label: Some("OffscreenTarget::color"),
-            size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+            size: wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
             mip_level_count: 1,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
@@ -96,7 +109,11 @@ impl OffscreenTarget {
             view_formats: &[],
         });
         let color_view = color.create_view(&Default::default());
-        Ok(OffscreenTarget { buffers, color, color_view })
+        Ok(OffscreenTarget {
+            buffers,
+            color,
+            color_view,
+        })
     }
 
     pub fn width(&self) -> u32 {
@@ -119,16 +136,26 @@ impl OffscreenTarget {
             usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
             mapped_at_creation: false,
         });
-        let mut enc = ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("OffscreenTarget::readback"),
-        });
+        let mut enc = ctx
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("OffscreenTarget::readback"),
+            });
         enc.copy_texture_to_buffer(
             self.color.as_image_copy(),
             wgpu::TexelCopyBufferInfo {
                 buffer: &buffer,
-                layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(padded), rows_per_image: Some(h) },
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(padded),
+                    rows_per_image: Some(h),
+                },
             },
-            wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
+            wgpu::Extent3d {
+                width: w,
+                height: h,
+                depth_or_array_layers: 1,
+            },
         );
         let index = ctx.queue.submit([enc.finish()]);
         let slice = buffer.slice(..);
@@ -137,13 +164,18 @@ impl OffscreenTarget {
             let _ = tx.send(r);
         });
         ctx.device
-            .poll(wgpu::PollType::Wait { submission_index: Some(index), timeout: None })
+            .poll(wgpu::PollType::Wait {
+                submission_index: Some(index),
+                timeout: None,
+            })
             .map_err(|e| RenderError::Readback(e.to_string()))?;
         rx.recv()
             .map_err(|e| RenderError::Readback(e.to_string()))?
             .map_err(|e| RenderError::Readback(e.to_string()))?;
         ctx.check()?;
-        let data = slice.get_mapped_range().map_err(|e| RenderError::Readback(e.to_string()))?;
+        let data = slice
+            .get_mapped_range()
+            .map_err(|e| RenderError::Readback(e.to_string()))?;
         let mut out = Vec::with_capacity((unpadded * h) as usize);
         for row in data.chunks_exact(padded as usize) {
             out.extend_from_slice(&row[..unpadded as usize]);

@@ -47,6 +47,9 @@ pub struct ObjectUniforms {
 
 impl ObjectUniforms {
     pub fn new(model: Mat4) -> ObjectUniforms {
-        ObjectUniforms { model, normal_matrix: model.inverse().transpose() }
+        ObjectUniforms {
+            model,
+            normal_matrix: model.inverse().transpose(),
+        }
     }
 }

@@ -1,0 +1,262 @@
+//! pelage-test: what the GPU tests share.
+//!
+//! - [`with_gpu`]: one headless [`GpuContext`] per test binary, used by one test at a time
+//!   (lavapipe is CPU-bound; running GPU tests side by side only thrashes the two cores). With
+//!   `CI=true` a missing adapter fails the test; otherwise the test is skipped with a message.
+//! - [`assert_golden`]: compares an RGBA8 image with a reference PNG under `golden/` using
+//!   NVIDIA FLIP, against a mean and a high-percentile threshold. A missing reference fails;
+//!   references are written only with `PELAGE_BLESS=1`. On failure the actual image and a FLIP
+//!   error map are written beside each other under `target/golden/`.
+
+use pelage_render::{GpuContext, RenderError};
+use std::path::{Path, PathBuf};
+use std::sync::{Mutex, OnceLock};
+
+/// The folder holding reference images.
+pub fn golden_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("golden")
+}
+
+/// Where failing comparisons leave their -actual and -diff images.
+pub fn output_dir() -> PathBuf {
+    match std::env::var_os("PELAGE_GOLDEN_OUT") {
+        Some(p) => PathBuf::from(p),
+        None => Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/golden"),
+    }
+}
+
+fn in_ci() -> bool {
+    std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "0" && v != "false")
+}
+
+static CONTEXT: OnceLock<Option<Mutex<GpuContext>>> = OnceLock::new();
+
+/// Runs `f` with the shared headless context. Returns `None` (after printing why) when there is
+/// no adapter and CI is not set; panics when there is none under CI, so a CI machine without a
+/// driver fails instead of passing silently.
+pub fn with_gpu<R>(f: impl FnOnce(&GpuContext) -> R) -> Option<R> {
+    let slot = CONTEXT.get_or_init(|| match GpuContext::headless() {
+        Ok(ctx) => {
+            eprintln!("GPU tests on {}", ctx.choice);
+            Some(Mutex::new(ctx))
+        }
+        Err(e @ RenderError::NoAdapter { .. }) if !in_ci() => {
+            eprintln!("skipping GPU test: {e}");
+            None
+        }
+        Err(e) => panic!("no GPU context for the tests (CI={}): {e}", in_ci()),
+    });
+    let m = slot.as_ref()?;
+    // A test that panicked while holding the lock leaves it poisoned; the context itself is
+    // still sound (errors are drained below), so carry on.
+    let ctx = m.lock().unwrap_or_else(|p| p.into_inner());
+    // Drop any error a previous test left behind so it is not blamed on this one.
+    let _ = ctx.check();
+    Some(f(&ctx))
+}
+
+/// Perceptual thresholds for one golden comparison (FLIP values are 0..1).
+#[derive(Debug, Clone, Copy)]
+pub struct Tolerance {
+    /// Largest allowed mean FLIP error over the image.
+    pub mean: f32,
+    /// Largest allowed value at `percentile`.
+    pub percentile_value: f32,
+    /// The percentile checked, e.g. 0.99.
+    pub percentile: f32,
+}
+
+impl Tolerance {
+    /// The default for renders: covers lavapipe vs llvmpipe (GL) differences (~0.2% of pixels
+    /// by a few /255) with margin, fails on a changed colour or a missing or moved shape.
+    pub const RENDER: Tolerance = Tolerance {
+        mean: 0.01,
+        percentile_value: 0.1,
+        percentile: 0.99,
+    };
+}
+
+/// FLIP statistics of one comparison.
+#[derive(Debug, Clone, Copy)]
+pub struct FlipStats {
+    pub mean: f32,
+    pub percentile_value: f32,
+    pub max: f32,
+}
+
+fn rgb_of(rgba: &[u8]) -> Vec<u8> {
+    rgba.chunks_exact(4)
+        .flat_map(|p| [p[0], p[1], p[2]])
+        .collect()
+}
+
+/// FLIP of `test` against `reference` (both RGBA8 sRGB, same size). Also returns the error map
+/// as an RGB8 magma image.
+pub fn flip_compare(
+    width: u32,
+    height: u32,
+    reference: &[u8],
+    test: &[u8],
+    percentile: f32,
+) -> (FlipStats, Vec<u8>) {
+    let r = nv_flip::FlipImageRgb8::with_data(width, height, &rgb_of(reference));
+    let t = nv_flip::FlipImageRgb8::with_data(width, height, &rgb_of(test));
+    let err = nv_flip::flip(r, t, nv_flip::DEFAULT_PIXELS_PER_DEGREE);
+    let mut pool = nv_flip::FlipPool::from_image(&err);
+    let stats = FlipStats {
+        mean: pool.mean(),
+        percentile_value: pool.get_percentile(percentile, false),
+        max: pool.max_value(),
+    };
+    let map = err.apply_color_lut(&nv_flip::magma_lut()).to_vec();
+    (stats, map)
+}
+
+fn write_png(path: &Path, width: u32, height: u32, rgba: &[u8]) {
+    if let Some(dir) = path.parent() {
+        let _ = std::fs::create_dir_all(dir);
+    }
+    if let Err(e) = pelage_asset::output::write_png_rgba8(path, width, height, rgba) {
+        eprintln!("could not write {}: {e}", path.display());
+    }
+}
+
+/// Compares a rendered RGBA8 image with `golden/<name>.png`; panics with a readable report when
+/// it is missing, of another size, or over `tol`. With `PELAGE_BLESS=1` it writes the image as
+/// the new reference instead.
+pub fn assert_golden(name: &str, width: u32, height: u32, rgba: &[u8], tol: Tolerance) {
+    if std::env::var("PELAGE_BLESS").is_ok_and(|v| v == "1") {
+        let reference_path = golden_dir().join(format!("{name}.png"));
+        write_png(&reference_path, width, height, rgba);
+        eprintln!("blessed {}", reference_path.display());
+        return;
+    }
+    if let Err(report) = check_golden(name, width, height, rgba, tol) {
+        panic!("{report}");
+    }
+}
+
+/// The comparison behind [`assert_golden`], never blessing: the FLIP statistics when the image
+/// is within `tol`, else the report (and the -actual / -diff images are written).
+pub fn check_golden(
+    name: &str,
+    width: u32,
+    height: u32,
+    rgba: &[u8],
+    tol: Tolerance,
+) -> Result<FlipStats, String> {
+    let reference_path = golden_dir().join(format!("{name}.png"));
+    let out = output_dir();
+    let actual_path = out.join(format!("{name}-actual.png"));
+    let reference = match image::open(&reference_path) {
+        Ok(img) => img.to_rgba8(),
+        Err(e) => {
+            write_png(&actual_path, width, height, rgba);
+            return Err(format!(
+                "golden '{name}': no usable reference at {} ({e}).\n  actual image written to {}\n  \
+                 look at it, then run with PELAGE_BLESS=1 to make it the reference",
+                reference_path.display(),
+                actual_path.display()
+            ));
+        }
+    };
+    if reference.dimensions() != (width, height) {
+        write_png(&actual_path, width, height, rgba);
+        return Err(format!(
+            "golden '{name}': reference is {}x{}, rendered image is {width}x{height} (actual: {})",
+            reference.width(),
+            reference.height(),
+            actual_path.display()
+        ));
+    }
+    let (stats, map) = flip_compare(width, height, reference.as_raw(), rgba, tol.percentile);
+    let pass = stats.mean <= tol.mean && stats.percentile_value <= tol.percentile_value;
+    eprintln!(
+        "golden '{name}': FLIP mean {:.5} (max {:.5}), p{} {:.5} (max {:.5}), worst pixel {:.5}",
+        stats.mean,
+        tol.mean,
+        tol.percentile * 100.0,
+        stats.percentile_value,
+        tol.percentile_value,
+        stats.max
+    );
+    if pass {
+        return Ok(stats);
+    }
+    write_png(&actual_path, width, height, rgba);
+    let diff_path = out.join(format!("{name}-diff.png"));
+    let diff_rgba: Vec<u8> = map
+        .chunks_exact(3)
+        .flat_map(|p| [p[0], p[1], p[2], 255])
+        .collect();
+    write_png(&diff_path, width, height, &diff_rgba);
+    Err(format!(
+        "golden '{name}' differs from {}:\n  FLIP mean {:.5} (allowed {:.5}), {}th percentile {:.5} \
+         (allowed {:.5}), worst pixel {:.5}\n  actual: {}\n  FLIP error map: {}",
+        reference_path.display(),
+        stats.mean,
+        tol.mean,
+        tol.percentile * 100.0,
+        stats.percentile_value,
+        tol.percentile_value,
+        stats.max,
+        actual_path.display(),
+        diff_path.display()
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn checker(w: u32, h: u32, a: [u8; 3], b: [u8; 3]) -> Vec<u8> {
+        (0..w * h)
+            .flat_map(|i| {
+                let (x, y) = (i % w, i / w);
+                let c = if (x / 8 + y / 8) % 2 == 0 { a } else { b };
+                [c[0], c[1], c[2], 255]
+            })
+            .collect()
+    }
+
+    #[test]
+    fn identical_images_have_zero_error() {
+        let img = checker(64, 64, [200, 30, 30], [20, 20, 90]);
+        let (s, _) = flip_compare(64, 64, &img, &img, 0.99);
+        // The C++ pool reports FLT_MIN rather than exactly 0 for an all-zero map.
+        assert!(s.mean < 1e-30 && s.max < 1e-30, "{s:?}");
+    }
+
+    #[test]
+    fn a_changed_colour_exceeds_the_render_tolerance() {
+        let a = checker(64, 64, [200, 30, 30], [20, 20, 90]);
+        let b = checker(64, 64, [30, 200, 30], [20, 20, 90]);
+        let (s, _) = flip_compare(64, 64, &a, &b, 0.99);
+        assert!(s.mean > Tolerance::RENDER.mean, "{s:?}");
+    }
+
+    #[test]
+    fn a_few_small_differences_stay_within_the_render_tolerance() {
+        let a = checker(64, 64, [200, 30, 30], [20, 20, 90]);
+        let mut b = a.clone();
+        for px in b.chunks_exact_mut(4).step_by(97) {
+            px[0] = px[0].saturating_add(5);
+        }
+        let (s, _) = flip_compare(64, 64, &a, &b, 0.99);
+        assert!(
+            s.mean <= Tolerance::RENDER.mean
+                && s.percentile_value <= Tolerance::RENDER.percentile_value,
+            "{s:?}"
+        );
+    }
+
+    #[test]
+    fn a_missing_reference_fails() {
+        let img = checker(8, 8, [0, 0, 0], [255, 255, 255]);
+        let e = check_golden("no-such-reference-xyz", 8, 8, &img, Tolerance::RENDER).unwrap_err();
+        assert!(
+            e.contains("no usable reference") && e.contains("PELAGE_BLESS=1"),
+            "{e}"
+        );
+    }
+}

@@ -10,14 +10,22 @@ pub struct MeshPass {
 }
 
 impl MeshPass {
-    pub fn new(device: &wgpu::Device, layouts: &Layouts, color_format: wgpu::TextureFormat) -> MeshPass {
+    pub fn new(
+        device: &wgpu::Device,
+        layouts: &Layouts,
+        color_format: wgpu::TextureFormat,
+    ) -> MeshPass {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("MeshPass::shader"),
             source: wgpu::ShaderSource::Wgsl(crate::shaders::mesh().into()),
         });
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("MeshPass::layout"),
-            bind_group_layouts: &[Some(&layouts.frame), Some(&layouts.material), Some(&layouts.object)],
+            bind_group_layouts: &[
+                Some(&layouts.frame),
+                Some(&layouts.material),
+                Some(&layouts.object),
+            ],
             immediate_size: 0,
         });
         let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
@@ -52,7 +60,10 @@ impl MeshPass {
                 stencil: Default::default(),
                 bias: Default::default(),
             }),
-            multisample: wgpu::MultisampleState { count: SAMPLE_COUNT, ..Default::default() },
+            multisample: wgpu::MultisampleState {
+                count: SAMPLE_COUNT,
+                ..Default::default()
+            },
             multiview_mask: None,
             cache: None,
         });

@@ -1,0 +1,23 @@
+//! `pelage adapters`: what wgpu sees, in the order pelage prefers, after WGPU_BACKEND and
+//! WGPU_ADAPTER_NAME filtering.
+
+use clap::Args;
+
+#[derive(Debug, Args)]
+pub struct AdaptersArgs {}
+
+pub fn run(_args: AdaptersArgs) -> anyhow::Result<()> {
+    let instance = wgpu::Instance::new(pelage_render::context::instance_descriptor());
+    let ranked = pelage_render::context::ranked_adapters(&instance, None);
+    if ranked.is_empty() {
+        return Err(pelage_render::RenderError::NoAdapter {
+            tried: "listing adapters".into(),
+        }
+        .into());
+    }
+    for (i, (_, c)) in ranked.iter().enumerate() {
+        let mark = if i == 0 { "*" } else { " " };
+        println!("{mark} {c}");
+    }
+    Ok(())
+}

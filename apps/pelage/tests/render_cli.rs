@@ -1,0 +1,103 @@
+//! CLI tier for `pelage render` and the top-level command: exit codes, error text, output files.
+
+use std::process::Command;
+
+fn pelage() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_pelage"))
+}
+
+fn in_ci() -> bool {
+    std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "0" && v != "false")
+}
+
+#[test]
+fn render_writes_a_png_of_the_lit_mesh() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("torus.png");
+    let o = pelage()
+        .args(["render", "--mesh", "torus", "--size", "96x64", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    if o.status.code() == Some(2) && stderr.contains("no usable GPU adapter") && !in_ci() {
+        eprintln!("skipping: {stderr}");
+        return;
+    }
+    assert!(o.status.success(), "{stderr}");
+    let img = image::open(&out).unwrap().to_rgba8();
+    assert_eq!(img.dimensions(), (96, 64));
+    // The mesh is lit: the torus rim in front of the centre is brighter than the background.
+    let lum = |p: &image::Rgba<u8>| p[0] as u32 + p[1] as u32 + p[2] as u32;
+    let brightest = img.pixels().map(lum).max().unwrap();
+    assert!(brightest > lum(img.get_pixel(0, 0)) + 150, "nothing lit");
+    // Nothing else is left in the folder (the temporary name was renamed).
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+}
+
+#[test]
+fn no_adapter_exits_2_with_a_clear_message() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("x.png");
+    // No build of wgpu here has Metal on Linux, so this backend is always absent.
+    let o = pelage()
+        .env("WGPU_BACKEND", "metal")
+        .args(["render", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("no usable GPU adapter"), "{stderr}");
+    assert!(stderr.contains("mesa-vulkan-drivers"), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(!out.exists());
+}
+
+#[test]
+fn a_bad_size_is_rejected_with_the_reason() {
+    for (size, why) in [
+        ("0x10", "out of range"),
+        ("12", "WIDTHxHEIGHT"),
+        ("100000x10", "out of range"),
+    ] {
+        let o = pelage().args(["render", "--size", size]).output().unwrap();
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{size}: {stderr}");
+        assert!(stderr.contains(why), "{size}: {stderr}");
+    }
+}
+
+#[test]
+fn an_unwritable_output_fails_naming_the_file() {
+    let o = pelage()
+        .args([
+            "render",
+            "--size",
+            "8x8",
+            "--out",
+            "/nonexistent-dir/img.png",
+        ])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    if o.status.code() == Some(2) && !in_ci() {
+        return; // no adapter
+    }
+    assert_eq!(o.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("img.png"), "{stderr}");
+}
+
+#[test]
+fn help_and_version() {
+    let o = pelage().arg("--help").output().unwrap();
+    assert!(o.status.success());
+    let s = String::from_utf8_lossy(&o.stdout);
+    for sub in ["render", "bake", "info", "pose", "adapters"] {
+        assert!(s.contains(sub), "--help lacks {sub}: {s}");
+    }
+    let o = pelage().arg("--version").output().unwrap();
+    assert!(String::from_utf8_lossy(&o.stdout).contains(env!("CARGO_PKG_VERSION")));
+    let o = pelage().args(["render", "--help"]).output().unwrap();
+    assert!(String::from_utf8_lossy(&o.stdout).contains("--size"));
+}

@@ -1,0 +1,114 @@
+//! Golden-image tier: small scenes rendered on the adapter (lavapipe here) and compared with
+//! references under crates/pelage-test/golden/ by FLIP. All GPU tests live in this one binary
+//! and share one device through `pelage_test::with_gpu`.
+
+use glam::{Mat4, Vec3, Vec4};
+use pelage_core::camera::Camera;
+use pelage_core::procedural::Shape;
+use pelage_render::{
+    FrameScene, GpuMesh, MaterialDesc, OffscreenTarget, Renderer, RendererSettings, SceneObject,
+};
+use pelage_test::{Tolerance, assert_golden, check_golden, with_gpu};
+
+const SIZE: u32 = 128;
+
+fn render_shape(shape: Shape, color: Vec4) -> Option<Vec<u8>> {
+    with_gpu(|ctx| {
+        let mesh = GpuMesh::new(&ctx.device, &shape.build());
+        let mut renderer = Renderer::new(ctx, RendererSettings::default());
+        let material = renderer.material(
+            ctx,
+            &MaterialDesc {
+                base_color: color,
+                specular: Vec3::splat(0.35),
+                shininess: 48.0,
+            },
+            None,
+        );
+        let camera = Camera::framing(&mesh.bounds, Vec3::new(0.9, 0.55, 1.6), 40f32.to_radians());
+        let mut scene = FrameScene::new(camera);
+        scene.objects.push(SceneObject {
+            mesh: &mesh,
+            material: Some(&material),
+            transform: Mat4::IDENTITY,
+        });
+        let target = OffscreenTarget::new(ctx, SIZE, SIZE).expect("target");
+        renderer
+            .render_to_rgba8(ctx, &scene, &target)
+            .expect("render")
+    })
+}
+
+const ORANGE: Vec4 = Vec4::new(0.75, 0.42, 0.22, 1.0);
+
+#[test]
+fn lit_sphere() {
+    if let Some(img) = render_shape(Shape::Sphere, ORANGE) {
+        assert_golden("lit-sphere", SIZE, SIZE, &img, Tolerance::RENDER);
+    }
+}
+
+#[test]
+fn lit_torus() {
+    if let Some(img) = render_shape(Shape::Torus, ORANGE) {
+        assert_golden("lit-torus", SIZE, SIZE, &img, Tolerance::RENDER);
+    }
+}
+
+#[test]
+fn lit_cube() {
+    if let Some(img) = render_shape(Shape::Cube, ORANGE) {
+        assert_golden("lit-cube", SIZE, SIZE, &img, Tolerance::RENDER);
+    }
+}
+
+/// The golden check must catch a changed colour: the sphere in blue against the orange
+/// reference fails, with a report naming the FLIP figures and the error map.
+#[test]
+fn a_changed_colour_fails_the_golden_check() {
+    let Some(img) = render_shape(Shape::Sphere, Vec4::new(0.2, 0.4, 0.8, 1.0)) else {
+        return;
+    };
+    let report = check_golden("lit-sphere", SIZE, SIZE, &img, Tolerance::RENDER).unwrap_err();
+    assert!(
+        report.contains("differs from") && report.contains("FLIP error map"),
+        "{report}"
+    );
+}
+
+/// MSAA resolves edges: a sphere's silhouette has intermediate values, not only two colours.
+#[test]
+fn edges_are_antialiased() {
+    let Some(img) = render_shape(Shape::Cube, Vec4::new(1.0, 1.0, 1.0, 1.0)) else {
+        return;
+    };
+    let mut levels = std::collections::BTreeSet::new();
+    for px in img.chunks_exact(4) {
+        levels.insert(px[1]);
+    }
+    assert!(
+        levels.len() > 20,
+        "only {} distinct green levels",
+        levels.len()
+    );
+}
+
+/// Colour-correct output: a flat white, fully lit by ambient-free light, reads back as an
+/// sRGB-encoded value (linear 0.5 -> 188), not as 128.
+#[test]
+fn output_is_srgb_encoded() {
+    let Some(img) = with_gpu(|ctx| {
+        let mut renderer = Renderer::new(ctx, RendererSettings::default());
+        let mut scene = FrameScene::new(Camera::look_at(Vec3::Z, Vec3::ZERO));
+        scene.clear = Vec3::splat(0.5);
+        let target = OffscreenTarget::new(ctx, 8, 8).expect("target");
+        renderer
+            .render_to_rgba8(ctx, &scene, &target)
+            .expect("render")
+    }) else {
+        return;
+    };
+    for px in img.chunks_exact(4) {
+        assert!((187..=189).contains(&px[0]), "{px:?}");
+    }
+}
