@@ -6,5 +6,14 @@
 //! winit: the renderer and the asset loaders depend on it, never the other way round.
 
 pub mod camera;
+pub mod fur;
 pub mod mesh;
 pub mod procedural;
+pub mod animation;
+pub mod material;
+pub mod model;
+pub mod scene;
+pub mod skeleton;
+pub mod skinning;
+pub mod tangents;
+pub mod transform;
