@@ -2,7 +2,7 @@
 //! leave as PNG and KTX2. This is the only crate that names `gltf::` types; nothing here touches
 //! the GPU.
 
-pub mod gltf;
 pub mod fur_output;
+pub mod gltf;
 pub mod ktx2_writer;
 pub mod output;

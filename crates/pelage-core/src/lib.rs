@@ -5,13 +5,16 @@
 //! the fur particle system and its voxel bake). It must not depend on wgpu, gltf, image or
 //! winit: the renderer and the asset loaders depend on it, never the other way round.
 
-pub mod camera;
-pub mod fur;
-pub mod mesh;
-pub mod procedural;
 pub mod animation;
+pub mod camera;
+pub mod edges;
+pub mod fur;
+pub mod fur_look;
+pub mod hair_lighting;
 pub mod material;
+pub mod mesh;
 pub mod model;
+pub mod procedural;
 pub mod scene;
 pub mod skeleton;
 pub mod skinning;

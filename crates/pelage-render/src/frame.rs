@@ -1,8 +1,10 @@
 //! What one frame draws: camera, light, environment and a list of objects. Plain data built by
 //! the caller each frame; the renderer owns every GPU resource.
 
+use crate::fur::GpuFur;
 use crate::gpu_mesh::GpuMesh;
 use crate::material::GpuMaterial;
+use crate::passes::skin::GpuSkin;
 use glam::{Mat4, Vec3};
 use pelage_core::camera::{Camera, DirectionalLight};
 
@@ -13,6 +15,39 @@ pub struct SceneObject<'a> {
     /// The renderer's default material when `None`.
     pub material: Option<&'a GpuMaterial>,
     pub transform: Mat4,
+    /// Shell-and-fin fur grown on this mesh.
+    pub fur: Option<&'a GpuFur>,
+}
+
+impl<'a> SceneObject<'a> {
+    /// A bare object (default material, no fur).
+    pub fn new(mesh: &'a GpuMesh, transform: Mat4) -> SceneObject<'a> {
+        SceneObject {
+            mesh,
+            material: None,
+            transform,
+            fur: None,
+        }
+    }
+}
+
+/// Which fur parts a frame draws (for inspection and tests; both on by default).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct FurToggles {
+    pub shells: bool,
+    pub fins: bool,
+    /// The opaque surface under the fur.
+    pub skin: bool,
+}
+
+impl Default for FurToggles {
+    fn default() -> Self {
+        FurToggles {
+            shells: true,
+            fins: true,
+            skin: true,
+        }
+    }
 }
 
 /// Everything one frame needs besides GPU resources.
@@ -26,6 +61,11 @@ pub struct FrameScene<'a> {
     /// Background, linear RGB.
     pub clear: Vec3,
     pub time: f32,
+    /// Fog colour (linear RGB) and density per unit distance; density 0 = no fog.
+    pub fog: glam::Vec4,
+    pub fur: FurToggles,
+    /// Skinning to run (compute, once) before anything is drawn.
+    pub skins: Vec<&'a GpuSkin>,
     pub objects: Vec<SceneObject<'a>>,
 }
 
@@ -39,6 +79,9 @@ impl<'a> FrameScene<'a> {
             ground: Vec3::new(0.08, 0.07, 0.06),
             clear: Vec3::new(0.045, 0.05, 0.06),
             time: 0.0,
+            fog: glam::Vec4::ZERO,
+            fur: FurToggles::default(),
+            skins: Vec::new(),
             objects: Vec::new(),
         }
     }

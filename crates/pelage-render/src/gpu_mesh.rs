@@ -100,12 +100,14 @@ impl GpuMesh {
             contents: bytemuck::cast_slice(&pack_vertices(mesh)),
             usage: wgpu::BufferUsages::VERTEX
                 | wgpu::BufferUsages::STORAGE
-                | wgpu::BufferUsages::COPY_DST,
+                | wgpu::BufferUsages::COPY_DST
+                | wgpu::BufferUsages::COPY_SRC,
         });
         let attributes = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("GpuMesh::attributes"),
             contents: bytemuck::cast_slice(&pack_attributes(mesh)),
-            usage: wgpu::BufferUsages::VERTEX,
+            // Storage too: the fin pass reads UVs and colours by index.
+            usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::STORAGE,
         });
         let indices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("GpuMesh::indices"),
@@ -124,5 +126,49 @@ impl GpuMesh {
 
     pub fn triangle_count(&self) -> u32 {
         self.index_count / 3
+    }
+}
+
+impl GpuMesh {
+    /// Reads the current vertex buffer back (for tests and checks; blocks on the GPU).
+    pub fn read_vertices(
+        &self,
+        ctx: &crate::GpuContext,
+    ) -> Result<Vec<GpuVertex>, crate::RenderError> {
+        let size = self.vertex_count as u64 * size_of::<GpuVertex>() as u64;
+        let staging = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("GpuMesh::readback"),
+            size,
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        let mut enc = ctx
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("GpuMesh::readback"),
+            });
+        enc.copy_buffer_to_buffer(&self.vertices, 0, &staging, 0, size);
+        let index = ctx.queue.submit([enc.finish()]);
+        let slice = staging.slice(..);
+        let (tx, rx) = std::sync::mpsc::channel();
+        slice.map_async(wgpu::MapMode::Read, move |r| {
+            let _ = tx.send(r);
+        });
+        let err = |e: String| crate::RenderError::Readback(e);
+        ctx.device
+            .poll(wgpu::PollType::Wait {
+                submission_index: Some(index),
+                timeout: None,
+            })
+            .map_err(|e| err(e.to_string()))?;
+        rx.recv()
+            .map_err(|e| err(e.to_string()))?
+            .map_err(|e| err(e.to_string()))?;
+        ctx.check()?;
+        let data = slice.get_mapped_range().map_err(|e| err(e.to_string()))?;
+        let out = bytemuck::cast_slice(&data).to_vec();
+        drop(data);
+        staging.unmap();
+        Ok(out)
     }
 }

@@ -1,13 +1,46 @@
 //! Every bind group layout, made once in one place. Group 0 = frame/view, 1 = material,
 //! 2 = object (dynamic offset into one uniform buffer).
 
-use crate::uniforms::{FrameUniforms, MaterialUniforms, ObjectUniforms};
+use crate::uniforms::{FrameUniforms, FurUniforms, MaterialUniforms, ObjectUniforms};
 
 #[derive(Debug)]
 pub struct Layouts {
     pub frame: wgpu::BindGroupLayout,
     pub material: wgpu::BindGroupLayout,
     pub object: wgpu::BindGroupLayout,
+    /// Group 1 of the fur passes: uniforms, volume (2D array), fin texture, colour map, sampler.
+    pub fur: wgpu::BindGroupLayout,
+    /// Group 3 of the fin pass: skinned vertices, attributes and fin edges as storage.
+    pub fin_geometry: wgpu::BindGroupLayout,
+}
+
+fn texture_entry(
+    binding: u32,
+    view_dimension: wgpu::TextureViewDimension,
+) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::FRAGMENT,
+        ty: wgpu::BindingType::Texture {
+            sample_type: wgpu::TextureSampleType::Float { filterable: true },
+            view_dimension,
+            multisampled: false,
+        },
+        count: None,
+    }
+}
+
+fn vertex_storage_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::VERTEX,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Storage { read_only: true },
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
+    }
 }
 
 fn uniform_entry(binding: u32, size: usize, dynamic: bool) -> wgpu::BindGroupLayoutEntry {
@@ -55,10 +88,35 @@ impl Layouts {
             label: Some("Layouts::object"),
             entries: &[uniform_entry(0, size_of::<ObjectUniforms>(), true)],
         });
+        let fur = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("Layouts::fur"),
+            entries: &[
+                uniform_entry(0, size_of::<FurUniforms>(), false),
+                texture_entry(1, wgpu::TextureViewDimension::D2Array),
+                texture_entry(2, wgpu::TextureViewDimension::D2),
+                texture_entry(3, wgpu::TextureViewDimension::D2),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 4,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
+            ],
+        });
+        let fin_geometry = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("Layouts::fin_geometry"),
+            entries: &[
+                vertex_storage_entry(0),
+                vertex_storage_entry(1),
+                vertex_storage_entry(2),
+            ],
+        });
         Layouts {
             frame,
             material,
             object,
+            fur,
+            fin_geometry,
         }
     }
 }

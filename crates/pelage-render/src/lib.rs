@@ -8,6 +8,7 @@
 pub mod context;
 pub mod error;
 pub mod frame;
+pub mod fur;
 pub mod gpu_mesh;
 pub mod layouts;
 pub mod material;
@@ -20,7 +21,9 @@ pub mod uniforms;
 pub use context::{AdapterChoice, GpuContext};
 pub use error::RenderError;
 pub use frame::{FrameScene, SceneObject};
+pub use fur::{GpuFur, GpuFurTextures};
 pub use gpu_mesh::GpuMesh;
 pub use material::{GpuMaterial, ImageRef, MaterialDesc};
+pub use passes::skin::GpuSkin;
 pub use renderer::{FrameStats, Renderer, RendererSettings, TargetViews};
 pub use target::{COLOR_FORMAT, DEPTH_FORMAT, OffscreenTarget, SAMPLE_COUNT};

@@ -1,4 +1,6 @@
 //! One struct per pass, owning its pipeline: new / record. The frame function in
 //! `renderer.rs` calls them in pass order.
 
+pub mod fur;
 pub mod mesh;
+pub mod skin;

@@ -6,7 +6,9 @@ use crate::error::RenderError;
 use crate::frame::FrameScene;
 use crate::layouts::Layouts;
 use crate::material::{GpuMaterial, MaterialDesc};
+use crate::passes::fur::{FinPass, ShellPass};
 use crate::passes::mesh::MeshPass;
+use crate::passes::skin::SkinPass;
 use crate::target::{FrameBuffers, OffscreenTarget};
 use crate::uniforms::{FrameUniforms, ObjectUniforms};
 use glam::Vec4;
@@ -32,6 +34,10 @@ pub struct FrameStats {
     pub objects: u32,
     pub triangles: u64,
     pub draw_calls: u32,
+    pub skinned_vertices: u64,
+    /// Shell layers drawn (summed over objects).
+    pub shells: u32,
+    pub fins: u64,
 }
 
 /// Where a frame goes: the multisampled buffers and the view they resolve into.
@@ -54,7 +60,10 @@ impl<'a> From<&'a OffscreenTarget> for TargetViews<'a> {
 pub struct Renderer {
     pub layouts: Layouts,
     pub settings: RendererSettings,
+    skin_pass: SkinPass,
     mesh_pass: MeshPass,
+    fin_pass: FinPass,
+    shell_pass: ShellPass,
     frame_buffer: wgpu::Buffer,
     frame_bind_group: wgpu::BindGroup,
     object_buffer: wgpu::Buffer,
@@ -68,7 +77,10 @@ impl Renderer {
     pub fn new(ctx: &GpuContext, settings: RendererSettings) -> Renderer {
         let device = &ctx.device;
         let layouts = Layouts::new(device);
+        let skin_pass = SkinPass::new(device);
         let mesh_pass = MeshPass::new(device, &layouts, settings.color_format);
+        let fin_pass = FinPass::new(device, &layouts, settings.color_format);
+        let shell_pass = ShellPass::new(device, &layouts, settings.color_format);
         let frame_buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("Renderer::frame_uniforms"),
             size: size_of::<FrameUniforms>() as u64,
@@ -92,7 +104,10 @@ impl Renderer {
         Renderer {
             layouts,
             settings,
+            skin_pass,
             mesh_pass,
+            fin_pass,
+            shell_pass,
             frame_buffer,
             frame_bind_group,
             object_buffer,
@@ -130,6 +145,11 @@ impl Renderer {
         (buffer, bind_group)
     }
 
+    /// The compute skinning pass, for making [`crate::GpuSkin`]s.
+    pub fn skin_pass(&self) -> &SkinPass {
+        &self.skin_pass
+    }
+
     /// Makes a material in this renderer's layouts.
     pub fn material(
         &self,
@@ -154,7 +174,7 @@ impl Renderer {
             light_color: scene.light.color.extend(0.0),
             sky_color: scene.sky.extend(0.0),
             ground_color: scene.ground.extend(0.0),
-            fog: Vec4::ZERO,
+            fog: scene.fog,
             viewport: Vec4::new(w, h, 1.0 / w, 1.0 / h),
         }
     }
@@ -196,11 +216,13 @@ impl Renderer {
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("Renderer::frame"),
             });
-        // Pass order: opaque surfaces. (Skinning, shadows, fins and shells join here.)
+        // 1. Skinning, once, for every pass below.
+        self.skin_pass.record(&mut enc, &scene.skins);
+        stats.skinned_vertices = scene.skins.iter().map(|s| s.vertex_count as u64).sum();
         {
             let c = scene.clear;
             let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("MeshPass::render_pass"),
+                label: Some("Renderer::main_pass"),
                 color_attachments: &[Some(wgpu::RenderPassColorAttachment {
                     view: &target.buffers.msaa_view,
                     depth_slice: None,
@@ -227,16 +249,18 @@ impl Renderer {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            pass.set_pipeline(&self.mesh_pass.pipeline);
             pass.set_bind_group(0, &self.frame_bind_group, &[]);
+            let offset = |i: usize| (i as u64 * self.object_stride) as u32;
+
+            // 2. Opaque surfaces (the skin under the fur included).
+            pass.set_pipeline(&self.mesh_pass.pipeline);
             for (i, o) in scene.objects.iter().enumerate() {
+                if o.fur.is_some() && !scene.fur.skin {
+                    continue;
+                }
                 let material = o.material.unwrap_or(&self.default_material);
                 pass.set_bind_group(1, &material.bind_group, &[]);
-                pass.set_bind_group(
-                    2,
-                    &self.object_bind_group,
-                    &[(i as u64 * self.object_stride) as u32],
-                );
+                pass.set_bind_group(2, &self.object_bind_group, &[offset(i)]);
                 pass.set_vertex_buffer(0, o.mesh.vertices.slice(..));
                 pass.set_vertex_buffer(1, o.mesh.attributes.slice(..));
                 pass.set_index_buffer(o.mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
@@ -244,6 +268,45 @@ impl Renderer {
                 stats.objects += 1;
                 stats.draw_calls += 1;
                 stats.triangles += o.mesh.triangle_count() as u64;
+            }
+
+            // 3. Fins, on silhouettes (faded out elsewhere in the vertex shader).
+            if scene.fur.fins {
+                pass.set_pipeline(&self.fin_pass.pipeline);
+                for (i, o) in scene.objects.iter().enumerate() {
+                    let Some(fur) = o.fur.filter(|f| f.look.fins && f.fin_count > 0) else {
+                        continue;
+                    };
+                    pass.set_bind_group(1, &fur.bind_group, &[]);
+                    pass.set_bind_group(2, &self.object_bind_group, &[offset(i)]);
+                    pass.set_bind_group(3, &fur.fin_bind_group, &[]);
+                    pass.draw(0..6, 0..fur.fin_count);
+                    stats.draw_calls += 1;
+                    stats.fins += fur.fin_count as u64;
+                    stats.triangles += 2 * fur.fin_count as u64;
+                }
+            }
+
+            // 4. Shells: one instanced draw per furry object, innermost first.
+            if scene.fur.shells {
+                for (i, o) in scene.objects.iter().enumerate() {
+                    let Some(fur) = o.fur else { continue };
+                    let pipeline = if fur.look.alpha_to_coverage {
+                        &self.shell_pass.pipeline_a2c
+                    } else {
+                        &self.shell_pass.pipeline
+                    };
+                    pass.set_pipeline(pipeline);
+                    pass.set_bind_group(1, &fur.bind_group, &[]);
+                    pass.set_bind_group(2, &self.object_bind_group, &[offset(i)]);
+                    pass.set_vertex_buffer(0, o.mesh.vertices.slice(..));
+                    pass.set_vertex_buffer(1, o.mesh.attributes.slice(..));
+                    pass.set_index_buffer(o.mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+                    pass.draw_indexed(0..o.mesh.index_count, 0, 0..fur.look.shells);
+                    stats.draw_calls += 1;
+                    stats.shells += fur.look.shells;
+                    stats.triangles += o.mesh.triangle_count() as u64 * fur.look.shells as u64;
+                }
             }
         }
         ctx.queue.submit([enc.finish()]);

@@ -13,7 +13,36 @@ pub fn mesh() -> String {
     compose(include_str!("shaders/mesh.wgsl"))
 }
 
+/// What the fur passes share, after the prelude.
+pub const FUR_COMMON: &str = include_str!("shaders/fur_common.wgsl");
+
+/// ShellPass: instanced fur shells.
+pub fn shells() -> String {
+    format!(
+        "{COMMON}\n{FUR_COMMON}\n{}",
+        include_str!("shaders/shells.wgsl")
+    )
+}
+
+/// FinPass: silhouette fins.
+pub fn fins() -> String {
+    format!(
+        "{COMMON}\n{FUR_COMMON}\n{}",
+        include_str!("shaders/fins.wgsl")
+    )
+}
+
+/// SkinPass: compute skinning (standalone, no prelude).
+pub fn skin() -> String {
+    include_str!("shaders/skin.wgsl").to_owned()
+}
+
 /// Every composed shader by name, for validation.
 pub fn all() -> Vec<(&'static str, String)> {
-    vec![("mesh", mesh())]
+    vec![
+        ("mesh", mesh()),
+        ("skin", skin()),
+        ("shells", shells()),
+        ("fins", fins()),
+    ]
 }

@@ -53,3 +53,19 @@ impl ObjectUniforms {
         }
     }
 }
+
+/// Group 1, binding 0 of the fur passes. Mirrors WGSL `FurUniforms` (fur_common.wgsl).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+pub struct FurUniforms {
+    /// rgb tint times base colour factor, a density multiplier.
+    pub color: Vec4,
+    /// x length (world units), y tiling, z shell count, w volume slices.
+    pub shape: Vec4,
+    /// xyz comb direction (world), w strength.
+    pub comb: Vec4,
+    /// x root darkening, y spacing exponent, z fin opacity, w fin fade.
+    pub shade: Vec4,
+    /// ka, kd, ks, exponent.
+    pub lighting: Vec4,
+}

@@ -1,0 +1,259 @@
+//! GPU resources of shell-and-fin fur: the baked textures ([`GpuFurTextures`], shared by every
+//! furry object that uses one bake) and a furry object's own state ([`GpuFur`]: fur uniforms
+//! from a [`FurLook`], colour map, fin edges and the bind groups of the shell and fin passes).
+
+use crate::gpu_mesh::GpuMesh;
+use crate::layouts::Layouts;
+use crate::material::ImageRef;
+use crate::uniforms::FurUniforms;
+use glam::{Vec3, Vec4};
+use pelage_core::edges::{FinEdge, fin_edges};
+use pelage_core::fur::FurBake;
+use pelage_core::fur_look::FurLook;
+use pelage_core::mesh::Mesh;
+use wgpu::util::DeviceExt;
+
+/// The fur volume (2D array, one layer per slice, full mip chain) and the fin texture.
+#[derive(Debug)]
+pub struct GpuFurTextures {
+    pub volume_view: wgpu::TextureView,
+    pub fin_view: wgpu::TextureView,
+    pub sampler: wgpu::Sampler,
+    pub slices: u32,
+}
+
+impl GpuFurTextures {
+    pub fn new(device: &wgpu::Device, queue: &wgpu::Queue, bake: &FurBake) -> GpuFurTextures {
+        let v = &bake.volume;
+        // Texel data: density and tangents, not colours, so a linear (non-sRGB) format.
+        let volume = device.create_texture_with_data(
+            queue,
+            &wgpu::TextureDescriptor {
+                label: Some("GpuFurTextures::volume"),
+                size: wgpu::Extent3d {
+                    width: v.width,
+                    height: v.height,
+                    depth_or_array_layers: v.slices,
+                },
+                mip_level_count: v.levels.len() as u32,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: wgpu::TextureFormat::Rgba8Unorm,
+                usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+                view_formats: &[],
+            },
+            // `levels` is mip by mip, each holding every slice.
+            wgpu::util::TextureDataOrder::MipMajor,
+            &v.levels.concat(),
+        );
+        let fin = device.create_texture_with_data(
+            queue,
+            &wgpu::TextureDescriptor {
+                label: Some("GpuFurTextures::fin"),
+                size: wgpu::Extent3d {
+                    width: bake.fin.width,
+                    height: bake.fin.height,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: wgpu::TextureFormat::Rgba8Unorm,
+                usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+                view_formats: &[],
+            },
+            wgpu::util::TextureDataOrder::LayerMajor,
+            &bake.fin.pixels,
+        );
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("GpuFurTextures::sampler"),
+            address_mode_u: wgpu::AddressMode::Repeat,
+            address_mode_v: wgpu::AddressMode::Repeat,
+            address_mode_w: wgpu::AddressMode::ClampToEdge,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            mipmap_filter: wgpu::MipmapFilterMode::Linear,
+            ..Default::default()
+        });
+        GpuFurTextures {
+            volume_view: volume.create_view(&wgpu::TextureViewDescriptor {
+                dimension: Some(wgpu::TextureViewDimension::D2Array),
+                ..Default::default()
+            }),
+            fin_view: fin.create_view(&Default::default()),
+            sampler,
+            slices: v.slices,
+        }
+    }
+}
+
+/// Fur on one mesh: look, colour map and fin geometry.
+#[derive(Debug)]
+pub struct GpuFur {
+    pub look: FurLook,
+    pub uniforms: wgpu::Buffer,
+    pub bind_group: wgpu::BindGroup,
+    pub fin_bind_group: wgpu::BindGroup,
+    pub fin_count: u32,
+    /// Fur length in world units.
+    pub length: f32,
+}
+
+/// Fur uniforms for `look` with fur `length` in world units and a base colour factor.
+pub fn fur_uniforms(look: &FurLook, length: f32, slices: u32, base_color: Vec4) -> FurUniforms {
+    let tint = Vec3::from(look.tint) * base_color.truncate();
+    let comb = Vec3::from(look.comb).normalize_or_zero();
+    FurUniforms {
+        color: tint.extend(look.density),
+        shape: Vec4::new(length, look.tiling, look.shells as f32, slices as f32),
+        comb: comb.extend(look.comb_strength),
+        shade: Vec4::new(
+            look.root_darkening,
+            look.spacing,
+            look.fin_opacity,
+            look.fin_fade,
+        ),
+        lighting: Vec4::new(look.ka, look.kd, look.ks, look.exponent),
+    }
+}
+
+impl GpuFur {
+    /// Fur for `gpu_mesh` (uploaded from `mesh`, whose edges become fins), `length` in world
+    /// units, coloured by `color_map` (sRGB; white when None) times `base_color`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        layouts: &Layouts,
+        textures: &GpuFurTextures,
+        look: &FurLook,
+        length: f32,
+        mesh: &Mesh,
+        gpu_mesh: &GpuMesh,
+        color_map: Option<ImageRef<'_>>,
+        base_color: Vec4,
+    ) -> GpuFur {
+        let uniforms = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("GpuFur::uniforms"),
+            contents: bytemuck::bytes_of(&fur_uniforms(look, length, textures.slices, base_color)),
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        });
+        let white = ImageRef {
+            width: 1,
+            height: 1,
+            rgba: &[255, 255, 255, 255],
+        };
+        let img = match color_map {
+            Some(i)
+                if i.width > 0
+                    && i.height > 0
+                    && i.rgba.len() == (i.width * i.height * 4) as usize =>
+            {
+                i
+            }
+            _ => white,
+        };
+        let color = device.create_texture_with_data(
+            queue,
+            &wgpu::TextureDescriptor {
+                label: Some("GpuFur::color_map"),
+                size: wgpu::Extent3d {
+                    width: img.width,
+                    height: img.height,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: wgpu::TextureFormat::Rgba8UnormSrgb,
+                usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+                view_formats: &[],
+            },
+            wgpu::util::TextureDataOrder::LayerMajor,
+            img.rgba,
+        );
+        let color_view = color.create_view(&Default::default());
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("GpuFur::bind_group"),
+            layout: &layouts.fur,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: uniforms.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(&textures.volume_view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::TextureView(&textures.fin_view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: wgpu::BindingResource::TextureView(&color_view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 4,
+                    resource: wgpu::BindingResource::Sampler(&textures.sampler),
+                },
+            ],
+        });
+        let mut edges = fin_edges(mesh);
+        if edges.is_empty() {
+            // A storage binding may not be empty; one degenerate edge is never visible.
+            edges.push(FinEdge {
+                v0: 0,
+                v1: 0,
+                o0: 0,
+                o1: FinEdge::NONE,
+            });
+        }
+        let fin_count = if mesh.triangle_count() == 0 {
+            0
+        } else {
+            edges.len() as u32
+        };
+        let edge_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("GpuFur::fin_edges"),
+            contents: bytemuck::cast_slice(&edges),
+            usage: wgpu::BufferUsages::STORAGE,
+        });
+        let fin_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("GpuFur::fin_bind_group"),
+            layout: &layouts.fin_geometry,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: gpu_mesh.vertices.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: gpu_mesh.attributes.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: edge_buffer.as_entire_binding(),
+                },
+            ],
+        });
+        GpuFur {
+            look: look.clone(),
+            uniforms,
+            bind_group,
+            fin_bind_group,
+            fin_count,
+            length,
+        }
+    }
+
+    /// Changes the look (shell count, colours, ...) without rebuilding anything else.
+    pub fn set_look(&mut self, queue: &wgpu::Queue, look: &FurLook, slices: u32, base_color: Vec4) {
+        self.look = look.clone();
+        queue.write_buffer(
+            &self.uniforms,
+            0,
+            bytemuck::bytes_of(&fur_uniforms(look, self.length, slices, base_color)),
+        );
+    }
+}

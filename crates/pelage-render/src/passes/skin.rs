@@ -1,0 +1,213 @@
+//! SkinPass: compute skinning, once per frame, before every other pass. Each [`GpuSkin`] reads
+//! a primitive's rest vertices and influences and the skin's joint matrices and writes the
+//! posed, world-space vertices into the primitive's [`GpuMesh::vertices`], which the shadow,
+//! opaque, fin and shell passes all read. Skinning once and reusing the result for every shell
+//! is what makes the fur cheap (the 2002 way re-skinned in the vertex shader per shell).
+
+use crate::gpu_mesh::{GpuMesh, pack_vertices};
+use bytemuck::{Pod, Zeroable};
+use glam::Mat4;
+use pelage_core::mesh::Mesh;
+use wgpu::util::DeviceExt;
+
+const WORKGROUP: u32 = 64;
+
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+pub struct SkinParams {
+    pub vertex_count: u32,
+    pub joint_count: u32,
+    pub pad: [u32; 2],
+}
+
+/// Joint indices and weights of one vertex (WGSL `Influence`).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+pub struct GpuInfluence {
+    pub joints: [u32; 4],
+    pub weights: [f32; 4],
+}
+
+#[derive(Debug)]
+pub struct SkinPass {
+    pub pipeline: wgpu::ComputePipeline,
+    pub layout: wgpu::BindGroupLayout,
+}
+
+fn storage(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::COMPUTE,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Storage { read_only },
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
+    }
+}
+
+impl SkinPass {
+    pub fn new(device: &wgpu::Device) -> SkinPass {
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("SkinPass::layout"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::COMPUTE,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: wgpu::BufferSize::new(size_of::<SkinParams>() as u64),
+                    },
+                    count: None,
+                },
+                storage(1, true),
+                storage(2, true),
+                storage(3, true),
+                storage(4, false),
+            ],
+        });
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("SkinPass::shader"),
+            source: wgpu::ShaderSource::Wgsl(crate::shaders::skin().into()),
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("SkinPass::pipeline_layout"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some("SkinPass::pipeline"),
+            layout: Some(&pipeline_layout),
+            module: &module,
+            entry_point: Some("cs_main"),
+            compilation_options: Default::default(),
+            cache: None,
+        });
+        SkinPass { pipeline, layout }
+    }
+
+    /// Records one dispatch per skin, all in one compute pass.
+    pub fn record(&self, encoder: &mut wgpu::CommandEncoder, skins: &[&GpuSkin]) {
+        if skins.is_empty() {
+            return;
+        }
+        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some("SkinPass::compute_pass"),
+            timestamp_writes: None,
+        });
+        pass.set_pipeline(&self.pipeline);
+        for s in skins {
+            pass.set_bind_group(0, &s.bind_group, &[]);
+            pass.dispatch_workgroups(s.vertex_count.div_ceil(WORKGROUP), 1, 1);
+        }
+    }
+}
+
+/// Per-primitive skinning state: rest vertices, influences, joint matrices, and the bind group
+/// that writes into the primitive's [`GpuMesh`].
+#[derive(Debug)]
+pub struct GpuSkin {
+    pub rest: wgpu::Buffer,
+    pub influences: wgpu::Buffer,
+    pub joints: wgpu::Buffer,
+    pub params: wgpu::Buffer,
+    pub bind_group: wgpu::BindGroup,
+    pub vertex_count: u32,
+    pub joint_count: u32,
+}
+
+impl GpuSkin {
+    /// Skinning of `mesh` (its rest pose, with joints and weights) into `target`, for a skin of
+    /// `joint_count` joints.
+    pub fn new(
+        device: &wgpu::Device,
+        pass: &SkinPass,
+        mesh: &Mesh,
+        target: &GpuMesh,
+        joint_count: u32,
+    ) -> GpuSkin {
+        let n = mesh.vertex_count();
+        let influences: Vec<GpuInfluence> = (0..n)
+            .map(|i| {
+                let j = mesh.joints.get(i).copied().unwrap_or([0; 4]);
+                let w = mesh.weights.get(i).copied().unwrap_or([0.0; 4]);
+                GpuInfluence {
+                    joints: j.map(u32::from),
+                    weights: w,
+                }
+            })
+            .collect();
+        let rest = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("GpuSkin::rest"),
+            contents: bytemuck::cast_slice(&pack_vertices(mesh)),
+            usage: wgpu::BufferUsages::STORAGE,
+        });
+        let influences = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("GpuSkin::influences"),
+            contents: bytemuck::cast_slice(&influences),
+            usage: wgpu::BufferUsages::STORAGE,
+        });
+        let joint_count = joint_count.max(1);
+        let identity = vec![Mat4::IDENTITY; joint_count as usize];
+        let joints = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("GpuSkin::joints"),
+            contents: bytemuck::cast_slice(&identity),
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+        });
+        let params = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("GpuSkin::params"),
+            contents: bytemuck::bytes_of(&SkinParams {
+                vertex_count: n as u32,
+                joint_count,
+                pad: [0; 2],
+            }),
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("GpuSkin::bind_group"),
+            layout: &pass.layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: params.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: rest.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: influences.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: joints.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 4,
+                    resource: target.vertices.as_entire_binding(),
+                },
+            ],
+        });
+        GpuSkin {
+            rest,
+            influences,
+            joints,
+            params,
+            bind_group,
+            vertex_count: n as u32,
+            joint_count,
+        }
+    }
+
+    /// Uploads this frame's joint matrices (J_j = jointWorld_j * inverseBind_j). Extra matrices
+    /// are ignored; missing ones keep their previous value.
+    pub fn update_joints(&self, queue: &wgpu::Queue, joints: &[Mat4]) {
+        let n = joints.len().min(self.joint_count as usize);
+        if n > 0 {
+            queue.write_buffer(&self.joints, 0, bytemuck::cast_slice(&joints[..n]));
+        }
+    }
+}

@@ -1,0 +1,63 @@
+// shells.wgsl: ShellPass. One instanced draw: instance k = shell k, innermost first. Each vertex
+// is pushed out along its (combed) normal by height_k * fur length * local length (vertex colour
+// alpha); shell k samples the volume slice at its height. Needs common.wgsl + fur_common.wgsl.
+
+struct VertexIn {
+    @location(0) position: vec4<f32>,
+    @location(1) normal: vec4<f32>,
+    @location(2) tangent: vec4<f32>,
+    @location(3) uv: vec2<f32>,
+    @location(4) color: vec4<f32>,
+};
+
+struct ShellOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world_pos: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) tangent: vec4<f32>,
+    @location(3) uv: vec2<f32>,
+    @location(4) @interpolate(flat) slice: u32,
+    @location(5) height: f32,
+    @location(6) color: vec4<f32>,
+};
+
+fn shell_height(k: u32) -> f32 {
+    return pow((f32(k) + 1.0) / fur.shape.z, fur.shade.y);
+}
+
+@vertex
+fn vs_main(v: VertexIn, @builtin(instance_index) k: u32) -> ShellOut {
+    var out: ShellOut;
+    let world = (object.model * vec4<f32>(v.position.xyz, 1.0)).xyz;
+    let n = normalize((object.normal_matrix * vec4<f32>(v.normal.xyz, 0.0)).xyz);
+    let t = normalize((object.model * vec4<f32>(v.tangent.xyz, 0.0)).xyz);
+    let dir = normalize(n + fur.comb.w * fur.comb.xyz);
+    let h = shell_height(k);
+    let p = world + dir * (h * fur.shape.x * v.color.a);
+    out.clip = frame.view_proj * vec4<f32>(p, 1.0);
+    out.world_pos = p;
+    out.normal = n;
+    out.tangent = vec4<f32>(t, v.tangent.w);
+    out.uv = v.uv;
+    let slices = u32(fur.shape.w);
+    let mid = pow((f32(k) + 0.5) / fur.shape.z, fur.shade.y);
+    out.slice = min(u32(mid * f32(slices)), slices - 1u);
+    out.height = h;
+    out.color = v.color;
+    return out;
+}
+
+@fragment
+fn fs_main(in: ShellOut) -> @location(0) vec4<f32> {
+    let texel = textureSample(fur_volume, fur_sampler, in.uv * fur.shape.y, in.slice);
+    let alpha = clamp(texel.a * fur.color.a, 0.0, 1.0);
+    if (alpha < 0.004) {
+        discard;
+    }
+    let n = normalize(in.normal);
+    let tw = normalize(in.tangent.xyz - n * dot(in.tangent.xyz, n));
+    let bw = cross(n, tw) * in.tangent.w;
+    let t = decode_tangent(texel.rgb, tw, bw, n);
+    let albedo = fur.color.rgb * in.color.rgb * textureSample(fur_color_map, fur_sampler, in.uv).rgb;
+    return vec4<f32>(shade_fur(albedo, t, n, in.world_pos, in.height), alpha);
+}
