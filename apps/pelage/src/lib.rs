@@ -7,6 +7,7 @@ use std::ffi::OsString;
 use std::process::ExitCode;
 
 pub mod commands;
+pub mod fur_preset;
 
 /// Real-time fur on animated characters.
 #[derive(Debug, Parser)]

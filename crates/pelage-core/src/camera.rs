@@ -51,6 +51,18 @@ impl Camera {
         }
     }
 
+    /// The camera moved toward its target by `factor` (2 = half the distance), with near and
+    /// far planes scaled alike so that nothing in front of the target is clipped.
+    pub fn zoomed(&self, factor: f32) -> Camera {
+        let f = factor.max(1e-3);
+        Camera {
+            eye: self.target + (self.eye - self.target) / f,
+            near: self.near / f,
+            far: self.far / f,
+            ..*self
+        }
+    }
+
     pub fn view(&self) -> Mat4 {
         glam::camera::rh::view::look_at_mat4(self.eye, self.target, self.up)
     }

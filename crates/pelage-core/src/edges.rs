@@ -128,3 +128,46 @@ mod tests {
         );
     }
 }
+
+/// Normals smoothed across welded vertices: each vertex gets the area-weighted mean of the face
+/// normals around its position, whatever seams or flat-shading splits the mesh has. Shells are
+/// pushed out along these, so that a flat-shaded or UV-split mesh does not crack open between
+/// faces. Welded vertices whose faces cancel (or have none) keep their own normal.
+pub fn welded_normals(mesh: &Mesh) -> Vec<glam::Vec3> {
+    let weld = weld(mesh);
+    let mut acc = vec![glam::Vec3::ZERO; mesh.vertex_count()];
+    for [a, b, c] in mesh.triangles() {
+        let (pa, pb, pc) = (
+            mesh.positions[a as usize],
+            mesh.positions[b as usize],
+            mesh.positions[c as usize],
+        );
+        let n = (pb - pa).cross(pc - pa);
+        for v in [a, b, c] {
+            acc[weld[v as usize] as usize] += n;
+        }
+    }
+    (0..mesh.vertex_count())
+        .map(|i| {
+            acc[weld[i] as usize]
+                .try_normalize()
+                .or_else(|| mesh.normals.get(i).copied())
+                .unwrap_or(glam::Vec3::Y)
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod smooth_tests {
+    use super::*;
+
+    #[test]
+    fn a_cube_gets_corner_normals_along_the_diagonals() {
+        let m = crate::procedural::cube(2.0);
+        for (p, n) in m.positions.iter().zip(welded_normals(&m)) {
+            // Each corner's six triangles (two per face, the diagonal split unevenly) average
+            // to a vector in the corner's octant, pointing outward.
+            assert!(n.dot(p.normalize()) > 0.8, "{p} {n}");
+        }
+    }
+}

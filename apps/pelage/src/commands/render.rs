@@ -1,13 +1,18 @@
 //! `pelage render`: one still image of a built-in mesh (later: a glTF character, with fur).
 
-use anyhow::Context;
+use crate::commands::pose::find_clip;
+use crate::fur_preset;
+use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
-use glam::Vec3;
+use glam::{Mat4, Vec3, Vec4};
+use pelage_asset::gltf::ImportOptions;
 use pelage_core::camera::{Camera, DirectionalLight};
+use pelage_core::mesh::Aabb;
+use pelage_core::model::Model;
 use pelage_core::procedural::Shape;
 use pelage_render::{
-    FrameScene, GpuContext, GpuMesh, MaterialDesc, OffscreenTarget, Renderer, RendererSettings,
-    SceneObject,
+    FrameScene, GpuContext, GpuFur, GpuFurTextures, GpuMesh, GpuModel, MaterialDesc,
+    OffscreenTarget, Renderer, RendererSettings, SceneObject, posed_bounds,
 };
 use std::path::PathBuf;
 
@@ -83,12 +88,46 @@ pub fn parse_direction(s: &str) -> Result<Vec3, String> {
         .ok_or_else(|| format!("direction '{s}' has zero length"))
 }
 
+/// A frame range "A..B" (B exclusive) of frame numbers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct FrameRange {
+    pub start: u32,
+    pub end: u32,
+}
+
+/// Most frames one `--frames` run may write.
+pub const MAX_FRAMES: u32 = 100_000;
+
+pub fn parse_frames(s: &str) -> Result<FrameRange, String> {
+    let (a, b) = s
+        .split_once("..")
+        .ok_or_else(|| format!("'{s}' is not A..B (for example 0..30)"))?;
+    let num = |v: &str| {
+        v.trim()
+            .parse::<u32>()
+            .map_err(|_| format!("'{v}' in '{s}' is not a frame number"))
+    };
+    let (start, end) = (num(a)?, num(b)?);
+    if end <= start {
+        return Err(format!("'{s}' is empty: the end must be past the start"));
+    }
+    if end - start > MAX_FRAMES {
+        return Err(format!(
+            "'{s}' has {} frames; at most {MAX_FRAMES}",
+            end - start
+        ));
+    }
+    Ok(FrameRange { start, end })
+}
+
 #[derive(Debug, Args)]
 pub struct RenderArgs {
-    /// Built-in mesh to render.
+    /// A glTF 2.0 asset (.gltf or .glb) to render; without it, a built-in mesh (--mesh).
+    pub asset: Option<PathBuf>,
+    /// Built-in mesh to render when no asset is given.
     #[arg(long, value_enum, default_value = "sphere")]
     pub mesh: MeshArg,
-    /// Output PNG file.
+    /// Output PNG file (a folder with --frames).
     #[arg(long, short, default_value = "pelage.png")]
     pub out: PathBuf,
     /// Image size, WIDTHxHEIGHT.
@@ -97,12 +136,60 @@ pub struct RenderArgs {
     /// Direction toward the light, X,Y,Z (world space, +Y up).
     #[arg(long, value_parser = parse_direction, allow_hyphen_values = true)]
     pub light: Option<Vec3>,
-    /// Direction from the object toward the camera, X,Y,Z.
+    /// Direction from the subject toward the camera, X,Y,Z.
     #[arg(long, value_parser = parse_direction, allow_hyphen_values = true, default_value = "0.9,0.55,1.6")]
     pub view: Vec3,
+    /// Zoom: 1 frames the whole subject; 2 is twice as close.
+    #[arg(long, default_value_t = 1.0)]
+    pub zoom: f32,
+    /// Animation clip of the asset, by name or index.
+    #[arg(long)]
+    pub clip: Option<String>,
+    /// Time in the clip, seconds.
+    #[arg(long, default_value_t = 0.0)]
+    pub time: f32,
+    /// Render frames A..B (B exclusive) of the clip into the --out folder.
+    #[arg(long, value_parser = parse_frames)]
+    pub frames: Option<FrameRange>,
+    /// Frames per second for --frames.
+    #[arg(long, default_value_t = 30.0)]
+    pub fps: f32,
+    /// Grow fur: a built-in bake preset, a FurParams TOML, or a fur preset TOML.
+    #[arg(long)]
+    pub fur: Option<String>,
+    /// Draw without fur even when --fur is given.
+    #[arg(long)]
+    pub no_fur: bool,
+    /// Number of shells (1..=64), overriding the preset.
+    #[arg(long)]
+    pub shells: Option<u32>,
+    /// Draw no fins.
+    #[arg(long)]
+    pub no_fins: bool,
+    /// Draw no shells (fins only, for inspection).
+    #[arg(long)]
+    pub no_shells: bool,
+    /// Fur length as a fraction of the subject's bounding-box diagonal, overriding the preset.
+    #[arg(long)]
+    pub fur_length: Option<f32>,
 }
 
-/// Renders a built-in shape into an RGBA8 image (shared with tests and the viewer).
+/// What is being drawn.
+enum Subject {
+    Shape {
+        mesh: pelage_core::mesh::Mesh,
+        gpu: GpuMesh,
+        material: pelage_render::GpuMaterial,
+        fur: Option<GpuFur>,
+    },
+    Model {
+        model: Box<Model>,
+        gpu: GpuModel,
+        clip: Option<usize>,
+    },
+}
+
+/// Renders a built-in shape into an RGBA8 image (shared with tests).
 pub fn render_shape(
     ctx: &GpuContext,
     shape: Shape,
@@ -110,48 +197,238 @@ pub fn render_shape(
     light: Option<Vec3>,
     view: Vec3,
 ) -> anyhow::Result<Vec<u8>> {
-    let mesh = shape.build();
-    let gpu_mesh = GpuMesh::new(&ctx.device, &mesh);
+    let args = RenderArgs {
+        asset: None,
+        mesh: MeshArg::Sphere,
+        out: PathBuf::new(),
+        size,
+        light,
+        view,
+        zoom: 1.0,
+        clip: None,
+        time: 0.0,
+        frames: None,
+        fps: 30.0,
+        fur: None,
+        no_fur: true,
+        shells: None,
+        no_fins: false,
+        no_shells: false,
+        fur_length: None,
+    };
     let mut renderer = Renderer::new(ctx, RendererSettings::default());
+    let subject = shape_subject(ctx, &renderer, shape);
+    let target = OffscreenTarget::new(ctx, size.width, size.height)?;
+    render_frame(ctx, &mut renderer, &subject, &args, &target, 0.0).map(|(img, _)| img)
+}
+
+fn shape_subject(ctx: &GpuContext, renderer: &Renderer, shape: Shape) -> Subject {
+    let mesh = shape.build();
+    let gpu = GpuMesh::new(&ctx.device, &mesh);
     let material = renderer.material(
         ctx,
         &MaterialDesc {
-            base_color: glam::Vec4::new(0.75, 0.42, 0.22, 1.0),
+            base_color: Vec4::new(0.75, 0.42, 0.22, 1.0),
             specular: Vec3::splat(0.35),
             shininess: 48.0,
         },
         None,
     );
-    let camera = Camera::framing(&gpu_mesh.bounds, view, 40f32.to_radians());
+    Subject::Shape {
+        mesh,
+        gpu,
+        material,
+        fur: None,
+    }
+}
+
+fn subject_bounds(subject: &Subject, time: f32) -> Aabb {
+    match subject {
+        Subject::Shape { gpu, .. } => gpu.bounds,
+        Subject::Model { model, clip, .. } => posed_bounds(model, &model.pose(*clip, time)),
+    }
+}
+
+/// Draws `subject` at `time` and reads the image back; also returns the frame's stats.
+fn render_frame(
+    ctx: &GpuContext,
+    renderer: &mut Renderer,
+    subject: &Subject,
+    args: &RenderArgs,
+    target: &OffscreenTarget,
+    time: f32,
+) -> anyhow::Result<(Vec<u8>, pelage_render::FrameStats)> {
+    let bounds = subject_bounds(subject, time);
+    let camera = Camera::framing(&bounds, args.view, 40f32.to_radians()).zoomed(args.zoom);
     let mut scene = FrameScene::new(camera);
-    if let Some(dir) = light {
+    scene.time = time;
+    if let Some(dir) = args.light {
         scene.light = DirectionalLight {
             direction: dir,
             ..scene.light
         };
     }
-    scene.objects.push(SceneObject {
-        mesh: &gpu_mesh,
-        material: Some(&material),
-        transform: glam::Mat4::IDENTITY,
-    });
-    let target = OffscreenTarget::new(ctx, size.width, size.height)?;
-    Ok(renderer.render_to_rgba8(ctx, &scene, &target)?)
+    scene.fur.fins = !args.no_fins;
+    scene.fur.shells = !args.no_shells;
+    match subject {
+        Subject::Shape {
+            gpu, material, fur, ..
+        } => scene.objects.push(SceneObject {
+            mesh: gpu,
+            material: Some(material),
+            transform: Mat4::IDENTITY,
+            fur: fur.as_ref(),
+        }),
+        Subject::Model { gpu, .. } => gpu.add_to(&mut scene, true),
+    }
+    let stats = renderer.render(ctx, &scene, target.into())?;
+    Ok((target.read_rgba8(ctx)?, stats))
+}
+
+/// Loads the asset (or builds the shape) and grows fur on it as the arguments say.
+fn build_subject(
+    ctx: &GpuContext,
+    renderer: &Renderer,
+    args: &RenderArgs,
+) -> anyhow::Result<Subject> {
+    let mut subject = match &args.asset {
+        None => shape_subject(ctx, renderer, args.mesh.into()),
+        Some(path) => {
+            let model = pelage_asset::gltf::import(path, &ImportOptions::default())?;
+            let clip = match &args.clip {
+                Some(key) => {
+                    Some(find_clip(&model, key).with_context(|| path.display().to_string())?)
+                }
+                None => None,
+            };
+            let furry = args.fur.is_some() && !args.no_fur;
+            let gpu = GpuModel::new(ctx, renderer, &model, furry);
+            if gpu.parts.is_empty() {
+                bail!("{}: the default scene draws no triangles", path.display());
+            }
+            Subject::Model {
+                model: Box::new(model),
+                gpu,
+                clip,
+            }
+        }
+    };
+    let Some(spec) = args.fur.as_deref().filter(|_| !args.no_fur) else {
+        return Ok(subject);
+    };
+    let mut preset = fur_preset::load(spec)?;
+    if let Some(n) = args.shells {
+        preset.look.shells = n;
+    }
+    if let Some(l) = args.fur_length {
+        preset.look.length = l;
+    }
+    preset.look.validate().context("fur options")?;
+    let bake = fur_preset::bake(&preset)?;
+    let textures = GpuFurTextures::new(&ctx.device, &ctx.queue, &bake);
+    let length = preset.look.length * subject_bounds(&subject, args.time).diagonal();
+    match &mut subject {
+        Subject::Shape {
+            mesh,
+            gpu,
+            material,
+            fur,
+        } => {
+            let tip = Vec3::from(bake.params.tip_color);
+            let root = Vec3::from(bake.params.root_color);
+            *material = renderer.material(
+                ctx,
+                &MaterialDesc {
+                    base_color: root.extend(1.0),
+                    specular: Vec3::splat(0.05),
+                    shininess: 16.0,
+                },
+                None,
+            );
+            *fur = Some(GpuFur::new(
+                &ctx.device,
+                &ctx.queue,
+                &renderer.layouts,
+                &textures,
+                &preset.look,
+                length,
+                mesh,
+                gpu,
+                None,
+                tip.extend(1.0),
+            ));
+        }
+        Subject::Model { model, gpu, .. } => {
+            gpu.add_fur(ctx, renderer, model, &textures, &preset.look, length)
+        }
+    }
+    Ok(subject)
 }
 
 pub fn run(args: RenderArgs) -> anyhow::Result<()> {
+    if !(args.zoom.is_finite() && (0.01..=100.0).contains(&args.zoom)) {
+        bail!("--zoom {} is out of range 0.01..=100", args.zoom);
+    }
+    if !(args.fps.is_finite() && (0.1..=1000.0).contains(&args.fps)) {
+        bail!("--fps {} is out of range 0.1..=1000", args.fps);
+    }
+    if !args.time.is_finite() {
+        bail!("--time {} is not a number of seconds", args.time);
+    }
     let ctx = GpuContext::headless()?;
     log::info!("rendering on {}", ctx.choice);
-    let rgba = render_shape(&ctx, args.mesh.into(), args.size, args.light, args.view)?;
-    pelage_asset::output::write_png_rgba8(&args.out, args.size.width, args.size.height, &rgba)
-        .with_context(|| format!("writing {}", args.out.display()))?;
-    println!(
-        "wrote {} ({}x{}, {})",
-        args.out.display(),
-        args.size.width,
-        args.size.height,
-        ctx.choice
-    );
+    let mut renderer = Renderer::new(&ctx, RendererSettings::default());
+    let mut subject = build_subject(&ctx, &renderer, &args)?;
+    let target = OffscreenTarget::new(&ctx, args.size.width, args.size.height)?;
+    let (w, h) = (args.size.width, args.size.height);
+    let pose_at = |subject: &mut Subject, t: f32| {
+        if let Subject::Model { model, gpu, clip } = subject {
+            gpu.update(&ctx, model, &model.pose(*clip, t));
+        }
+    };
+    match args.frames {
+        None => {
+            pose_at(&mut subject, args.time);
+            let (rgba, stats) =
+                render_frame(&ctx, &mut renderer, &subject, &args, &target, args.time)?;
+            pelage_asset::output::write_png_rgba8(&args.out, w, h, &rgba)
+                .with_context(|| format!("writing {}", args.out.display()))?;
+            println!(
+                "wrote {} ({w}x{h}, {} triangles, {} shells, {} fins; {})",
+                args.out.display(),
+                stats.triangles,
+                stats.shells,
+                stats.fins,
+                ctx.choice
+            );
+        }
+        Some(range) => {
+            std::fs::create_dir_all(&args.out)
+                .with_context(|| format!("creating {}", args.out.display()))?;
+            let bar = indicatif::ProgressBar::new((range.end - range.start) as u64);
+            bar.set_style(
+                indicatif::ProgressStyle::with_template(
+                    "rendering {bar:30} {pos}/{len} frames, {eta} left",
+                )
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            );
+            for f in range.start..range.end {
+                let t = args.time + f as f32 / args.fps;
+                pose_at(&mut subject, t);
+                let (rgba, _) = render_frame(&ctx, &mut renderer, &subject, &args, &target, t)?;
+                let path = args.out.join(format!("frame_{f:05}.png"));
+                pelage_asset::output::write_png_rgba8(&path, w, h, &rgba)
+                    .with_context(|| format!("writing {}", path.display()))?;
+                bar.inc(1);
+            }
+            bar.finish_and_clear();
+            println!(
+                "wrote {} frames to {}",
+                range.end - range.start,
+                args.out.display()
+            );
+        }
+    }
     Ok(())
 }
 
@@ -180,6 +457,18 @@ mod tests {
                 .unwrap_err()
                 .contains("not a whole number")
         );
+    }
+
+    #[test]
+    fn frame_ranges_parse() {
+        assert_eq!(parse_frames("0..30"), Ok(FrameRange { start: 0, end: 30 }));
+        assert!(parse_frames("5..5").unwrap_err().contains("empty"));
+        assert!(
+            parse_frames("0..999999999")
+                .unwrap_err()
+                .contains("at most")
+        );
+        assert!(parse_frames("x").is_err());
     }
 
     #[test]

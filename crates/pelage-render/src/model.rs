@@ -1,0 +1,206 @@
+//! A [`Model`] on the GPU: one part per drawn primitive (mesh buffers, optional compute skin,
+//! material, optional fur). [`GpuModel::update`] uploads a pose's joint matrices;
+//! [`GpuModel::add_to`] puts its objects and skins into a [`FrameScene`].
+
+use crate::context::GpuContext;
+use crate::frame::{FrameScene, SceneObject};
+use crate::fur::{GpuFur, GpuFurTextures};
+use crate::gpu_mesh::GpuMesh;
+use crate::material::{GpuMaterial, ImageRef, MaterialDesc};
+use crate::passes::skin::GpuSkin;
+use crate::renderer::Renderer;
+use glam::{Mat4, Vec3, Vec4};
+use pelage_core::animation::Pose;
+use pelage_core::edges::welded_normals;
+use pelage_core::fur_look::FurLook;
+use pelage_core::mesh::{Aabb, Mesh};
+use pelage_core::model::{Model, PoseMatrices};
+
+/// One drawn primitive of one node.
+#[derive(Debug)]
+pub struct GpuModelPart {
+    pub node: usize,
+    pub mesh_index: usize,
+    pub primitive: usize,
+    pub mesh: GpuMesh,
+    /// Skin index and the compute skinning state, when the primitive is drawn skinned.
+    pub skin: Option<(usize, GpuSkin)>,
+    pub material: GpuMaterial,
+    pub fur: Option<GpuFur>,
+    /// Placement: identity for skinned parts (skinning outputs world space), else the node's
+    /// world matrix.
+    pub transform: Mat4,
+}
+
+#[derive(Debug)]
+pub struct GpuModel {
+    pub parts: Vec<GpuModelPart>,
+    matrices: PoseMatrices,
+}
+
+/// The base colour image of a material, when it has one that was loaded.
+pub fn base_color_image(model: &Model, material: Option<usize>) -> Option<ImageRef<'_>> {
+    let m = model.materials.get(material?)?;
+    let t = model.textures.get(m.base_color_texture?.texture)?;
+    let img = model.images.get(t.image?)?;
+    Some(ImageRef {
+        width: img.width,
+        height: img.height,
+        rgba: &img.rgba8,
+    })
+}
+
+fn base_color_factor(model: &Model, material: Option<usize>) -> Vec4 {
+    material
+        .and_then(|m| model.materials.get(m))
+        .map_or(Vec4::ONE, |m| m.base_color_factor)
+}
+
+impl GpuModel {
+    /// Uploads every drawn primitive. With `smooth_normals` the normals are replaced by
+    /// [`welded_normals`] (what fur shells need on flat-shaded or seamed meshes).
+    pub fn new(
+        ctx: &GpuContext,
+        renderer: &Renderer,
+        model: &Model,
+        smooth_normals: bool,
+    ) -> GpuModel {
+        let mut parts = Vec::new();
+        for node in model.drawn_nodes() {
+            let n = &model.hierarchy.nodes()[node];
+            let Some(mesh_index) = n.mesh else { continue };
+            for (pi, p) in model.meshes[mesh_index].primitives.iter().enumerate() {
+                if p.mesh.triangle_count() == 0 {
+                    continue;
+                }
+                let smoothed;
+                let cpu_mesh = if smooth_normals {
+                    smoothed = Mesh {
+                        normals: welded_normals(&p.mesh),
+                        ..p.mesh.clone()
+                    };
+                    &smoothed
+                } else {
+                    &p.mesh
+                };
+                let mesh = GpuMesh::new(&ctx.device, cpu_mesh);
+                let skin = match n.skin {
+                    Some(s) if model.is_skinned(node, p) => {
+                        let joints = model.skins[s].joint_count() as u32;
+                        Some((
+                            s,
+                            GpuSkin::new(
+                                &ctx.device,
+                                renderer.skin_pass(),
+                                cpu_mesh,
+                                &mesh,
+                                joints,
+                            ),
+                        ))
+                    }
+                    _ => None,
+                };
+                let m = p.material.and_then(|i| model.materials.get(i));
+                let desc = MaterialDesc {
+                    base_color: base_color_factor(model, p.material),
+                    specular: Vec3::splat(if m.is_some_and(|m| m.roughness_factor < 0.5) {
+                        0.4
+                    } else {
+                        0.12
+                    }),
+                    shininess: 24.0,
+                };
+                let material = renderer.material(ctx, &desc, base_color_image(model, p.material));
+                parts.push(GpuModelPart {
+                    node,
+                    mesh_index,
+                    primitive: pi,
+                    mesh,
+                    skin,
+                    material,
+                    fur: None,
+                    transform: Mat4::IDENTITY,
+                });
+            }
+        }
+        GpuModel {
+            parts,
+            matrices: PoseMatrices::default(),
+        }
+    }
+
+    /// Grows fur on every part: `length` world units at full length.
+    pub fn add_fur(
+        &mut self,
+        ctx: &GpuContext,
+        renderer: &Renderer,
+        model: &Model,
+        textures: &GpuFurTextures,
+        look: &FurLook,
+        length: f32,
+    ) {
+        for part in &mut self.parts {
+            let p = &model.meshes[part.mesh_index].primitives[part.primitive];
+            part.fur = Some(GpuFur::new(
+                &ctx.device,
+                &ctx.queue,
+                &renderer.layouts,
+                textures,
+                look,
+                length,
+                &p.mesh,
+                &part.mesh,
+                base_color_image(model, p.material),
+                base_color_factor(model, p.material),
+            ));
+        }
+    }
+
+    /// Uploads `pose`: joint matrices of every skin and placements of rigid parts.
+    pub fn update(&mut self, ctx: &GpuContext, model: &Model, pose: &Pose) {
+        model.evaluate_into(pose, &mut self.matrices);
+        for part in &mut self.parts {
+            match &part.skin {
+                Some((s, skin)) => {
+                    skin.update_joints(&ctx.queue, &self.matrices.joints[*s]);
+                    part.transform = Mat4::IDENTITY;
+                }
+                None => part.transform = self.matrices.world[part.node],
+            }
+        }
+    }
+
+    /// Adds this model's objects and skinning work to `scene`.
+    pub fn add_to<'a>(&'a self, scene: &mut FrameScene<'a>, with_fur: bool) {
+        for part in &self.parts {
+            if let Some((_, skin)) = &part.skin {
+                scene.skins.push(skin);
+            }
+            scene.objects.push(SceneObject {
+                mesh: &part.mesh,
+                material: Some(&part.material),
+                transform: part.transform,
+                fur: if with_fur { part.fur.as_ref() } else { None },
+            });
+        }
+    }
+
+    pub fn triangle_count(&self) -> u64 {
+        self.parts
+            .iter()
+            .map(|p| p.mesh.triangle_count() as u64)
+            .sum()
+    }
+}
+
+/// World-space bounds of `model` posed by `pose` (CPU skinning; for framing a camera).
+pub fn posed_bounds(model: &Model, pose: &Pose) -> Aabb {
+    let m = model.evaluate(pose);
+    let mut b = Aabb::EMPTY;
+    for node in model.drawn_nodes() {
+        for v in model.pose_node(node, &m) {
+            b = b.union(Aabb::from_points(&v.positions));
+        }
+    }
+    b
+}
