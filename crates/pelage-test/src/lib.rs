@@ -12,6 +12,31 @@ use pelage_render::{GpuContext, RenderError};
 use std::path::{Path, PathBuf};
 use std::sync::{Mutex, OnceLock};
 
+/// Where the Khronos glTF sample models live: `$PELAGE_GLTF_ASSETS`, else
+/// `../shared/assets/gltf` beside the workspace. They are read from there, never copied.
+pub fn gltf_assets() -> PathBuf {
+    match std::env::var_os("PELAGE_GLTF_ASSETS") {
+        Some(p) => PathBuf::from(p),
+        None => Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/assets/gltf"),
+    }
+}
+
+/// A small, quick fur bake for GPU tests: 8 slices of 64x64, a few thousand hairs.
+pub fn small_fur_bake() -> pelage_core::fur::FurBake {
+    let params = pelage_core::fur::FurParams {
+        density: 3000,
+        slices: 8,
+        width: 64,
+        height: 64,
+        fin_width: 64,
+        fin_height: 32,
+        preview_size: 64,
+        thickness: 0.012,
+        ..Default::default()
+    };
+    pelage_core::fur::bake(&params).expect("test fur parameters are valid")
+}
+
 /// The folder holding reference images.
 pub fn golden_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("golden")

@@ -1,6 +1,6 @@
-//! Golden-image tier: small scenes rendered on the adapter (lavapipe here) and compared with
-//! references under crates/pelage-test/golden/ by FLIP. All GPU tests live in this one binary
-//! and share one device through `pelage_test::with_gpu`.
+//! Golden images of the lit built-in shapes and the golden machinery itself.
+//! Rendered on the adapter (lavapipe here) and compared with crates/pelage-test/golden/ by
+//! FLIP.
 
 use glam::{Mat4, Vec3, Vec4};
 use pelage_core::camera::Camera;
@@ -31,6 +31,7 @@ fn render_shape(shape: Shape, color: Vec4) -> Option<Vec<u8>> {
             mesh: &mesh,
             material: Some(&material),
             transform: Mat4::IDENTITY,
+            fur: None,
         });
         let target = OffscreenTarget::new(ctx, SIZE, SIZE).expect("target");
         renderer

@@ -1,0 +1,6 @@
+//! The GPU test binary: golden images, fur behaviour and GPU skinning, all on one shared
+//! device (`pelage_test::with_gpu`), one test at a time.
+
+mod basic;
+mod fur;
+mod skinning;
