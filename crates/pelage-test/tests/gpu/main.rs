@@ -2,5 +2,6 @@
 //! device (`pelage_test::with_gpu`), one test at a time.
 
 mod basic;
+mod characters;
 mod fur;
 mod skinning;
