@@ -52,8 +52,16 @@ pub fn pack_vertices(mesh: &Mesh) -> Vec<GpuVertex> {
         .map(|i| {
             let p = mesh.positions[i];
             let n = mesh.normals.get(i).copied().unwrap_or(glam::Vec3::Y);
-            let t = mesh.tangents.get(i).copied().unwrap_or_else(|| n.any_orthonormal_vector().extend(1.0));
-            GpuVertex { position: [p.x, p.y, p.z, 1.0], normal: [n.x, n.y, n.z, 0.0], tangent: t.to_array() }
+            let t = mesh
+                .tangents
+                .get(i)
+                .copied()
+                .unwrap_or_else(|| n.any_orthonormal_vector().extend(1.0));
+            GpuVertex {
+                position: [p.x, p.y, p.z, 1.0],
+                normal: [n.x, n.y, n.z, 0.0],
+                tangent: t.to_array(),
+            }
         })
         .collect()
 }
@@ -63,7 +71,12 @@ pub fn pack_attributes(mesh: &Mesh) -> Vec<GpuAttributes> {
     (0..mesh.vertex_count())
         .map(|i| GpuAttributes {
             uv: mesh.uvs.get(i).copied().unwrap_or_default().to_array(),
-            color: mesh.colors.get(i).copied().unwrap_or(glam::Vec4::ONE).to_array(),
+            color: mesh
+                .colors
+                .get(i)
+                .copied()
+                .unwrap_or(glam::Vec4::ONE)
+                .to_array(),
         })
         .collect()
 }
@@ -85,12 +98,16 @@ impl GpuMesh {
         let vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("GpuMesh::vertices"),
             contents: bytemuck::cast_slice(&pack_vertices(mesh)),
-            usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+            usage: wgpu::BufferUsages::VERTEX
+                | wgpu::BufferUsages::STORAGE
+                | wgpu::BufferUsages::COPY_DST
+                | wgpu::BufferUsages::COPY_SRC,
         });
         let attributes = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("GpuMesh::attributes"),
             contents: bytemuck::cast_slice(&pack_attributes(mesh)),
-            usage: wgpu::BufferUsages::VERTEX,
+            // Storage too: the fin pass reads UVs and colours by index.
+            usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::STORAGE,
         });
         let indices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("GpuMesh::indices"),
@@ -109,5 +126,49 @@ impl GpuMesh {
 
     pub fn triangle_count(&self) -> u32 {
         self.index_count / 3
+    }
+}
+
+impl GpuMesh {
+    /// Reads the current vertex buffer back (for tests and checks; blocks on the GPU).
+    pub fn read_vertices(
+        &self,
+        ctx: &crate::GpuContext,
+    ) -> Result<Vec<GpuVertex>, crate::RenderError> {
+        let size = self.vertex_count as u64 * size_of::<GpuVertex>() as u64;
+        let staging = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("GpuMesh::readback"),
+            size,
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        let mut enc = ctx
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("GpuMesh::readback"),
+            });
+        enc.copy_buffer_to_buffer(&self.vertices, 0, &staging, 0, size);
+        let index = ctx.queue.submit([enc.finish()]);
+        let slice = staging.slice(..);
+        let (tx, rx) = std::sync::mpsc::channel();
+        slice.map_async(wgpu::MapMode::Read, move |r| {
+            let _ = tx.send(r);
+        });
+        let err = |e: String| crate::RenderError::Readback(e);
+        ctx.device
+            .poll(wgpu::PollType::Wait {
+                submission_index: Some(index),
+                timeout: None,
+            })
+            .map_err(|e| err(e.to_string()))?;
+        rx.recv()
+            .map_err(|e| err(e.to_string()))?
+            .map_err(|e| err(e.to_string()))?;
+        ctx.check()?;
+        let data = slice.get_mapped_range().map_err(|e| err(e.to_string()))?;
+        let out = bytemuck::cast_slice(&data).to_vec();
+        drop(data);
+        staging.unmap();
+        Ok(out)
     }
 }
