@@ -138,7 +138,7 @@ impl Mesh {
         check("colors", self.colors.len())?;
         check("joints", self.joints.len())?;
         check("weights", self.weights.len())?;
-        if self.indices.len() % 3 != 0 {
+        if !self.indices.len().is_multiple_of(3) {
             return Err(MeshError::IndexCount(self.indices.len()));
         }
         if let Some((at, &index)) = self

@@ -167,10 +167,10 @@ impl GpuContext {
         let s = sink.clone();
         device.set_device_lost_callback(move |reason, message| {
             // Dropping the device on purpose also reports a loss; that is not an error.
-            if reason != wgpu::DeviceLostReason::Destroyed {
-                if let Ok(mut s) = s.lock() {
-                    s.lost = Some(format!("{reason:?}: {message}"));
-                }
+            if reason != wgpu::DeviceLostReason::Destroyed
+                && let Ok(mut s) = s.lock()
+            {
+                s.lost = Some(format!("{reason:?}: {message}"));
             }
         });
         Ok(GpuContext {

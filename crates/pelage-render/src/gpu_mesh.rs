@@ -9,7 +9,7 @@ use bytemuck::{Pod, Zeroable};
 use pelage_core::mesh::{Aabb, Mesh};
 use wgpu::util::DeviceExt;
 
-/// One skinnable vertex as stored on the GPU (WGSL: three vec4<f32>).
+/// One skinnable vertex as stored on the GPU (WGSL: three `vec4<f32>`).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
 pub struct GpuVertex {

@@ -174,7 +174,8 @@ pub struct RenderArgs {
     pub fur_length: Option<f32>,
 }
 
-/// What is being drawn.
+/// What is being drawn. Built once per run, so the size difference of the variants is moot.
+#[allow(clippy::large_enum_variant)]
 enum Subject {
     Shape {
         mesh: pelage_core::mesh::Mesh,

@@ -6,6 +6,7 @@ use crate::gpu_mesh::{GpuAttributes, GpuVertex};
 use crate::layouts::Layouts;
 use crate::target::{DEPTH_FORMAT, SAMPLE_COUNT};
 
+#[allow(clippy::too_many_arguments)] // one descriptor's worth of choices, each named at the call
 fn blended_pipeline(
     device: &wgpu::Device,
     label: &str,

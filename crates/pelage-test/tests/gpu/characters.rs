@@ -4,7 +4,9 @@
 use glam::Vec3;
 use pelage_asset::gltf::{ImportOptions, import};
 use pelage_core::camera::Camera;
-use pelage_render::{FrameScene, GpuModel, OffscreenTarget, Renderer, RendererSettings, posed_bounds};
+use pelage_render::{
+    FrameScene, GpuModel, OffscreenTarget, Renderer, RendererSettings, posed_bounds,
+};
 use pelage_test::{Tolerance, assert_golden, gltf_assets, with_gpu};
 
 const SIZE: u32 = 128;
@@ -22,30 +24,54 @@ fn check(file: &str, name: &str, view: Vec3, times: &[(usize, f32)]) {
                 let pose = model.pose(Some(clip), t);
                 gpu.update(ctx, &model, &pose);
                 let bounds = posed_bounds(&model, &pose);
-                let mut scene = FrameScene::new(Camera::framing(&bounds, view, 40f32.to_radians()).zoomed(1.2));
+                let mut scene =
+                    FrameScene::new(Camera::framing(&bounds, view, 40f32.to_radians()).zoomed(1.2));
                 gpu.add_to(&mut scene, false);
-                renderer.render_to_rgba8(ctx, &scene, &target).expect("render")
+                renderer
+                    .render_to_rgba8(ctx, &scene, &target)
+                    .expect("render")
             })
             .collect::<Vec<_>>()
     }) else {
         return;
     };
     for (img, (clip, t)) in images.iter().zip(times) {
-        assert_golden(&format!("{name}-clip{clip}-{t}"), SIZE, SIZE, img, Tolerance::RENDER);
+        assert_golden(
+            &format!("{name}-clip{clip}-{t}"),
+            SIZE,
+            SIZE,
+            img,
+            Tolerance::RENDER,
+        );
     }
 }
 
 #[test]
 fn cesium_man_walks() {
-    check("CesiumMan/CesiumMan.glb", "cesium-man", Vec3::new(1.0, 0.3, 1.2), &[(0, 0.0), (0, 0.5), (0, 1.25)]);
+    check(
+        "CesiumMan/CesiumMan.glb",
+        "cesium-man",
+        Vec3::new(1.0, 0.3, 1.2),
+        &[(0, 0.0), (0, 0.5), (0, 1.25)],
+    );
 }
 
 #[test]
 fn rigged_figure_moves() {
-    check("RiggedFigure/RiggedFigure.glb", "rigged-figure", Vec3::new(1.0, 0.3, 1.2), &[(0, 0.0), (0, 0.6)]);
+    check(
+        "RiggedFigure/RiggedFigure.glb",
+        "rigged-figure",
+        Vec3::new(1.0, 0.3, 1.2),
+        &[(0, 0.0), (0, 0.6)],
+    );
 }
 
 #[test]
 fn fox_survey_walk_and_run() {
-    check("Fox/Fox.glb", "fox", Vec3::new(1.0, 0.3, 0.6), &[(0, 1.0), (1, 0.3), (2, 0.5)]);
+    check(
+        "Fox/Fox.glb",
+        "fox",
+        Vec3::new(1.0, 0.3, 0.6),
+        &[(0, 1.0), (1, 0.3), (2, 0.5)],
+    );
 }
