@@ -4,7 +4,7 @@
 
 use crate::gpu_mesh::GpuMesh;
 use crate::layouts::Layouts;
-use crate::material::ImageRef;
+use crate::material::{ImageRef, upload_srgb_image};
 use crate::uniforms::FurUniforms;
 use glam::{Vec3, Vec4};
 use pelage_core::edges::{FinEdge, fin_edges};
@@ -138,40 +138,7 @@ impl GpuFur {
             contents: bytemuck::bytes_of(&fur_uniforms(look, length, textures.slices, base_color)),
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
-        let white = ImageRef {
-            width: 1,
-            height: 1,
-            rgba: &[255, 255, 255, 255],
-        };
-        let img = match color_map {
-            Some(i)
-                if i.width > 0
-                    && i.height > 0
-                    && i.rgba.len() == (i.width * i.height * 4) as usize =>
-            {
-                i
-            }
-            _ => white,
-        };
-        let color = device.create_texture_with_data(
-            queue,
-            &wgpu::TextureDescriptor {
-                label: Some("GpuFur::color_map"),
-                size: wgpu::Extent3d {
-                    width: img.width,
-                    height: img.height,
-                    depth_or_array_layers: 1,
-                },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format: wgpu::TextureFormat::Rgba8UnormSrgb,
-                usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-                view_formats: &[],
-            },
-            wgpu::util::TextureDataOrder::LayerMajor,
-            img.rgba,
-        );
+        let color = upload_srgb_image(device, queue, "GpuFur::color_map", color_map);
         let color_view = color.create_view(&Default::default());
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("GpuFur::bind_group"),

@@ -32,6 +32,48 @@ pub struct ImageRef<'a> {
     pub rgba: &'a [u8],
 }
 
+/// Uploads an sRGB colour image as a sampled texture; a missing or malformed image (zero size,
+/// wrong byte count) becomes 1x1 white, so that multiplying by it changes nothing.
+pub fn upload_srgb_image(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    label: &str,
+    image: Option<ImageRef<'_>>,
+) -> wgpu::Texture {
+    let white = ImageRef {
+        width: 1,
+        height: 1,
+        rgba: &[255, 255, 255, 255],
+    };
+    let img = match image {
+        Some(i)
+            if i.width > 0 && i.height > 0 && i.rgba.len() == (i.width * i.height * 4) as usize =>
+        {
+            i
+        }
+        _ => white,
+    };
+    device.create_texture_with_data(
+        queue,
+        &wgpu::TextureDescriptor {
+            label: Some(label),
+            size: wgpu::Extent3d {
+                width: img.width,
+                height: img.height,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba8UnormSrgb,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+            view_formats: &[],
+        },
+        wgpu::util::TextureDataOrder::LayerMajor,
+        img.rgba,
+    )
+}
+
 #[derive(Debug)]
 pub struct GpuMaterial {
     pub bind_group: wgpu::BindGroup,
@@ -46,40 +88,7 @@ impl GpuMaterial {
         desc: &MaterialDesc,
         base_color: Option<ImageRef<'_>>,
     ) -> GpuMaterial {
-        let white = ImageRef {
-            width: 1,
-            height: 1,
-            rgba: &[255, 255, 255, 255],
-        };
-        let img = match base_color {
-            Some(i)
-                if i.width > 0
-                    && i.height > 0
-                    && i.rgba.len() == (i.width * i.height * 4) as usize =>
-            {
-                i
-            }
-            _ => white,
-        };
-        let texture = device.create_texture_with_data(
-            queue,
-            &wgpu::TextureDescriptor {
-                label: Some("GpuMaterial::base_color"),
-                size: wgpu::Extent3d {
-                    width: img.width,
-                    height: img.height,
-                    depth_or_array_layers: 1,
-                },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format: wgpu::TextureFormat::Rgba8UnormSrgb,
-                usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-                view_formats: &[],
-            },
-            wgpu::util::TextureDataOrder::LayerMajor,
-            img.rgba,
-        );
+        let texture = upload_srgb_image(device, queue, "GpuMaterial::base_color", base_color);
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("GpuMaterial::sampler"),
             address_mode_u: wgpu::AddressMode::Repeat,
