@@ -2,6 +2,7 @@
 
 pub mod adapters;
 pub mod bake;
+pub mod bench;
 pub mod info;
 pub mod pose;
 pub mod render;

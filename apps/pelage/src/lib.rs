@@ -27,6 +27,8 @@ pub enum Command {
     Info(commands::info::InfoArgs),
     /// Write the posed meshes of a glTF asset in world space as JSON.
     Pose(commands::pose::PoseArgs),
+    /// Time frames on the current adapter: fur on/off, the 2002 way, shell counts, fill rate.
+    Bench(commands::bench::BenchArgs),
     /// List the GPU adapters wgpu can see and which one pelage would choose.
     Adapters(commands::adapters::AdaptersArgs),
 }
@@ -49,6 +51,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Info(a) => commands::info::run(a),
         Command::Pose(a) => commands::pose::run(a),
         Command::Adapters(a) => commands::adapters::run(a),
+        Command::Bench(a) => commands::bench::run(a),
     }
 }
 

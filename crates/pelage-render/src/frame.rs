@@ -17,6 +17,9 @@ pub struct SceneObject<'a> {
     pub transform: Mat4,
     /// Shell-and-fin fur grown on this mesh.
     pub fur: Option<&'a GpuFur>,
+    /// The compute skin that writes this mesh's vertices, if any (the 2002-style comparison
+    /// re-skins with it in the vertex shader instead).
+    pub skin: Option<&'a GpuSkin>,
 }
 
 impl<'a> SceneObject<'a> {
@@ -27,6 +30,7 @@ impl<'a> SceneObject<'a> {
             material: None,
             transform,
             fur: None,
+            skin: None,
         }
     }
 }
@@ -64,6 +68,9 @@ pub struct FrameScene<'a> {
     /// Fog colour (linear RGB) and density per unit distance; density 0 = no fog.
     pub fog: glam::Vec4,
     pub fur: FurToggles,
+    /// Draw the 2002 way, for comparison benchmarks: re-skin in the vertex shader for the skin
+    /// and every shell, one draw call per shell, no compute pre-pass, no fins.
+    pub legacy_2002: bool,
     /// Skinning to run (compute, once) before anything is drawn.
     pub skins: Vec<&'a GpuSkin>,
     pub objects: Vec<SceneObject<'a>>,
@@ -81,6 +88,7 @@ impl<'a> FrameScene<'a> {
             time: 0.0,
             fog: glam::Vec4::ZERO,
             fur: FurToggles::default(),
+            legacy_2002: false,
             skins: Vec::new(),
             objects: Vec::new(),
         }

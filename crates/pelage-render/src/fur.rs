@@ -97,6 +97,8 @@ pub struct GpuFur {
     pub fin_count: u32,
     /// Fur length in world units.
     pub length: f32,
+    base_color: Vec4,
+    slices: u32,
 }
 
 /// Fur uniforms for `look` with fur `length` in world units and a base colour factor.
@@ -211,7 +213,16 @@ impl GpuFur {
             fin_bind_group,
             fin_count,
             length,
+            base_color,
+            slices: textures.slices,
         }
+    }
+
+    /// Changes the shell count (and the rest of the look) keeping the colour factor it was made
+    /// with; for benchmarks and the viewer.
+    pub fn set_shells(&mut self, queue: &wgpu::Queue, look: &FurLook) {
+        let base = self.base_color;
+        self.set_look(queue, look, self.slices, base);
     }
 
     /// Changes the look (shell count, colours, ...) without rebuilding anything else.

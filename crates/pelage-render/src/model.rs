@@ -181,6 +181,7 @@ impl GpuModel {
                 material: Some(&part.material),
                 transform: part.transform,
                 fur: if with_fur { part.fur.as_ref() } else { None },
+                skin: part.skin.as_ref().map(|(_, s)| s),
             });
         }
     }

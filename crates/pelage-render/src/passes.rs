@@ -3,4 +3,5 @@
 
 pub mod fur;
 pub mod mesh;
+pub mod probe;
 pub mod skin;

@@ -6,7 +6,7 @@ use crate::error::RenderError;
 use crate::frame::FrameScene;
 use crate::layouts::Layouts;
 use crate::material::{GpuMaterial, MaterialDesc};
-use crate::passes::fur::{FinPass, ShellPass};
+use crate::passes::fur::{FinPass, LegacyPasses, ShellPass};
 use crate::passes::mesh::MeshPass;
 use crate::passes::skin::SkinPass;
 use crate::target::{FrameBuffers, OffscreenTarget};
@@ -64,6 +64,8 @@ pub struct Renderer {
     mesh_pass: MeshPass,
     fin_pass: FinPass,
     shell_pass: ShellPass,
+    /// Made on the first 2002-style frame (comparison benchmarks only).
+    legacy: Option<LegacyPasses>,
     frame_buffer: wgpu::Buffer,
     frame_bind_group: wgpu::BindGroup,
     object_buffer: wgpu::Buffer,
@@ -108,6 +110,7 @@ impl Renderer {
             mesh_pass,
             fin_pass,
             shell_pass,
+            legacy: None,
             frame_buffer,
             frame_bind_group,
             object_buffer,
@@ -216,9 +219,20 @@ impl Renderer {
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("Renderer::frame"),
             });
-        // 1. Skinning, once, for every pass below.
-        self.skin_pass.record(&mut enc, &scene.skins);
-        stats.skinned_vertices = scene.skins.iter().map(|s| s.vertex_count as u64).sum();
+        let legacy = scene.legacy_2002;
+        if legacy && self.legacy.is_none() {
+            self.legacy = Some(LegacyPasses::new(
+                &ctx.device,
+                &self.layouts,
+                &self.skin_pass.legacy_layout,
+                self.settings.color_format,
+            ));
+        }
+        // 1. Skinning, once, for every pass below (the 2002 way re-skins per draw instead).
+        if !legacy {
+            self.skin_pass.record(&mut enc, &scene.skins);
+            stats.skinned_vertices = scene.skins.iter().map(|s| s.vertex_count as u64).sum();
+        }
         {
             let c = scene.clear;
             let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -253,10 +267,17 @@ impl Renderer {
             let offset = |i: usize| (i as u64 * self.object_stride) as u32;
 
             // 2. Opaque surfaces (the skin under the fur included).
-            pass.set_pipeline(&self.mesh_pass.pipeline);
             for (i, o) in scene.objects.iter().enumerate() {
                 if o.fur.is_some() && !scene.fur.skin {
                     continue;
+                }
+                match (&self.legacy, o.skin) {
+                    (Some(l), Some(skin)) if legacy => {
+                        pass.set_pipeline(&l.mesh);
+                        pass.set_bind_group(3, &skin.legacy_bind_group, &[]);
+                        stats.skinned_vertices += skin.vertex_count as u64;
+                    }
+                    _ => pass.set_pipeline(&self.mesh_pass.pipeline),
                 }
                 let material = o.material.unwrap_or(&self.default_material);
                 pass.set_bind_group(1, &material.bind_group, &[]);
@@ -271,7 +292,7 @@ impl Renderer {
             }
 
             // 3. Fins, on silhouettes (faded out elsewhere in the vertex shader).
-            if scene.fur.fins {
+            if scene.fur.fins && !legacy {
                 pass.set_pipeline(&self.fin_pass.pipeline);
                 for (i, o) in scene.objects.iter().enumerate() {
                     let Some(fur) = o.fur.filter(|f| f.look.fins && f.fin_count > 0) else {
@@ -291,19 +312,33 @@ impl Renderer {
             if scene.fur.shells {
                 for (i, o) in scene.objects.iter().enumerate() {
                     let Some(fur) = o.fur else { continue };
-                    let pipeline = if fur.look.alpha_to_coverage {
-                        &self.shell_pass.pipeline_a2c
-                    } else {
-                        &self.shell_pass.pipeline
-                    };
-                    pass.set_pipeline(pipeline);
                     pass.set_bind_group(1, &fur.bind_group, &[]);
                     pass.set_bind_group(2, &self.object_bind_group, &[offset(i)]);
                     pass.set_vertex_buffer(0, o.mesh.vertices.slice(..));
                     pass.set_vertex_buffer(1, o.mesh.attributes.slice(..));
                     pass.set_index_buffer(o.mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-                    pass.draw_indexed(0..o.mesh.index_count, 0, 0..fur.look.shells);
-                    stats.draw_calls += 1;
+                    match (&self.legacy, o.skin) {
+                        (Some(l), Some(skin)) if legacy => {
+                            // One draw call per shell, each re-skinning every vertex.
+                            pass.set_pipeline(&l.shells);
+                            pass.set_bind_group(3, &skin.legacy_bind_group, &[]);
+                            for k in 0..fur.look.shells {
+                                pass.draw_indexed(0..o.mesh.index_count, 0, k..k + 1);
+                            }
+                            stats.draw_calls += fur.look.shells;
+                            stats.skinned_vertices +=
+                                skin.vertex_count as u64 * fur.look.shells as u64;
+                        }
+                        _ => {
+                            pass.set_pipeline(if fur.look.alpha_to_coverage {
+                                &self.shell_pass.pipeline_a2c
+                            } else {
+                                &self.shell_pass.pipeline
+                            });
+                            pass.draw_indexed(0..o.mesh.index_count, 0, 0..fur.look.shells);
+                            stats.draw_calls += 1;
+                        }
+                    }
                     stats.shells += fur.look.shells;
                     stats.triangles += o.mesh.triangle_count() as u64 * fur.look.shells as u64;
                 }

@@ -32,9 +32,36 @@ pub fn fins() -> String {
     )
 }
 
-/// SkinPass: compute skinning (standalone, no prelude).
+/// The skinning arithmetic shared by compute skinning and the 2002-style passes.
+pub const SKIN_COMMON: &str = include_str!("shaders/skin_common.wgsl");
+const LEGACY: &str = include_str!("shaders/legacy.wgsl");
+
+/// SkinPass: compute skinning (no frame prelude).
 pub fn skin() -> String {
-    include_str!("shaders/skin.wgsl").to_owned()
+    format!("{SKIN_COMMON}\n{}", include_str!("shaders/skin.wgsl"))
+}
+
+/// MeshPass re-skinning in the vertex shader (entry `vs_legacy`), for comparison benchmarks.
+pub fn legacy_mesh() -> String {
+    format!(
+        "{}\n{SKIN_COMMON}\n{LEGACY}\n{}",
+        mesh(),
+        include_str!("shaders/legacy_mesh.wgsl")
+    )
+}
+
+/// ShellPass re-skinning in the vertex shader (entry `vs_legacy`), for comparison benchmarks.
+pub fn legacy_shells() -> String {
+    format!(
+        "{}\n{SKIN_COMMON}\n{LEGACY}\n{}",
+        shells(),
+        include_str!("shaders/legacy_shells.wgsl")
+    )
+}
+
+/// FillProbe: blended full-screen triangles (standalone).
+pub fn probe() -> String {
+    include_str!("shaders/probe.wgsl").to_owned()
 }
 
 /// Every composed shader by name, for validation.
@@ -44,5 +71,8 @@ pub fn all() -> Vec<(&'static str, String)> {
         ("skin", skin()),
         ("shells", shells()),
         ("fins", fins()),
+        ("legacy_mesh", legacy_mesh()),
+        ("legacy_shells", legacy_shells()),
+        ("probe", probe()),
     ]
 }

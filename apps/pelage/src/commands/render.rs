@@ -279,6 +279,7 @@ fn render_frame(
             material: Some(material),
             transform: Mat4::IDENTITY,
             fur: fur.as_ref(),
+            skin: None,
         }),
         Subject::Model { gpu, .. } => gpu.add_to(&mut scene, true),
     }

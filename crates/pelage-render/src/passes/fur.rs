@@ -16,13 +16,14 @@ fn blended_pipeline(
     color_format: wgpu::TextureFormat,
     cull_mode: Option<wgpu::Face>,
     alpha_to_coverage: bool,
+    vs_entry: &str,
 ) -> wgpu::RenderPipeline {
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(label),
         layout: Some(layout),
         vertex: wgpu::VertexState {
             module,
-            entry_point: Some("vs_main"),
+            entry_point: Some(vs_entry),
             compilation_options: Default::default(),
             buffers,
         },
@@ -76,36 +77,70 @@ impl ShellPass {
         layouts: &Layouts,
         color_format: wgpu::TextureFormat,
     ) -> ShellPass {
+        let source = crate::shaders::shells();
+        ShellPass {
+            pipeline: Self::pipeline(
+                device,
+                layouts,
+                color_format,
+                "ShellPass",
+                &source,
+                false,
+                None,
+            ),
+            pipeline_a2c: Self::pipeline(
+                device,
+                layouts,
+                color_format,
+                "ShellPass::a2c",
+                &source,
+                true,
+                None,
+            ),
+        }
+    }
+
+    /// A shell pipeline from `source`; with `skin_layout` it is the 2002-style variant that
+    /// re-skins in the vertex shader (entry `vs_legacy`, group 3 = the skin).
+    pub fn pipeline(
+        device: &wgpu::Device,
+        layouts: &Layouts,
+        color_format: wgpu::TextureFormat,
+        label: &str,
+        source: &str,
+        alpha_to_coverage: bool,
+        skin_layout: Option<&wgpu::BindGroupLayout>,
+    ) -> wgpu::RenderPipeline {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("ShellPass::shader"),
-            source: wgpu::ShaderSource::Wgsl(crate::shaders::shells().into()),
+            label: Some(&format!("{label}::shader")),
+            source: wgpu::ShaderSource::Wgsl(source.into()),
         });
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("ShellPass::layout"),
+            label: Some(&format!("{label}::layout")),
             bind_group_layouts: &[
                 Some(&layouts.frame),
                 Some(&layouts.fur),
                 Some(&layouts.object),
+                skin_layout,
             ],
             immediate_size: 0,
         });
         let buffers = [Some(GpuVertex::LAYOUT), Some(GpuAttributes::LAYOUT)];
-        let make = |label, a2c| {
-            blended_pipeline(
-                device,
-                label,
-                &layout,
-                &module,
-                &buffers,
-                color_format,
-                Some(wgpu::Face::Back),
-                a2c,
-            )
-        };
-        ShellPass {
-            pipeline: make("ShellPass::pipeline", false),
-            pipeline_a2c: make("ShellPass::pipeline_a2c", true),
-        }
+        blended_pipeline(
+            device,
+            &format!("{label}::pipeline"),
+            &layout,
+            &module,
+            &buffers,
+            color_format,
+            Some(wgpu::Face::Back),
+            alpha_to_coverage,
+            if skin_layout.is_some() {
+                "vs_legacy"
+            } else {
+                "vs_main"
+            },
+        )
     }
 }
 
@@ -144,7 +179,46 @@ impl FinPass {
             color_format,
             None,
             false,
+            "vs_main",
         );
         FinPass { pipeline }
+    }
+}
+
+/// The 2002 way, for comparison benchmarks: opaque skin and shells re-skinned in the vertex
+/// shader, one draw call per shell, no compute pre-pass (and no fins, which makes the
+/// comparison conservative: the modern path draws fins too).
+#[derive(Debug)]
+pub struct LegacyPasses {
+    pub mesh: wgpu::RenderPipeline,
+    pub shells: wgpu::RenderPipeline,
+}
+
+impl LegacyPasses {
+    pub fn new(
+        device: &wgpu::Device,
+        layouts: &Layouts,
+        skin_layout: &wgpu::BindGroupLayout,
+        color_format: wgpu::TextureFormat,
+    ) -> LegacyPasses {
+        LegacyPasses {
+            mesh: crate::passes::mesh::MeshPass::pipeline(
+                device,
+                layouts,
+                color_format,
+                "LegacyPasses::mesh",
+                crate::shaders::legacy_mesh(),
+                Some(skin_layout),
+            ),
+            shells: ShellPass::pipeline(
+                device,
+                layouts,
+                color_format,
+                "LegacyPasses::shells",
+                &crate::shaders::legacy_shells(),
+                false,
+                Some(skin_layout),
+            ),
+        }
     }
 }

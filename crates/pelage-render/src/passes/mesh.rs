@@ -15,25 +15,51 @@ impl MeshPass {
         layouts: &Layouts,
         color_format: wgpu::TextureFormat,
     ) -> MeshPass {
+        let pipeline = Self::pipeline(
+            device,
+            layouts,
+            color_format,
+            "MeshPass",
+            crate::shaders::mesh(),
+            None,
+        );
+        MeshPass { pipeline }
+    }
+
+    /// The pass's pipeline from `source`; with `skin_layout` it is the 2002-style variant that
+    /// re-skins in the vertex shader (entry `vs_legacy`, group 3 = the skin).
+    pub fn pipeline(
+        device: &wgpu::Device,
+        layouts: &Layouts,
+        color_format: wgpu::TextureFormat,
+        label: &str,
+        source: String,
+        skin_layout: Option<&wgpu::BindGroupLayout>,
+    ) -> wgpu::RenderPipeline {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("MeshPass::shader"),
-            source: wgpu::ShaderSource::Wgsl(crate::shaders::mesh().into()),
+            label: Some(&format!("{label}::shader")),
+            source: wgpu::ShaderSource::Wgsl(source.into()),
         });
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("MeshPass::layout"),
+            label: Some(&format!("{label}::layout")),
             bind_group_layouts: &[
                 Some(&layouts.frame),
                 Some(&layouts.material),
                 Some(&layouts.object),
+                skin_layout,
             ],
             immediate_size: 0,
         });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("MeshPass::pipeline"),
+        device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some(&format!("{label}::pipeline")),
             layout: Some(&layout),
             vertex: wgpu::VertexState {
                 module: &module,
-                entry_point: Some("vs_main"),
+                entry_point: Some(if skin_layout.is_some() {
+                    "vs_legacy"
+                } else {
+                    "vs_main"
+                }),
                 compilation_options: Default::default(),
                 buffers: &[Some(GpuVertex::LAYOUT), Some(GpuAttributes::LAYOUT)],
             },
@@ -66,7 +92,6 @@ impl MeshPass {
             },
             multiview_mask: None,
             cache: None,
-        });
-        MeshPass { pipeline }
+        })
     }
 }

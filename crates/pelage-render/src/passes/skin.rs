@@ -32,6 +32,9 @@ pub struct GpuInfluence {
 pub struct SkinPass {
     pub pipeline: wgpu::ComputePipeline,
     pub layout: wgpu::BindGroupLayout,
+    /// Group 3 of the 2002-style comparison passes: rest vertices, influences, joints, read in
+    /// the vertex shader.
+    pub legacy_layout: wgpu::BindGroupLayout,
 }
 
 fn storage(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
@@ -85,7 +88,25 @@ impl SkinPass {
             compilation_options: Default::default(),
             cache: None,
         });
-        SkinPass { pipeline, layout }
+        let vertex_storage = |binding| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::VERTEX,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Storage { read_only: true },
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        };
+        let legacy_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("SkinPass::legacy_layout"),
+            entries: &[vertex_storage(0), vertex_storage(1), vertex_storage(2)],
+        });
+        SkinPass {
+            pipeline,
+            layout,
+            legacy_layout,
+        }
     }
 
     /// Records one dispatch per skin, all in one compute pass.
@@ -114,6 +135,8 @@ pub struct GpuSkin {
     pub joints: wgpu::Buffer,
     pub params: wgpu::Buffer,
     pub bind_group: wgpu::BindGroup,
+    /// The same buffers for re-skinning in the vertex shader (2002-style comparison only).
+    pub legacy_bind_group: wgpu::BindGroup,
     pub vertex_count: u32,
     pub joint_count: u32,
 }
@@ -191,7 +214,26 @@ impl GpuSkin {
                 },
             ],
         });
+        let legacy_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("GpuSkin::legacy_bind_group"),
+            layout: &pass.legacy_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: rest.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: influences.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: joints.as_entire_binding(),
+                },
+            ],
+        });
         GpuSkin {
+            legacy_bind_group,
             rest,
             influences,
             joints,

@@ -33,6 +33,10 @@ struct VertexOut {
 
 @vertex
 fn vs_main(v: VertexIn) -> VertexOut {
+    return mesh_vertex(v);
+}
+
+fn mesh_vertex(v: VertexIn) -> VertexOut {
     var out: VertexOut;
     let world = object.model * vec4<f32>(v.position.xyz, 1.0);
     out.clip = frame.view_proj * world;

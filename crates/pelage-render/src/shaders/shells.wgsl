@@ -27,6 +27,10 @@ fn shell_height(k: u32) -> f32 {
 
 @vertex
 fn vs_main(v: VertexIn, @builtin(instance_index) k: u32) -> ShellOut {
+    return shell_vertex(v, k);
+}
+
+fn shell_vertex(v: VertexIn, k: u32) -> ShellOut {
     var out: ShellOut;
     let world = (object.model * vec4<f32>(v.position.xyz, 1.0)).xyz;
     let n = normalize((object.normal_matrix * vec4<f32>(v.normal.xyz, 0.0)).xyz);

@@ -32,6 +32,7 @@ fn render_shape(shape: Shape, color: Vec4) -> Option<Vec<u8>> {
             material: Some(&material),
             transform: Mat4::IDENTITY,
             fur: None,
+            skin: None,
         });
         let target = OffscreenTarget::new(ctx, SIZE, SIZE).expect("target");
         renderer

@@ -77,6 +77,7 @@ fn furry_sphere(
         material: Some(&material),
         transform: Mat4::IDENTITY,
         fur: Some(&fur),
+        skin: None,
     });
     let target = OffscreenTarget::new(ctx, size, size).expect("target");
     renderer
@@ -294,4 +295,52 @@ fn fur_colour_follows_the_tint() {
     let g = |img: &[u8]| img.chunks_exact(4).map(|p| p[1] as u64).sum::<u64>();
     assert!(g(&b) < g(&a) * 9 / 10, "{} vs {}", g(&b), g(&a));
     let _ = Vec4::ONE;
+}
+
+/// The 2002-style comparison path draws the same fur: re-skinning in the vertex shader with
+/// one draw per shell gives the image that compute skinning plus one instanced draw gives (both
+/// without fins, which the 2002 path does not draw).
+#[test]
+fn the_2002_way_draws_the_same_fur() {
+    let Some((modern, legacy)) = with_gpu(|ctx| {
+        let model = fox();
+        let mut renderer = Renderer::new(ctx, RendererSettings::default());
+        let mut gpu = GpuModel::new(ctx, &renderer, model, true);
+        let pose = model.pose(Some(1), 0.3);
+        let bounds = posed_bounds(model, &pose);
+        let textures = GpuFurTextures::new(&ctx.device, &ctx.queue, bake());
+        gpu.add_fur(
+            ctx,
+            &renderer,
+            model,
+            &textures,
+            &look(),
+            0.025 * bounds.diagonal(),
+        );
+        gpu.update(ctx, model, &pose);
+        let target = OffscreenTarget::new(ctx, 96, 96).expect("target");
+        let mut frame = |legacy: bool| {
+            let mut scene =
+                FrameScene::new(Camera::framing(&bounds, Vec3::new(1.0, 0.3, 0.6), 0.7));
+            scene.legacy_2002 = legacy;
+            scene.fur.fins = false;
+            gpu.add_to(&mut scene, true);
+            let stats = renderer
+                .render(ctx, &scene, (&target).into())
+                .expect("render");
+            (target.read_rgba8(ctx).expect("read"), stats)
+        };
+        (frame(false), frame(true))
+    }) else {
+        return;
+    };
+    let (stats_m, stats_l) = (modern.1, legacy.1);
+    assert_eq!(stats_m.draw_calls, 2, "skin + one instanced shell draw");
+    assert_eq!(
+        stats_l.draw_calls,
+        1 + look().shells,
+        "skin + one draw per shell"
+    );
+    let (s, _) = pelage_test::flip_compare(96, 96, &modern.0, &legacy.0, 0.99);
+    assert!(s.mean < 0.002 && s.percentile_value < 0.05, "{s:?}");
 }

@@ -1,0 +1,56 @@
+//! `pelage bench --quick --json`: runs every scene on the adapter and reports the derived
+//! figures (a smoke test of the benchmark itself; it asserts no timing targets).
+
+use std::process::Command;
+
+#[test]
+fn bench_quick_json_reports_every_scene() {
+    let assets = std::env::var_os("PELAGE_GLTF_ASSETS").map_or_else(
+        || std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/assets/gltf"),
+        Into::into,
+    );
+    let fox = assets.join("Fox/Fox.glb");
+    let preset = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../presets/fox.toml");
+    let o = Command::new(env!("CARGO_BIN_EXE_pelage"))
+        .args(["bench", "--quick", "--json", "--size", "64x48", "--asset"])
+        .arg(&fox)
+        .arg("--fur")
+        .arg(&preset)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    let in_ci = std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "0" && v != "false");
+    if o.status.code() == Some(2) && stderr.contains("no usable GPU adapter") && !in_ci {
+        return;
+    }
+    assert!(o.status.success(), "{stderr}");
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    let scenes = v["scenes"].as_array().expect("scenes");
+    assert_eq!(scenes.len(), 8);
+    for s in scenes {
+        assert!(s["median_ms"].as_f64().unwrap() > 0.0, "{s}");
+        assert!(s["min_ms"].as_f64().unwrap() <= s["median_ms"].as_f64().unwrap());
+        assert_eq!(s["frames"].as_u64(), Some(5));
+    }
+    for key in [
+        "fur_overhead",
+        "speedup_over_2002",
+        "probe_pixels_per_second",
+        "ms_per_shell",
+        "shell_fit_r2",
+    ] {
+        assert!(v[key].as_f64().is_some_and(f64::is_finite), "{key}: {v}");
+    }
+    // The 2002 way draws one call per shell (16) plus the skin.
+    assert_eq!(scenes[2]["draw_calls"].as_u64(), Some(17));
+}
+
+#[test]
+fn bench_rejects_a_missing_asset() {
+    let o = Command::new(env!("CARGO_BIN_EXE_pelage"))
+        .args(["bench", "--quick", "--asset", "/no/such.glb"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("/no/such.glb"));
+}
