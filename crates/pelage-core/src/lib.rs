@@ -7,6 +7,7 @@
 
 pub mod animation;
 pub mod camera;
+pub mod creature;
 pub mod edges;
 pub mod fur;
 pub mod fur_look;

@@ -1,0 +1,336 @@
+//! Properties of the default creature: a closed, consistently oriented, connected skin of
+//! about 20,000 triangles, at least 40 bones, normalised four-bone weights, usable UVs and
+//! tangents, clips that loop, planted paws, determinism and parameter errors.
+
+use std::collections::HashMap;
+use std::sync::OnceLock;
+
+use glam::Vec3;
+
+use super::*;
+use crate::edges::weld;
+
+fn default_model() -> &'static Model {
+    static MODEL: OnceLock<Model> = OnceLock::new();
+    MODEL.get_or_init(|| build(&CreatureParams::default()).expect("default creature builds"))
+}
+
+fn skin(model: &Model) -> &Mesh {
+    &model.meshes[0].primitives[0].mesh
+}
+
+#[test]
+fn skin_is_closed_manifold_and_consistently_oriented() {
+    let mesh = skin(default_model());
+    let w = weld(mesh);
+    let mut directed: HashMap<(u32, u32), usize> = HashMap::new();
+    for [a, b, c] in mesh.triangles() {
+        let (a, b, c) = (w[a as usize], w[b as usize], w[c as usize]);
+        assert!(
+            a != b && b != c && a != c,
+            "degenerate triangle after welding"
+        );
+        for e in [(a, b), (b, c), (c, a)] {
+            *directed.entry(e).or_default() += 1;
+        }
+    }
+    for (&(a, b), &count) in &directed {
+        assert_eq!(count, 1, "directed edge {a}->{b} used {count} times");
+        assert_eq!(
+            directed.get(&(b, a)),
+            Some(&1),
+            "edge {a}-{b} has no opposite half-edge (boundary or flipped face)"
+        );
+    }
+    // One piece: every welded vertex reachable from the first.
+    let mut adj: HashMap<u32, Vec<u32>> = HashMap::new();
+    for &(a, b) in directed.keys() {
+        adj.entry(a).or_default().push(b);
+    }
+    let start = *adj.keys().min().unwrap();
+    let mut seen = std::collections::HashSet::from([start]);
+    let mut stack = vec![start];
+    while let Some(v) = stack.pop() {
+        for &n in &adj[&v] {
+            if seen.insert(n) {
+                stack.push(n);
+            }
+        }
+    }
+    assert_eq!(seen.len(), adj.len(), "the skin is not one connected piece");
+    // Closed and oriented outward: the signed volume is positive.
+    let volume: f32 = mesh
+        .triangles()
+        .map(|[a, b, c]| {
+            let p = |i: u32| mesh.positions[i as usize];
+            p(a).dot(p(b).cross(p(c))) / 6.0
+        })
+        .sum();
+    assert!(volume > 0.0, "signed volume {volume}");
+}
+
+#[test]
+fn triangle_and_bone_budget() {
+    let m = default_model();
+    let t = m.triangle_count() as f32;
+    assert!((16_000.0..=24_000.0).contains(&t), "{t} triangles");
+    assert!(
+        m.skins[0].joint_count() >= 40,
+        "{} bones",
+        m.skins[0].joint_count()
+    );
+    let small = build(&CreatureParams {
+        detail: 0.5,
+        ..Default::default()
+    })
+    .unwrap();
+    let ts = small.triangle_count() as f32;
+    assert!(
+        (0.15 * t..=0.35 * t).contains(&ts),
+        "detail 0.5 gave {ts} triangles"
+    );
+}
+
+#[test]
+fn weights_are_four_normalised_influences() {
+    let mesh = skin(default_model());
+    let joints = default_model().skins[0].joint_count();
+    for (v, (w, j)) in mesh.weights.iter().zip(&mesh.joints).enumerate() {
+        let sum: f32 = w.iter().sum();
+        assert!(
+            (sum - 1.0).abs() <= 1e-5,
+            "vertex {v}: weights sum to {sum}"
+        );
+        assert!(
+            w.iter().all(|&x| (0.0..=1.0).contains(&x)),
+            "vertex {v}: {w:?}"
+        );
+        assert!(j.iter().all(|&j| (j as usize) < joints));
+    }
+}
+
+#[test]
+fn uvs_normals_tangents_and_colours_are_usable() {
+    let mesh = skin(default_model());
+    let n = mesh.vertex_count();
+    assert_eq!(mesh.uvs.len(), n);
+    assert_eq!(mesh.colors.len(), n);
+    assert_eq!(mesh.tangents.len(), n);
+    for (t, nrm) in mesh.tangents.iter().zip(&mesh.normals) {
+        assert!(
+            (t.truncate().length() - 1.0).abs() < 1e-3 && t.w.abs() == 1.0,
+            "{t}"
+        );
+        assert!((nrm.length() - 1.0).abs() < 1e-3);
+    }
+    // UV area against 3D area: no collapsed charts, and roughly isometric on the whole.
+    let mut degenerate = 0;
+    let mut ratios = Vec::new();
+    for [a, b, c] in mesh.triangles() {
+        let (a, b, c) = (a as usize, b as usize, c as usize);
+        let area3 = (mesh.positions[b] - mesh.positions[a])
+            .cross(mesh.positions[c] - mesh.positions[a])
+            .length();
+        let (ua, ub, uc) = (mesh.uvs[a], mesh.uvs[b], mesh.uvs[c]);
+        let area2 = (ub - ua).perp_dot(uc - ua).abs();
+        if area3 > 0.0 {
+            let r = area2 / area3;
+            if r < 0.05 {
+                degenerate += 1;
+            }
+            ratios.push(r);
+        }
+    }
+    ratios.sort_by(f32::total_cmp);
+    let median = ratios[ratios.len() / 2];
+    assert!(
+        (0.6..=1.6).contains(&median),
+        "median UV/3D area ratio {median}"
+    );
+    let frac = degenerate as f32 / ratios.len() as f32;
+    assert!(
+        frac < 0.02,
+        "{:.2}% of triangles have collapsed UVs",
+        frac * 100.0
+    );
+    // Fur length: short muzzle and paws, long ruff and tail.
+    let alpha: Vec<f32> = mesh.colors.iter().map(|c| c.w).collect();
+    assert!(alpha.iter().all(|a| (0.0..=1.0).contains(a)));
+    let lo = alpha.iter().copied().fold(1.0, f32::min);
+    let hi = alpha.iter().copied().fold(0.0, f32::max);
+    assert!(lo < 0.3 && hi > 0.8, "fur length range {lo}..{hi}");
+}
+
+fn locals_equal(m: &Model, clip: usize, t0: f32, t1: f32) -> f32 {
+    let a = m.evaluate(&m.pose(Some(clip), t0));
+    let b = m.evaluate(&m.pose(Some(clip), t1));
+    a.world
+        .iter()
+        .zip(&b.world)
+        .map(|(x, y)| {
+            (*x - *y)
+                .abs()
+                .to_cols_array()
+                .into_iter()
+                .fold(0.0, f32::max)
+        })
+        .fold(0.0, f32::max)
+}
+
+#[test]
+fn clips_loop_without_a_jump() {
+    let m = default_model();
+    let names: Vec<_> = m
+        .clips
+        .iter()
+        .map(|c| c.name.clone().unwrap_or_default())
+        .collect();
+    assert_eq!(names, ["walk", "trot", "idle"]);
+    for (c, clip) in m.clips.iter().enumerate() {
+        let d = clip.duration();
+        assert!(d > 0.3, "{} lasts {d} s", names[c]);
+        let jump = locals_equal(m, c, 0.0, d);
+        assert!(
+            jump <= 1e-5,
+            "{}: first and last pose differ by {jump}",
+            names[c]
+        );
+        // And it really moves.
+        assert!(
+            locals_equal(m, c, 0.0, d * 0.5) > 1e-3,
+            "{} is static",
+            names[c]
+        );
+    }
+}
+
+#[test]
+fn walk_is_four_beat_with_planted_paws() {
+    let m = default_model();
+    let names = ["thigh_L", "upper_arm_L", "thigh_R", "upper_arm_R"];
+    let paw = |name: &str| -> usize {
+        let leg = m
+            .hierarchy
+            .nodes()
+            .iter()
+            .position(|n| n.name.as_deref() == Some(name))
+            .unwrap();
+        // leg root -> middle -> distal -> paw
+        let mut j = leg;
+        for _ in 0..3 {
+            j = m.hierarchy.nodes()[j].children[0];
+        }
+        j
+    };
+    let walk = &m.clips[0];
+    let d = walk.duration();
+    let steps = 60;
+    // Lowest paw height per leg over time; a paw is "down" when near the ground.
+    let heights: Vec<Vec<f32>> = (0..steps)
+        .map(|s| {
+            let mats = m.evaluate(&m.pose(Some(0), d * s as f32 / steps as f32));
+            names
+                .iter()
+                .map(|n| mats.world[paw(n)].transform_point3(Vec3::ZERO).y)
+                .collect()
+        })
+        .collect();
+    let ground: Vec<f32> = (0..4)
+        .map(|l| heights.iter().map(|h| h[l]).fold(f32::MAX, f32::min))
+        .collect();
+    // A paw is down when within 3 mm of its lowest point. With the IK keeping planted paws on
+    // the ground, each is down for most of the cycle (duty factor 0.65).
+    let mut lift = [0usize; 4];
+    for l in 0..4 {
+        let up = |s: usize| heights[s][l] > ground[l] + 0.003;
+        let down = (0..steps).filter(|&s| !up(s)).count();
+        assert!(
+            down as f32 >= 0.55 * steps as f32,
+            "leg {} is on the ground for only {down} of {steps} samples",
+            names[l]
+        );
+        lift[l] = (0..steps)
+            .find(|&s| up(s) && !up((s + steps - 1) % steps))
+            .unwrap();
+    }
+    // LH, LF, RH, RF a quarter cycle apart.
+    for l in 1..4 {
+        let gap = (lift[l] + steps - lift[l - 1]) % steps;
+        assert!(
+            (gap as i32 - steps as i32 / 4).abs() <= 2,
+            "lift-offs {lift:?}"
+        );
+    }
+}
+
+#[test]
+fn same_seed_same_model_other_seed_other_model() {
+    let p = CreatureParams {
+        detail: 0.4,
+        ..Default::default()
+    };
+    let a = build(&p).unwrap();
+    let b = build(&p).unwrap();
+    assert_eq!(a, b);
+    let c = build(&CreatureParams { seed: 7, ..p }).unwrap();
+    assert_ne!(skin(&a).positions, skin(&c).positions);
+}
+
+#[test]
+fn parameters_are_validated_with_the_field_and_range() {
+    let e = build(&CreatureParams {
+        leg_length: 3.0,
+        ..Default::default()
+    })
+    .unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "creature parameter `leg_length` = 3 is outside its range 0.6..=1.5"
+    );
+    let e = CreatureParams {
+        detail: f32::NAN,
+        ..Default::default()
+    }
+    .validate()
+    .unwrap_err();
+    assert_eq!(e.field, "detail");
+    let p: CreatureParams = toml::from_str("seed = 3\nsnout_length = 1.2").unwrap();
+    assert_eq!(p.seed, 3);
+    assert_eq!(p.snout_length, 1.2);
+    assert!(toml::from_str::<CreatureParams>("snout = 1").is_err());
+    // Extreme but valid proportions still give a closed skin.
+    for p in [
+        CreatureParams {
+            leg_length: 1.5,
+            body_length: 0.6,
+            snout_length: 1.6,
+            tail_length: 0.3,
+            detail: 0.4,
+            ..Default::default()
+        },
+        CreatureParams {
+            leg_length: 0.6,
+            body_length: 1.6,
+            girth: 1.4,
+            tail_length: 1.6,
+            ear_size: 1.6,
+            detail: 0.4,
+            ..Default::default()
+        },
+    ] {
+        let m = build(&p).unwrap();
+        let mesh = skin(&m);
+        let w = weld(mesh);
+        let mut directed = std::collections::HashSet::new();
+        for [a, b, c] in mesh.triangles() {
+            let (a, b, c) = (w[a as usize], w[b as usize], w[c as usize]);
+            for e in [(a, b), (b, c), (c, a)] {
+                assert!(directed.insert(e), "{p:?}: edge used twice");
+            }
+        }
+        assert!(
+            directed.iter().all(|&(a, b)| directed.contains(&(b, a))),
+            "{p:?}: open"
+        );
+    }
+}
