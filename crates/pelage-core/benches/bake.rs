@@ -63,8 +63,9 @@ fn bench_bake(c: &mut Criterion) {
     g.bench_function("stage/mips", |b| {
         b.iter(|| fur::mips::mip_chain(baked.volume.levels[0].clone(), 256, 256, 16))
     });
+    let fin_depth = baked.params.fin_depth; // the automatic depth, as resolved by the bake
     g.bench_function("stage/fin", |b| {
-        b.iter(|| fur::fin::fin_texture(black_box(&grown), 256, 128, 0.05))
+        b.iter(|| fur::fin::fin_texture(black_box(&grown), 256, 128, fin_depth))
     });
     g.bench_function("stage/preview", |b| {
         b.iter(|| fur::preview::preview(black_box(&grown), &default))

@@ -50,7 +50,8 @@ pub enum BakeStep {
 /// Everything a bake produces, in memory.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FurBake {
-    /// The parameters baked, as resolved (defaults filled in).
+    /// The parameters baked, as resolved (defaults filled in, an automatic `fin_depth` replaced
+    /// by the depth used).
     pub params: FurParams,
     pub volume: FurVolume,
     pub fin: RgbaImage,
@@ -93,6 +94,7 @@ pub fn bake_hairs(
         width: params.width,
         height: params.height,
     };
+    let fin_depth = fin::resolve_depth(params.fin_depth, hairs, params.fin_width);
     // The fin and the preview are sequential and independent of the volume: run them beside
     // the slices (work stealing balances them in), not after.
     let (levels, (fin, preview)) = rayon::join(
@@ -103,8 +105,7 @@ pub fn bake_hairs(
             levels
         },
         || {
-            let fin =
-                fin::fin_texture(hairs, params.fin_width, params.fin_height, params.fin_depth);
+            let fin = fin::fin_texture(hairs, params.fin_width, params.fin_height, fin_depth);
             progress(BakeStep::Fin);
             let preview = preview::preview(hairs, params);
             progress(BakeStep::Preview);
@@ -112,7 +113,10 @@ pub fn bake_hairs(
         },
     );
     FurBake {
-        params: params.clone(),
+        params: FurParams {
+            fin_depth,
+            ..params.clone()
+        },
         volume: FurVolume {
             slices: params.slices,
             width: params.width,

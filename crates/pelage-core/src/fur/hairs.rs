@@ -146,12 +146,15 @@ fn grow_hair(p: &FurParams, index: u64, pts: &mut [Vec3], rs: &mut [f32]) {
         .sqrt();
     let (u, v) = spherical(theta0, phi).any_orthonormal_pair();
     let psi = rng.next_f32() * TAU;
+    let curly = p.curl_radius != 0.0 && p.curl_turns != 0.0;
+    let (psi_sin, psi_cos) = psi.sin_cos();
     let curl = |s: f32| -> Vec3 {
-        if p.curl_radius == 0.0 || p.curl_turns == 0.0 {
+        if !curly {
             return Vec3::ZERO;
         }
         let ang = psi + TAU * p.curl_turns * s;
-        (u * (ang.cos() - psi.cos()) + v * (ang.sin() - psi.sin())) * p.curl_radius
+        let (sa, ca) = ang.sin_cos();
+        (u * (ca - psi_cos) + v * (sa - psi_sin)) * p.curl_radius
     };
 
     // Clumping: tiles are cut into cells of `clump_size`; each cell has a centre jittered from
@@ -163,6 +166,7 @@ fn grow_hair(p: &FurParams, index: u64, pts: &mut [Vec3], rs: &mut [f32]) {
     let centre = (cell + Vec2::new(crng.range(0.25, 0.75), crng.range(0.25, 0.75))) / cells;
     let pull = (centre - root) * p.clumping;
 
+    let (phi_sin, phi_cos) = phi.sin_cos();
     let step = axis_len / segs as f32;
     let mut axis = Vec3::new(root.x, root.y, 0.0);
     for j in 0..=segs {
@@ -170,7 +174,9 @@ fn grow_hair(p: &FurParams, index: u64, pts: &mut [Vec3], rs: &mut [f32]) {
         if j > 0 {
             let s_mid = (j as f32 - 0.5) / segs as f32;
             let theta = (theta0 + bend * s_mid * s_mid).min(std::f32::consts::FRAC_PI_2);
-            axis += spherical(theta, phi) * step;
+            // spherical(theta, phi), with phi's sine and cosine computed once per hair.
+            let (st, ct) = theta.sin_cos();
+            axis += Vec3::new(st * phi_cos, st * phi_sin, ct) * step;
         }
         let mut q = axis + curl(s) + (pull * s).extend(0.0);
         q.z = q.z.max(0.0) / p.shell_height;

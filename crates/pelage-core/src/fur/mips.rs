@@ -7,48 +7,58 @@
 //! footprint holds no hair at all RGB is averaged plainly. Integer sums with rounding: the
 //! result is exact and deterministic.
 
+use rayon::prelude::*;
+
 /// Number of levels of a full chain for `width` x `height`.
 pub fn full_chain_levels(width: u32, height: u32) -> u32 {
     32 - width.max(height).max(1).leading_zeros()
 }
 
-/// Halves `src` (`layers` images of `width` x `height`, packed) into the next level.
+/// Halves `src` (`layers` images of `width` x `height`, packed) into the next level. Layers
+/// are independent and halved in parallel.
 pub fn downsample(src: &[u8], width: u32, height: u32, layers: u32) -> Vec<u8> {
     let (w, h) = (width as usize, height as usize);
     let (nw, nh) = ((w / 2).max(1), (h / 2).max(1));
-    let mut out = Vec::with_capacity(nw * nh * 4 * layers as usize);
-    for layer in src.chunks_exact(w * h * 4).take(layers as usize) {
-        for y in 0..nh {
-            let ys = [(2 * y).min(h - 1), (2 * y + 1).min(h - 1)];
-            let ys = if h == 1 { &ys[..1] } else { &ys[..] };
-            for x in 0..nw {
-                let xs = [(2 * x).min(w - 1), (2 * x + 1).min(w - 1)];
-                let xs = if w == 1 { &xs[..1] } else { &xs[..] };
-                let (mut a_sum, mut wrgb, mut rgb, mut n) = (0u32, [0u32; 3], [0u32; 3], 0u32);
-                for &sy in ys {
-                    for &sx in xs {
-                        let p = &layer[(sy * w + sx) * 4..][..4];
-                        let a = u32::from(p[3]);
-                        a_sum += a;
-                        n += 1;
-                        for c in 0..3 {
-                            wrgb[c] += u32::from(p[c]) * a;
-                            rgb[c] += u32::from(p[c]);
-                        }
+    let mut out = vec![0u8; nw * nh * 4 * layers as usize];
+    out.par_chunks_exact_mut(nw * nh * 4)
+        .zip(src.par_chunks_exact(w * h * 4))
+        .for_each(|(dst, layer)| downsample_layer(layer, w, h, dst));
+    out
+}
+
+/// Halves one `w` x `h` image into `dst`.
+fn downsample_layer(layer: &[u8], w: usize, h: usize, dst: &mut [u8]) {
+    let (nw, nh) = ((w / 2).max(1), (h / 2).max(1));
+    for y in 0..nh {
+        let ys = [(2 * y).min(h - 1), (2 * y + 1).min(h - 1)];
+        let ys = if h == 1 { &ys[..1] } else { &ys[..] };
+        for x in 0..nw {
+            let xs = [(2 * x).min(w - 1), (2 * x + 1).min(w - 1)];
+            let xs = if w == 1 { &xs[..1] } else { &xs[..] };
+            let (mut a_sum, mut wrgb, mut rgb, mut n) = (0u32, [0u32; 3], [0u32; 3], 0u32);
+            for &sy in ys {
+                for &sx in xs {
+                    let p = &layer[(sy * w + sx) * 4..][..4];
+                    let a = u32::from(p[3]);
+                    a_sum += a;
+                    n += 1;
+                    for c in 0..3 {
+                        wrgb[c] += u32::from(p[c]) * a;
+                        rgb[c] += u32::from(p[c]);
                     }
                 }
-                for c in 0..3 {
-                    // No alpha at all (a_sum = 0): fall back to the plain mean.
-                    let v = (wrgb[c] + a_sum / 2)
-                        .checked_div(a_sum)
-                        .unwrap_or((rgb[c] + n / 2) / n);
-                    out.push(v as u8);
-                }
-                out.push(((a_sum + n / 2) / n) as u8);
             }
+            let px = &mut dst[(y * nw + x) * 4..][..4];
+            for c in 0..3 {
+                // No alpha at all (a_sum = 0): fall back to the plain mean.
+                let v = (wrgb[c] + a_sum / 2)
+                    .checked_div(a_sum)
+                    .unwrap_or((rgb[c] + n / 2) / n);
+                px[c] = v as u8;
+            }
+            px[3] = ((a_sum + n / 2) / n) as u8;
         }
     }
-    out
 }
 
 /// The full chain of `level0` (`layers` images of `width` x `height`), largest level first.

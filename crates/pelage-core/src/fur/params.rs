@@ -70,7 +70,10 @@ pub struct FurParams {
     pub fin_width: u32,
     /// Height of the fin texture in texels.
     pub fin_height: u32,
-    /// Depth of the slab of fur, in tile widths, that the fin texture shows side-on.
+    /// Depth of the slab of fur, in tile widths, that the fin texture shows side-on; 0 (the
+    /// default) = automatic, from the density and thickness so that about 1.5 hairs cross each
+    /// fin texel column at the root (see [`crate::fur::fin::auto_depth`]). A bake's resolved
+    /// parameters hold the depth used.
     pub fin_depth: f32,
     /// Size of each of the preview's two square panels, in pixels.
     pub preview_size: u32,
@@ -104,7 +107,7 @@ impl Default for FurParams {
             height: 256,
             fin_width: 256,
             fin_height: 128,
-            fin_depth: 0.05,
+            fin_depth: 0.0,
             preview_size: 256,
         }
     }
@@ -246,7 +249,9 @@ impl FurParams {
         c.pow2("height", self.height, 4, 4096);
         c.int("fin_width", self.fin_width, 4, 4096);
         c.int("fin_height", self.fin_height, 4, 4096);
-        c.float("fin_depth", self.fin_depth, 0.001, 1.0);
+        if self.fin_depth != 0.0 {
+            c.float("fin_depth", self.fin_depth, 0.001, 1.0);
+        }
         c.int("preview_size", self.preview_size, 32, 2048);
         // Joint limits: each field may be in range and their product still absurd. Checked only
         // when the factors themselves passed, so one bad field gives one message.

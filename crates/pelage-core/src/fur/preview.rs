@@ -10,6 +10,7 @@
 use super::RgbaImage;
 use super::hairs::Hairs;
 use super::params::FurParams;
+use super::splat::fast_floor;
 use glam::{Vec2, Vec3};
 
 /// Most hairs drawn in the top view.
@@ -42,12 +43,8 @@ impl Canvas {
         for i in 0..=n {
             let t = i as f32 / n as f32;
             let p = a + d * t;
-            self.blend(
-                p.x.floor() as i64,
-                p.y.floor() as i64,
-                ca.lerp(cb, t),
-                alpha,
-            );
+            // fast_floor: floor() is a libm call on baseline x86-64, and this runs per pixel.
+            self.blend(fast_floor(p.x), fast_floor(p.y), ca.lerp(cb, t), alpha);
         }
     }
 }

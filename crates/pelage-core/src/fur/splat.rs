@@ -22,6 +22,8 @@ pub(crate) struct SegmentSteps {
     pub r1: f32,
     /// Number of steps.
     pub n: u32,
+    /// 1 / n.
+    pub inv_n: f32,
     /// Unit tangent root -> tip in isotropic space (the physical direction).
     pub tangent: Vec3,
     /// Isotropic length of one step.
@@ -30,7 +32,8 @@ pub(crate) struct SegmentSteps {
 
 impl SegmentSteps {
     /// Cuts p0..p1 into steps of at most half a cell, where `cells` is the grid resolution per
-    /// unit of tile space along x, y and z.
+    /// unit of tile space along x, y and z (an axis given 0 does not limit the step: the volume
+    /// spreads each step exactly over its z extent, so it passes z = 0).
     pub fn new(
         p0: Vec3,
         p1: Vec3,
@@ -41,7 +44,7 @@ impl SegmentSteps {
     ) -> SegmentSteps {
         let d = p1 - p0;
         let extent = (d.abs() * cells).max_element();
-        let n = ((extent * 2.0).ceil() as u32).clamp(1, 1 << 16);
+        let n = fast_ceil((extent * 2.0).min((1 << 16) as f32)).clamp(1, 1 << 16) as u32;
         let iso = Vec3::new(d.x, d.y, d.z * shell_height);
         let len = iso.length();
         let tangent = if len > 0.0 { iso / len } else { Vec3::Z };
@@ -51,6 +54,7 @@ impl SegmentSteps {
             r0,
             r1,
             n,
+            inv_n: 1.0 / n as f32,
             tangent,
             step_len: len / n as f32,
         }
@@ -59,13 +63,13 @@ impl SegmentSteps {
     /// Centre and radius of step `k`.
     #[inline]
     pub fn step(&self, k: u32) -> (Vec3, f32) {
-        let t = (k as f32 + 0.5) / self.n as f32;
+        let t = (k as f32 + 0.5) * self.inv_n;
         (self.p0 + self.d * t, self.r0 + (self.r1 - self.r0) * t)
     }
 
     /// Half the extent of one step along each axis, tile space.
     pub fn step_half_extent(&self) -> Vec3 {
-        self.d.abs() * (0.5 / self.n as f32)
+        self.d.abs() * (0.5 * self.inv_n)
     }
 }
 
@@ -75,6 +79,12 @@ impl SegmentSteps {
 pub(crate) fn fast_floor(v: f32) -> i64 {
     let i = v as i64;
     if (i as f32) > v { i - 1 } else { i }
+}
+
+/// ceil() without a libm call, like [`fast_floor`].
+#[inline]
+pub(crate) fn fast_ceil(v: f32) -> i64 {
+    -fast_floor(-v)
 }
 
 /// `v` minus the nearest whole number, in [-0.5, 0.5]: the wrapped offset on the tile.
@@ -145,6 +155,7 @@ mod tests {
     fn fast_floor_and_wrap_match_std() {
         for v in [-2.5f32, -1.0, -0.3, 0.0, 0.2, 0.999, 1.0, 7.5, 63.99] {
             assert_eq!(fast_floor(v), v.floor() as i64, "{v}");
+            assert_eq!(fast_ceil(v), v.ceil() as i64, "{v}");
             assert!(
                 (wrap_offset(v) - (v - v.round())).abs() < 1e-6
                     || (wrap_offset(v).abs() - 0.5).abs() < 1e-6,

@@ -308,3 +308,51 @@ fn invalid_params_are_refused_before_baking() {
         "{msg}"
     );
 }
+
+/// Mean fin alpha (0 to 1) over the whole texture, its top quarter of rows (the tips) and its
+/// bottom quarter (the roots), and the fraction of opaque texels in the bottom quarter.
+fn fin_alpha_stats(fin: &RgbaImage) -> (f32, f32, f32, f32) {
+    let (w, h) = (fin.width as usize, fin.height as usize);
+    let alpha = |rows: std::ops::Range<usize>| {
+        let px = &fin.pixels[rows.start * w * 4..rows.end * w * 4];
+        let n = px.len() / 4;
+        let mean = px.chunks_exact(4).map(|p| p[3] as f32).sum::<f32>() / (255.0 * n as f32);
+        let opaque = px.chunks_exact(4).filter(|p| p[3] == 255).count() as f32 / n as f32;
+        (mean, opaque)
+    };
+    let q = h / 4;
+    let (mean, _) = alpha(0..h);
+    let (top, _) = alpha(0..q);
+    let (bottom, opaque) = alpha(h - q..h);
+    (mean, top, bottom, opaque)
+}
+
+/// The fin is a painted cross-section of the fur seen side-on: separate hairs with gaps, not an
+/// opaque band, densest at the root and thinning towards the tips, for dense presets too.
+#[test]
+fn fins_of_every_builtin_preset_show_separate_hairs_thinning_to_the_tips() {
+    for (name, text) in presets::BUILTIN {
+        let p = FurParams::from_toml_str(text).unwrap();
+        let hairs = hairs::generate(&p);
+        let depth = fin::resolve_depth(p.fin_depth, &hairs, p.fin_width);
+        let fin = fin::fin_texture(&hairs, p.fin_width, p.fin_height, depth);
+        let (mean, top, bottom, opaque) = fin_alpha_stats(&fin);
+        eprintln!(
+            "{name}: depth {depth:.4}, alpha mean {mean:.3}, tips {top:.3}, roots {bottom:.3}, \
+             {opaque:.3} of the roots opaque"
+        );
+        assert!(
+            (0.15..=0.70).contains(&mean),
+            "{name}: fin alpha mean {mean:.3} (depth {depth})"
+        );
+        assert!(
+            top < bottom,
+            "{name}: tips {top:.3} not sparser than roots {bottom:.3}"
+        );
+        assert!(
+            opaque < 0.5,
+            "{name}: {:.0}% of the root rows are opaque",
+            opaque * 100.0
+        );
+    }
+}
