@@ -81,6 +81,18 @@ pub(crate) fn fast_floor(v: f32) -> i64 {
     if (i as f32) > v { i - 1 } else { i }
 }
 
+/// min() for values known not to be NaN: one instruction, where `f32::min` also handles NaN.
+#[inline(always)]
+pub(crate) fn fmin(a: f32, b: f32) -> f32 {
+    if a < b { a } else { b }
+}
+
+/// max() for values known not to be NaN, like [`fmin`].
+#[inline(always)]
+pub(crate) fn fmax(a: f32, b: f32) -> f32 {
+    if a > b { a } else { b }
+}
+
 /// ceil() without a libm call, like [`fast_floor`].
 #[inline]
 pub(crate) fn fast_ceil(v: f32) -> i64 {

@@ -13,7 +13,7 @@
 //! contributions in the same order whatever the thread count, and the bytes are deterministic.
 
 use super::hairs::Hairs;
-use super::splat::{SegmentSteps, fast_ceil, fast_floor};
+use super::splat::{SegmentSteps, fast_floor, fmax, fmin, wrap_offset};
 use glam::{Vec3, Vec4};
 use rayon::prelude::*;
 
@@ -73,7 +73,16 @@ pub fn voxelize(hairs: &Hairs, size: VolumeSize, on_slice: &(dyn Fn() + Sync)) -
     level0
 }
 
+/// Row bands the tile is cut into for the parallel bake (fewer when the slices are shorter).
+const BANDS: usize = 16;
+
 /// [`voxelize`] into `level0` (`slices * width * height * 4` bytes, overwritten).
+///
+/// Parallel by band of rows: each segment is binned into the bands its footprint's rows reach,
+/// each band is rasterised, through every slice at once, into its own accumulator, and the
+/// encoded bands are copied into the slices. A segment is cut into steps once per band (not
+/// once per slice), and every texel sums its contributions in hair order whatever the thread
+/// count.
 pub(crate) fn voxelize_into(
     hairs: &Hairs,
     size: VolumeSize,
@@ -87,63 +96,84 @@ pub(crate) fn voxelize_into(
     } = size;
     debug_assert!(width.is_power_of_two() && height.is_power_of_two());
     let cells = Vec3::new(width as f32, height as f32, slices as f32);
-    let bins = bin_segments(hairs, slices, cells.z);
-    let slice_len = width as usize * height as usize;
-    level0
-        .par_chunks_exact_mut(slice_len * 4)
+    let bands = BANDS.min(height as usize);
+    let band_rows = height as usize / bands;
+    let bins = bin_segments(hairs, size, bands, band_rows);
+    let band_texels = band_rows * width as usize * slices as usize;
+    // Band-major: band, slice, row in band, column.
+    let mut banded = vec![0u8; band_texels * 4 * bands];
+    banded
+        .par_chunks_exact_mut(band_texels * 4)
         .zip(bins.par_iter())
         .enumerate()
         .for_each_init(
-            || vec![Vec4::ZERO; slice_len],
-            |acc, (k, (out, bin))| {
-                rasterise_slice(hairs, bin, k as u32, size, cells, acc);
+            || vec![Vec4::ZERO; band_texels],
+            |acc, (b, (out, bin))| {
+                rasterise_band(hairs, bin, b * band_rows, band_rows, size, cells, acc);
                 encode_slice(acc, out);
-                on_slice();
             },
         );
+    let band_bytes = band_rows * width as usize * 4;
+    let slice_bytes = band_bytes * bands;
+    level0
+        .par_chunks_exact_mut(slice_bytes)
+        .enumerate()
+        .for_each(|(k, dst)| {
+            for (b, rows) in dst.chunks_exact_mut(band_bytes).enumerate() {
+                let src = (b * slices as usize + k) * band_bytes;
+                rows.copy_from_slice(&banded[src..src + band_bytes]);
+            }
+            on_slice();
+        });
 }
 
-/// Bins each segment into the slices its footprint's z range reaches; a segment's index is the
-/// index of its first point. Hairs are cut into a few chunks binned in parallel, then each
-/// slice's lists are joined in chunk order: the bins hold segments in hair order whatever the
-/// thread count.
-fn bin_segments(hairs: &Hairs, slices: u32, cells_z: f32) -> Vec<Vec<u32>> {
+/// Bins each segment into the bands of rows its footprint can reach (wrapping); a segment's
+/// index is the index of its first point. Hairs are cut into a fixed number of chunks binned in
+/// parallel, then each band's lists are joined in chunk order: the bins hold segments in hair
+/// order whatever the thread count.
+fn bin_segments(hairs: &Hairs, size: VolumeSize, bands: usize, band_rows: usize) -> Vec<Vec<u32>> {
     let sh = hairs.shell_height;
     let pph = hairs.points_per_hair;
     let n_hairs = hairs.len();
-    // A fixed chunk count (not the thread count) keeps the result independent of the pool.
+    let rows = size.height as f32;
+    let half_cell = 0.5 / rows;
     const CHUNKS: usize = 8;
     let per = n_hairs.div_ceil(CHUNKS).max(1);
     let parts: Vec<Vec<Vec<u32>>> = (0..CHUNKS)
         .into_par_iter()
         .map(|c| {
-            let mut bins: Vec<Vec<u32>> = vec![Vec::new(); slices as usize];
+            let mut bins: Vec<Vec<u32>> = vec![Vec::new(); bands];
             let hairs_range = (c * per).min(n_hairs)..((c + 1) * per).min(n_hairs);
             for j in hairs_range.start * pph..hairs_range.end * pph {
                 if (j + 1) % pph == 0 {
                     continue; // the last point of a hair starts no segment
                 }
-                let (z0, z1) = (hairs.points[j].z, hairs.points[j + 1].z);
-                let r = hairs.radii[j].max(hairs.radii[j + 1]) / sh;
-                let lo = z0.min(z1) - r;
-                let hi = z0.max(z1) + r;
-                if lo >= 1.0 {
-                    continue;
+                let (p0, p1) = (hairs.points[j], hairs.points[j + 1]);
+                let r = fmax(hairs.radii[j], hairs.radii[j + 1]);
+                if fmin(p0.z, p1.z) - r / sh >= 1.0 {
+                    continue; // wholly above the top shell
                 }
-                let k0 = ((lo * cells_z).floor().max(0.0) as u32).min(slices - 1);
-                let k1 = ((hi * cells_z).floor().max(0.0) as u32).min(slices - 1);
-                for bin in &mut bins[k0 as usize..=k1 as usize] {
-                    bin.push(j as u32);
+                // The footprint's half-height is at most r + half a cell + half a step, and a
+                // step is at most the segment: margin the segment's own y range by r + a cell.
+                let m = r + 2.0 * half_cell;
+                let b0 = fast_floor((fmin(p0.y, p1.y) - m) * rows).div_euclid(band_rows as i64);
+                let b1 = fast_floor((fmax(p0.y, p1.y) + m) * rows).div_euclid(band_rows as i64);
+                if b1 - b0 + 1 >= bands as i64 {
+                    bins.iter_mut().for_each(|bin| bin.push(j as u32));
+                } else {
+                    for b in b0..=b1 {
+                        bins[b.rem_euclid(bands as i64) as usize].push(j as u32);
+                    }
                 }
             }
             bins
         })
         .collect();
-    (0..slices as usize)
-        .map(|k| {
-            let mut bin = Vec::with_capacity(parts.iter().map(|p| p[k].len()).sum());
+    (0..bands)
+        .map(|b| {
+            let mut bin = Vec::with_capacity(parts.iter().map(|p| p[b].len()).sum());
             for p in &parts {
-                bin.extend_from_slice(&p[k]);
+                bin.extend_from_slice(&p[b]);
             }
             bin
         })
@@ -166,10 +196,22 @@ fn encode_slice(acc: &mut [Vec4], out: &mut [u8]) {
 }
 
 /// Adds `v` spread by a box footprint, [cx - hx, cx + hx] x [cy - hy, cy + hy] in tile space,
-/// over the wrapping `w` x `h` grid `acc` (both powers of two): each cell gets `v` times the
-/// fraction of the box it overlaps (exact 1D overlaps, so the weights sum to one).
+/// over the wrapping `w` x `h` grid (both powers of two) restricted to the band of rows
+/// `row0 .. row0 + band_rows` held in `acc`: each cell gets `v` times the fraction of the box
+/// it overlaps (exact 1D overlaps, so over the whole grid the weights sum to one).
 #[inline(always)]
-fn splat_box(acc: &mut [Vec4], w: u32, h: u32, c: Vec3, hx: f32, hy: f32, v: Vec4) {
+#[allow(clippy::too_many_arguments)]
+fn splat_box(
+    acc: &mut [Vec4],
+    w: u32,
+    h: u32,
+    row0: usize,
+    band_rows: usize,
+    c: Vec3,
+    hx: f32,
+    hy: f32,
+    v: Vec4,
+) {
     let (wf, hf) = (w as f32, h as f32);
     let (ax, bx) = ((c.x - hx) * wf, (c.x + hx) * wf);
     let (ay, by) = ((c.y - hy) * hf, (c.y + hy) * hf);
@@ -178,41 +220,46 @@ fn splat_box(acc: &mut [Vec4], w: u32, h: u32, c: Vec3, hx: f32, hy: f32, v: Vec
     let (iy0, iy1) = (fast_floor(ay), fast_floor(by));
     let (wmask, hmask) = (w as i64 - 1, h as i64 - 1);
     for iy in iy0..=iy1 {
+        let row = ((iy & hmask) as usize).wrapping_sub(row0);
+        if row >= band_rows {
+            continue;
+        }
         // Weights are never negative: ay <= iy0 + 1 and by >= iy1.
-        let wy = by.min((iy + 1) as f32) - ay.max(iy as f32);
-        let start = (iy & hmask) as usize * w as usize;
+        let wy = fmin(by, (iy + 1) as f32) - fmax(ay, iy as f32);
+        let start = row * w as usize;
         let row = &mut acc[start..start + w as usize];
         let vy = v * wy;
         for ix in ix0..=ix1 {
-            let wx = bx.min((ix + 1) as f32) - ax.max(ix as f32);
+            let wx = fmin(bx, (ix + 1) as f32) - fmax(ax, ix as f32);
             row[(ix & wmask) as usize] += vy * wx;
         }
     }
 }
 
-/// Rasterises the segments of `bin` into slice `k`, adding to `acc` (zeroed, W x H cells of
-/// tangent sum and alpha).
-fn rasterise_slice(
+/// Rasterises the segments of `bin` into the band of rows `row0 .. row0 + band_rows` of every
+/// slice, adding to `acc` (zeroed; slice by slice, band_rows x W cells of tangent sum and
+/// alpha each).
+fn rasterise_band(
     hairs: &Hairs,
     bin: &[u32],
-    k: u32,
+    row0: usize,
+    band_rows: usize,
     size: VolumeSize,
     cells: Vec3,
     acc: &mut [Vec4],
 ) {
     let (w, h) = (size.width, size.height);
+    let slices = size.slices as usize;
     let sh = hairs.shell_height;
     // Alpha per unit of isotropic hair volume: one cell of normalised tile space has volume
     // 1 / (W H N), and isotropic volume maps to normalised volume by 1 / shell_height.
     let alpha_per_volume = cells.x * cells.y * cells.z / sh;
-    let z_lo = if k == 0 {
-        f32::NEG_INFINITY
-    } else {
-        k as f32 / cells.z
-    };
-    let z_hi = (k + 1) as f32 / cells.z;
     let half_cell = Vec3::splat(0.5) / cells;
     let inv_sh = 1.0 / sh;
+    let slice_cells = band_rows * w as usize;
+    // Band rows in tile space, widened by the largest footprint a step can have, to skip the
+    // steps that cannot reach the band.
+    let (y_lo, y_hi) = (row0 as f32 / cells.y, (row0 + band_rows) as f32 / cells.y);
     // Steps are cut to half a cell across only: a step's volume is spread exactly over its own
     // z extent, so its length in z needs no limit.
     let step_cells = Vec3::new(cells.x, cells.y, 0.0);
@@ -230,39 +277,40 @@ fn rasterise_slice(
         let t = seg.tangent.extend(1.0);
         // Alpha of one step per unit squared radius: pi r^2 * step length * alpha per volume.
         let volume_scale = std::f32::consts::PI * seg.step_len * alpha_per_volume;
-        // Only the steps whose footprint can reach this slice: z is linear along the segment,
-        // so they form one run of step indices (found conservatively, checked exactly below).
-        let reach = seg.r0.max(seg.r1) * inv_sh + ext.z;
-        let (first, last) = if seg.d.z.abs() > 1e-12 {
-            // Step s is centred at z(s) = p0.z + d.z (s + 0.5) / n and reaches `reach` either
-            // side. The margin guards rounding: a hundredth of a step, plus the error of the
-            // z differences (a few ulps) measured in steps, large for a nearly flat segment.
-            let n = seg.n as f32;
-            let margin = 0.01 + 1e-5 * n / seg.d.z.abs();
-            let ta = (z_lo - reach - seg.p0.z) / seg.d.z * n - 0.5;
-            let tb = (z_hi + reach - seg.p0.z) / seg.d.z * n - 0.5;
-            let lo = (ta.min(tb) - margin).max(0.0);
-            let hi = (ta.max(tb) + margin).min(n - 1.0);
-            if hi < lo {
-                continue;
-            }
-            (fast_ceil(lo) as u32, fast_floor(hi) as u32 + 1)
-        } else {
-            (0, seg.n)
-        };
-        for s in first..last.min(seg.n) {
+        let reach_y = fmax(fmax(seg.r0, seg.r1), half_cell.y) + ext.y + half_cell.y;
+        for s in 0..seg.n {
             let (c, r) = seg.step(s);
-            // Vertical footprint: the hair's thickness or the step's own rise, whichever is more.
-            let hz = (r * inv_sh).max(ext.z).max(1e-7);
-            let overlap = (c.z + hz).min(z_hi) - (c.z - hz).max(z_lo);
-            if overlap <= 0.0 {
+            // Skip steps whose footprint misses the band's rows (wrapping).
+            let dy = wrap_offset(c.y - 0.5 * (y_lo + y_hi));
+            if dy.abs() > 0.5 * (y_hi - y_lo) + reach_y {
                 continue;
             }
-            let wz = overlap / (2.0 * hz);
-            let base = volume_scale * r * r * wz;
-            let hx = r.max(half_cell.x).max(ext.x);
-            let hy = r.max(half_cell.y).max(ext.y);
-            splat_box(acc, w, h, c, hx, hy, t * base);
+            // Vertical footprint: the hair's thickness or the step's own rise, whichever is more.
+            let hz = fmax(fmax(r * inv_sh, ext.z), 1e-7);
+            let (zl, zh) = (c.z - hz, c.z + hz);
+            if zl >= 1.0 {
+                continue; // above the top shell
+            }
+            let k0 = fast_floor(zl * cells.z).clamp(0, slices as i64 - 1) as usize;
+            let k1 = fast_floor(zh * cells.z).clamp(0, slices as i64 - 1) as usize;
+            let hx = fmax(fmax(r, half_cell.x), ext.x);
+            let hy = fmax(fmax(r, half_cell.y), ext.y);
+            let base = volume_scale * r * r / (2.0 * hz);
+            for k in k0..=k1 {
+                // Slice 0 also takes whatever pokes below the surface.
+                let z_lo = if k == 0 {
+                    f32::NEG_INFINITY
+                } else {
+                    k as f32 / cells.z
+                };
+                let z_hi = (k + 1) as f32 / cells.z;
+                let overlap = fmin(zh, z_hi) - fmax(zl, z_lo);
+                if overlap <= 0.0 {
+                    continue;
+                }
+                let acc = &mut acc[k * slice_cells..(k + 1) * slice_cells];
+                splat_box(acc, w, h, row0, band_rows, c, hx, hy, t * (base * overlap));
+            }
         }
     }
 }
