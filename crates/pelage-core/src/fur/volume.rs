@@ -7,14 +7,14 @@
 //! hair tangent (root -> tip, isotropic, unit) of the hair in it, weighted by volume and
 //! encoded t * 0.5 + 0.5; an empty texel holds +z. x and y wrap, so the slices tile.
 //!
-//! Parallel by slice: segments are first binned (sequentially, in hair order) into the slices
-//! their footprint can touch, then each slice is rasterised on its own thread into its own
-//! accumulator. Every texel therefore sums its contributions in the same order whatever the
-//! thread count, and the bytes are deterministic.
+//! Parallel by slice: segments are first binned (in hair order) into the slices their footprint
+//! can touch, then each slice is rasterised on its own thread into its own accumulator (reused
+//! from slice to slice) and encoded straight into the output. Every texel therefore sums its
+//! contributions in the same order whatever the thread count, and the bytes are deterministic.
 
 use super::hairs::Hairs;
-use super::splat::{SegmentSteps, wrapped_box};
-use glam::Vec3;
+use super::splat::{SegmentSteps, fast_floor, fmax, fmin, wrap_offset};
+use glam::{Vec3, Vec4};
 use rayon::prelude::*;
 
 /// The baked volume: `levels[0]` is the full-size mip, every level holds all slices in order.
@@ -55,7 +55,11 @@ pub fn encode_tangent(t: Vec3) -> [u8; 3] {
 pub(crate) fn encode_cell(acc: [f32; 4]) -> [u8; 4] {
     let t = Vec3::new(acc[0], acc[1], acc[2]);
     let len = t.length();
-    let t = if len > 1e-20 { t / len } else { Vec3::Z };
+    let t = if len > 1e-20 {
+        t * (1.0 / len)
+    } else {
+        Vec3::Z
+    };
     let [r, g, b] = encode_tangent(t);
     [r, g, b, (acc[3].clamp(0.0, 1.0) * 255.0 + 0.5) as u8]
 }
@@ -63,68 +67,202 @@ pub(crate) fn encode_cell(acc: [f32; 4]) -> [u8; 4] {
 /// Rasterises every hair into the slices, calling `on_slice` once per finished slice (from any
 /// thread). Returns level 0: `slices` RGBA8 images, packed.
 pub fn voxelize(hairs: &Hairs, size: VolumeSize, on_slice: &(dyn Fn() + Sync)) -> Vec<u8> {
+    let slice_len = size.width as usize * size.height as usize;
+    let mut level0 = vec![0u8; slice_len * 4 * size.slices as usize];
+    voxelize_into(hairs, size, &mut level0, on_slice);
+    level0
+}
+
+/// Row bands the tile is cut into for the parallel bake (fewer when the slices are shorter).
+const BANDS: usize = 16;
+
+/// [`voxelize`] into `level0` (`slices * width * height * 4` bytes, overwritten).
+///
+/// Parallel by band of rows: each segment is binned into the bands its footprint's rows reach,
+/// each band is rasterised, through every slice at once, into its own accumulator, and the
+/// encoded bands are copied into the slices. A segment is cut into steps once per band (not
+/// once per slice), and every texel sums its contributions in hair order whatever the thread
+/// count.
+pub(crate) fn voxelize_into(
+    hairs: &Hairs,
+    size: VolumeSize,
+    level0: &mut [u8],
+    on_slice: &(dyn Fn() + Sync),
+) {
     let VolumeSize {
         slices,
         width,
         height,
     } = size;
+    debug_assert!(width.is_power_of_two() && height.is_power_of_two());
     let cells = Vec3::new(width as f32, height as f32, slices as f32);
-    let sh = hairs.shell_height;
-    let pph = hairs.points_per_hair;
-
-    // Bin each segment into the slices its footprint's z range reaches. A segment's index is
-    // the index of its first point.
-    let mut bins: Vec<Vec<u32>> = vec![Vec::new(); slices as usize];
-    for h in 0..hairs.len() {
-        for j in h * pph..(h + 1) * pph - 1 {
-            let (z0, z1) = (hairs.points[j].z, hairs.points[j + 1].z);
-            let r = hairs.radii[j].max(hairs.radii[j + 1]) / sh;
-            let lo = z0.min(z1) - r;
-            let hi = z0.max(z1) + r;
-            if lo >= 1.0 {
-                continue;
-            }
-            let k0 = ((lo * cells.z).floor().max(0.0) as u32).min(slices - 1);
-            let k1 = ((hi * cells.z).floor().max(0.0) as u32).min(slices - 1);
-            for bin in &mut bins[k0 as usize..=k1 as usize] {
-                bin.push(j as u32);
-            }
-        }
-    }
-
-    let slice_len = width as usize * height as usize;
-    let out: Vec<Vec<u8>> = bins
-        .par_iter()
+    let bands = BANDS.min(height as usize);
+    let band_rows = height as usize / bands;
+    let bins = bin_segments(hairs, size, bands, band_rows);
+    let band_texels = band_rows * width as usize * slices as usize;
+    // Band-major: band, slice, row in band, column.
+    let mut banded = vec![0u8; band_texels * 4 * bands];
+    banded
+        .par_chunks_exact_mut(band_texels * 4)
+        .zip(bins.par_iter())
         .enumerate()
-        .map(|(k, bin)| {
-            let bytes = rasterise_slice(hairs, bin, k as u32, size, cells);
-            on_slice();
-            bytes
-        })
-        .collect();
-    let mut level0 = Vec::with_capacity(slice_len * 4 * slices as usize);
-    for s in out {
-        level0.extend_from_slice(&s);
-    }
+        .for_each_init(
+            || vec![Vec4::ZERO; band_texels],
+            |acc, (b, (out, bin))| {
+                rasterise_band(hairs, bin, b * band_rows, band_rows, size, cells, acc);
+                encode_slice(acc, out);
+            },
+        );
+    let band_bytes = band_rows * width as usize * 4;
+    let slice_bytes = band_bytes * bands;
     level0
+        .par_chunks_exact_mut(slice_bytes)
+        .enumerate()
+        .for_each(|(k, dst)| {
+            for (b, rows) in dst.chunks_exact_mut(band_bytes).enumerate() {
+                let src = (b * slices as usize + k) * band_bytes;
+                rows.copy_from_slice(&banded[src..src + band_bytes]);
+            }
+            on_slice();
+        });
 }
 
-/// Rasterises the segments of `bin` into slice `k`.
-fn rasterise_slice(hairs: &Hairs, bin: &[u32], k: u32, size: VolumeSize, cells: Vec3) -> Vec<u8> {
-    let (w, h) = (size.width, size.height);
+/// Bins each segment into the bands of rows its footprint can reach (wrapping); a segment's
+/// index is the index of its first point. Hairs are cut into a fixed number of chunks binned in
+/// parallel, then each band's lists are joined in chunk order: the bins hold segments in hair
+/// order whatever the thread count.
+fn bin_segments(hairs: &Hairs, size: VolumeSize, bands: usize, band_rows: usize) -> Vec<Vec<u32>> {
     let sh = hairs.shell_height;
-    let mut acc = vec![[0.0f32; 4]; w as usize * h as usize];
+    let pph = hairs.points_per_hair;
+    let n_hairs = hairs.len();
+    let rows = size.height as f32;
+    let half_cell = 0.5 / rows;
+    const CHUNKS: usize = 8;
+    let per = n_hairs.div_ceil(CHUNKS).max(1);
+    let parts: Vec<Vec<Vec<u32>>> = (0..CHUNKS)
+        .into_par_iter()
+        .map(|c| {
+            let mut bins: Vec<Vec<u32>> = vec![Vec::new(); bands];
+            let hairs_range = (c * per).min(n_hairs)..((c + 1) * per).min(n_hairs);
+            for j in hairs_range.start * pph..hairs_range.end * pph {
+                if (j + 1) % pph == 0 {
+                    continue; // the last point of a hair starts no segment
+                }
+                let (p0, p1) = (hairs.points[j], hairs.points[j + 1]);
+                let r = fmax(hairs.radii[j], hairs.radii[j + 1]);
+                if fmin(p0.z, p1.z) - r / sh >= 1.0 {
+                    continue; // wholly above the top shell
+                }
+                // The footprint's half-height is at most r + half a cell + half a step, and a
+                // step is at most the segment: margin the segment's own y range by r + a cell.
+                let m = r + 2.0 * half_cell;
+                let b0 = fast_floor((fmin(p0.y, p1.y) - m) * rows).div_euclid(band_rows as i64);
+                let b1 = fast_floor((fmax(p0.y, p1.y) + m) * rows).div_euclid(band_rows as i64);
+                if b1 - b0 + 1 >= bands as i64 {
+                    bins.iter_mut().for_each(|bin| bin.push(j as u32));
+                } else {
+                    for b in b0..=b1 {
+                        bins[b.rem_euclid(bands as i64) as usize].push(j as u32);
+                    }
+                }
+            }
+            bins
+        })
+        .collect();
+    (0..bands)
+        .map(|b| {
+            let mut bin = Vec::with_capacity(parts.iter().map(|p| p[b].len()).sum());
+            for p in &parts {
+                bin.extend_from_slice(&p[b]);
+            }
+            bin
+        })
+        .collect()
+}
+
+/// Encodes an accumulated slice into RGBA8 `out` and clears the accumulator for reuse.
+fn encode_slice(acc: &mut [Vec4], out: &mut [u8]) {
+    let empty = encode_cell([0.0; 4]);
+    for (a, px) in acc.iter_mut().zip(out.chunks_exact_mut(4)) {
+        // Most texels of the upper slices hold no hair: skip the normalisation there.
+        let bytes = if *a == Vec4::ZERO {
+            empty
+        } else {
+            encode_cell(a.to_array())
+        };
+        px.copy_from_slice(&bytes);
+        *a = Vec4::ZERO;
+    }
+}
+
+/// Adds `v` spread by a box footprint, [cx - hx, cx + hx] x [cy - hy, cy + hy] in tile space,
+/// over the wrapping `w` x `h` grid (both powers of two) restricted to the band of rows
+/// `row0 .. row0 + band_rows` held in `acc`: each cell gets `v` times the fraction of the box
+/// it overlaps (exact 1D overlaps, so over the whole grid the weights sum to one).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn splat_box(
+    acc: &mut [Vec4],
+    w: u32,
+    h: u32,
+    row0: usize,
+    band_rows: usize,
+    c: Vec3,
+    hx: f32,
+    hy: f32,
+    v: Vec4,
+) {
+    let (wf, hf) = (w as f32, h as f32);
+    let (ax, bx) = ((c.x - hx) * wf, (c.x + hx) * wf);
+    let (ay, by) = ((c.y - hy) * hf, (c.y + hy) * hf);
+    let v = v / ((bx - ax) * (by - ay));
+    let (ix0, ix1) = (fast_floor(ax), fast_floor(bx));
+    let (iy0, iy1) = (fast_floor(ay), fast_floor(by));
+    let (wmask, hmask) = (w as i64 - 1, h as i64 - 1);
+    for iy in iy0..=iy1 {
+        let row = ((iy & hmask) as usize).wrapping_sub(row0);
+        if row >= band_rows {
+            continue;
+        }
+        // Weights are never negative: ay <= iy0 + 1 and by >= iy1.
+        let wy = fmin(by, (iy + 1) as f32) - fmax(ay, iy as f32);
+        let start = row * w as usize;
+        let row = &mut acc[start..start + w as usize];
+        let vy = v * wy;
+        for ix in ix0..=ix1 {
+            let wx = fmin(bx, (ix + 1) as f32) - fmax(ax, ix as f32);
+            row[(ix & wmask) as usize] += vy * wx;
+        }
+    }
+}
+
+/// Rasterises the segments of `bin` into the band of rows `row0 .. row0 + band_rows` of every
+/// slice, adding to `acc` (zeroed; slice by slice, band_rows x W cells of tangent sum and
+/// alpha each).
+fn rasterise_band(
+    hairs: &Hairs,
+    bin: &[u32],
+    row0: usize,
+    band_rows: usize,
+    size: VolumeSize,
+    cells: Vec3,
+    acc: &mut [Vec4],
+) {
+    let (w, h) = (size.width, size.height);
+    let slices = size.slices as usize;
+    let sh = hairs.shell_height;
     // Alpha per unit of isotropic hair volume: one cell of normalised tile space has volume
     // 1 / (W H N), and isotropic volume maps to normalised volume by 1 / shell_height.
     let alpha_per_volume = cells.x * cells.y * cells.z / sh;
-    let z_lo = if k == 0 {
-        f32::NEG_INFINITY
-    } else {
-        k as f32 / cells.z
-    };
-    let z_hi = (k + 1) as f32 / cells.z;
     let half_cell = Vec3::splat(0.5) / cells;
     let inv_sh = 1.0 / sh;
+    let slice_cells = band_rows * w as usize;
+    // Band rows in tile space, widened by the largest footprint a step can have, to skip the
+    // steps that cannot reach the band.
+    let (y_lo, y_hi) = (row0 as f32 / cells.y, (row0 + band_rows) as f32 / cells.y);
+    // Steps are cut to half a cell across only: a step's volume is spread exactly over its own
+    // z extent, so its length in z needs no limit.
+    let step_cells = Vec3::new(cells.x, cells.y, 0.0);
     for &j in bin {
         let j = j as usize;
         let seg = SegmentSteps::new(
@@ -133,50 +271,46 @@ fn rasterise_slice(hairs: &Hairs, bin: &[u32], k: u32, size: VolumeSize, cells: 
             hairs.radii[j],
             hairs.radii[j + 1],
             sh,
-            cells,
+            step_cells,
         );
         let ext = seg.step_half_extent();
-        let t = seg.tangent;
+        let t = seg.tangent.extend(1.0);
         // Alpha of one step per unit squared radius: pi r^2 * step length * alpha per volume.
         let volume_scale = std::f32::consts::PI * seg.step_len * alpha_per_volume;
-        // Only the steps whose footprint can reach this slice: z is linear along the segment,
-        // so they form one run of step indices (found conservatively, checked exactly below).
-        let reach = seg.r0.max(seg.r1) * inv_sh + ext.z;
-        let (first, last) = if seg.d.z.abs() > 1e-12 {
-            let ta = (z_lo - reach - seg.p0.z) / seg.d.z;
-            let tb = (z_hi + reach - seg.p0.z) / seg.d.z;
-            let n = seg.n as f32;
-            let lo = (ta.min(tb) * n - 1.0).max(0.0);
-            let hi = (ta.max(tb) * n + 1.0).min(n);
-            (lo as u32, hi as u32)
-        } else {
-            (0, seg.n)
-        };
-        for s in first..last.min(seg.n) {
+        let reach_y = fmax(fmax(seg.r0, seg.r1), half_cell.y) + ext.y + half_cell.y;
+        for s in 0..seg.n {
             let (c, r) = seg.step(s);
-            // Vertical footprint: the hair's thickness or the step's own rise, whichever is more.
-            let hz = (r * inv_sh).max(ext.z).max(1e-7);
-            let overlap = (c.z + hz).min(z_hi) - (c.z - hz).max(z_lo);
-            if overlap <= 0.0 {
+            // Skip steps whose footprint misses the band's rows (wrapping).
+            let dy = wrap_offset(c.y - 0.5 * (y_lo + y_hi));
+            if dy.abs() > 0.5 * (y_hi - y_lo) + reach_y {
                 continue;
             }
-            let wz = overlap / (2.0 * hz);
-            let base = volume_scale * r * r * wz;
-            let hx = r.max(half_cell.x).max(ext.x);
-            let hy = r.max(half_cell.y).max(ext.y);
-            wrapped_box(c.y, hy, h, |iy, wy| {
-                let row = &mut acc[iy * w as usize..(iy + 1) * w as usize];
-                let by = base * wy;
-                wrapped_box(c.x, hx, w, |ix, wx| {
-                    let a = by * wx;
-                    let cell = &mut row[ix];
-                    cell[0] += a * t.x;
-                    cell[1] += a * t.y;
-                    cell[2] += a * t.z;
-                    cell[3] += a;
-                });
-            });
+            // Vertical footprint: the hair's thickness or the step's own rise, whichever is more.
+            let hz = fmax(fmax(r * inv_sh, ext.z), 1e-7);
+            let (zl, zh) = (c.z - hz, c.z + hz);
+            if zl >= 1.0 {
+                continue; // above the top shell
+            }
+            let k0 = fast_floor(zl * cells.z).clamp(0, slices as i64 - 1) as usize;
+            let k1 = fast_floor(zh * cells.z).clamp(0, slices as i64 - 1) as usize;
+            let hx = fmax(fmax(r, half_cell.x), ext.x);
+            let hy = fmax(fmax(r, half_cell.y), ext.y);
+            let base = volume_scale * r * r / (2.0 * hz);
+            for k in k0..=k1 {
+                // Slice 0 also takes whatever pokes below the surface.
+                let z_lo = if k == 0 {
+                    f32::NEG_INFINITY
+                } else {
+                    k as f32 / cells.z
+                };
+                let z_hi = (k + 1) as f32 / cells.z;
+                let overlap = fmin(zh, z_hi) - fmax(zl, z_lo);
+                if overlap <= 0.0 {
+                    continue;
+                }
+                let acc = &mut acc[k * slice_cells..(k + 1) * slice_cells];
+                splat_box(acc, w, h, row0, band_rows, c, hx, hy, t * (base * overlap));
+            }
         }
     }
-    acc.iter().flat_map(|&a| encode_cell(a)).collect()
 }
