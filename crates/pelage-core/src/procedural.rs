@@ -194,3 +194,96 @@ mod tests {
         assert!(dp.dot(m.tangents[i].truncate()) > 0.0);
     }
 }
+
+/// A flat square of side `size` on y = 0, facing +Y, `segments` quads a side, UVs running
+/// 0..`uv_repeat` across it (for tiling a street texture).
+pub fn ground(size: f32, segments: u32, uv_repeat: f32) -> Mesh {
+    let n = segments.max(1);
+    let mut m = Mesh::default();
+    for j in 0..=n {
+        for i in 0..=n {
+            let (u, v) = (i as f32 / n as f32, j as f32 / n as f32);
+            m.positions.push(Vec3::new((u - 0.5) * size, 0.0, (v - 0.5) * size));
+            m.normals.push(Vec3::Y);
+            m.tangents.push(Vec4::new(1.0, 0.0, 0.0, 1.0));
+            m.uvs.push(Vec2::new(u, v) * uv_repeat);
+        }
+    }
+    let row = n + 1;
+    for j in 0..n {
+        for i in 0..n {
+            let a = j * row + i;
+            m.indices.extend([a, a + row, a + 1, a + 1, a + row, a + row + 1]);
+        }
+    }
+    m
+}
+
+/// A cobblestone colour texture (RGBA8, sRGB, `size` x `size`, tiling seamlessly): rounded
+/// stones on a jittered grid of `stones` x `stones` cells, each a slightly different grey-brown,
+/// with dark mortar between. Alpha holds gloss (stones shinier than mortar). Deterministic.
+pub fn cobblestones(size: u32, stones: u32, seed: u64) -> Vec<u8> {
+    let stones = stones.max(1);
+    let hash = |x: u32, y: u32, k: u32| -> f32 {
+        let mut h = seed ^ (x as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ (y as u64).wrapping_mul(0xC2B2_AE3D_27D4_EB4F);
+        h ^= (k as u64).wrapping_mul(0x1656_67B1_9E37_79F9);
+        h ^= h >> 31;
+        h = h.wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        h ^= h >> 29;
+        (h >> 40) as f32 / (1u64 << 24) as f32
+    };
+    let mut out = Vec::with_capacity((size * size * 4) as usize);
+    for py in 0..size {
+        for px in 0..size {
+            let (fx, fy) = (px as f32 / size as f32 * stones as f32, py as f32 / size as f32 * stones as f32);
+            let (cx, cy) = (fx.floor() as i64, fy.floor() as i64);
+            // Nearest and second-nearest jittered cell centres (Worley noise): the gap between
+            // the two distances is small near the border between stones, the mortar.
+            let (mut d1, mut d2, mut id) = (f32::MAX, f32::MAX, (0u32, 0u32));
+            for oy in -1..=1 {
+                for ox in -1..=1 {
+                    let (gx, gy) = (cx + ox, cy + oy);
+                    let (wx, wy) = (gx.rem_euclid(stones as i64) as u32, gy.rem_euclid(stones as i64) as u32);
+                    let c = Vec2::new(gx as f32 + 0.2 + 0.6 * hash(wx, wy, 0), gy as f32 + 0.2 + 0.6 * hash(wx, wy, 1));
+                    let d = c.distance(Vec2::new(fx, fy));
+                    if d < d1 {
+                        (d2, d1, id) = (d1, d, (wx, wy));
+                    } else if d < d2 {
+                        d2 = d;
+                    }
+                }
+            }
+            let edge = ((d2 - d1) / 0.12).clamp(0.0, 1.0);
+            let tone = 0.75 + 0.35 * hash(id.0, id.1, 2);
+            let stone = Vec3::new(0.46, 0.42, 0.38) * tone;
+            let mortar = Vec3::new(0.16, 0.15, 0.14);
+            let c = mortar.lerp(stone, edge.sqrt());
+            let srgb = |v: f32| (v.clamp(0.0, 1.0).powf(1.0 / 2.2) * 255.0).round() as u8;
+            out.extend([srgb(c.x), srgb(c.y), srgb(c.z), (40.0 + 150.0 * edge) as u8]);
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod ground_tests {
+    use super::*;
+
+    #[test]
+    fn ground_faces_up_and_cobblestones_tile() {
+        let g = ground(10.0, 4, 3.0);
+        assert_eq!(g.validate(), Ok(()));
+        assert_eq!(g.triangle_count(), 32);
+        let tex = cobblestones(64, 4, 1);
+        assert_eq!(tex.len(), 64 * 64 * 4);
+        assert_eq!(tex, cobblestones(64, 4, 1));
+        // Opposite edges match closely (it tiles): compare column 0 with column 63 + 1 step.
+        let px = |x: usize, y: usize| tex[(y * 64 + x) * 4] as i32;
+        let seam: i32 = (0..64).map(|y| (px(0, y) - px(63, y)).abs()).sum::<i32>() / 64;
+        let inner: i32 = (0..64).map(|y| (px(31, y) - px(32, y)).abs()).sum::<i32>() / 64;
+        assert!(seam <= inner + 12, "seam {seam} vs interior {inner}");
+        // Mortar and stones differ.
+        let (lo, hi) = tex.chunks(4).fold((255u8, 0u8), |(a, b), p| (a.min(p[0]), b.max(p[0])));
+        assert!(hi - lo > 60);
+    }
+}

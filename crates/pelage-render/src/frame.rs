@@ -68,6 +68,8 @@ pub struct FrameScene<'a> {
     /// Fog colour (linear RGB) and density per unit distance; density 0 = no fog.
     pub fog: glam::Vec4,
     pub fur: FurToggles,
+    /// Shadow-map the directional light over these bounds (world space); None = no shadows.
+    pub shadows: Option<pelage_core::mesh::Aabb>,
     /// Draw the 2002 way, for comparison benchmarks: re-skin in the vertex shader for the skin
     /// and every shell, one draw call per shell, no compute pre-pass, no fins.
     pub legacy_2002: bool,
@@ -88,6 +90,7 @@ impl<'a> FrameScene<'a> {
             time: 0.0,
             fog: glam::Vec4::ZERO,
             fur: FurToggles::default(),
+            shadows: None,
             legacy_2002: false,
             skins: Vec::new(),
             objects: Vec::new(),

@@ -4,4 +4,5 @@
 pub mod fur;
 pub mod mesh;
 pub mod probe;
+pub mod shadow;
 pub mod skin;

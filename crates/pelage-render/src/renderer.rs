@@ -8,6 +8,7 @@ use crate::layouts::Layouts;
 use crate::material::{GpuMaterial, MaterialDesc};
 use crate::passes::fur::{FinPass, LegacyPasses, ShellPass};
 use crate::passes::mesh::MeshPass;
+use crate::passes::shadow::{ShadowPass, light_view_proj};
 use crate::passes::skin::SkinPass;
 use crate::target::{FrameBuffers, OffscreenTarget};
 use crate::uniforms::{FrameUniforms, ObjectUniforms};
@@ -61,6 +62,7 @@ pub struct Renderer {
     pub layouts: Layouts,
     pub settings: RendererSettings,
     skin_pass: SkinPass,
+    shadow_pass: ShadowPass,
     mesh_pass: MeshPass,
     fin_pass: FinPass,
     shell_pass: ShellPass,
@@ -80,6 +82,7 @@ impl Renderer {
         let device = &ctx.device;
         let layouts = Layouts::new(device);
         let skin_pass = SkinPass::new(device);
+        let shadow_pass = ShadowPass::new(device, &layouts);
         let mesh_pass = MeshPass::new(device, &layouts, settings.color_format);
         let fin_pass = FinPass::new(device, &layouts, settings.color_format);
         let shell_pass = ShellPass::new(device, &layouts, settings.color_format);
@@ -92,10 +95,17 @@ impl Renderer {
         let frame_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("Renderer::frame_bind_group"),
             layout: &layouts.frame,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: frame_buffer.as_entire_binding(),
-            }],
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: frame_buffer.as_entire_binding() },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(&shadow_pass.view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::Sampler(&shadow_pass.sampler),
+                },
+            ],
         });
         let align = device.limits().min_uniform_buffer_offset_alignment as u64;
         let object_stride = (size_of::<ObjectUniforms>() as u64).div_ceil(align) * align;
@@ -107,6 +117,7 @@ impl Renderer {
             layouts,
             settings,
             skin_pass,
+            shadow_pass,
             mesh_pass,
             fin_pass,
             shell_pass,
@@ -163,9 +174,19 @@ impl Renderer {
         GpuMaterial::new(&ctx.device, &ctx.queue, &self.layouts, desc, base_color)
     }
 
-    fn frame_uniforms(scene: &FrameScene<'_>, buffers: &FrameBuffers) -> FrameUniforms {
+    fn frame_uniforms(scene: &FrameScene<'_>, buffers: &FrameBuffers, shadow_size: u32) -> FrameUniforms {
         let (w, h) = (buffers.width as f32, buffers.height as f32);
+        let (light_view_proj, shadow) = match &scene.shadows {
+            Some(b) => (
+                light_view_proj(scene.light.direction, b, shadow_size),
+                // Normal offset of about one and a half texels of the map.
+                Vec4::new(1.0, 1.0 / shadow_size as f32, 1.5 * b.diagonal() / shadow_size as f32, 0.0),
+            ),
+            None => (glam::Mat4::IDENTITY, Vec4::ZERO),
+        };
         FrameUniforms {
+            light_view_proj,
+            shadow,
             view_proj: scene.camera.view_projection(buffers.aspect()),
             view: scene.camera.view(),
             camera_pos: scene.camera.eye.extend(scene.time),
@@ -201,7 +222,7 @@ impl Renderer {
         ctx.queue.write_buffer(
             &self.frame_buffer,
             0,
-            bytemuck::bytes_of(&Self::frame_uniforms(scene, target.buffers)),
+            bytemuck::bytes_of(&Self::frame_uniforms(scene, target.buffers, self.shadow_pass.size)),
         );
         if n > 0 {
             let mut staging = vec![0u8; (self.object_stride * n) as usize];
@@ -232,6 +253,37 @@ impl Renderer {
         if !legacy {
             self.skin_pass.record(&mut enc, &scene.skins);
             stats.skinned_vertices = scene.skins.iter().map(|s| s.vertex_count as u64).sum();
+        }
+        // 2. Shadow map: depth from the light of everything opaque, skinned vertices included.
+        if let Some(b) = &scene.shadows {
+            let u = crate::uniforms::ShadowUniforms {
+                light_view_proj: light_view_proj(scene.light.direction, b, self.shadow_pass.size),
+            };
+            ctx.queue.write_buffer(&self.shadow_pass.uniforms, 0, bytemuck::bytes_of(&u));
+            let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("ShadowPass::render_pass"),
+                color_attachments: &[],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &self.shadow_pass.view,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Store,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_pipeline(&self.shadow_pass.pipeline);
+            pass.set_bind_group(0, &self.shadow_pass.bind_group, &[]);
+            for (i, o) in scene.objects.iter().enumerate() {
+                pass.set_bind_group(1, &self.object_bind_group, &[(i as u64 * self.object_stride) as u32]);
+                pass.set_vertex_buffer(0, o.mesh.vertices.slice(..));
+                pass.set_index_buffer(o.mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..o.mesh.index_count, 0, 0..1);
+                stats.draw_calls += 1;
+            }
         }
         {
             let c = scene.clear;
@@ -266,7 +318,7 @@ impl Renderer {
             pass.set_bind_group(0, &self.frame_bind_group, &[]);
             let offset = |i: usize| (i as u64 * self.object_stride) as u32;
 
-            // 2. Opaque surfaces (the skin under the fur included).
+            // 3. Opaque surfaces (the skin under the fur included).
             for (i, o) in scene.objects.iter().enumerate() {
                 if o.fur.is_some() && !scene.fur.skin {
                     continue;
@@ -291,7 +343,7 @@ impl Renderer {
                 stats.triangles += o.mesh.triangle_count() as u64;
             }
 
-            // 3. Fins, on silhouettes (faded out elsewhere in the vertex shader).
+            // 4. Fins, on silhouettes (faded out elsewhere in the vertex shader).
             if scene.fur.fins && !legacy {
                 pass.set_pipeline(&self.fin_pass.pipeline);
                 for (i, o) in scene.objects.iter().enumerate() {
@@ -308,7 +360,7 @@ impl Renderer {
                 }
             }
 
-            // 4. Shells: one instanced draw per furry object, innermost first.
+            // 5. Shells: one instanced draw per furry object, innermost first.
             if scene.fur.shells {
                 for (i, o) in scene.objects.iter().enumerate() {
                     let Some(fur) = o.fur else { continue };

@@ -59,6 +59,11 @@ pub fn legacy_shells() -> String {
     )
 }
 
+/// ShadowPass: depth from the light (standalone).
+pub fn shadow() -> String {
+    include_str!("shaders/shadow.wgsl").to_owned()
+}
+
 /// FillProbe: blended full-screen triangles (standalone).
 pub fn probe() -> String {
     include_str!("shaders/probe.wgsl").to_owned()
@@ -74,5 +79,6 @@ pub fn all() -> Vec<(&'static str, String)> {
         ("legacy_mesh", legacy_mesh()),
         ("legacy_shells", legacy_shells()),
         ("probe", probe()),
+        ("shadow", shadow()),
     ]
 }

@@ -10,6 +10,10 @@ use glam::{Mat4, Vec4};
 pub struct FrameUniforms {
     pub view_proj: Mat4,
     pub view: Mat4,
+    /// World to the shadow map's clip space (x, y in -1..1, z in 0..1).
+    pub light_view_proj: Mat4,
+    /// x 1 = shadows on, y one shadow-map texel in uv, z normal-offset bias (world units), w 0.
+    pub shadow: Vec4,
     /// xyz eye position in world space, w time in seconds.
     pub camera_pos: Vec4,
     /// xyz unit vector toward the light, w unused.
@@ -68,4 +72,11 @@ pub struct FurUniforms {
     pub shade: Vec4,
     /// ka, kd, ks, exponent.
     pub lighting: Vec4,
+}
+
+/// Group 0 of ShadowPass. Mirrors WGSL `ShadowUniforms` (shadow.wgsl).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+pub struct ShadowUniforms {
+    pub light_view_proj: Mat4,
 }

@@ -172,6 +172,32 @@ pub struct RenderArgs {
     /// Fur length as a fraction of the subject's bounding-box diagonal, overriding the preset.
     #[arg(long)]
     pub fur_length: Option<f32>,
+    /// No shadow map (on by default: everything casts and receives, the fur included).
+    #[arg(long)]
+    pub no_shadows: bool,
+    /// No cobblestone ground under the subject.
+    #[arg(long)]
+    pub no_ground: bool,
+    /// Fog density per bounding-box diagonal of distance (0 = none; 0.3 is light haze).
+    #[arg(long, default_value_t = 0.0)]
+    pub fog: f32,
+}
+
+/// The street under the subject: a cobblestone square and its material.
+struct Ground {
+    mesh: GpuMesh,
+    material: pelage_render::GpuMaterial,
+}
+
+fn make_ground(ctx: &GpuContext, renderer: &Renderer, size: f32) -> Ground {
+    let tex = pelage_core::procedural::cobblestones(256, 8, 7);
+    let material = renderer.material(
+        ctx,
+        &MaterialDesc { base_color: Vec4::ONE, specular: Vec3::splat(0.15), shininess: 24.0 },
+        Some(pelage_render::ImageRef { width: 256, height: 256, rgba: &tex }),
+    );
+    let mesh = GpuMesh::new(&ctx.device, &pelage_core::procedural::ground(size, 16, size / (size / 6.0).max(1e-6)));
+    Ground { mesh, material }
 }
 
 /// What is being drawn. Built once per run, so the size difference of the variants is moot.
@@ -216,11 +242,14 @@ pub fn render_shape(
         no_fins: false,
         no_shells: false,
         fur_length: None,
+        no_shadows: true,
+        no_ground: true,
+        fog: 0.0,
     };
     let mut renderer = Renderer::new(ctx, RendererSettings::default());
     let subject = shape_subject(ctx, &renderer, shape);
     let target = OffscreenTarget::new(ctx, size.width, size.height)?;
-    render_frame(ctx, &mut renderer, &subject, &args, &target, 0.0).map(|(img, _)| img)
+    render_frame(ctx, &mut renderer, &subject, None, &args, &target, 0.0).map(|(img, _)| img)
 }
 
 fn shape_subject(ctx: &GpuContext, renderer: &Renderer, shape: Shape) -> Subject {
@@ -255,6 +284,7 @@ fn render_frame(
     ctx: &GpuContext,
     renderer: &mut Renderer,
     subject: &Subject,
+    ground: Option<&Ground>,
     args: &RenderArgs,
     target: &OffscreenTarget,
     time: f32,
@@ -262,6 +292,23 @@ fn render_frame(
     let bounds = subject_bounds(subject, time);
     let camera = Camera::framing(&bounds, args.view, 40f32.to_radians()).zoomed(args.zoom);
     let mut scene = FrameScene::new(camera);
+    let diag = bounds.diagonal().max(1e-6);
+    if args.fog > 0.0 {
+        scene.fog = scene.clear.extend(args.fog / diag);
+    }
+    if let Some(g) = ground {
+        // The ground sits under the subject's lowest point at this time.
+        let at = Vec3::new(bounds.center().x, bounds.min.y, bounds.center().z);
+        scene.objects.push(SceneObject::new(&g.mesh, Mat4::from_translation(at)));
+        if let Some(o) = scene.objects.last_mut() {
+            o.material = Some(&g.material);
+        }
+    }
+    if !args.no_shadows {
+        // Shadows cover the subject and the ground around it where its shadow can fall.
+        let r = Vec3::new(diag, 0.0, diag) * 0.6;
+        scene.shadows = Some(bounds.union(Aabb { min: bounds.min - r, max: bounds.max + r }));
+    }
     scene.time = time;
     if let Some(dir) = args.light {
         scene.light = DirectionalLight {
@@ -374,6 +421,9 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     if !(args.fps.is_finite() && (0.1..=1000.0).contains(&args.fps)) {
         bail!("--fps {} is out of range 0.1..=1000", args.fps);
     }
+    if !(args.fog.is_finite() && (0.0..=100.0).contains(&args.fog)) {
+        bail!("--fog {} is out of range 0..=100", args.fog);
+    }
     if !args.time.is_finite() {
         bail!("--time {} is not a number of seconds", args.time);
     }
@@ -383,6 +433,7 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     let mut subject = build_subject(&ctx, &renderer, &args)?;
     let target = OffscreenTarget::new(&ctx, args.size.width, args.size.height)?;
     let (w, h) = (args.size.width, args.size.height);
+    let ground = (!args.no_ground).then(|| make_ground(&ctx, &renderer, subject_bounds(&subject, args.time).diagonal() * 4.0));
     let pose_at = |subject: &mut Subject, t: f32| {
         if let Subject::Model { model, gpu, clip } = subject {
             gpu.update(&ctx, model, &model.pose(*clip, t));
@@ -392,7 +443,7 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
         None => {
             pose_at(&mut subject, args.time);
             let (rgba, stats) =
-                render_frame(&ctx, &mut renderer, &subject, &args, &target, args.time)?;
+                render_frame(&ctx, &mut renderer, &subject, ground.as_ref(), &args, &target, args.time)?;
             pelage_asset::output::write_png_rgba8(&args.out, w, h, &rgba)
                 .with_context(|| format!("writing {}", args.out.display()))?;
             println!(
@@ -417,7 +468,7 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
             for f in range.start..range.end {
                 let t = args.time + f as f32 / args.fps;
                 pose_at(&mut subject, t);
-                let (rgba, _) = render_frame(&ctx, &mut renderer, &subject, &args, &target, t)?;
+                let (rgba, _) = render_frame(&ctx, &mut renderer, &subject, ground.as_ref(), &args, &target, t)?;
                 let path = args.out.join(format!("frame_{f:05}.png"));
                 pelage_asset::output::write_png_rgba8(&path, w, h, &rgba)
                     .with_context(|| format!("writing {}", path.display()))?;

@@ -5,6 +5,8 @@
 struct FrameUniforms {
     view_proj: mat4x4<f32>,
     view: mat4x4<f32>,
+    light_view_proj: mat4x4<f32>,
+    shadow: vec4<f32>,       // x on, y texel (uv), z normal-offset bias (world units)
     camera_pos: vec4<f32>,   // xyz eye, w time (s)
     light_dir: vec4<f32>,    // xyz toward the light
     light_color: vec4<f32>,  // rgb linear
@@ -15,6 +17,31 @@ struct FrameUniforms {
 };
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
+@group(0) @binding(1) var shadow_map: texture_depth_2d;
+@group(0) @binding(2) var shadow_sampler: sampler_comparison;
+
+// Fraction of the directional light reaching `world_pos` (normal `n`): the shadow map compared
+// with 3x3 PCF, after pushing the point along the normal by the bias (normal-offset shadows,
+// against acne on surfaces at grazing angles). 1 outside the map and with shadows off.
+fn shadow_factor(world_pos: vec3<f32>, n: vec3<f32>) -> f32 {
+    if (frame.shadow.x < 0.5) {
+        return 1.0;
+    }
+    let p = frame.light_view_proj * vec4<f32>(world_pos + n * frame.shadow.z, 1.0);
+    let ndc = p.xyz / p.w;
+    let uv = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5);
+    if (any(uv < vec2<f32>(0.0)) || any(uv > vec2<f32>(1.0)) || ndc.z > 1.0) {
+        return 1.0;
+    }
+    var lit = 0.0;
+    for (var y = -1; y <= 1; y = y + 1) {
+        for (var x = -1; x <= 1; x = x + 1) {
+            let o = vec2<f32>(f32(x), f32(y)) * frame.shadow.y;
+            lit = lit + textureSampleCompareLevel(shadow_map, shadow_sampler, uv + o, ndc.z);
+        }
+    }
+    return lit / 9.0;
+}
 
 // Hemisphere ambient: sky above, ground below, blended by the normal's height.
 fn hemisphere_ambient(n: vec3<f32>) -> vec3<f32> {

@@ -56,8 +56,9 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
     let l = normalize(frame.light_dir.xyz);
     let v = normalize(frame.camera_pos.xyz - in.world_pos);
     let albedo = material.base_color * textureSample(base_color_tex, base_color_sampler, in.uv) * in.color;
-    let diffuse = max(dot(n, l), 0.0);
-    let spec = blinn_phong(n, l, v, material.specular.w);
+    let shadow = shadow_factor(in.world_pos, n);
+    let diffuse = max(dot(n, l), 0.0) * shadow;
+    let spec = blinn_phong(n, l, v, material.specular.w) * shadow;
     var c = albedo.rgb * (hemisphere_ambient(n) + frame.light_color.rgb * diffuse)
         + material.specular.rgb * frame.light_color.rgb * spec;
     c = apply_fog(c, in.world_pos);
