@@ -4,4 +4,5 @@
 mod basic;
 mod characters;
 mod fur;
+mod scene;
 mod skinning;
