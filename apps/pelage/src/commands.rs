@@ -2,6 +2,7 @@
 
 pub mod adapters;
 pub mod bake;
+pub mod export_creature;
 pub mod info;
 pub mod pose;
 pub mod render;

@@ -29,6 +29,8 @@ pub enum Command {
     Pose(commands::pose::PoseArgs),
     /// List the GPU adapters wgpu can see and which one pelage would choose.
     Adapters(commands::adapters::AdaptersArgs),
+    /// Write the built-in procedural creature (skinned mesh, skeleton, clips) as a .glb file.
+    ExportCreature(commands::export_creature::ExportCreatureArgs),
 }
 
 /// Exit status for an error: 2 when no GPU adapter could be had, 1 otherwise.
@@ -49,6 +51,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Info(a) => commands::info::run(a),
         Command::Pose(a) => commands::pose::run(a),
         Command::Adapters(a) => commands::adapters::run(a),
+        Command::ExportCreature(a) => commands::export_creature::run(a),
     }
 }
 

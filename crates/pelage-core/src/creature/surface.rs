@@ -50,11 +50,17 @@ pub(crate) fn attributes(
             field.distances(p, &mut dist);
             let nearest = dist.iter().copied().fold(FAR, f32::min);
             sums.iter_mut().for_each(|s| *s = 0.0);
-            for ((prim, &d), &w) in field.prims.iter().zip(&dist).zip(&widths) {
-                let c = (d - nearest) / w;
-                if c < 1.0 {
-                    sums[prim.bone] += (1.0 - c) * (1.0 - c);
+            if nearest < FAR {
+                for ((prim, &d), &w) in field.prims.iter().zip(&dist).zip(&widths) {
+                    let c = (d - nearest) / w;
+                    if c < 1.0 {
+                        sums[prim.bone] += (1.0 - c) * (1.0 - c);
+                    }
                 }
+            } else {
+                // Outside every primitive's reach (the margin makes this impossible on the
+                // surface): bind rigidly to the pelvis rather than divide by zero.
+                sums[rig.spine[0]] = 1.0;
             }
             let total: f32 = sums.iter().sum();
             let mut parts = [0.0f32; 10];
