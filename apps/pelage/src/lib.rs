@@ -31,6 +31,8 @@ pub enum Command {
     Bench(commands::bench::BenchArgs),
     /// List the GPU adapters wgpu can see and which one pelage would choose.
     Adapters(commands::adapters::AdaptersArgs),
+    /// Write the built-in procedural creature (skinned mesh, skeleton, clips) as a .glb file.
+    ExportCreature(commands::export_creature::ExportCreatureArgs),
 }
 
 /// Exit status for an error: 2 when no GPU adapter could be had, 1 otherwise.
@@ -52,6 +54,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Pose(a) => commands::pose::run(a),
         Command::Adapters(a) => commands::adapters::run(a),
         Command::Bench(a) => commands::bench::run(a),
+        Command::ExportCreature(a) => commands::export_creature::run(a),
     }
 }
 
