@@ -3,6 +3,7 @@
 pub mod adapters;
 pub mod bake;
 pub mod bench;
+pub mod demo;
 pub mod export_creature;
 pub mod info;
 pub mod pose;

@@ -27,6 +27,8 @@ pub enum Command {
     Info(commands::info::InfoArgs),
     /// Write the posed meshes of a glTF asset in world space as JSON.
     Pose(commands::pose::PoseArgs),
+    /// The built-in furry creature walking down a street: PNG frames and an animated GIF.
+    Demo(commands::demo::DemoArgs),
     /// Time frames on the current adapter: fur on/off, the 2002 way, shell counts, fill rate.
     Bench(commands::bench::BenchArgs),
     /// List the GPU adapters wgpu can see and which one pelage would choose.
@@ -54,6 +56,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Pose(a) => commands::pose::run(a),
         Command::Adapters(a) => commands::adapters::run(a),
         Command::Bench(a) => commands::bench::run(a),
+        Command::Demo(a) => commands::demo::run(a),
         Command::ExportCreature(a) => commands::export_creature::run(a),
     }
 }

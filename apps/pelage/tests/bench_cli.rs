@@ -11,6 +11,7 @@ fn bench_quick_json_reports_every_scene() {
     );
     let fox = assets.join("Fox/Fox.glb");
     let preset = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../presets/fox.toml");
+    let wolf = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../presets/wolf.toml");
     let o = Command::new(env!("CARGO_BIN_EXE_pelage"))
         .args(["bench", "--quick", "--json", "--size", "64x48", "--asset"])
         .arg(&fox)
@@ -41,8 +42,17 @@ fn bench_quick_json_reports_every_scene() {
     ] {
         assert!(v[key].as_f64().is_some_and(f64::is_finite), "{key}: {v}");
     }
-    // The 2002 way draws one call per shell (16) plus the skin.
-    assert_eq!(scenes[2]["draw_calls"].as_u64(), Some(17));
+    // The 2002 way draws one call per shell (16), the skin, the ground, and the shadow map's two.
+    assert_eq!(scenes[2]["draw_calls"].as_u64(), Some(16 + 2 + 2));
+    // The default subject is the built-in creature.
+    let o = Command::new(env!("CARGO_BIN_EXE_pelage"))
+        .args(["bench", "--quick", "--json", "--size", "48x32", "--fur"])
+        .arg(&wolf)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    assert_eq!(v["asset"].as_str(), Some("the built-in creature"));
 }
 
 #[test]

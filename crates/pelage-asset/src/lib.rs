@@ -3,6 +3,7 @@
 //! the GPU.
 
 pub mod fur_output;
+pub mod gif;
 pub mod glb_writer;
 pub mod gltf;
 pub mod ktx2_writer;

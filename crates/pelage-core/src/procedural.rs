@@ -203,7 +203,8 @@ pub fn ground(size: f32, segments: u32, uv_repeat: f32) -> Mesh {
     for j in 0..=n {
         for i in 0..=n {
             let (u, v) = (i as f32 / n as f32, j as f32 / n as f32);
-            m.positions.push(Vec3::new((u - 0.5) * size, 0.0, (v - 0.5) * size));
+            m.positions
+                .push(Vec3::new((u - 0.5) * size, 0.0, (v - 0.5) * size));
             m.normals.push(Vec3::Y);
             m.tangents.push(Vec4::new(1.0, 0.0, 0.0, 1.0));
             m.uvs.push(Vec2::new(u, v) * uv_repeat);
@@ -213,7 +214,8 @@ pub fn ground(size: f32, segments: u32, uv_repeat: f32) -> Mesh {
     for j in 0..n {
         for i in 0..n {
             let a = j * row + i;
-            m.indices.extend([a, a + row, a + 1, a + 1, a + row, a + row + 1]);
+            m.indices
+                .extend([a, a + row, a + 1, a + 1, a + row, a + row + 1]);
         }
     }
     m
@@ -225,7 +227,9 @@ pub fn ground(size: f32, segments: u32, uv_repeat: f32) -> Mesh {
 pub fn cobblestones(size: u32, stones: u32, seed: u64) -> Vec<u8> {
     let stones = stones.max(1);
     let hash = |x: u32, y: u32, k: u32| -> f32 {
-        let mut h = seed ^ (x as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ (y as u64).wrapping_mul(0xC2B2_AE3D_27D4_EB4F);
+        let mut h = seed
+            ^ (x as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+            ^ (y as u64).wrapping_mul(0xC2B2_AE3D_27D4_EB4F);
         h ^= (k as u64).wrapping_mul(0x1656_67B1_9E37_79F9);
         h ^= h >> 31;
         h = h.wrapping_mul(0xBF58_476D_1CE4_E5B9);
@@ -235,7 +239,10 @@ pub fn cobblestones(size: u32, stones: u32, seed: u64) -> Vec<u8> {
     let mut out = Vec::with_capacity((size * size * 4) as usize);
     for py in 0..size {
         for px in 0..size {
-            let (fx, fy) = (px as f32 / size as f32 * stones as f32, py as f32 / size as f32 * stones as f32);
+            let (fx, fy) = (
+                px as f32 / size as f32 * stones as f32,
+                py as f32 / size as f32 * stones as f32,
+            );
             let (cx, cy) = (fx.floor() as i64, fy.floor() as i64);
             // Nearest and second-nearest jittered cell centres (Worley noise): the gap between
             // the two distances is small near the border between stones, the mortar.
@@ -243,8 +250,14 @@ pub fn cobblestones(size: u32, stones: u32, seed: u64) -> Vec<u8> {
             for oy in -1..=1 {
                 for ox in -1..=1 {
                     let (gx, gy) = (cx + ox, cy + oy);
-                    let (wx, wy) = (gx.rem_euclid(stones as i64) as u32, gy.rem_euclid(stones as i64) as u32);
-                    let c = Vec2::new(gx as f32 + 0.2 + 0.6 * hash(wx, wy, 0), gy as f32 + 0.2 + 0.6 * hash(wx, wy, 1));
+                    let (wx, wy) = (
+                        gx.rem_euclid(stones as i64) as u32,
+                        gy.rem_euclid(stones as i64) as u32,
+                    );
+                    let c = Vec2::new(
+                        gx as f32 + 0.2 + 0.6 * hash(wx, wy, 0),
+                        gy as f32 + 0.2 + 0.6 * hash(wx, wy, 1),
+                    );
                     let d = c.distance(Vec2::new(fx, fy));
                     if d < d1 {
                         (d2, d1, id) = (d1, d, (wx, wy));
@@ -283,7 +296,9 @@ mod ground_tests {
         let inner: i32 = (0..64).map(|y| (px(31, y) - px(32, y)).abs()).sum::<i32>() / 64;
         assert!(seam <= inner + 12, "seam {seam} vs interior {inner}");
         // Mortar and stones differ.
-        let (lo, hi) = tex.chunks(4).fold((255u8, 0u8), |(a, b), p| (a.min(p[0]), b.max(p[0])));
+        let (lo, hi) = tex
+            .chunks(4)
+            .fold((255u8, 0u8), |(a, b), p| (a.min(p[0]), b.max(p[0])));
         assert!(hi - lo > 60);
     }
 }

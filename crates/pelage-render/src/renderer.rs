@@ -96,7 +96,10 @@ impl Renderer {
             label: Some("Renderer::frame_bind_group"),
             layout: &layouts.frame,
             entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: frame_buffer.as_entire_binding() },
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: frame_buffer.as_entire_binding(),
+                },
                 wgpu::BindGroupEntry {
                     binding: 1,
                     resource: wgpu::BindingResource::TextureView(&shadow_pass.view),
@@ -174,13 +177,22 @@ impl Renderer {
         GpuMaterial::new(&ctx.device, &ctx.queue, &self.layouts, desc, base_color)
     }
 
-    fn frame_uniforms(scene: &FrameScene<'_>, buffers: &FrameBuffers, shadow_size: u32) -> FrameUniforms {
+    fn frame_uniforms(
+        scene: &FrameScene<'_>,
+        buffers: &FrameBuffers,
+        shadow_size: u32,
+    ) -> FrameUniforms {
         let (w, h) = (buffers.width as f32, buffers.height as f32);
         let (light_view_proj, shadow) = match &scene.shadows {
             Some(b) => (
                 light_view_proj(scene.light.direction, b, shadow_size),
                 // Normal offset of about one and a half texels of the map.
-                Vec4::new(1.0, 1.0 / shadow_size as f32, 1.5 * b.diagonal() / shadow_size as f32, 0.0),
+                Vec4::new(
+                    1.0,
+                    1.0 / shadow_size as f32,
+                    1.5 * b.diagonal() / shadow_size as f32,
+                    0.0,
+                ),
             ),
             None => (glam::Mat4::IDENTITY, Vec4::ZERO),
         };
@@ -222,7 +234,11 @@ impl Renderer {
         ctx.queue.write_buffer(
             &self.frame_buffer,
             0,
-            bytemuck::bytes_of(&Self::frame_uniforms(scene, target.buffers, self.shadow_pass.size)),
+            bytemuck::bytes_of(&Self::frame_uniforms(
+                scene,
+                target.buffers,
+                self.shadow_pass.size,
+            )),
         );
         if n > 0 {
             let mut staging = vec![0u8; (self.object_stride * n) as usize];
@@ -259,7 +275,8 @@ impl Renderer {
             let u = crate::uniforms::ShadowUniforms {
                 light_view_proj: light_view_proj(scene.light.direction, b, self.shadow_pass.size),
             };
-            ctx.queue.write_buffer(&self.shadow_pass.uniforms, 0, bytemuck::bytes_of(&u));
+            ctx.queue
+                .write_buffer(&self.shadow_pass.uniforms, 0, bytemuck::bytes_of(&u));
             let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("ShadowPass::render_pass"),
                 color_attachments: &[],
@@ -278,7 +295,11 @@ impl Renderer {
             pass.set_pipeline(&self.shadow_pass.pipeline);
             pass.set_bind_group(0, &self.shadow_pass.bind_group, &[]);
             for (i, o) in scene.objects.iter().enumerate() {
-                pass.set_bind_group(1, &self.object_bind_group, &[(i as u64 * self.object_stride) as u32]);
+                pass.set_bind_group(
+                    1,
+                    &self.object_bind_group,
+                    &[(i as u64 * self.object_stride) as u32],
+                );
                 pass.set_vertex_buffer(0, o.mesh.vertices.slice(..));
                 pass.set_index_buffer(o.mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
                 pass.draw_indexed(0..o.mesh.index_count, 0, 0..1);

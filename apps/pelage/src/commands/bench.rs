@@ -7,17 +7,22 @@
 use crate::commands::render::{Size, parse_size};
 use crate::fur_preset;
 use anyhow::{Context, bail};
-use glam::Vec3;
+use glam::{Mat4, Vec3};
 use pelage_asset::gltf::ImportOptions;
 use pelage_core::camera::Camera;
+use pelage_core::mesh::Aabb;
 use pelage_core::model::Model;
 use pelage_render::passes::probe::FillProbe;
 use pelage_render::{
-    FrameScene, GpuContext, GpuFurTextures, GpuModel, OffscreenTarget, Renderer, RendererSettings,
-    posed_bounds,
+    FrameScene, GpuContext, GpuFurTextures, GpuMesh, GpuModel, OffscreenTarget, Renderer,
+    RendererSettings, SceneObject, posed_bounds,
 };
 use serde::Serialize;
 use std::path::PathBuf;
+
+// The 2002 path draws the shadow map from the vertex buffers without re-skinning them (the
+// 2002 renderer re-skinned there too), so its time is an underestimate: the speed-up it gives
+// is conservative.
 use std::time::Instant;
 
 #[derive(Debug, clap::Args)]
@@ -31,15 +36,15 @@ pub struct BenchArgs {
     /// Target size, WIDTHxHEIGHT.
     #[arg(long, value_parser = parse_size, default_value = "640x360")]
     pub size: Size,
-    /// The character: a glTF file. Default: the Khronos Fox from $PELAGE_GLTF_ASSETS or
-    /// ../shared/assets/gltf.
+    /// The character: a glTF file. Default: the built-in creature (about 20,000 triangles, 47
+    /// bones), as in `pelage demo`.
     #[arg(long)]
     pub asset: Option<PathBuf>,
     /// Clip played while timing (name or index; default: the first).
     #[arg(long)]
     pub clip: Option<String>,
     /// Fur preset (as `pelage render --fur`).
-    #[arg(long, default_value = "presets/fox.toml")]
+    #[arg(long, default_value = "presets/wolf.toml")]
     pub fur: String,
 }
 
@@ -103,6 +108,9 @@ fn fit(points: &[(f64, f64)]) -> (f64, f64) {
 
 struct Bench<'a> {
     ctx: &'a GpuContext,
+    ground: GpuMesh,
+    ground_at: Mat4,
+    shadows: Aabb,
     renderer: Renderer,
     target: OffscreenTarget,
     model: &'a Model,
@@ -125,6 +133,10 @@ impl Bench<'_> {
                 .update(self.ctx, self.model, &self.model.pose(self.clip, t));
             let mut scene = FrameScene::new(self.camera);
             scene.legacy_2002 = legacy;
+            scene.shadows = Some(self.shadows);
+            scene
+                .objects
+                .push(SceneObject::new(&self.ground, self.ground_at));
             self.gpu.add_to(&mut scene, fur);
             let stats = self
                 .renderer
@@ -162,23 +174,27 @@ impl Bench<'_> {
     }
 }
 
-fn default_asset() -> PathBuf {
-    let base = std::env::var_os("PELAGE_GLTF_ASSETS")
-        .map_or_else(|| PathBuf::from("../shared/assets/gltf"), PathBuf::from);
-    base.join("Fox/Fox.glb")
-}
-
 pub fn run(args: BenchArgs) -> anyhow::Result<()> {
-    let asset = args.asset.clone().unwrap_or_else(default_asset);
-    if !asset.is_file() {
-        bail!("{}: no such asset (give one with --asset)", asset.display());
-    }
-    let model = pelage_asset::gltf::import(&asset, &ImportOptions::default())?;
-    let clip = match &args.clip {
-        Some(k) => Some(
-            crate::commands::pose::find_clip(&model, k)
-                .with_context(|| asset.display().to_string())?,
+    let (model, asset) = match &args.asset {
+        Some(path) => {
+            if !path.is_file() {
+                bail!("{}: no such asset", path.display());
+            }
+            (
+                pelage_asset::gltf::import(path, &ImportOptions::default())?,
+                path.display().to_string(),
+            )
+        }
+        None => (
+            pelage_core::creature::build(&pelage_core::creature::CreatureParams::default())
+                .context("cannot build the creature")?,
+            "the built-in creature".to_owned(),
         ),
+    };
+    let clip = match &args.clip {
+        Some(k) => {
+            Some(crate::commands::pose::find_clip(&model, k).with_context(|| asset.clone())?)
+        }
         None if model.clips.is_empty() => None,
         None => Some(0),
     };
@@ -203,8 +219,26 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     let camera = Camera::framing(&bounds, Vec3::new(1.0, 0.35, 0.8), 40f32.to_radians());
     let (warmup, frames) = if args.quick { (2, 5) } else { (5, 30) };
     let target = OffscreenTarget::new(&ctx, args.size.width, args.size.height)?;
+    let size = bounds.diagonal();
+    let ground = GpuMesh::new(
+        &ctx.device,
+        &pelage_core::procedural::ground(size * 8.0, 8, 16.0),
+    );
+    let ground_at = Mat4::from_translation(Vec3::new(
+        bounds.center().x,
+        bounds.min.y,
+        bounds.center().z,
+    ));
+    let r = Vec3::new(size, 0.0, size);
+    let shadows = Aabb {
+        min: bounds.min - r,
+        max: bounds.max + r,
+    };
     let mut b = Bench {
         ctx: &ctx,
+        ground,
+        ground_at,
+        shadows,
         renderer,
         target,
         model: &model,
@@ -226,7 +260,10 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         progress.inc(1);
         scenes.push(s);
     };
-    step("fur16", b.scene("fur: 16 shells + fins", true, false)?);
+    step(
+        "fur16",
+        b.scene("fur: 16 shells + fins + shadows", true, false)?,
+    );
     step("nofur", b.scene("no fur", false, false)?);
     step(
         "legacy",
@@ -280,7 +317,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         adapter: ctx.choice.to_string(),
         width: args.size.width,
         height: args.size.height,
-        asset: asset.display().to_string(),
+        asset,
         fur_overhead: scenes[0].median_ms / scenes[1].median_ms,
         speedup_over_2002: scenes[2].median_ms / scenes[0].median_ms,
         probe_pixels_per_second: pixels * layers as f64 / (probe_ms / 1e3),

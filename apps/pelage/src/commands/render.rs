@@ -193,10 +193,21 @@ fn make_ground(ctx: &GpuContext, renderer: &Renderer, size: f32) -> Ground {
     let tex = pelage_core::procedural::cobblestones(256, 8, 7);
     let material = renderer.material(
         ctx,
-        &MaterialDesc { base_color: Vec4::ONE, specular: Vec3::splat(0.15), shininess: 24.0 },
-        Some(pelage_render::ImageRef { width: 256, height: 256, rgba: &tex }),
+        &MaterialDesc {
+            base_color: Vec4::ONE,
+            specular: Vec3::splat(0.15),
+            shininess: 24.0,
+        },
+        Some(pelage_render::ImageRef {
+            width: 256,
+            height: 256,
+            rgba: &tex,
+        }),
     );
-    let mesh = GpuMesh::new(&ctx.device, &pelage_core::procedural::ground(size, 16, size / (size / 6.0).max(1e-6)));
+    let mesh = GpuMesh::new(
+        &ctx.device,
+        &pelage_core::procedural::ground(size, 16, size / (size / 6.0).max(1e-6)),
+    );
     Ground { mesh, material }
 }
 
@@ -299,7 +310,9 @@ fn render_frame(
     if let Some(g) = ground {
         // The ground sits under the subject's lowest point at this time.
         let at = Vec3::new(bounds.center().x, bounds.min.y, bounds.center().z);
-        scene.objects.push(SceneObject::new(&g.mesh, Mat4::from_translation(at)));
+        scene
+            .objects
+            .push(SceneObject::new(&g.mesh, Mat4::from_translation(at)));
         if let Some(o) = scene.objects.last_mut() {
             o.material = Some(&g.material);
         }
@@ -307,7 +320,10 @@ fn render_frame(
     if !args.no_shadows {
         // Shadows cover the subject and the ground around it where its shadow can fall.
         let r = Vec3::new(diag, 0.0, diag) * 0.6;
-        scene.shadows = Some(bounds.union(Aabb { min: bounds.min - r, max: bounds.max + r }));
+        scene.shadows = Some(bounds.union(Aabb {
+            min: bounds.min - r,
+            max: bounds.max + r,
+        }));
     }
     scene.time = time;
     if let Some(dir) = args.light {
@@ -433,7 +449,13 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     let mut subject = build_subject(&ctx, &renderer, &args)?;
     let target = OffscreenTarget::new(&ctx, args.size.width, args.size.height)?;
     let (w, h) = (args.size.width, args.size.height);
-    let ground = (!args.no_ground).then(|| make_ground(&ctx, &renderer, subject_bounds(&subject, args.time).diagonal() * 4.0));
+    let ground = (!args.no_ground).then(|| {
+        make_ground(
+            &ctx,
+            &renderer,
+            subject_bounds(&subject, args.time).diagonal() * 4.0,
+        )
+    });
     let pose_at = |subject: &mut Subject, t: f32| {
         if let Subject::Model { model, gpu, clip } = subject {
             gpu.update(&ctx, model, &model.pose(*clip, t));
@@ -442,8 +464,15 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     match args.frames {
         None => {
             pose_at(&mut subject, args.time);
-            let (rgba, stats) =
-                render_frame(&ctx, &mut renderer, &subject, ground.as_ref(), &args, &target, args.time)?;
+            let (rgba, stats) = render_frame(
+                &ctx,
+                &mut renderer,
+                &subject,
+                ground.as_ref(),
+                &args,
+                &target,
+                args.time,
+            )?;
             pelage_asset::output::write_png_rgba8(&args.out, w, h, &rgba)
                 .with_context(|| format!("writing {}", args.out.display()))?;
             println!(
@@ -468,7 +497,15 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
             for f in range.start..range.end {
                 let t = args.time + f as f32 / args.fps;
                 pose_at(&mut subject, t);
-                let (rgba, _) = render_frame(&ctx, &mut renderer, &subject, ground.as_ref(), &args, &target, t)?;
+                let (rgba, _) = render_frame(
+                    &ctx,
+                    &mut renderer,
+                    &subject,
+                    ground.as_ref(),
+                    &args,
+                    &target,
+                    t,
+                )?;
                 let path = args.out.join(format!("frame_{f:05}.png"));
                 pelage_asset::output::write_png_rgba8(&path, w, h, &rgba)
                     .with_context(|| format!("writing {}", path.display()))?;

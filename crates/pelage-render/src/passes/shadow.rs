@@ -30,14 +30,22 @@ pub struct ShadowPass {
 /// `bounds`, snapped to texels of a `size` map. Depth runs 0 (nearest the light) to 1.
 pub fn light_view_proj(to_light: Vec3, bounds: &Aabb, size: u32) -> Mat4 {
     let dir = to_light.normalize_or(Vec3::Y);
-    let center = if bounds.is_empty() { Vec3::ZERO } else { bounds.center() };
+    let center = if bounds.is_empty() {
+        Vec3::ZERO
+    } else {
+        bounds.center()
+    };
     let radius = (bounds.diagonal() * 0.5).max(1e-3);
     let up = if dir.y.abs() > 0.99 { Vec3::Z } else { Vec3::Y };
     // Light space with its origin at the world origin, so snapping is relative to a fixed grid.
     let view = glam::camera::rh::view::look_at_mat4(Vec3::ZERO, -dir, up);
     let texel = 2.0 * radius / size as f32;
     let c = view.transform_point3(center);
-    let snapped = Vec3::new((c.x / texel).round() * texel, (c.y / texel).round() * texel, c.z);
+    let snapped = Vec3::new(
+        (c.x / texel).round() * texel,
+        (c.y / texel).round() * texel,
+        c.z,
+    );
     // Right-handed view looks down -z: the box spans z in [c.z - r, c.z + r].
     let proj = glam::camera::rh::proj::directx::orthographic(
         snapped.x - radius,
@@ -55,7 +63,11 @@ impl ShadowPass {
         let size = SHADOW_MAP_SIZE.min(device.limits().max_texture_dimension_2d);
         let texture = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("ShadowPass::map"),
-            size: wgpu::Extent3d { width: size, height: size, depth_or_array_layers: 1 },
+            size: wgpu::Extent3d {
+                width: size,
+                height: size,
+                depth_or_array_layers: 1,
+            },
             mip_level_count: 1,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
@@ -93,7 +105,10 @@ impl ShadowPass {
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("ShadowPass::bind_group"),
             layout: &layout,
-            entries: &[wgpu::BindGroupEntry { binding: 0, resource: uniforms.as_entire_binding() }],
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: uniforms.as_entire_binding(),
+            }],
         });
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("ShadowPass::shader"),
@@ -114,20 +129,34 @@ impl ShadowPass {
                 buffers: &[Some(crate::gpu_mesh::GpuVertex::LAYOUT)],
             },
             fragment: None,
-            primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
+            primitive: wgpu::PrimitiveState {
+                cull_mode: None,
+                ..Default::default()
+            },
             depth_stencil: Some(wgpu::DepthStencilState {
                 format: DEPTH_FORMAT,
                 depth_write_enabled: Some(true),
                 depth_compare: Some(wgpu::CompareFunction::LessEqual),
                 stencil: Default::default(),
                 // Slope-scaled bias against acne; the normal offset in the shaders does the rest.
-                bias: wgpu::DepthBiasState { constant: 2, slope_scale: 2.0, clamp: 0.0 },
+                bias: wgpu::DepthBiasState {
+                    constant: 2,
+                    slope_scale: 2.0,
+                    clamp: 0.0,
+                },
             }),
             multisample: Default::default(),
             multiview_mask: None,
             cache: None,
         });
-        ShadowPass { pipeline, view, sampler, uniforms, bind_group, size }
+        ShadowPass {
+            pipeline,
+            view,
+            sampler,
+            uniforms,
+            bind_group,
+            size,
+        }
     }
 }
 
@@ -136,7 +165,10 @@ mod tests {
     use super::*;
 
     fn bounds() -> Aabb {
-        Aabb { min: Vec3::new(-2.0, 0.0, -1.0), max: Vec3::new(2.0, 3.0, 1.0) }
+        Aabb {
+            min: Vec3::new(-2.0, 0.0, -1.0),
+            max: Vec3::new(2.0, 3.0, 1.0),
+        }
     }
 
     #[test]
@@ -150,7 +182,10 @@ mod tests {
                 if i & 4 == 0 { b.min.z } else { b.max.z },
             );
             let c = m.project_point3(p);
-            assert!(c.x.abs() <= 1.0 && c.y.abs() <= 1.0 && (0.0..=1.0).contains(&c.z), "{p} -> {c}");
+            assert!(
+                c.x.abs() <= 1.0 && c.y.abs() <= 1.0 && (0.0..=1.0).contains(&c.z),
+                "{p} -> {c}"
+            );
         }
     }
 
@@ -158,18 +193,27 @@ mod tests {
     fn a_sub_texel_move_keeps_the_texel_grid() {
         let dir = Vec3::new(-0.4, 0.8, 0.6);
         let a = light_view_proj(dir, &bounds(), 2048);
-        let shifted = Aabb { min: bounds().min + Vec3::splat(1e-4), max: bounds().max + Vec3::splat(1e-4) };
+        let shifted = Aabb {
+            min: bounds().min + Vec3::splat(1e-4),
+            max: bounds().max + Vec3::splat(1e-4),
+        };
         let b = light_view_proj(dir, &shifted, 2048);
         // A fixed world point lands on the same shadow-map position: no shimmer.
         let p = Vec3::new(0.3, 1.0, 0.2);
         let (pa, pb) = (a.project_point3(p), b.project_point3(p));
-        assert!((pa.x - pb.x).abs() < 1e-6 && (pa.y - pb.y).abs() < 1e-6, "{pa} {pb}");
+        assert!(
+            (pa.x - pb.x).abs() < 1e-6 && (pa.y - pb.y).abs() < 1e-6,
+            "{pa} {pb}"
+        );
     }
 
     #[test]
     fn nearer_the_light_is_smaller_depth() {
         let dir = Vec3::Y;
         let m = light_view_proj(dir, &bounds(), 1024);
-        assert!(m.project_point3(Vec3::new(0.0, 2.5, 0.0)).z < m.project_point3(Vec3::new(0.0, 0.5, 0.0)).z);
+        assert!(
+            m.project_point3(Vec3::new(0.0, 2.5, 0.0)).z
+                < m.project_point3(Vec3::new(0.0, 0.5, 0.0)).z
+        );
     }
 }

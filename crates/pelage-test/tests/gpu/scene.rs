@@ -8,8 +8,8 @@ use pelage_core::mesh::Aabb;
 use pelage_core::procedural::{Shape, cobblestones, ground};
 use pelage_render::frame::FurToggles;
 use pelage_render::{
-    FrameScene, GpuContext, GpuFur, GpuFurTextures, GpuMesh, ImageRef, MaterialDesc, OffscreenTarget, Renderer,
-    RendererSettings, SceneObject,
+    FrameScene, GpuContext, GpuFur, GpuFurTextures, GpuMesh, ImageRef, MaterialDesc,
+    OffscreenTarget, Renderer, RendererSettings, SceneObject,
 };
 use pelage_test::{Tolerance, assert_golden, small_fur_bake, with_gpu};
 
@@ -24,18 +24,35 @@ fn sphere_on_ground(ctx: &GpuContext, shadows: bool, fog: f32, eye: Vec3) -> Vec
     let tex = cobblestones(64, 4, 3);
     let stone = renderer.material(
         ctx,
-        &MaterialDesc { base_color: Vec4::ONE, specular: Vec3::splat(0.1), shininess: 24.0 },
-        Some(ImageRef { width: 64, height: 64, rgba: &tex }),
+        &MaterialDesc {
+            base_color: Vec4::ONE,
+            specular: Vec3::splat(0.1),
+            shininess: 24.0,
+        },
+        Some(ImageRef {
+            width: 64,
+            height: 64,
+            rgba: &tex,
+        }),
     );
     let orange = renderer.material(
         ctx,
-        &MaterialDesc { base_color: Vec4::new(0.8, 0.4, 0.2, 1.0), ..Default::default() },
+        &MaterialDesc {
+            base_color: Vec4::new(0.8, 0.4, 0.2, 1.0),
+            ..Default::default()
+        },
         None,
     );
     let mut scene = FrameScene::new(Camera::look_at(eye, Vec3::new(0.0, 0.8, 0.0)));
-    scene.light = DirectionalLight { direction: LIGHT.normalize(), color: Vec3::ONE };
+    scene.light = DirectionalLight {
+        direction: LIGHT.normalize(),
+        color: Vec3::ONE,
+    };
     if shadows {
-        scene.shadows = Some(Aabb { min: Vec3::new(-4.0, 0.0, -4.0), max: Vec3::new(4.0, 2.5, 4.0) });
+        scene.shadows = Some(Aabb {
+            min: Vec3::new(-4.0, 0.0, -4.0),
+            max: Vec3::new(4.0, 2.5, 4.0),
+        });
     }
     if fog > 0.0 {
         scene.fog = scene.clear.extend(fog);
@@ -46,7 +63,9 @@ fn sphere_on_ground(ctx: &GpuContext, shadows: bool, fog: f32, eye: Vec3) -> Vec
     g.material = Some(&stone);
     scene.objects.extend([s, g]);
     let target = OffscreenTarget::new(ctx, SIZE, SIZE).expect("target");
-    renderer.render_to_rgba8(ctx, &scene, &target).expect("render")
+    renderer
+        .render_to_rgba8(ctx, &scene, &target)
+        .expect("render")
 }
 
 fn luminance(img: &[u8], x0: u32, y0: u32, x1: u32, y1: u32) -> f64 {
@@ -76,25 +95,39 @@ fn golden_sphere_shadow_on_the_ground() {
 /// and the ground right under the sphere is not lighter than its shadow (no peter-panning gap).
 #[test]
 fn shadows_darken_only_what_the_sphere_hides() {
-    let Some((on, off)) = with_gpu(|ctx| (sphere_on_ground(ctx, true, 0.0, EYE), sphere_on_ground(ctx, false, 0.0, EYE)))
-    else {
+    let Some((on, off)) = with_gpu(|ctx| {
+        (
+            sphere_on_ground(ctx, true, 0.0, EYE),
+            sphere_on_ground(ctx, false, 0.0, EYE),
+        )
+    }) else {
         return;
     };
     // The light comes from -x, +y: the shadow lies to the right (+x) of the sphere on screen.
     let shadow_on = luminance(&on, 78, 84, 100, 100);
     let shadow_off = luminance(&off, 78, 84, 100, 100);
-    assert!(shadow_on < shadow_off * 0.8, "no shadow: {shadow_on} vs {shadow_off}");
+    assert!(
+        shadow_on < shadow_off * 0.8,
+        "no shadow: {shadow_on} vs {shadow_off}"
+    );
     // Far corner of lit ground, bottom left: unchanged within noise (no acne).
     let lit_on = luminance(&on, 4, 110, 30, 126);
     let lit_off = luminance(&off, 4, 110, 30, 126);
-    assert!((lit_on - lit_off).abs() < lit_off * 0.03, "acne on lit ground: {lit_on} vs {lit_off}");
+    assert!(
+        (lit_on - lit_off).abs() < lit_off * 0.03,
+        "acne on lit ground: {lit_on} vs {lit_off}"
+    );
 }
 
 #[test]
 fn golden_fog_fades_distant_objects() {
     let far = Vec3::new(0.0, 2.0, 14.0);
-    let Some((fogged, clear)) = with_gpu(|ctx| (sphere_on_ground(ctx, false, 0.08, far), sphere_on_ground(ctx, false, 0.0, far)))
-    else {
+    let Some((fogged, clear)) = with_gpu(|ctx| {
+        (
+            sphere_on_ground(ctx, false, 0.08, far),
+            sphere_on_ground(ctx, false, 0.0, far),
+        )
+    }) else {
         return;
     };
     assert_golden("fog-sphere-far", SIZE, SIZE, &fogged, Tolerance::RENDER);
@@ -104,7 +137,12 @@ fn golden_fog_fades_distant_objects() {
         let p = &img[((60 * SIZE + 64) * 4) as usize..][..3];
         (0..3).map(|i| (p[i] as f64 - bg[i]).abs()).sum::<f64>()
     };
-    assert!(at(&fogged) < at(&clear) * 0.7, "fog did not fade: {} vs {}", at(&fogged), at(&clear));
+    assert!(
+        at(&fogged) < at(&clear) * 0.7,
+        "fog did not fade: {} vs {}",
+        at(&fogged),
+        at(&clear)
+    );
 }
 
 /// Fur self-shadowing: inside the fur, the side away from the light is darker with shadows on
@@ -118,7 +156,12 @@ fn fur_self_shadows() {
         let gpu = GpuMesh::new(&ctx.device, &mesh);
         let mut renderer = Renderer::new(ctx, RendererSettings::default());
         let textures = GpuFurTextures::new(&ctx.device, &ctx.queue, &bake);
-        let look = FurLook { shells: 8, tiling: 2.0, length: 0.08, ..Default::default() };
+        let look = FurLook {
+            shells: 8,
+            tiling: 2.0,
+            length: 0.08,
+            ..Default::default()
+        };
         let fur = GpuFur::new(
             &ctx.device,
             &ctx.queue,
@@ -133,23 +176,43 @@ fn fur_self_shadows() {
         );
         // Light from +x, camera from +z: the left half of the image is the far side.
         let mut scene = FrameScene::new(Camera::look_at(Vec3::new(0.0, 0.0, 4.5), Vec3::ZERO));
-        scene.light = DirectionalLight { direction: Vec3::new(1.0, 0.15, 0.0).normalize(), color: Vec3::ONE };
-        scene.fur = FurToggles { shells: true, fins: false, skin: true };
+        scene.light = DirectionalLight {
+            direction: Vec3::new(1.0, 0.15, 0.0).normalize(),
+            color: Vec3::ONE,
+        };
+        scene.fur = FurToggles {
+            shells: true,
+            fins: false,
+            skin: true,
+        };
         if shadows {
-            scene.shadows = Some(Aabb { min: Vec3::splat(-1.5), max: Vec3::splat(1.5) });
+            scene.shadows = Some(Aabb {
+                min: Vec3::splat(-1.5),
+                max: Vec3::splat(1.5),
+            });
         }
         let mut o = SceneObject::new(&gpu, Mat4::IDENTITY);
         o.fur = Some(&fur);
         scene.objects.push(o);
         let target = OffscreenTarget::new(ctx, SIZE, SIZE).expect("target");
-        renderer.render_to_rgba8(ctx, &scene, &target).expect("render")
+        renderer
+            .render_to_rgba8(ctx, &scene, &target)
+            .expect("render")
     };
-    let Some((on, off)) = with_gpu(|ctx| (render(ctx, true), render(ctx, false))) else { return };
+    let Some((on, off)) = with_gpu(|ctx| (render(ctx, true), render(ctx, false))) else {
+        return;
+    };
     // The far side's fur (left of centre) and the lit side's (right of centre), inside the disc.
     let far_on = luminance(&on, 30, 56, 46, 72);
     let far_off = luminance(&off, 30, 56, 46, 72);
     let lit_on = luminance(&on, 82, 56, 98, 72);
     let lit_off = luminance(&off, 82, 56, 98, 72);
-    assert!(far_on < far_off * 0.93, "far side not self-shadowed: {far_on} vs {far_off}");
-    assert!((lit_on - lit_off).abs() < lit_off * 0.05, "lit side changed: {lit_on} vs {lit_off}");
+    assert!(
+        far_on < far_off * 0.93,
+        "far side not self-shadowed: {far_on} vs {far_off}"
+    );
+    assert!(
+        (lit_on - lit_off).abs() < lit_off * 0.05,
+        "lit side changed: {lit_on} vs {lit_off}"
+    );
 }

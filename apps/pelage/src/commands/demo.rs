@@ -1,0 +1,252 @@
+//! `pelage demo`: the built-in creature walking down a cobbled street, furry (shells and fins),
+//! shadowed and fogged, under a camera that follows it and slowly orbits. Writes numbered PNG
+//! frames and an animated GIF. Everything is generated: nothing to download.
+
+use crate::commands::render::{Size, parse_size};
+use crate::fur_preset;
+use anyhow::{Context, bail};
+use glam::{Mat4, Vec3, Vec4};
+use pelage_core::camera::{Camera, DirectionalLight};
+use pelage_core::creature::{self, CreatureParams};
+use pelage_core::mesh::Aabb;
+use pelage_core::procedural::{cobblestones, cube, ground};
+use pelage_render::{
+    FrameScene, GpuContext, GpuFurTextures, GpuMesh, GpuModel, ImageRef, MaterialDesc,
+    OffscreenTarget, Renderer, RendererSettings, SceneObject, posed_bounds,
+};
+use std::path::PathBuf;
+
+#[derive(Debug, clap::Args)]
+pub struct DemoArgs {
+    /// Output folder for frame_NNNNN.png and demo.gif.
+    #[arg(long, short, default_value = "out/demo")]
+    pub out: PathBuf,
+    /// Frame size, WIDTHxHEIGHT.
+    #[arg(long, value_parser = parse_size, default_value = "480x270")]
+    pub size: Size,
+    /// Number of frames (at --fps).
+    #[arg(long, default_value_t = 60)]
+    pub frames: u32,
+    /// Frames per second of the animation.
+    #[arg(long, default_value_t = 30.0)]
+    pub fps: f32,
+    /// The creature's clip: walk, trot or idle.
+    #[arg(long, default_value = "walk")]
+    pub clip: String,
+    /// Fur preset (as `pelage render --fur`).
+    #[arg(long, default_value = "presets/wolf.toml")]
+    pub fur: String,
+    /// Shells (1..=64), overriding the preset.
+    #[arg(long)]
+    pub shells: Option<u32>,
+    /// Creature seed.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Creature mesh detail (about 20,000 x D^2 triangles).
+    #[arg(long, default_value_t = 1.0)]
+    pub detail: f32,
+    /// Write no GIF (frames only).
+    #[arg(long)]
+    pub no_gif: bool,
+}
+
+/// Most frames one run may write.
+const MAX_FRAMES: u32 = 10_000;
+
+/// The street: ground, and props (crates and posts) along both sides.
+struct Street {
+    ground: GpuMesh,
+    props: Vec<(GpuMesh, Mat4)>,
+}
+
+fn street(ctx: &GpuContext, size: f32) -> Street {
+    let ground = GpuMesh::new(&ctx.device, &ground(size * 60.0, 24, 120.0));
+    let mut props = Vec::new();
+    for i in 0..8 {
+        let z = i as f32 * size * 2.5 - size * 4.0;
+        for side in [-1.0f32, 1.0] {
+            let x = side * size * 1.6;
+            if (i + (side > 0.0) as i32) % 2 == 0 {
+                // A crate.
+                let s = size * (0.35 + 0.1 * ((i * 7) % 3) as f32);
+                let m = Mat4::from_scale_rotation_translation(
+                    Vec3::splat(s),
+                    glam::Quat::from_rotation_y(i as f32 * 0.7),
+                    Vec3::new(x, s * 0.5, z),
+                );
+                props.push((GpuMesh::new(&ctx.device, &cube(1.0)), m));
+            } else {
+                // A post.
+                let m = Mat4::from_scale_rotation_translation(
+                    Vec3::new(size * 0.12, size * 2.2, size * 0.12),
+                    glam::Quat::IDENTITY,
+                    Vec3::new(x, size * 1.1, z),
+                );
+                props.push((GpuMesh::new(&ctx.device, &cube(1.0)), m));
+            }
+        }
+    }
+    Street { ground, props }
+}
+
+pub fn run(args: DemoArgs) -> anyhow::Result<()> {
+    if args.frames == 0 || args.frames > MAX_FRAMES {
+        bail!("--frames {} is out of range 1..={MAX_FRAMES}", args.frames);
+    }
+    if !(args.fps.is_finite() && (1.0..=240.0).contains(&args.fps)) {
+        bail!("--fps {} is out of range 1..=240", args.fps);
+    }
+    let params = CreatureParams {
+        seed: args.seed,
+        detail: args.detail,
+        root_motion: true,
+        ..Default::default()
+    };
+    let model = creature::build(&params).context("cannot build the creature")?;
+    let clip = model
+        .clips
+        .iter()
+        .position(|c| c.name.as_deref() == Some(args.clip.as_str()))
+        .with_context(|| {
+            let names: Vec<_> = model.clips.iter().filter_map(|c| c.name.clone()).collect();
+            format!(
+                "--clip {}: the creature has no such clip (it has: {})",
+                args.clip,
+                names.join(", ")
+            )
+        })?;
+    let mut preset = fur_preset::load(&args.fur)?;
+    if let Some(n) = args.shells {
+        preset.look.shells = n;
+    }
+    preset.look.validate().context("fur options")?;
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("creating {}", args.out.display()))?;
+
+    let ctx = GpuContext::headless()?;
+    let mut renderer = Renderer::new(&ctx, RendererSettings::default());
+    let bake = fur_preset::bake(&preset)?;
+    let textures = GpuFurTextures::new(&ctx.device, &ctx.queue, &bake);
+    let mut wolf = GpuModel::new(&ctx, &renderer, &model, true);
+    let rest = posed_bounds(&model, &model.pose(Some(clip), 0.0));
+    let size = rest.diagonal();
+    wolf.add_fur(
+        &ctx,
+        &renderer,
+        &model,
+        &textures,
+        &preset.look,
+        preset.look.length * size,
+    );
+    let street = street(&ctx, size);
+    let stone_tex = cobblestones(256, 8, 5);
+    let stone = renderer.material(
+        &ctx,
+        &MaterialDesc {
+            base_color: Vec4::ONE,
+            specular: Vec3::splat(0.2),
+            shininess: 32.0,
+        },
+        Some(ImageRef {
+            width: 256,
+            height: 256,
+            rgba: &stone_tex,
+        }),
+    );
+    let wood = renderer.material(
+        &ctx,
+        &MaterialDesc {
+            base_color: Vec4::new(0.45, 0.3, 0.18, 1.0),
+            specular: Vec3::splat(0.1),
+            shininess: 16.0,
+        },
+        None,
+    );
+    let target = OffscreenTarget::new(&ctx, args.size.width, args.size.height)?;
+    let (w, h) = (args.size.width, args.size.height);
+
+    let bar = indicatif::ProgressBar::new(args.frames as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "rendering the demo {bar:30} {pos}/{len} frames, {eta} left",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let mut gif_frames = Vec::new();
+    let started = std::time::Instant::now();
+    let mut triangles = 0;
+    for f in 0..args.frames {
+        let t = f as f32 / args.fps;
+        let pose = model.pose(Some(clip), t);
+        wolf.update(&ctx, &model, &pose);
+        let bounds = posed_bounds(&model, &pose);
+        // Follow the creature, orbiting slowly around it.
+        let angle = 0.9 + t * 0.25;
+        let target_point = bounds.center();
+        let eye = target_point
+            + Vec3::new(
+                angle.sin() * size * 1.5,
+                size * 0.45,
+                angle.cos() * size * 1.5,
+            );
+        let mut camera = Camera::look_at(eye, target_point);
+        camera.far = size * 40.0;
+        camera.near = size * 0.05;
+        let mut scene = FrameScene::new(camera);
+        scene.light = DirectionalLight {
+            direction: Vec3::new(-0.45, 0.75, 0.35).normalize(),
+            color: Vec3::splat(1.1),
+        };
+        scene.clear = Vec3::new(0.16, 0.18, 0.22);
+        scene.fog = scene.clear.extend(0.9 / (size * 10.0));
+        let r = Vec3::new(size, 0.0, size) * 1.5;
+        scene.shadows = Some(Aabb {
+            min: bounds.min - r,
+            max: bounds.max + r + Vec3::Y * size * 0.5,
+        });
+        let mut g = SceneObject::new(
+            &street.ground,
+            Mat4::from_translation(Vec3::new(0.0, rest.min.y, 0.0)),
+        );
+        g.material = Some(&stone);
+        scene.objects.push(g);
+        for (mesh, m) in &street.props {
+            let mut o = SceneObject::new(mesh, Mat4::from_translation(Vec3::Y * rest.min.y) * *m);
+            o.material = Some(&wood);
+            scene.objects.push(o);
+        }
+        wolf.add_to(&mut scene, true);
+        let stats = renderer.render(&ctx, &scene, (&target).into())?;
+        triangles = stats.triangles;
+        let rgba = target.read_rgba8(&ctx)?;
+        let path = args.out.join(format!("frame_{f:05}.png"));
+        pelage_asset::output::write_png_rgba8(&path, w, h, &rgba)
+            .with_context(|| format!("writing {}", path.display()))?;
+        if !args.no_gif {
+            gif_frames.push(rgba);
+        }
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    let per_frame = started.elapsed().as_secs_f64() * 1e3 / args.frames as f64;
+    if !args.no_gif {
+        let path = args.out.join("demo.gif");
+        let bytes = pelage_asset::gif::encode_gif(
+            w,
+            h,
+            &gif_frames,
+            (100.0 / args.fps).round().max(2.0) as u16,
+        )
+        .with_context(|| format!("encoding {}", path.display()))?;
+        pelage_asset::output::write_atomic(&path, &bytes)?;
+    }
+    println!(
+        "wrote {} frames to {} ({w}x{h}, {:.0} ms a frame with the PNG, {} triangles a frame, {})",
+        args.frames,
+        args.out.display(),
+        per_frame,
+        triangles,
+        ctx.choice
+    );
+    Ok(())
+}

@@ -1,0 +1,64 @@
+//! `pelage demo`: frames and the animated GIF are written; bad options fail clearly.
+
+use std::process::Command;
+
+fn pelage() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_pelage"));
+    // The demo reads presets/wolf.toml relative to the repository root.
+    c.current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."));
+    c
+}
+
+fn in_ci() -> bool {
+    std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "0" && v != "false")
+}
+
+#[test]
+fn demo_writes_frames_and_a_gif() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = pelage()
+        .args([
+            "demo", "--frames", "3", "--size", "96x54", "--detail", "0.5", "--out",
+        ])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    if o.status.code() == Some(2) && stderr.contains("no usable GPU adapter") && !in_ci() {
+        return;
+    }
+    assert!(o.status.success(), "{stderr}");
+    for f in 0..3 {
+        let img = image::open(dir.path().join(format!("frame_{f:05}.png")))
+            .unwrap()
+            .to_rgba8();
+        assert_eq!(img.dimensions(), (96, 54));
+    }
+    let gif = std::fs::read(dir.path().join("demo.gif")).unwrap();
+    let decoder = image::codecs::gif::GifDecoder::new(std::io::Cursor::new(gif)).unwrap();
+    let frames = image::AnimationDecoder::into_frames(decoder)
+        .collect_frames()
+        .unwrap();
+    assert_eq!(frames.len(), 3);
+    // The creature moves: consecutive frames differ.
+    assert_ne!(frames[0].buffer().as_raw(), frames[2].buffer().as_raw());
+}
+
+#[test]
+fn demo_rejects_bad_options() {
+    let o = pelage().args(["demo", "--frames", "0"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--frames 0"));
+    let dir = tempfile::tempdir().unwrap();
+    let o = pelage()
+        .args(["demo", "--clip", "gallop", "--out"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("gallop") && stderr.contains("walk"),
+        "{stderr}"
+    );
+}
