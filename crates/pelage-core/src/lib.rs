@@ -17,6 +17,7 @@ pub mod mesh;
 pub mod model;
 pub mod procedural;
 pub mod scene;
+pub mod scene_graph;
 pub mod skeleton;
 pub mod skinning;
 pub mod tangents;
