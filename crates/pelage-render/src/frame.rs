@@ -20,6 +20,9 @@ pub struct SceneObject<'a> {
     /// The compute skin that writes this mesh's vertices, if any (the 2002-style comparison
     /// re-skins with it in the vertex shader instead).
     pub skin: Option<&'a GpuSkin>,
+    /// World-space bounds, for culling and sorting; None = the mesh's rest bounds moved by
+    /// `transform` (right for rigid objects; skinned ones should give their posed bounds).
+    pub bounds: Option<pelage_core::mesh::Aabb>,
 }
 
 impl<'a> SceneObject<'a> {
@@ -31,6 +34,7 @@ impl<'a> SceneObject<'a> {
             transform,
             fur: None,
             skin: None,
+            bounds: None,
         }
     }
 }

@@ -170,8 +170,19 @@ impl GpuModel {
         }
     }
 
-    /// Adds this model's objects and skinning work to `scene`.
+    /// Adds this model's objects and skinning work to `scene`. `bounds`: the posed model's
+    /// world bounds (see [`posed_bounds`]) for culling its skinned parts; None = never culled.
     pub fn add_to<'a>(&'a self, scene: &mut FrameScene<'a>, with_fur: bool) {
+        self.add_to_with_bounds(scene, with_fur, None);
+    }
+
+    /// [`GpuModel::add_to`] with the posed world bounds for culling and sorting.
+    pub fn add_to_with_bounds<'a>(
+        &'a self,
+        scene: &mut FrameScene<'a>,
+        with_fur: bool,
+        bounds: Option<Aabb>,
+    ) {
         for part in &self.parts {
             if let Some((_, skin)) = &part.skin {
                 scene.skins.push(skin);
@@ -182,6 +193,13 @@ impl GpuModel {
                 transform: part.transform,
                 fur: if with_fur { part.fur.as_ref() } else { None },
                 skin: part.skin.as_ref().map(|(_, s)| s),
+                // Skinned vertices are in world space: their rest bounds say nothing about where
+                // they are, so without posed bounds the part is drawn unculled.
+                bounds: if part.skin.is_some() {
+                    Some(bounds.unwrap_or(UNBOUNDED))
+                } else {
+                    bounds
+                },
             });
         }
     }
@@ -193,6 +211,12 @@ impl GpuModel {
             .sum()
     }
 }
+
+/// Bounds that every frustum intersects (never culled).
+const UNBOUNDED: Aabb = Aabb {
+    min: Vec3::splat(-f32::MAX),
+    max: Vec3::splat(f32::MAX),
+};
 
 /// World-space bounds of `model` posed by `pose` (CPU skinning; for framing a camera).
 pub fn posed_bounds(model: &Model, pose: &Pose) -> Aabb {

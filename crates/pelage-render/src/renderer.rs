@@ -13,6 +13,8 @@ use crate::passes::skin::SkinPass;
 use crate::target::{FrameBuffers, OffscreenTarget};
 use crate::uniforms::{FrameUniforms, ObjectUniforms};
 use glam::Vec4;
+use pelage_core::mesh::Aabb;
+use pelage_core::scene_graph::{Frustum, transform_aabb};
 
 /// Choices fixed when the renderer is made.
 #[derive(Debug, Clone, Copy)]
@@ -36,6 +38,8 @@ pub struct FrameStats {
     pub triangles: u64,
     pub draw_calls: u32,
     pub skinned_vertices: u64,
+    /// Objects left out because their bounds lie outside the view frustum.
+    pub culled: u32,
     /// Shell layers drawn (summed over objects).
     pub shells: u32,
     pub fins: u64,
@@ -215,6 +219,50 @@ impl Renderer {
         }
     }
 
+    /// Frustum culling of whole objects and draw order: opaque front to back (less overdraw),
+    /// blended (fins and shells) back to front (correct compositing between furry objects).
+    /// Returns indices into `scene.objects`.
+    fn cull_and_sort(
+        scene: &FrameScene<'_>,
+        aspect: f32,
+        stats: &mut FrameStats,
+    ) -> (Vec<usize>, Vec<usize>) {
+        let frustum = Frustum::from_view_projection(scene.camera.view_projection(aspect));
+        let eye = scene.camera.eye;
+        let mut visible: Vec<(usize, f32)> = Vec::with_capacity(scene.objects.len());
+        for (i, o) in scene.objects.iter().enumerate() {
+            let mut b = o
+                .bounds
+                .unwrap_or_else(|| transform_aabb(&o.transform, &o.mesh.bounds));
+            if let Some(f) = o.fur {
+                b = Aabb {
+                    min: b.min - glam::Vec3::splat(f.length),
+                    max: b.max + glam::Vec3::splat(f.length),
+                };
+            }
+            if frustum.intersects_aabb(&b) {
+                let d = if b.min.is_finite() && b.max.is_finite() {
+                    b.center().distance(eye)
+                } else {
+                    0.0
+                };
+                visible.push((i, d));
+            } else {
+                stats.culled += 1;
+            }
+        }
+        // Stable sorts: equal distances keep the caller's order, so frames are deterministic.
+        visible.sort_by(|a, b| a.1.total_cmp(&b.1));
+        let opaque = visible.iter().map(|v| v.0).collect();
+        let blended = visible
+            .iter()
+            .rev()
+            .filter(|v| scene.objects[v.0].fur.is_some())
+            .map(|v| v.0)
+            .collect();
+        (opaque, blended)
+    }
+
     /// Draws one frame of `scene` into `target` and submits it. Errors wgpu reported while
     /// recording or before are returned (see [`GpuContext::check`]).
     pub fn render(
@@ -224,6 +272,8 @@ impl Renderer {
         target: TargetViews<'_>,
     ) -> Result<FrameStats, RenderError> {
         let mut stats = FrameStats::default();
+        let (opaque_order, blended_order) =
+            Self::cull_and_sort(scene, target.buffers.aspect(), &mut stats);
         let n = scene.objects.len() as u64;
         if n > self.object_capacity {
             let capacity = n.next_power_of_two();
@@ -340,7 +390,8 @@ impl Renderer {
             let offset = |i: usize| (i as u64 * self.object_stride) as u32;
 
             // 3. Opaque surfaces (the skin under the fur included).
-            for (i, o) in scene.objects.iter().enumerate() {
+            for &i in &opaque_order {
+                let o = &scene.objects[i];
                 if o.fur.is_some() && !scene.fur.skin {
                     continue;
                 }
@@ -367,7 +418,8 @@ impl Renderer {
             // 4. Fins, on silhouettes (faded out elsewhere in the vertex shader).
             if scene.fur.fins && !legacy {
                 pass.set_pipeline(&self.fin_pass.pipeline);
-                for (i, o) in scene.objects.iter().enumerate() {
+                for &i in &blended_order {
+                    let o = &scene.objects[i];
                     let Some(fur) = o.fur.filter(|f| f.look.fins && f.fin_count > 0) else {
                         continue;
                     };
@@ -383,7 +435,8 @@ impl Renderer {
 
             // 5. Shells: one instanced draw per furry object, innermost first.
             if scene.fur.shells {
-                for (i, o) in scene.objects.iter().enumerate() {
+                for &i in &blended_order {
+                    let o = &scene.objects[i];
                     let Some(fur) = o.fur else { continue };
                     pass.set_bind_group(1, &fur.bind_group, &[]);
                     pass.set_bind_group(2, &self.object_bind_group, &[offset(i)]);

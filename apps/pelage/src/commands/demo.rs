@@ -175,6 +175,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
     let mut gif_frames = Vec::new();
     let started = std::time::Instant::now();
     let mut triangles = 0;
+    let mut culled = 0;
     for f in 0..args.frames {
         let t = f as f32 / args.fps;
         let pose = model.pose(Some(clip), t);
@@ -215,9 +216,10 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
             o.material = Some(&wood);
             scene.objects.push(o);
         }
-        wolf.add_to(&mut scene, true);
+        wolf.add_to_with_bounds(&mut scene, true, Some(bounds));
         let stats = renderer.render(&ctx, &scene, (&target).into())?;
         triangles = stats.triangles;
+        culled += stats.culled;
         let rgba = target.read_rgba8(&ctx)?;
         let path = args.out.join(format!("frame_{f:05}.png"));
         pelage_asset::output::write_png_rgba8(&path, w, h, &rgba)
@@ -241,11 +243,12 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         pelage_asset::output::write_atomic(&path, &bytes)?;
     }
     println!(
-        "wrote {} frames to {} ({w}x{h}, {:.0} ms a frame with the PNG, {} triangles a frame, {})",
+        "wrote {} frames to {} ({w}x{h}, {:.0} ms a frame with the PNG, {} triangles a frame, {:.1} props culled a frame, {})",
         args.frames,
         args.out.display(),
         per_frame,
         triangles,
+        culled as f64 / args.frames as f64,
         ctx.choice
     );
     Ok(())

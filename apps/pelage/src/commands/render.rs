@@ -343,8 +343,9 @@ fn render_frame(
             transform: Mat4::IDENTITY,
             fur: fur.as_ref(),
             skin: None,
+            bounds: None,
         }),
-        Subject::Model { gpu, .. } => gpu.add_to(&mut scene, true),
+        Subject::Model { gpu, .. } => gpu.add_to_with_bounds(&mut scene, true, Some(bounds)),
     }
     let stats = renderer.render(ctx, &scene, target.into())?;
     Ok((target.read_rgba8(ctx)?, stats))

@@ -78,6 +78,7 @@ fn furry_sphere(
         transform: Mat4::IDENTITY,
         fur: Some(&fur),
         skin: None,
+        bounds: None,
     });
     let target = OffscreenTarget::new(ctx, size, size).expect("target");
     renderer

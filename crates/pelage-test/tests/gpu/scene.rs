@@ -216,3 +216,40 @@ fn fur_self_shadows() {
         "lit side changed: {lit_on} vs {lit_off}"
     );
 }
+
+/// Whole objects outside the view frustum are not drawn (the frame's stats say so), and leaving
+/// them out changes nothing in the image.
+#[test]
+fn objects_outside_the_frustum_are_culled() {
+    let Some(((all, all_stats), (one, one_stats))) = with_gpu(|ctx| {
+        let mut renderer = Renderer::new(ctx, RendererSettings::default());
+        let cube = GpuMesh::new(&ctx.device, &Shape::Cube.build());
+        let target = OffscreenTarget::new(ctx, 64, 64).expect("target");
+        let mut frame = |positions: &[Vec3]| {
+            let mut scene = FrameScene::new(Camera::look_at(Vec3::new(0.0, 0.0, 6.0), Vec3::ZERO));
+            for p in positions {
+                scene
+                    .objects
+                    .push(SceneObject::new(&cube, Mat4::from_translation(*p)));
+            }
+            let stats = renderer
+                .render(ctx, &scene, (&target).into())
+                .expect("render");
+            (target.read_rgba8(ctx).expect("read"), stats)
+        };
+        let visible = Vec3::ZERO;
+        let behind = Vec3::new(0.0, 0.0, 12.0);
+        let far_left = Vec3::new(-40.0, 0.0, 0.0);
+        let beyond_far = Vec3::new(0.0, 0.0, -2000.0);
+        (
+            frame(&[visible, behind, far_left, beyond_far]),
+            frame(&[visible]),
+        )
+    }) else {
+        return;
+    };
+    assert_eq!(all_stats.culled, 3);
+    assert_eq!(all_stats.objects, 1);
+    assert_eq!(one_stats.culled, 0);
+    assert_eq!(all, one);
+}
