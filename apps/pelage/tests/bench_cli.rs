@@ -27,7 +27,7 @@ fn bench_quick_json_reports_every_scene() {
     assert!(o.status.success(), "{stderr}");
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
     let scenes = v["scenes"].as_array().expect("scenes");
-    assert_eq!(scenes.len(), 8);
+    assert_eq!(scenes.len(), 9);
     for s in scenes {
         assert!(s["median_ms"].as_f64().unwrap() > 0.0, "{s}");
         assert!(s["min_ms"].as_f64().unwrap() <= s["median_ms"].as_f64().unwrap());

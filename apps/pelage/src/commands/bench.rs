@@ -43,6 +43,9 @@ pub struct BenchArgs {
     /// Clip played while timing (name or index; default: the first).
     #[arg(long)]
     pub clip: Option<String>,
+    /// Mesh detail of the built-in creature (about 20,000 x D^2 triangles).
+    #[arg(long, default_value_t = 1.0)]
+    pub detail: f32,
     /// Fur preset (as `pelage render --fur`).
     #[arg(long, default_value = "presets/wolf.toml")]
     pub fur: String,
@@ -70,8 +73,10 @@ pub struct BenchReport {
     pub scenes: Vec<SceneTiming>,
     /// (fur on) / (fur off).
     pub fur_overhead: f64,
-    /// (2002 way) / (skin once + instanced), both at 16 shells.
+    /// (2002 way) / (skin once + instanced), both at 16 shells without fins (the same work).
     pub speedup_over_2002: f64,
+    /// (2002 way, no fins) / (skin once + instanced with fins): the conservative ratio.
+    pub speedup_over_2002_with_fins: f64,
     /// Blended pixels per second of the fill probe.
     pub probe_pixels_per_second: f64,
     /// Milliseconds per extra shell (least-squares slope over 8..64 shells) and the fit's R^2.
@@ -123,7 +128,13 @@ struct Bench<'a> {
 
 impl Bench<'_> {
     /// Times `frames` frames (after `warmup`), the clip advancing 1/30 s a frame.
-    fn scene(&mut self, name: &str, fur: bool, legacy: bool) -> anyhow::Result<SceneTiming> {
+    fn scene(
+        &mut self,
+        name: &str,
+        fur: bool,
+        legacy: bool,
+        fins: bool,
+    ) -> anyhow::Result<SceneTiming> {
         let mut times = Vec::with_capacity(self.frames);
         let mut last = None;
         for f in 0..self.warmup + self.frames {
@@ -133,6 +144,7 @@ impl Bench<'_> {
                 .update(self.ctx, self.model, &self.model.pose(self.clip, t));
             let mut scene = FrameScene::new(self.camera);
             scene.legacy_2002 = legacy;
+            scene.fur.fins = fins;
             scene.shadows = Some(self.shadows);
             scene
                 .objects
@@ -186,8 +198,11 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
             )
         }
         None => (
-            pelage_core::creature::build(&pelage_core::creature::CreatureParams::default())
-                .context("cannot build the creature")?,
+            pelage_core::creature::build(&pelage_core::creature::CreatureParams {
+                detail: args.detail,
+                ..Default::default()
+            })
+            .context("cannot build the creature")?,
             "the built-in creature".to_owned(),
         ),
     };
@@ -249,7 +264,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         frames,
     };
 
-    let progress = indicatif::ProgressBar::new(8);
+    let progress = indicatif::ProgressBar::new(9);
     progress.set_style(
         indicatif::ProgressStyle::with_template("benchmarking {bar:30} {pos}/{len} {msg}")
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
@@ -262,21 +277,31 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     };
     step(
         "fur16",
-        b.scene("fur: 16 shells + fins + shadows", true, false)?,
+        b.scene("fur: 16 shells + fins + shadows", true, false, true)?,
     );
-    step("nofur", b.scene("no fur", false, false)?);
+    step("nofur", b.scene("no fur", false, false, true)?);
     step(
         "legacy",
         b.scene(
             "fur the 2002 way: 16 shells, re-skinned per shell",
             true,
             true,
+            false,
+        )?,
+    );
+    step(
+        "nofins",
+        b.scene(
+            "fur: 16 shells, no fins (the 2002 way's work)",
+            true,
+            false,
+            false,
         )?,
     );
     let mut shell_points = Vec::new();
     for n in [8u32, 16, 32, 64] {
         b.set_shells(n);
-        let s = b.scene(&format!("fur: {n} shells + fins"), true, false)?;
+        let s = b.scene(&format!("fur: {n} shells + fins"), true, false, true)?;
         shell_points.push((n as f64, s.median_ms));
         step("shells", s);
     }
@@ -319,7 +344,8 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         height: args.size.height,
         asset,
         fur_overhead: scenes[0].median_ms / scenes[1].median_ms,
-        speedup_over_2002: scenes[2].median_ms / scenes[0].median_ms,
+        speedup_over_2002: scenes[2].median_ms / scenes[3].median_ms,
+        speedup_over_2002_with_fins: scenes[2].median_ms / scenes[0].median_ms,
         probe_pixels_per_second: pixels * layers as f64 / (probe_ms / 1e3),
         ms_per_shell,
         shell_fit_r2,
@@ -348,8 +374,8 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         report.fur_overhead
     );
     println!(
-        "speed-up over the 2002 way:           {:.2}x",
-        report.speedup_over_2002
+        "speed-up over the 2002 way:           {:.2}x (same work; {:.2}x with our fins on top)",
+        report.speedup_over_2002, report.speedup_over_2002_with_fins
     );
     println!(
         "fill probe:                           {:.0} Mpixel/s blended",
