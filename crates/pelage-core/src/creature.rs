@@ -4,13 +4,13 @@
 //! [`Model`] — nodes, one skinned mesh, a skin with inverse bind matrices, clips and a
 //! material — so it is drawn, posed and exported exactly like an imported glTF character.
 //!
-//! Pipeline: [`rig`] places the skeleton (47 bones: spine, neck, head, snout, jaw, ears,
-//! four legs down to the toes, tail) and tapered capsules along it; [`field`] blends them into
-//! one implicit surface; [`polygonize`] extracts it with marching tetrahedra (closed and
+//! Pipeline: `rig` places the skeleton (47 bones: spine, neck, head, snout, jaw, ears,
+//! four legs down to the toes, tail) and tapered capsules along it; `field` blends them into
+//! one implicit surface; `polygonize` extracts it with marching tetrahedra (closed and
 //! manifold by construction) at a grid spacing calibrated to the triangle budget, then relaxes
-//! the vertices back onto the surface; [`surface`] gives normals, skin weights and the fur maps
-//! (vertex colour rgb = coat colour, alpha = local fur length); [`uv`] charts the surface for
-//! tiling fur; [`gait`] makes the `walk`, `trot` and `idle` clips.
+//! the vertices back onto the surface; `surface` gives normals, skin weights and the fur maps
+//! (vertex colour rgb = coat colour, alpha = local fur length); `uv` charts the surface for
+//! tiling fur; `gait` makes the `walk`, `trot` and `idle` clips.
 //!
 //! Pure CPU and format-neutral: no wgpu, gltf, image or file access here (pelage-asset's GLB
 //! writer turns the model into a file). Deterministic: single-threaded, fixed iteration
