@@ -2,9 +2,9 @@
 //! wgpu's asynchronous errors (uncaptured validation errors, device loss) into [`RenderError`]s.
 //!
 //! Adapter choice honours wgpu's environment variables: `WGPU_BACKEND` limits the backends,
-//! `WGPU_ADAPTER_NAME` picks by (case-insensitive) name substring, `WGPU_POWER_PREF` is passed
-//! through. Otherwise a hardware adapter is preferred, then a software Vulkan driver
-//! (lavapipe), then GL (llvmpipe through EGL), then anything else.
+//! `WGPU_ADAPTER_NAME` picks by (case-insensitive) name substring, and the instance flags come
+//! from the environment as wgpu reads them. Otherwise a hardware adapter is preferred, then a
+//! software Vulkan driver (lavapipe), then GL (llvmpipe through EGL), then anything else.
 
 use crate::error::RenderError;
 use std::sync::{Arc, Mutex};
