@@ -8,3 +8,4 @@ pub mod export_creature;
 pub mod info;
 pub mod pose;
 pub mod render;
+pub mod view;

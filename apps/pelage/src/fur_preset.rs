@@ -71,20 +71,26 @@ pub fn load(spec: &str) -> anyhow::Result<FurPreset> {
     }
     let source = path.display().to_string();
     let text = std::fs::read_to_string(path).with_context(|| format!("{source}: cannot read"))?;
+    parse(&text, &source, path.parent().unwrap_or(Path::new(".")))
+}
+
+/// Resolves the TOML `text` of a preset file (or of a bare FurParams file) read from `source`;
+/// a `bake` file name is looked up relative to `base`.
+pub fn parse(text: &str, source: &str, base: &Path) -> anyhow::Result<FurPreset> {
+    let source = source.to_owned();
     let table: toml::Table =
-        toml::from_str(&text).with_context(|| format!("{source}: not valid TOML"))?;
+        toml::from_str(text).with_context(|| format!("{source}: not valid TOML"))?;
     let is_preset =
         table.contains_key("bake") || table.contains_key("look") || table.contains_key("params");
     if !is_preset {
         return Ok(FurPreset {
-            params: parse_params(&text, &source)?,
+            params: parse_params(text, &source)?,
             source,
             look: FurLook::default(),
         });
     }
     let file: PresetFile =
-        toml::from_str(&text).with_context(|| format!("{source}: not a fur preset"))?;
-    let base = path.parent().unwrap_or(Path::new("."));
+        toml::from_str(text).with_context(|| format!("{source}: not a fur preset"))?;
     let mut params_table: toml::Table = match &file.bake {
         Some(name) => {
             let (from, text) =
@@ -105,6 +111,20 @@ pub fn load(spec: &str) -> anyhow::Result<FurPreset> {
         params,
         look: file.look,
     })
+}
+
+/// A self-contained preset file for `params` and `look`: every field written under `[params]`
+/// and `[look]` and no `bake`, so [`load`] (and `pelage render --fur`) reads back exactly these.
+pub fn to_toml(params: &FurParams, look: &FurLook) -> anyhow::Result<String> {
+    #[derive(serde::Serialize)]
+    struct Out<'a> {
+        params: &'a FurParams,
+        look: &'a FurLook,
+    }
+    let body = toml::to_string(&Out { params, look }).context("writing the fur preset")?;
+    Ok(format!(
+        "# Fur preset written by `pelage view`: [params] are the bake, [look] how it is drawn.\n{body}"
+    ))
 }
 
 /// Bakes the preset's volume with a progress bar on stderr.
@@ -146,6 +166,28 @@ mod tests {
         assert_eq!(p.look.shells, 8);
         let guard = FurParams::from_toml_str(presets::builtin("guard").unwrap()).unwrap();
         assert_eq!(p.params.inclination, guard.inclination);
+    }
+
+    #[test]
+    fn a_written_preset_loads_back_the_same() {
+        let params = FurParams {
+            seed: 42,
+            curl_turns: 2.5,
+            root_color: [0.1, 0.2, 0.3],
+            ..FurParams::default()
+        };
+        let look = FurLook {
+            shells: 24,
+            comb: [0.0, -0.5, -1.0],
+            fins: false,
+            ..FurLook::default()
+        };
+        let dir = tempfile::tempdir().unwrap();
+        let f = dir.path().join("saved.toml");
+        std::fs::write(&f, to_toml(&params, &look).unwrap()).unwrap();
+        let p = load(f.to_str().unwrap()).unwrap();
+        assert_eq!(p.params, params);
+        assert_eq!(p.look, look);
     }
 
     #[test]

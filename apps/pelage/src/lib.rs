@@ -35,6 +35,8 @@ pub enum Command {
     Adapters(commands::adapters::AdaptersArgs),
     /// Write the built-in procedural creature (skinned mesh, skeleton, clips) as a .glb file.
     ExportCreature(commands::export_creature::ExportCreatureArgs),
+    /// Open the interactive viewer and fur design tool (a window).
+    View(commands::view::ViewArgs),
 }
 
 /// Exit status for an error: 2 when no GPU adapter could be had, 1 otherwise.
@@ -58,6 +60,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Bench(a) => commands::bench::run(a),
         Command::Demo(a) => commands::demo::run(a),
         Command::ExportCreature(a) => commands::export_creature::run(a),
+        Command::View(a) => commands::view::run(a),
     }
 }
 

@@ -21,7 +21,8 @@ pub struct AdapterChoice {
 }
 
 impl AdapterChoice {
-    fn of(info: &wgpu::AdapterInfo) -> AdapterChoice {
+    /// Ranks an adapter from its info (hardware first, then lavapipe, then llvmpipe GL).
+    pub fn of(info: &wgpu::AdapterInfo) -> AdapterChoice {
         let hardware = matches!(
             info.device_type,
             wgpu::DeviceType::DiscreteGpu
@@ -156,6 +157,19 @@ impl GpuContext {
             message: e.to_string(),
         })?;
 
+        Ok(Self::from_parts(instance, adapter, device, queue))
+    }
+
+    /// Wraps a device made elsewhere (a window toolkit's, such as eframe's) and installs the
+    /// same error sink and device-lost callback as [`GpuContext::with_instance`], so
+    /// [`GpuContext::check`] reports its errors. The callbacks replace any the device had.
+    pub fn from_parts(
+        instance: wgpu::Instance,
+        adapter: wgpu::Adapter,
+        device: wgpu::Device,
+        queue: wgpu::Queue,
+    ) -> GpuContext {
+        let choice = AdapterChoice::of(&adapter.get_info());
         let sink = Arc::new(Mutex::new(ErrorSink::default()));
         let s = sink.clone();
         device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
@@ -173,14 +187,14 @@ impl GpuContext {
                 s.lost = Some(format!("{reason:?}: {message}"));
             }
         });
-        Ok(GpuContext {
+        GpuContext {
             instance,
             adapter,
             device,
             queue,
             choice,
             sink,
-        })
+        }
     }
 
     /// Returns the first error wgpu reported since the last check (device loss first), clearing

@@ -80,6 +80,8 @@ pub struct FrameScene<'a> {
     /// Skinning to run (compute, once) before anything is drawn.
     pub skins: Vec<&'a GpuSkin>,
     pub objects: Vec<SceneObject<'a>>,
+    /// World-space line list drawn last, depth-tested, unlit (inspection overlays).
+    pub lines: &'a [crate::passes::lines::LineVertex],
 }
 
 impl<'a> FrameScene<'a> {
@@ -98,6 +100,7 @@ impl<'a> FrameScene<'a> {
             legacy_2002: false,
             skins: Vec::new(),
             objects: Vec::new(),
+            lines: &[],
         }
     }
 }

@@ -26,6 +26,7 @@ pub use fur::{GpuFur, GpuFurTextures};
 pub use gpu_mesh::GpuMesh;
 pub use material::{GpuMaterial, ImageRef, MaterialDesc};
 pub use model::{GpuModel, posed_bounds};
+pub use passes::lines::LineVertex;
 pub use passes::skin::GpuSkin;
 pub use renderer::{FrameStats, Renderer, RendererSettings, TargetViews};
 pub use target::{COLOR_FORMAT, DEPTH_FORMAT, OffscreenTarget, SAMPLE_COUNT};

@@ -2,6 +2,7 @@
 //! `renderer.rs` calls them in pass order.
 
 pub mod fur;
+pub mod lines;
 pub mod mesh;
 pub mod probe;
 pub mod shadow;

@@ -7,6 +7,7 @@ use crate::frame::FrameScene;
 use crate::layouts::Layouts;
 use crate::material::{GpuMaterial, MaterialDesc};
 use crate::passes::fur::{FinPass, LegacyPasses, ShellPass};
+use crate::passes::lines::LinePass;
 use crate::passes::mesh::MeshPass;
 use crate::passes::shadow::{ShadowPass, light_view_proj};
 use crate::passes::skin::SkinPass;
@@ -70,6 +71,7 @@ pub struct Renderer {
     mesh_pass: MeshPass,
     fin_pass: FinPass,
     shell_pass: ShellPass,
+    line_pass: LinePass,
     /// Made on the first 2002-style frame (comparison benchmarks only).
     legacy: Option<LegacyPasses>,
     frame_buffer: wgpu::Buffer,
@@ -90,6 +92,7 @@ impl Renderer {
         let mesh_pass = MeshPass::new(device, &layouts, settings.color_format);
         let fin_pass = FinPass::new(device, &layouts, settings.color_format);
         let shell_pass = ShellPass::new(device, &layouts, settings.color_format);
+        let line_pass = LinePass::new(device, &layouts, settings.color_format);
         let frame_buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("Renderer::frame_uniforms"),
             size: size_of::<FrameUniforms>() as u64,
@@ -128,6 +131,7 @@ impl Renderer {
             mesh_pass,
             fin_pass,
             shell_pass,
+            line_pass,
             legacy: None,
             frame_buffer,
             frame_bind_group,
@@ -301,6 +305,8 @@ impl Renderer {
             ctx.queue.write_buffer(&self.object_buffer, 0, &staging);
         }
 
+        self.line_pass.prepare(&ctx.device, &ctx.queue, scene.lines);
+
         let mut enc = ctx
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -468,6 +474,11 @@ impl Renderer {
                     stats.shells += fur.look.shells;
                     stats.triangles += o.mesh.triangle_count() as u64 * fur.look.shells as u64;
                 }
+            }
+
+            // 6. Lines (inspection overlays), depth-tested against everything above.
+            if self.line_pass.record(&mut pass) > 0 {
+                stats.draw_calls += 1;
             }
         }
         ctx.queue.submit([enc.finish()]);

@@ -69,6 +69,11 @@ pub fn probe() -> String {
     include_str!("shaders/probe.wgsl").to_owned()
 }
 
+/// LinePass: world-space coloured line lists (after the prelude, for the frame uniforms).
+pub fn lines() -> String {
+    compose(include_str!("shaders/lines.wgsl"))
+}
+
 /// Every composed shader by name, for validation.
 pub fn all() -> Vec<(&'static str, String)> {
     vec![
@@ -80,5 +85,6 @@ pub fn all() -> Vec<(&'static str, String)> {
         ("legacy_shells", legacy_shells()),
         ("probe", probe()),
         ("shadow", shadow()),
+        ("lines", lines()),
     ]
 }

@@ -4,5 +4,6 @@
 mod basic;
 mod characters;
 mod fur;
+mod lines;
 mod scene;
 mod skinning;

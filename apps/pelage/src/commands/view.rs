@@ -1,0 +1,180 @@
+//! `pelage view`: the interactive viewer and fur design tool. A window (eframe + egui on wgpu)
+//! whose 3D view is drawn by the same [`pelage_render::Renderer`] as `pelage render`, on
+//! eframe's own device wrapped in a [`pelage_render::GpuContext`]; a panel edits every fur
+//! parameter and re-bakes on a background thread; presets save in the format `--fur` reads.
+//!
+//! `--frames N --screenshot FILE` runs it scripted (for tests): N frames after the first bake,
+//! then a screenshot of the whole window, then exit.
+
+mod app;
+mod gpu;
+pub mod load;
+pub mod orbit;
+pub mod overlay;
+pub mod panel;
+pub mod rebake;
+
+use crate::commands::render::{Size, parse_size};
+use crate::fur_preset;
+use anyhow::{Context, bail};
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+
+/// The built-in creature's fur preset (also `presets/wolf.toml`), used when no `--fur` is
+/// given for it.
+const WOLF_PRESET: &str = include_str!("../../../../presets/wolf.toml");
+
+#[derive(Debug, clap::Args)]
+pub struct ViewArgs {
+    /// A glTF 2.0 asset (.gltf or .glb); without it, the built-in creature.
+    pub asset: Option<PathBuf>,
+    /// Fur preset to start from (as `pelage render --fur`).
+    #[arg(long)]
+    pub fur: Option<String>,
+    /// Set a fur parameter before the first bake: KEY=VALUE (a FurParams field, or
+    /// look.FIELD for the look), TOML value syntax; repeatable.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub settings: Vec<String>,
+    /// Window size, WIDTHxHEIGHT.
+    #[arg(long, value_parser = parse_size, default_value = "1100x700")]
+    pub size: Size,
+    /// Scripted run: draw this many frames after the first bake, save --screenshot, exit.
+    #[arg(long, requires = "screenshot")]
+    pub frames: Option<u32>,
+    /// Where the scripted run writes its screenshot of the window (PNG).
+    #[arg(long, requires = "frames")]
+    pub screenshot: Option<PathBuf>,
+}
+
+/// Most frames a scripted run may ask for.
+const MAX_SCRIPT_FRAMES: u32 = 10_000;
+
+/// The startup preset: `--fur`, else the wolf preset for the creature, else `guard`.
+fn startup_preset(spec: Option<&str>, builtin: bool) -> anyhow::Result<fur_preset::FurPreset> {
+    match spec {
+        Some(s) => fur_preset::load(s),
+        None if builtin => fur_preset::parse(WOLF_PRESET, "presets/wolf.toml", Path::new(".")),
+        None => fur_preset::load("guard"),
+    }
+}
+
+/// Adapter choice in eframe's setup: pelage's ranking and `WGPU_ADAPTER_NAME` filter.
+fn select_adapter(
+    adapters: &[wgpu::Adapter],
+    surface: Option<&wgpu::Surface<'_>>,
+) -> Result<wgpu::Adapter, String> {
+    let wanted = std::env::var("WGPU_ADAPTER_NAME")
+        .ok()
+        .map(|s| s.to_lowercase());
+    adapters
+        .iter()
+        .filter(|a| surface.is_none_or(|s| a.is_surface_supported(s)))
+        .map(|a| (a, pelage_render::AdapterChoice::of(&a.get_info())))
+        .filter(|(_, c)| {
+            wanted
+                .as_ref()
+                .is_none_or(|w| c.name.to_lowercase().contains(w))
+        })
+        .min_by_key(|(_, c)| c.rank)
+        .map(|(a, _)| a.clone())
+        .ok_or_else(|| "no GPU adapter can present to this window".to_owned())
+}
+
+fn native_options(size: Size) -> eframe::NativeOptions {
+    let mut setup = egui_wgpu::WgpuSetupCreateNew::without_display_handle();
+    setup.native_adapter_selector = Some(Arc::new(select_adapter));
+    // The renderer's needs, as GpuContext::with_instance asks for them.
+    setup.device_descriptor = Arc::new(|adapter| wgpu::DeviceDescriptor {
+        label: Some("pelage view device"),
+        required_features: wgpu::Features::empty(),
+        required_limits: wgpu::Limits::default().using_resolution(adapter.limits()),
+        ..Default::default()
+    });
+    eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_title("pelage view")
+            .with_inner_size([size.width as f32, size.height as f32])
+            .with_drag_and_drop(true),
+        wgpu_options: egui_wgpu::WgpuConfiguration {
+            wgpu_setup: setup.into(),
+            ..Default::default()
+        },
+        ..Default::default()
+    }
+}
+
+pub fn run(args: ViewArgs) -> anyhow::Result<()> {
+    if let Some(n) = args.frames
+        && !(1..=MAX_SCRIPT_FRAMES).contains(&n)
+    {
+        bail!("--frames {n} is out of range 1..={MAX_SCRIPT_FRAMES}");
+    }
+    let scripted = args.frames.is_some();
+    let builtin = args.asset.is_none();
+    let mut preset = startup_preset(args.fur.as_deref(), builtin)?;
+    for s in &args.settings {
+        panel::apply_setting(&mut preset.params, &mut preset.look, s)
+            .map_err(anyhow::Error::msg)?;
+    }
+    // A bad asset stops a scripted run before a window opens; interactively the window opens
+    // and shows the error (another file can be dropped in).
+    let loaded = load::load(args.asset.as_deref()).map_err(|e| format!("{e:#}"));
+    if scripted && let Err(e) = &loaded {
+        bail!("{e}");
+    }
+    let outcome = Arc::new(Mutex::new(None));
+    let script = match (args.frames, &args.screenshot) {
+        (Some(frames), Some(path)) => Some(app::Script {
+            frames,
+            screenshot: path.clone(),
+            outcome: outcome.clone(),
+        }),
+        _ => None,
+    };
+    let startup = app::Startup {
+        loaded,
+        params: preset.params,
+        look: preset.look,
+        preset_source: preset.source,
+        script,
+    };
+    eframe::run_native(
+        "pelage view",
+        native_options(args.size),
+        Box::new(move |cc| {
+            let app = app::ViewerApp::new(cc, startup)?;
+            Ok(Box::new(app))
+        }),
+    )
+    .map_err(|e| anyhow::anyhow!("the viewer window failed: {e}"))
+    .context("pelage view needs a display (X11) and a GPU adapter that can present to it")?;
+    if !scripted {
+        return Ok(());
+    }
+    let result = outcome
+        .lock()
+        .map_err(|_| anyhow::anyhow!("the scripted run's result was lost"))?
+        .take();
+    match result {
+        Some(Ok(r)) => {
+            println!(
+                "wrote {} ({}x{}) after {} frames: {:.1} ms a frame, first bake {}, {} triangles, {} shells, {} fins",
+                args.screenshot
+                    .as_deref()
+                    .map_or_else(String::new, |p| p.display().to_string()),
+                r.width,
+                r.height,
+                r.frames,
+                r.mean_frame_ms,
+                r.bake_ms
+                    .map_or_else(|| "none".to_owned(), |ms| format!("{ms:.0} ms")),
+                r.stats.triangles,
+                r.stats.shells,
+                r.stats.fins,
+            );
+            Ok(())
+        }
+        Some(Err(e)) => bail!("scripted view failed: {e}"),
+        None => bail!("the viewer closed before the scripted run finished"),
+    }
+}

@@ -1,0 +1,847 @@
+//! The viewer's window: an eframe app whose central panel shows the scene drawn by pelage's
+//! [`Renderer`] into a texture, with the fur design panel on the left and the timeline below.
+//! Everything runs on the UI thread except fur bakes (see [`super::rebake`]).
+
+use super::gpu::{Ground, Subject, ViewTarget};
+use super::load::{self, Loaded};
+use super::orbit::OrbitCamera;
+use super::overlay::{self, PreviewPlacement};
+use super::panel;
+use super::rebake::{Debounce, Rebaker};
+use crate::fur_preset;
+use egui::{Color32, RichText};
+use glam::{Mat4, Vec3, Vec4};
+use pelage_core::camera::DirectionalLight;
+use pelage_core::fur::{FurBake, FurParams};
+use pelage_core::fur_look::FurLook;
+use pelage_core::mesh::Aabb;
+use pelage_render::{
+    FrameScene, FrameStats, GpuContext, GpuFurTextures, LineVertex, RenderError, Renderer,
+    RendererSettings, SceneObject,
+};
+use std::path::{Path, PathBuf};
+use std::sync::mpsc::{Receiver, Sender, channel};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+/// Vertical field of view of the 3D view.
+const FOV_Y: f32 = 0.7;
+/// The light and background of `pelage demo`.
+const LIGHT: Vec3 = Vec3::new(-0.45, 0.75, 0.35);
+const LIGHT_COLOR: f32 = 1.1;
+const CLEAR: Vec3 = Vec3::new(0.16, 0.18, 0.22);
+
+/// What a scripted run (`--frames N --screenshot FILE`) reports back to `pelage view`.
+#[derive(Debug, Clone)]
+pub struct ScriptReport {
+    pub frames: u32,
+    pub width: usize,
+    pub height: usize,
+    /// Mean time between frames over the run's rendered frames.
+    pub mean_frame_ms: f64,
+    /// Wall time of the first bake on the worker.
+    pub bake_ms: Option<f64>,
+    pub stats: FrameStats,
+}
+
+/// A scripted run: render `frames` frames once the first bake has arrived, then save a
+/// screenshot of the whole window and close.
+#[derive(Debug)]
+pub struct Script {
+    pub frames: u32,
+    pub screenshot: PathBuf,
+    pub outcome: Arc<Mutex<Option<Result<ScriptReport, String>>>>,
+}
+
+/// How the viewer starts.
+#[derive(Debug)]
+pub struct Startup {
+    pub loaded: Result<Loaded, String>,
+    pub params: FurParams,
+    pub look: FurLook,
+    pub preset_source: String,
+    pub script: Option<Script>,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Toggles {
+    fur: bool,
+    shells: bool,
+    fins: bool,
+    shadows: bool,
+    fog: bool,
+    ground: bool,
+    wireframe: bool,
+    skeleton: bool,
+    hairs: bool,
+}
+
+struct ScriptState {
+    script: Script,
+    counted: u32,
+    calls: u32,
+    requested: bool,
+    started: Option<Instant>,
+}
+
+pub struct ViewerApp {
+    rs: egui_wgpu::RenderState,
+    gpu: GpuContext,
+    renderer: Renderer,
+    target: Option<ViewTarget>,
+    texture: Option<egui::TextureId>,
+    subject: Option<Subject>,
+    ground: Option<Ground>,
+    orbit: OrbitCamera,
+    clip: Option<usize>,
+    time: f32,
+    playing: bool,
+    speed: f32,
+    show: Toggles,
+    light_azimuth: f32,
+    light_elevation: f32,
+    params: FurParams,
+    look: FurLook,
+    params_error: Option<String>,
+    preset_path: String,
+    export_path: String,
+    export_force: bool,
+    rebaker: Rebaker,
+    debounce: Debounce,
+    edited_at: Option<Instant>,
+    bake: Option<FurBake>,
+    textures: Option<GpuFurTextures>,
+    hairs: Option<pelage_core::fur::Hairs>,
+    hair_lines: Vec<LineVertex>,
+    bake_ms: Option<f64>,
+    first_bake_ms: Option<f64>,
+    edit_to_fur_ms: Option<f64>,
+    first_bake_done: bool,
+    lines: Vec<LineVertex>,
+    stats: FrameStats,
+    frame_ms: f64,
+    render_ms: f64,
+    frame_intervals: Vec<f64>,
+    last_frame: Option<Instant>,
+    status: String,
+    error: Option<String>,
+    gpu_failed: bool,
+    shots: (
+        Sender<(PathBuf, Arc<egui::ColorImage>)>,
+        Receiver<(PathBuf, Arc<egui::ColorImage>)>,
+    ),
+    shot_count: u32,
+    script: Option<ScriptState>,
+}
+
+fn light_angles(d: Vec3) -> (f32, f32) {
+    let d = d.normalize_or(Vec3::Y);
+    (d.x.atan2(d.z).to_degrees(), d.y.asin().to_degrees())
+}
+
+fn light_direction(azimuth: f32, elevation: f32) -> Vec3 {
+    let (sa, ca) = azimuth.to_radians().sin_cos();
+    let (se, ce) = elevation.to_radians().sin_cos();
+    Vec3::new(ce * sa, se, ce * ca)
+}
+
+impl ViewerApp {
+    pub fn new(cc: &eframe::CreationContext<'_>, startup: Startup) -> anyhow::Result<ViewerApp> {
+        let rs = cc
+            .wgpu_render_state
+            .clone()
+            .ok_or_else(|| anyhow::anyhow!("eframe started without its wgpu renderer"))?;
+        let gpu = GpuContext::from_parts(
+            rs.instance.clone(),
+            rs.adapter.clone(),
+            rs.device.clone(),
+            rs.queue.clone(),
+        );
+        log::info!("viewer rendering on {}", gpu.choice);
+        let renderer = Renderer::new(&gpu, RendererSettings::default());
+        let egui_ctx = cc.egui_ctx.clone();
+        let rebaker = Rebaker::new(move || egui_ctx.request_repaint());
+        let (light_azimuth, light_elevation) = light_angles(LIGHT);
+        let mut app = ViewerApp {
+            rs,
+            gpu,
+            renderer,
+            target: None,
+            texture: None,
+            subject: None,
+            ground: None,
+            orbit: OrbitCamera::framing(&Aabb {
+                min: Vec3::splat(-1.0),
+                max: Vec3::splat(1.0),
+            }),
+            clip: None,
+            time: 0.0,
+            playing: true,
+            speed: 1.0,
+            show: Toggles {
+                fur: true,
+                shells: true,
+                fins: true,
+                shadows: true,
+                fog: false,
+                ground: true,
+                wireframe: false,
+                skeleton: false,
+                hairs: true,
+            },
+            light_azimuth,
+            light_elevation,
+            params: startup.params,
+            look: startup.look,
+            params_error: None,
+            preset_path: "fur-preset.toml".into(),
+            export_path: "out/bake".into(),
+            export_force: false,
+            rebaker,
+            debounce: Debounce::default(),
+            edited_at: None,
+            bake: None,
+            textures: None,
+            hairs: None,
+            hair_lines: Vec::new(),
+            bake_ms: None,
+            first_bake_ms: None,
+            edit_to_fur_ms: None,
+            first_bake_done: false,
+            lines: Vec::new(),
+            stats: FrameStats::default(),
+            frame_ms: 0.0,
+            render_ms: 0.0,
+            frame_intervals: Vec::new(),
+            last_frame: None,
+            status: format!("fur: {}", startup.preset_source),
+            error: None,
+            gpu_failed: false,
+            shots: channel(),
+            shot_count: 0,
+            script: startup.script.map(|script| ScriptState {
+                script,
+                counted: 0,
+                calls: 0,
+                requested: false,
+                started: None,
+            }),
+        };
+        match startup.loaded {
+            Ok(l) => app.set_subject(l),
+            Err(e) => app.error = Some(e),
+        }
+        app.request_bake();
+        Ok(app)
+    }
+
+    /// Shows `loaded`, keeping the fur design; an unusable model leaves the old one in place.
+    fn set_subject(&mut self, loaded: Loaded) {
+        match Subject::new(&self.gpu, &self.renderer, loaded) {
+            Ok(mut s) => {
+                if let Some(t) = &self.textures {
+                    s.grow_fur(&self.gpu, &self.renderer, t, &self.look);
+                }
+                self.orbit = OrbitCamera::framing(&overlay::with_preview(&s.rest));
+                self.ground = Some(Ground::new(
+                    &self.gpu,
+                    &self.renderer,
+                    s.rest.diagonal() * 4.0,
+                ));
+                self.clip = (!s.model.clips.is_empty()).then_some(0);
+                self.time = 0.0;
+                self.status = format!(
+                    "showing {} ({} triangles, {} clips)",
+                    s.name,
+                    s.gpu.triangle_count(),
+                    s.clips.len()
+                );
+                self.error = None;
+                self.subject = Some(s);
+                self.update_hair_lines();
+            }
+            Err(e) => self.error = Some(format!("{e:#}")),
+        }
+    }
+
+    fn open(&mut self, path: &Path) {
+        match load::load(Some(path)) {
+            Ok(l) => self.set_subject(l),
+            Err(e) => self.error = Some(format!("{e:#}")),
+        }
+    }
+
+    fn request_bake(&mut self) {
+        match self.params.validate() {
+            Ok(()) => {
+                self.params_error = None;
+                if let Err(e) = self.rebaker.request(self.params.clone()) {
+                    self.error = Some(e);
+                }
+            }
+            Err(e) => self.params_error = Some(e.to_string()),
+        }
+    }
+
+    /// The tile's hairs as lines beside the subject (after a bake or a model change).
+    fn update_hair_lines(&mut self) {
+        self.hair_lines = match (&self.hairs, &self.bake, &self.subject) {
+            (Some(h), Some(b), Some(s)) => {
+                overlay::hair_lines(h, &b.params, PreviewPlacement::beside(&s.rest))
+            }
+            _ => Vec::new(),
+        };
+    }
+
+    /// Takes a finished bake: uploads its textures and regrows the fur.
+    fn poll_bake(&mut self) {
+        let Some(done) = self.rebaker.poll() else {
+            return;
+        };
+        self.first_bake_done = true;
+        match done.result {
+            Ok((bake, hairs)) => {
+                let ms = done.elapsed.as_secs_f64() * 1e3;
+                self.bake_ms = Some(ms);
+                self.first_bake_ms.get_or_insert(ms);
+                let textures = GpuFurTextures::new(&self.gpu.device, &self.gpu.queue, &bake);
+                if let Some(s) = self.subject.as_mut() {
+                    s.grow_fur(&self.gpu, &self.renderer, &textures, &self.look);
+                }
+                if let Some(t) = self.edited_at.take() {
+                    self.edit_to_fur_ms = Some(t.elapsed().as_secs_f64() * 1e3);
+                }
+                self.textures = Some(textures);
+                self.bake = Some(bake);
+                self.hairs = Some(hairs);
+                self.update_hair_lines();
+            }
+            Err(e) => self.params_error = Some(e),
+        }
+    }
+
+    fn save_preset(&mut self) {
+        let path = PathBuf::from(self.preset_path.trim());
+        let result = fur_preset::to_toml(&self.params, &self.look).and_then(|text| {
+            pelage_asset::output::write_atomic(&path, text.as_bytes()).map_err(anyhow::Error::from)
+        });
+        match result {
+            Ok(()) => self.status = format!("saved fur preset {}", path.display()),
+            Err(e) => self.error = Some(format!("saving {}: {e:#}", path.display())),
+        }
+    }
+
+    fn load_preset(&mut self) {
+        let spec = self.preset_path.trim().to_owned();
+        match fur_preset::load(&spec) {
+            Ok(p) => {
+                self.params = p.params;
+                self.look = p.look;
+                self.status = format!("loaded fur preset {}", p.source);
+                if let Some(s) = self.subject.as_mut() {
+                    s.set_look(&self.gpu, &self.look);
+                }
+                self.edited_at = Some(Instant::now());
+                self.request_bake();
+            }
+            Err(e) => self.error = Some(format!("{e:#}")),
+        }
+    }
+
+    fn export_bake(&mut self) {
+        let Some(bake) = &self.bake else {
+            self.error = Some("no bake to export yet".into());
+            return;
+        };
+        let dir = PathBuf::from(self.export_path.trim());
+        match pelage_asset::fur_output::write_bake(&dir, bake, self.export_force) {
+            Ok(files) => {
+                self.status = format!("exported {} files to {}", files.len(), dir.display())
+            }
+            Err(e) => self.error = Some(format!("exporting to {}: {e}", dir.display())),
+        }
+    }
+
+    fn request_screenshot(&mut self, ctx: &egui::Context, path: PathBuf) {
+        let tx = self.shots.0.clone();
+        let wake = ctx.clone();
+        ctx.request_screenshot(move |image| {
+            let _ = tx.send((path, image));
+            wake.request_repaint();
+        });
+    }
+
+    /// Writes screenshots that have arrived; returns the last one's size and result.
+    fn save_screenshots(&mut self) -> Option<(PathBuf, [usize; 2], Result<(), String>)> {
+        let mut last = None;
+        while let Ok((path, image)) = self.shots.1.try_recv() {
+            let [w, h] = image.size;
+            let rgba: Vec<u8> = image
+                .pixels
+                .iter()
+                .flat_map(|c| c.to_srgba_unmultiplied())
+                .collect();
+            let r = pelage_asset::output::write_png_rgba8(&path, w as u32, h as u32, &rgba)
+                .map_err(|e| format!("writing {}: {e}", path.display()));
+            match &r {
+                Ok(()) => self.status = format!("saved screenshot {} ({w}x{h})", path.display()),
+                Err(e) => self.error = Some(e.clone()),
+            }
+            last = Some((path, image.size, r));
+        }
+        last
+    }
+
+    fn handle_input(&mut self, ctx: &egui::Context) {
+        let dropped: Vec<PathBuf> = ctx.input(|i| {
+            i.raw
+                .dropped_files
+                .iter()
+                .map(|f| f.path().to_owned())
+                .collect()
+        });
+        if let Some(path) = dropped.last() {
+            self.open(path);
+        }
+        if ctx.egui_wants_keyboard_input() {
+            return;
+        }
+        let (shot, space, frame) = ctx.input(|i| {
+            (
+                i.key_pressed(egui::Key::F12) || i.key_pressed(egui::Key::P),
+                i.key_pressed(egui::Key::Space),
+                i.key_pressed(egui::Key::F),
+            )
+        });
+        if shot {
+            self.shot_count += 1;
+            let path = PathBuf::from(format!("pelage-view-{:03}.png", self.shot_count));
+            self.request_screenshot(ctx, path);
+        }
+        if space {
+            self.playing = !self.playing;
+        }
+        if frame && let Some(s) = &self.subject {
+            self.orbit = OrbitCamera::framing(&overlay::with_preview(&s.rest));
+        }
+    }
+
+    fn advance_time(&mut self, dt: f32) {
+        let Some(s) = &self.subject else { return };
+        let duration = self
+            .clip
+            .and_then(|c| s.model.clips.get(c))
+            .map_or(0.0, |c| c.duration());
+        if self.playing && duration > 0.0 {
+            self.time = (self.time + dt * self.speed).rem_euclid(duration);
+        }
+        self.time = self.time.clamp(0.0, duration.max(0.0));
+    }
+
+    fn side_panel(&mut self, ui: &mut egui::Ui) {
+        ui.heading("pelage view");
+        if let Some(s) = &self.subject {
+            ui.label(format!("{} ({} triangles)", s.name, s.gpu.triangle_count()));
+        }
+        ui.label(RichText::new(format!("{}", self.gpu.choice)).small());
+        ui.separator();
+        egui::CollapsingHeader::new("View")
+            .default_open(true)
+            .show(ui, |ui| {
+                let t = &mut self.show;
+                ui.horizontal_wrapped(|ui| {
+                    ui.checkbox(&mut t.fur, "fur");
+                    ui.checkbox(&mut t.shells, "shells");
+                    ui.checkbox(&mut t.fins, "fins");
+                    ui.checkbox(&mut t.shadows, "shadows");
+                    ui.checkbox(&mut t.fog, "fog");
+                    ui.checkbox(&mut t.ground, "ground");
+                    ui.checkbox(&mut t.wireframe, "wireframe");
+                    ui.checkbox(&mut t.skeleton, "skeleton");
+                    ui.checkbox(&mut t.hairs, "tile hairs");
+                });
+                let mut shells = self.look.shells;
+                if ui
+                    .add(egui::Slider::new(&mut shells, 1..=FurLook::MAX_SHELLS).text("shells"))
+                    .changed()
+                {
+                    self.look.shells = shells;
+                    if let Some(s) = self.subject.as_mut() {
+                        s.set_look(&self.gpu, &self.look);
+                    }
+                }
+                ui.add(
+                    egui::Slider::new(&mut self.light_azimuth, -180.0..=180.0)
+                        .text("light azimuth"),
+                );
+                ui.add(
+                    egui::Slider::new(&mut self.light_elevation, 5.0..=90.0)
+                        .text("light elevation"),
+                );
+            });
+        egui::CollapsingHeader::new("Fur look")
+            .default_open(false)
+            .show(ui, |ui| {
+                if panel::look_ui(ui, &mut self.look)
+                    && let Some(s) = self.subject.as_mut()
+                {
+                    s.set_look(&self.gpu, &self.look);
+                }
+            });
+        egui::CollapsingHeader::new("Fur bake")
+            .default_open(true)
+            .show(ui, |ui| {
+                if panel::params_ui(ui, &mut self.params) {
+                    let now = Instant::now();
+                    self.debounce.touch(now);
+                    self.edited_at = Some(now);
+                    self.params_error = self.params.validate().err().map(|e| e.to_string());
+                }
+            });
+        if let Some(e) = &self.params_error {
+            ui.colored_label(Color32::from_rgb(255, 110, 90), e);
+        }
+        ui.horizontal(|ui| {
+            if self.rebaker.pending.is_some() || self.debounce.remaining(Instant::now()).is_some() {
+                ui.spinner();
+                ui.label("baking...");
+            } else if let Some(ms) = self.bake_ms {
+                ui.label(format!("baked in {ms:.0} ms"));
+            }
+            if let Some(ms) = self.edit_to_fur_ms {
+                ui.label(format!("(edit to fur {ms:.0} ms)"));
+            }
+        });
+        ui.separator();
+        ui.label("Preset (TOML)");
+        ui.text_edit_singleline(&mut self.preset_path);
+        ui.horizontal(|ui| {
+            if ui.button("Save").clicked() {
+                self.save_preset();
+            }
+            if ui.button("Load").clicked() {
+                self.load_preset();
+            }
+        });
+        ui.label("Export the bake (KTX2 + PNG + TOML) to");
+        ui.text_edit_singleline(&mut self.export_path);
+        ui.horizontal(|ui| {
+            if ui.button("Export").clicked() {
+                self.export_bake();
+            }
+            ui.checkbox(&mut self.export_force, "overwrite");
+        });
+    }
+
+    fn timeline(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| {
+            let clips: Vec<String> = self
+                .subject
+                .as_ref()
+                .map(|s| s.clips.clone())
+                .unwrap_or_default();
+            let label = self
+                .clip
+                .and_then(|c| clips.get(c).cloned())
+                .unwrap_or_else(|| "rest pose".into());
+            egui::ComboBox::from_id_salt("clip")
+                .selected_text(label)
+                .show_ui(ui, |ui| {
+                    ui.selectable_value(&mut self.clip, None, "rest pose");
+                    for (i, name) in clips.iter().enumerate() {
+                        ui.selectable_value(&mut self.clip, Some(i), name);
+                    }
+                });
+            if ui
+                .button(if self.playing { "Pause" } else { "Play" })
+                .clicked()
+            {
+                self.playing = !self.playing;
+            }
+            let duration = self
+                .subject
+                .as_ref()
+                .zip(self.clip)
+                .and_then(|(s, c)| s.model.clips.get(c))
+                .map_or(0.0, |c| c.duration());
+            ui.add(
+                egui::Slider::new(&mut self.time, 0.0..=duration.max(1e-3))
+                    .text("s")
+                    .max_decimals(2),
+            );
+            ui.add(
+                egui::Slider::new(&mut self.speed, 0.05..=4.0)
+                    .text("speed")
+                    .logarithmic(true),
+            );
+        });
+        ui.horizontal(|ui| {
+            let s = &self.stats;
+            ui.label(format!(
+                "frame {:.1} ms ({:.1} fps), render {:.1} ms | {} triangles, {} draw calls, {} shells, {} fins, {} culled",
+                self.frame_ms,
+                if self.frame_ms > 0.0 { 1e3 / self.frame_ms } else { 0.0 },
+                self.render_ms,
+                s.triangles,
+                s.draw_calls,
+                s.shells,
+                s.fins,
+                s.culled
+            ));
+        });
+        ui.label(RichText::new(&self.status).small());
+        if let Some(e) = self.error.clone() {
+            ui.horizontal(|ui| {
+                ui.colored_label(Color32::from_rgb(255, 110, 90), format!("error: {e}"));
+                if ui.small_button("dismiss").clicked() {
+                    self.error = None;
+                }
+            });
+        }
+    }
+
+    /// Draws the scene into the view target of `width` x `height` pixels.
+    fn render_scene(&mut self, width: u32, height: u32) -> Result<bool, RenderError> {
+        if self
+            .target
+            .as_ref()
+            .is_none_or(|t| t.size() != (width, height))
+        {
+            let target = ViewTarget::new(&self.gpu, width, height)?;
+            let mut egui_renderer = self.rs.renderer.write();
+            match self.texture {
+                Some(id) => egui_renderer.update_egui_texture_from_wgpu_texture(
+                    &self.rs.device,
+                    &target.egui_view,
+                    wgpu::FilterMode::Linear,
+                    id,
+                ),
+                None => {
+                    self.texture = Some(egui_renderer.register_native_texture(
+                        &self.rs.device,
+                        &target.egui_view,
+                        wgpu::FilterMode::Linear,
+                    ))
+                }
+            }
+            self.target = Some(target);
+        }
+        let (Some(target), Some(subject)) = (&self.target, self.subject.as_mut()) else {
+            return Ok(false);
+        };
+        let pose = subject.model.pose(self.clip, self.time);
+        subject.gpu.update(&self.gpu, &subject.model, &pose);
+        let subject = &*subject;
+        self.lines.clear();
+        if self.show.hairs {
+            self.lines.extend_from_slice(&self.hair_lines);
+        }
+        if self.show.wireframe || self.show.skeleton {
+            let m = subject.model.evaluate(&pose);
+            if self.show.wireframe {
+                overlay::wireframe(
+                    &subject.model,
+                    &subject.edges,
+                    &m,
+                    Vec4::new(0.3, 0.9, 1.0, 0.5),
+                    &mut self.lines,
+                );
+            }
+            if self.show.skeleton {
+                overlay::skeleton(&subject.model, &m, &mut self.lines);
+            }
+        }
+        let rest = subject.rest;
+        let diag = rest.diagonal().max(1e-6);
+        let mut scene = FrameScene::new(self.orbit.camera(FOV_Y));
+        scene.light = DirectionalLight {
+            direction: light_direction(self.light_azimuth, self.light_elevation),
+            color: Vec3::splat(LIGHT_COLOR),
+        };
+        scene.clear = CLEAR;
+        scene.time = self.time;
+        if self.show.fog {
+            scene.fog = scene.clear.extend(0.3 / diag);
+        }
+        if self.show.shadows {
+            let r = Vec3::new(diag, 0.0, diag) * 0.6;
+            scene.shadows = Some(Aabb {
+                min: rest.min - r,
+                max: rest.max + r + Vec3::Y * diag * 0.2,
+            });
+        }
+        scene.fur.shells = self.show.shells;
+        scene.fur.fins = self.show.fins;
+        if let Some(g) = self.ground.as_ref().filter(|_| self.show.ground) {
+            let at = Vec3::new(rest.center().x, rest.min.y, rest.center().z);
+            let mut o = SceneObject::new(&g.mesh, Mat4::from_translation(at));
+            o.material = Some(&g.material);
+            scene.objects.push(o);
+        }
+        // Skinned parts move with the clip: left unculled (no posed bounds per frame).
+        subject.gpu.add_to(&mut scene, self.show.fur);
+        scene.lines = &self.lines;
+        let started = Instant::now();
+        self.stats = self.renderer.render(&self.gpu, &scene, target.views())?;
+        self.render_ms = started.elapsed().as_secs_f64() * 1e3;
+        Ok(true)
+    }
+
+    fn central(&mut self, ui: &mut egui::Ui) -> bool {
+        let size = ui.available_size();
+        let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
+        let shift = ui.input(|i| i.modifiers.shift);
+        let delta = response.drag_delta();
+        if response.dragged_by(egui::PointerButton::Secondary)
+            || response.dragged_by(egui::PointerButton::Middle)
+            || (response.dragged_by(egui::PointerButton::Primary) && shift)
+        {
+            self.orbit.pan(delta.x, delta.y, rect.height(), FOV_Y);
+        } else if response.dragged_by(egui::PointerButton::Primary) {
+            self.orbit.orbit(delta.x, delta.y);
+        }
+        if response.hovered() {
+            let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+            if scroll != 0.0 {
+                self.orbit.zoom(scroll / 40.0);
+            }
+        }
+        let ppp = ui.pixels_per_point();
+        let (w, h) = (
+            (rect.width() * ppp).round() as u32,
+            (rect.height() * ppp).round() as u32,
+        );
+        if self.gpu_failed || w == 0 || h == 0 {
+            // Minimised or squeezed to nothing: nothing to draw.
+            return false;
+        }
+        let drawn = match self.render_scene(w, h) {
+            Ok(d) => d,
+            Err(e) => {
+                if matches!(e, RenderError::DeviceLost(_)) {
+                    self.gpu_failed = true;
+                }
+                self.error = Some(format!("rendering: {e}"));
+                false
+            }
+        };
+        if let (true, Some(id)) = (drawn, self.texture) {
+            ui.painter().image(
+                id,
+                rect,
+                egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
+                Color32::WHITE,
+            );
+        } else if self.subject.is_none() {
+            ui.painter().text(
+                rect.center(),
+                egui::Align2::CENTER_CENTER,
+                "drop a .gltf or .glb file here",
+                egui::FontId::proportional(18.0),
+                Color32::GRAY,
+            );
+        }
+        drawn
+    }
+
+    /// Advances a scripted run; returns true when it is over.
+    fn run_script(&mut self, ctx: &egui::Context, drawn: bool) {
+        let fail = self.error.clone();
+        let Some(st) = self.script.as_mut() else {
+            return;
+        };
+        st.calls += 1;
+        let outcome = st.script.outcome.clone();
+        let finish = |r: Result<ScriptReport, String>| {
+            if let Ok(mut o) = outcome.lock() {
+                o.get_or_insert(r);
+            }
+            ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+        };
+        if let Some(e) = fail {
+            return finish(Err(e));
+        }
+        if st.calls > st.script.frames + 2000 {
+            return finish(Err(format!(
+                "gave up after {} frames without a screenshot",
+                st.calls
+            )));
+        }
+        if drawn && self.first_bake_done {
+            if st.started.is_none() {
+                st.started = Some(Instant::now());
+                self.frame_intervals.clear();
+            }
+            st.counted += 1;
+        }
+        if st.counted >= st.script.frames && !st.requested {
+            st.requested = true;
+            let path = st.script.screenshot.clone();
+            self.request_screenshot(ctx, path);
+        }
+    }
+}
+
+impl eframe::App for ViewerApp {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        let ctx = ui.ctx().clone();
+        let now = Instant::now();
+        let dt = self
+            .last_frame
+            .map_or(0.0, |t| now.duration_since(t).as_secs_f64());
+        self.last_frame = Some(now);
+        if dt > 0.0 {
+            let ms = dt * 1e3;
+            self.frame_ms = if self.frame_ms == 0.0 {
+                ms
+            } else {
+                self.frame_ms * 0.9 + ms * 0.1
+            };
+            self.frame_intervals.push(ms);
+        }
+        self.poll_bake();
+        if self.debounce.due(now) {
+            self.request_bake();
+        }
+        self.handle_input(&ctx);
+        self.advance_time(dt.min(0.25) as f32);
+
+        egui::Panel::left("fur_panel")
+            .resizable(true)
+            .default_size(320.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| self.side_panel(ui));
+            });
+        egui::Panel::bottom("timeline").show(ui, |ui| self.timeline(ui));
+        let drawn = egui::CentralPanel::no_frame()
+            .show(ui, |ui| self.central(ui))
+            .inner;
+
+        if let Some((path, size, result)) = self.save_screenshots()
+            && let Some(st) = self.script.as_ref().filter(|s| s.requested)
+            && path == st.script.screenshot
+        {
+            let n = self.frame_intervals.len().max(1) as f64;
+            let report = result.map(|()| ScriptReport {
+                frames: st.counted,
+                width: size[0],
+                height: size[1],
+                mean_frame_ms: self.frame_intervals.iter().sum::<f64>() / n,
+                bake_ms: self.first_bake_ms,
+                stats: self.stats,
+            });
+            if let Ok(mut o) = st.script.outcome.lock() {
+                o.get_or_insert(report);
+            }
+            ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+            return;
+        }
+        self.run_script(&ctx, drawn);
+
+        if self.playing || self.script.is_some() || self.rebaker.pending.is_some() {
+            ctx.request_repaint();
+        } else if let Some(left) = self.debounce.remaining(Instant::now()) {
+            ctx.request_repaint_after(left + Duration::from_millis(5));
+        }
+    }
+}

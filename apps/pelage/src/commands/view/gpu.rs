@@ -1,0 +1,167 @@
+//! The viewer's GPU objects besides the Renderer: the subject (a model on the GPU, with fur),
+//! the ground, and the colour target the 3D view is drawn into and shown by egui.
+
+use super::load::{Loaded, clip_names};
+use super::overlay::EdgeLists;
+use glam::{Vec3, Vec4};
+use pelage_core::fur_look::FurLook;
+use pelage_core::mesh::Aabb;
+use pelage_core::model::Model;
+use pelage_render::target::FrameBuffers;
+use pelage_render::{
+    GpuContext, GpuFurTextures, GpuMaterial, GpuMesh, GpuModel, ImageRef, MaterialDesc,
+    RenderError, Renderer, TargetViews, posed_bounds,
+};
+
+/// A loaded model on the GPU.
+#[derive(Debug)]
+pub struct Subject {
+    pub name: String,
+    pub model: Model,
+    pub gpu: GpuModel,
+    pub edges: EdgeLists,
+    /// Bounds at time 0 of the first clip: frames the camera, sizes the fur and the ground.
+    pub rest: Aabb,
+    pub clips: Vec<String>,
+}
+
+impl Subject {
+    pub fn new(ctx: &GpuContext, renderer: &Renderer, loaded: Loaded) -> anyhow::Result<Subject> {
+        let model = loaded.model;
+        // Smoothed normals: fur shells need them on flat-shaded or seamed meshes.
+        let gpu = GpuModel::new(ctx, renderer, &model, true);
+        if gpu.parts.is_empty() {
+            anyhow::bail!("{}: the default scene draws no triangles", loaded.name);
+        }
+        let clip = (!model.clips.is_empty()).then_some(0);
+        let rest = posed_bounds(&model, &model.pose(clip, 0.0));
+        if !(rest.min.is_finite() && rest.max.is_finite()) {
+            anyhow::bail!("{}: the model has no finite bounds", loaded.name);
+        }
+        Ok(Subject {
+            name: loaded.name,
+            edges: EdgeLists::new(&model),
+            clips: clip_names(&model),
+            rest,
+            gpu,
+            model,
+        })
+    }
+
+    /// Fur length in world units for `look`: a fraction of the rest bounds' diagonal, as in
+    /// `pelage render` and `pelage demo`.
+    pub fn fur_length(&self, look: &FurLook) -> f32 {
+        look.length * self.rest.diagonal()
+    }
+
+    /// (Re)grows the fur from `textures` (after a bake or a model change).
+    pub fn grow_fur(
+        &mut self,
+        ctx: &GpuContext,
+        renderer: &Renderer,
+        textures: &GpuFurTextures,
+        look: &FurLook,
+    ) {
+        let length = self.fur_length(look);
+        self.gpu
+            .add_fur(ctx, renderer, &self.model, textures, look, length);
+    }
+
+    /// Changes the look of the grown fur (uniforms only).
+    pub fn set_look(&mut self, ctx: &GpuContext, look: &FurLook) {
+        let length = self.fur_length(look);
+        for part in &mut self.gpu.parts {
+            if let Some(f) = part.fur.as_mut() {
+                f.length = length;
+                f.set_shells(&ctx.queue, look);
+            }
+        }
+    }
+}
+
+/// A cobblestone square under the subject.
+#[derive(Debug)]
+pub struct Ground {
+    pub mesh: GpuMesh,
+    pub material: GpuMaterial,
+}
+
+impl Ground {
+    pub fn new(ctx: &GpuContext, renderer: &Renderer, size: f32) -> Ground {
+        let tex = pelage_core::procedural::cobblestones(256, 8, 7);
+        let material = renderer.material(
+            ctx,
+            &MaterialDesc {
+                base_color: Vec4::ONE,
+                specular: Vec3::splat(0.15),
+                shininess: 24.0,
+            },
+            Some(ImageRef {
+                width: 256,
+                height: 256,
+                rgba: &tex,
+            }),
+        );
+        let mesh = GpuMesh::new(&ctx.device, &pelage_core::procedural::ground(size, 16, 6.0));
+        Ground { mesh, material }
+    }
+}
+
+/// The 3D view's target: the renderer's multisampled buffers and a single-sample colour texture
+/// in the renderer's format (sRGB-encoded bytes) that egui samples through a second, plain
+/// `Rgba8Unorm` view: egui-wgpu expects gamma-encoded texels and does the sRGB maths itself.
+#[derive(Debug)]
+pub struct ViewTarget {
+    pub buffers: FrameBuffers,
+    /// The view the renderer resolves into (sRGB: shaders write linear light).
+    pub view: wgpu::TextureView,
+    /// The same texels for egui, read as they are stored.
+    pub egui_view: wgpu::TextureView,
+}
+
+/// The format egui-wgpu takes native textures in.
+const EGUI_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+
+impl ViewTarget {
+    pub fn new(ctx: &GpuContext, width: u32, height: u32) -> Result<ViewTarget, RenderError> {
+        let buffers = FrameBuffers::new(ctx, width, height, pelage_render::COLOR_FORMAT)?;
+        let color = ctx.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("ViewTarget::color"),
+            size: wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: pelage_render::COLOR_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::TEXTURE_BINDING
+                | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[EGUI_FORMAT],
+        });
+        let view = color.create_view(&Default::default());
+        let egui_view = color.create_view(&wgpu::TextureViewDescriptor {
+            label: Some("ViewTarget::egui_view"),
+            format: Some(EGUI_FORMAT),
+            ..Default::default()
+        });
+        Ok(ViewTarget {
+            buffers,
+            view,
+            egui_view,
+        })
+    }
+
+    pub fn size(&self) -> (u32, u32) {
+        (self.buffers.width, self.buffers.height)
+    }
+
+    pub fn views(&self) -> TargetViews<'_> {
+        TargetViews {
+            buffers: &self.buffers,
+            resolve: &self.view,
+        }
+    }
+}

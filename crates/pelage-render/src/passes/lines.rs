@@ -1,0 +1,148 @@
+//! LinePass: world-space line lists with a colour per vertex, for inspection overlays (the
+//! fur designer's hair strands, wireframes, skeletons). Drawn last in the main multisampled
+//! pass, depth-tested against what the frame drew (no depth write, alpha-blended), so a line
+//! behind the character is hidden and one in front is visible; a line marked `on_top` (a
+//! skeleton inside the body) skips the depth test.
+
+use crate::layouts::Layouts;
+use crate::target::{DEPTH_FORMAT, SAMPLE_COUNT};
+use bytemuck::{Pod, Zeroable};
+use glam::{Vec3, Vec4};
+
+/// One end of a line: world-space position and linear RGBA colour. Consecutive pairs form
+/// a line list.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct LineVertex {
+    pub position: [f32; 3],
+    /// 1 = drawn over everything (no depth test), 0 = depth-tested.
+    pub on_top: u32,
+    pub color: [f32; 4],
+}
+
+impl LineVertex {
+    /// A depth-tested vertex.
+    pub fn new(position: Vec3, color: Vec4) -> LineVertex {
+        LineVertex {
+            position: position.to_array(),
+            on_top: 0,
+            color: color.to_array(),
+        }
+    }
+
+    /// A vertex of a line drawn over everything.
+    pub fn on_top(position: Vec3, color: Vec4) -> LineVertex {
+        LineVertex {
+            on_top: 1,
+            ..LineVertex::new(position, color)
+        }
+    }
+
+    pub const LAYOUT: wgpu::VertexBufferLayout<'static> = wgpu::VertexBufferLayout {
+        array_stride: size_of::<LineVertex>() as u64,
+        step_mode: wgpu::VertexStepMode::Vertex,
+        attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Uint32, 2 => Float32x4],
+    };
+}
+
+/// The pipeline and a vertex buffer that grows to the largest line set seen.
+#[derive(Debug)]
+pub struct LinePass {
+    pub pipeline: wgpu::RenderPipeline,
+    buffer: Option<wgpu::Buffer>,
+    /// Vertices uploaded by the last [`LinePass::prepare`] (a whole number of lines).
+    count: u32,
+}
+
+impl LinePass {
+    pub fn new(
+        device: &wgpu::Device,
+        layouts: &Layouts,
+        color_format: wgpu::TextureFormat,
+    ) -> LinePass {
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("LinePass::shader"),
+            source: wgpu::ShaderSource::Wgsl(crate::shaders::lines().into()),
+        });
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("LinePass::layout"),
+            bind_group_layouts: &[Some(&layouts.frame)],
+            immediate_size: 0,
+        });
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("LinePass::pipeline"),
+            layout: Some(&layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[Some(LineVertex::LAYOUT)],
+            },
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some("fs_main"),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: color_format,
+                    blend: Some(wgpu::BlendState::ALPHA_BLENDING),
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            primitive: wgpu::PrimitiveState {
+                topology: wgpu::PrimitiveTopology::LineList,
+                ..Default::default()
+            },
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(false),
+                depth_compare: Some(wgpu::CompareFunction::LessEqual),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: wgpu::MultisampleState {
+                count: SAMPLE_COUNT,
+                ..Default::default()
+            },
+            multiview_mask: None,
+            cache: None,
+        });
+        LinePass {
+            pipeline,
+            buffer: None,
+            count: 0,
+        }
+    }
+
+    /// Uploads `lines` (an odd last vertex is dropped), growing the buffer when needed.
+    pub fn prepare(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, lines: &[LineVertex]) {
+        let n = lines.len() & !1;
+        self.count = n as u32;
+        if n == 0 {
+            return;
+        }
+        let bytes = (n * size_of::<LineVertex>()) as u64;
+        if self.buffer.as_ref().is_none_or(|b| b.size() < bytes) {
+            self.buffer = Some(device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("LinePass::vertices"),
+                size: bytes.next_power_of_two(),
+                usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            }));
+        }
+        if let Some(b) = &self.buffer {
+            queue.write_buffer(b, 0, bytemuck::cast_slice(&lines[..n]));
+        }
+    }
+
+    /// Draws what the last [`LinePass::prepare`] uploaded; group 0 (the frame) must be set.
+    /// Returns the number of lines drawn.
+    pub fn record(&self, pass: &mut wgpu::RenderPass<'_>) -> u32 {
+        let Some(b) = self.buffer.as_ref().filter(|_| self.count > 0) else {
+            return 0;
+        };
+        pass.set_pipeline(&self.pipeline);
+        pass.set_vertex_buffer(0, b.slice(..));
+        pass.draw(0..self.count, 0..1);
+        self.count / 2
+    }
+}
