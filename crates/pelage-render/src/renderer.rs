@@ -477,9 +477,7 @@ impl Renderer {
             }
 
             // 6. Lines (inspection overlays), depth-tested against everything above.
-            if self.line_pass.record(&mut pass) > 0 {
-                stats.draw_calls += 1;
-            }
+            stats.draw_calls += self.line_pass.record(&mut pass);
         }
         ctx.queue.submit([enc.finish()]);
         ctx.check()?;

@@ -48,10 +48,15 @@ impl LineVertex {
 /// The pipeline and a vertex buffer that grows to the largest line set seen.
 #[derive(Debug)]
 pub struct LinePass {
+    /// Depth-tested lines.
     pub pipeline: wgpu::RenderPipeline,
+    /// Lines marked `on_top` (depth test Always).
+    pub pipeline_on_top: wgpu::RenderPipeline,
     buffer: Option<wgpu::Buffer>,
-    /// Vertices uploaded by the last [`LinePass::prepare`] (a whole number of lines).
-    count: u32,
+    /// Vertices uploaded by the last [`LinePass::prepare`]: `tested` depth-tested ones, then
+    /// `on_top` ones (whole lines each).
+    tested: u32,
+    on_top: u32,
 }
 
 impl LinePass {
@@ -69,54 +74,61 @@ impl LinePass {
             bind_group_layouts: &[Some(&layouts.frame)],
             immediate_size: 0,
         });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("LinePass::pipeline"),
-            layout: Some(&layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[Some(LineVertex::LAYOUT)],
-            },
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: color_format,
-                    blend: Some(wgpu::BlendState::ALPHA_BLENDING),
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            primitive: wgpu::PrimitiveState {
-                topology: wgpu::PrimitiveTopology::LineList,
-                ..Default::default()
-            },
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(false),
-                depth_compare: Some(wgpu::CompareFunction::LessEqual),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
-            multisample: wgpu::MultisampleState {
-                count: SAMPLE_COUNT,
-                ..Default::default()
-            },
-            multiview_mask: None,
-            cache: None,
-        });
+        let pipeline = |label: &str, compare| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&layout),
+                vertex: wgpu::VertexState {
+                    module: &module,
+                    entry_point: Some("vs_main"),
+                    compilation_options: Default::default(),
+                    buffers: &[Some(LineVertex::LAYOUT)],
+                },
+                fragment: Some(wgpu::FragmentState {
+                    module: &module,
+                    entry_point: Some("fs_main"),
+                    compilation_options: Default::default(),
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format: color_format,
+                        blend: Some(wgpu::BlendState::ALPHA_BLENDING),
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                }),
+                primitive: wgpu::PrimitiveState {
+                    topology: wgpu::PrimitiveTopology::LineList,
+                    ..Default::default()
+                },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    depth_write_enabled: Some(false),
+                    depth_compare: Some(compare),
+                    stencil: Default::default(),
+                    bias: Default::default(),
+                }),
+                multisample: wgpu::MultisampleState {
+                    count: SAMPLE_COUNT,
+                    ..Default::default()
+                },
+                multiview_mask: None,
+                cache: None,
+            })
+        };
         LinePass {
-            pipeline,
+            pipeline: pipeline("LinePass::pipeline", wgpu::CompareFunction::LessEqual),
+            pipeline_on_top: pipeline("LinePass::pipeline_on_top", wgpu::CompareFunction::Always),
             buffer: None,
-            count: 0,
+            tested: 0,
+            on_top: 0,
         }
     }
 
-    /// Uploads `lines` (an odd last vertex is dropped), growing the buffer when needed.
+    /// Uploads `lines` (an odd last vertex is dropped; a line is on top when its first vertex
+    /// is), depth-tested lines first, growing the buffer when needed.
     pub fn prepare(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, lines: &[LineVertex]) {
         let n = lines.len() & !1;
-        self.count = n as u32;
+        let pairs = || lines[..n].chunks_exact(2);
+        let on_top = pairs().filter(|p| p[0].on_top != 0).count() * 2;
+        (self.tested, self.on_top) = ((n - on_top) as u32, on_top as u32);
         if n == 0 {
             return;
         }
@@ -129,20 +141,42 @@ impl LinePass {
                 mapped_at_creation: false,
             }));
         }
-        if let Some(b) = &self.buffer {
+        let Some(b) = &self.buffer else { return };
+        if on_top == 0 {
             queue.write_buffer(b, 0, bytemuck::cast_slice(&lines[..n]));
+        } else {
+            let sorted: Vec<LineVertex> = pairs()
+                .filter(|p| p[0].on_top == 0)
+                .chain(pairs().filter(|p| p[0].on_top != 0))
+                .flatten()
+                .copied()
+                .collect();
+            queue.write_buffer(b, 0, bytemuck::cast_slice(&sorted));
         }
     }
 
     /// Draws what the last [`LinePass::prepare`] uploaded; group 0 (the frame) must be set.
-    /// Returns the number of lines drawn.
+    /// Returns the number of draw calls recorded.
     pub fn record(&self, pass: &mut wgpu::RenderPass<'_>) -> u32 {
-        let Some(b) = self.buffer.as_ref().filter(|_| self.count > 0) else {
+        let Some(b) = self
+            .buffer
+            .as_ref()
+            .filter(|_| self.tested + self.on_top > 0)
+        else {
             return 0;
         };
-        pass.set_pipeline(&self.pipeline);
         pass.set_vertex_buffer(0, b.slice(..));
-        pass.draw(0..self.count, 0..1);
-        self.count / 2
+        let mut draws = 0;
+        if self.tested > 0 {
+            pass.set_pipeline(&self.pipeline);
+            pass.draw(0..self.tested, 0..1);
+            draws += 1;
+        }
+        if self.on_top > 0 {
+            pass.set_pipeline(&self.pipeline_on_top);
+            pass.draw(self.tested..self.tested + self.on_top, 0..1);
+            draws += 1;
+        }
+        draws
     }
 }

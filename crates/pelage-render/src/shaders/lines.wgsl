@@ -1,9 +1,10 @@
 // lines.wgsl: LinePass, world-space line lists with a colour per vertex (hair preview strands,
-// wireframe, skeleton). Unlit; depth-tested against the frame's depth. Joined after common.wgsl.
+// wireframe, skeleton). Unlit; depth-tested against the frame's depth, or drawn over it by the
+// on-top pipeline. Joined after common.wgsl.
 
 struct LineIn {
     @location(0) position: vec3<f32>,
-    @location(1) on_top: u32,
+    @location(1) on_top: u32, // chooses the pipeline (LinePass::prepare), unused here
     @location(2) color: vec4<f32>,
 };
 
@@ -22,10 +23,6 @@ fn vs_main(v: LineIn) -> LineOut {
     let p = mix(v.position, frame.camera_pos.xyz, LINE_PULL);
     var out: LineOut;
     out.clip = frame.view_proj * vec4<f32>(p, 1.0);
-    if (v.on_top != 0u) {
-        // Depth 0 is the near plane: passes the LessEqual test against anything drawn.
-        out.clip.z = 0.0;
-    }
     out.color = v.color;
     return out;
 }

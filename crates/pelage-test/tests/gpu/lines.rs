@@ -96,8 +96,10 @@ fn lines_are_depth_tested_against_the_scene() {
         best(&with, 4, green_row, 1) > 80,
         "green line missing beside"
     );
-    // On top: blue over the sphere although behind it.
-    assert!(best(&with, centre, blue_row, 2) > 80, "on-top line hidden");
+    // On top: blue over the sphere although behind it (a bluish blend at least: the line's
+    // light blue over the light grey sphere, partly covering the pixel's samples).
+    assert!(best(&with, centre, blue_row, 2) > 40, "on-top line hidden");
+    assert!(best(&without, centre, blue_row, 2) < 10);
     // Without lines, none of that colour is there.
     assert!(best(&without, centre, red_row, 0) < 20);
     assert!(best(&without, 4, green_row, 1) < 20);

@@ -31,6 +31,9 @@ const LIGHT: Vec3 = Vec3::new(-0.45, 0.75, 0.35);
 const LIGHT_COLOR: f32 = 1.1;
 const CLEAR: Vec3 = Vec3::new(0.16, 0.18, 0.22);
 
+/// A screenshot of the window on its way to a file.
+type Shot = (PathBuf, Arc<egui::ColorImage>);
+
 /// What a scripted run (`--frames N --screenshot FILE`) reports back to `pelage view`.
 #[derive(Debug, Clone)]
 pub struct ScriptReport {
@@ -126,10 +129,7 @@ pub struct ViewerApp {
     status: String,
     error: Option<String>,
     gpu_failed: bool,
-    shots: (
-        Sender<(PathBuf, Arc<egui::ColorImage>)>,
-        Receiver<(PathBuf, Arc<egui::ColorImage>)>,
-    ),
+    shots: (Sender<Shot>, Receiver<Shot>),
     shot_count: u32,
     script: Option<ScriptState>,
 }
@@ -443,7 +443,7 @@ impl ViewerApp {
         if let Some(s) = &self.subject {
             ui.label(format!("{} ({} triangles)", s.name, s.gpu.triangle_count()));
         }
-        ui.label(RichText::new(format!("{}", self.gpu.choice)).small());
+        ui.label(RichText::new(self.gpu.choice.to_string()).small());
         ui.separator();
         egui::CollapsingHeader::new("View")
             .default_open(true)
@@ -744,7 +744,8 @@ impl ViewerApp {
         drawn
     }
 
-    /// Advances a scripted run; returns true when it is over.
+    /// Advances a scripted run: counts drawn frames, asks for the screenshot, gives up on
+    /// errors.
     fn run_script(&mut self, ctx: &egui::Context, drawn: bool) {
         let fail = self.error.clone();
         let Some(st) = self.script.as_mut() else {
@@ -767,7 +768,7 @@ impl ViewerApp {
                 st.calls
             )));
         }
-        if drawn && self.first_bake_done {
+        if drawn && self.first_bake_done && !st.requested {
             if st.started.is_none() {
                 st.started = Some(Instant::now());
                 self.frame_intervals.clear();

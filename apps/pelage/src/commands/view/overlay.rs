@@ -99,8 +99,8 @@ fn square(out: &mut Vec<LineVertex>, corner: Vec3, side: f32, color: Vec4) {
         corner + Vec3::new(side, 0.0, side),
         corner + Vec3::Z * side,
     ];
-    for k in 0..4 {
-        out.push(LineVertex::new(c[k], color));
+    for (k, a) in c.iter().enumerate() {
+        out.push(LineVertex::new(*a, color));
         out.push(LineVertex::new(c[(k + 1) % 4], color));
     }
 }
