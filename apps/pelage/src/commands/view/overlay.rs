@@ -217,7 +217,7 @@ mod tests {
         };
         let lines = hair_lines(&hairs, &params, at);
         // 8 outline lines plus hair segments, each a pair.
-        assert!(lines.len() > 16 && lines.len() % 2 == 0);
+        assert!(lines.len() > 16 && lines.len().is_multiple_of(2));
         let root = lines[0];
         assert!((Vec3::from(root.position).y - 0.0).abs() < 1e-4, "{root:?}");
         assert_eq!(&root.color[..3], &params.root_color[..]);
