@@ -45,6 +45,11 @@ impl Aabb {
         self.min.cmpgt(self.max).any()
     }
 
+    /// True when `p` lies inside or on the box.
+    pub fn contains(&self, p: Vec3) -> bool {
+        p.cmpge(self.min).all() && p.cmple(self.max).all()
+    }
+
     pub fn center(&self) -> Vec3 {
         (self.min + self.max) * 0.5
     }

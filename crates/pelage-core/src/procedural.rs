@@ -221,10 +221,20 @@ pub fn ground(size: f32, segments: u32, uv_repeat: f32) -> Mesh {
     m
 }
 
-/// A cobblestone colour texture (RGBA8, sRGB, `size` x `size`, tiling seamlessly): rounded
-/// stones on a jittered grid of `stones` x `stones` cells, each a slightly different grey-brown,
-/// with dark mortar between. Alpha holds gloss (stones shinier than mortar). Deterministic.
-pub fn cobblestones(size: u32, stones: u32, seed: u64) -> Vec<u8> {
+/// Per-texel description of a cobblestone street: which stone a texel belongs to and how far
+/// it lies from the mortar.
+struct CobbleTexel {
+    /// 0 in the mortar, rising to 1 a short way inside a stone.
+    edge: f32,
+    /// The stone's tone, 0.75..1.1.
+    tone: f32,
+    /// Fine per-texel roughness noise, 0..1.
+    grain: f32,
+}
+
+/// Worley-noise cobblestones on a jittered grid of `stones` x `stones` cells, tiling over
+/// `size` x `size` texels. Deterministic in `seed`.
+fn cobble_texels(size: u32, stones: u32, seed: u64) -> Vec<CobbleTexel> {
     let stones = stones.max(1);
     let hash = |x: u32, y: u32, k: u32| -> f32 {
         let mut h = seed
@@ -236,7 +246,7 @@ pub fn cobblestones(size: u32, stones: u32, seed: u64) -> Vec<u8> {
         h ^= h >> 29;
         (h >> 40) as f32 / (1u64 << 24) as f32
     };
-    let mut out = Vec::with_capacity((size * size * 4) as usize);
+    let mut out = Vec::with_capacity((size * size) as usize);
     for py in 0..size {
         for px in 0..size {
             let (fx, fy) = (
@@ -266,13 +276,54 @@ pub fn cobblestones(size: u32, stones: u32, seed: u64) -> Vec<u8> {
                     }
                 }
             }
-            let edge = ((d2 - d1) / 0.12).clamp(0.0, 1.0);
-            let tone = 0.75 + 0.35 * hash(id.0, id.1, 2);
-            let stone = Vec3::new(0.46, 0.42, 0.38) * tone;
-            let mortar = Vec3::new(0.16, 0.15, 0.14);
-            let c = mortar.lerp(stone, edge.sqrt());
-            let srgb = |v: f32| (v.clamp(0.0, 1.0).powf(1.0 / 2.2) * 255.0).round() as u8;
-            out.extend([srgb(c.x), srgb(c.y), srgb(c.z), (40.0 + 150.0 * edge) as u8]);
+            out.push(CobbleTexel {
+                edge: ((d2 - d1) / 0.12).clamp(0.0, 1.0),
+                tone: 0.75 + 0.35 * hash(id.0, id.1, 2),
+                grain: hash(px, py, 3 + seed as u32 % 7),
+            });
+        }
+    }
+    out
+}
+
+/// A cobblestone colour texture (RGBA8, sRGB, `size` x `size`, tiling seamlessly): rounded
+/// stones on a jittered grid of `stones` x `stones` cells, each a slightly different grey-brown,
+/// with dark mortar between. Alpha holds gloss (stones shinier than mortar, with a little
+/// variation from texel to texel). Deterministic.
+pub fn cobblestones(size: u32, stones: u32, seed: u64) -> Vec<u8> {
+    let mut out = Vec::with_capacity((size * size * 4) as usize);
+    for t in cobble_texels(size, stones, seed) {
+        let stone = Vec3::new(0.46, 0.42, 0.38) * t.tone;
+        let mortar = Vec3::new(0.16, 0.15, 0.14);
+        let c = mortar.lerp(stone, t.edge.sqrt());
+        let srgb = |v: f32| (v.clamp(0.0, 1.0).powf(1.0 / 2.2) * 255.0).round() as u8;
+        let gloss = 40.0 + 150.0 * t.edge * (0.8 + 0.2 * t.grain);
+        out.extend([srgb(c.x), srgb(c.y), srgb(c.z), gloss as u8]);
+    }
+    out
+}
+
+/// The tangent-space normal map of [`cobblestones`] with the same `size`, `stones` and `seed`
+/// (RGBA8, linear, n * 0.5 + 0.5 with +Z out of the surface, +X along U and +Y along V as the
+/// mesh tangents run). Stones are domes rising out of the mortar; `relief` scales the height
+/// (in texels of height per unit of the dome profile; about 2-6 looks right). Tiles seamlessly:
+/// the slopes are central differences that wrap around the edges.
+pub fn cobblestone_normals(size: u32, stones: u32, seed: u64, relief: f32) -> Vec<u8> {
+    let texels = cobble_texels(size, stones, seed);
+    let height: Vec<f32> = texels
+        .iter()
+        .map(|t| t.edge.sqrt() * (0.9 + 0.1 * t.tone) + 0.04 * t.grain)
+        .collect();
+    let n = size as i64;
+    let at = |x: i64, y: i64| height[(y.rem_euclid(n) * n + x.rem_euclid(n)) as usize];
+    let mut out = Vec::with_capacity((size * size * 4) as usize);
+    for y in 0..n {
+        for x in 0..n {
+            let dx = (at(x + 1, y) - at(x - 1, y)) * 0.5 * relief;
+            let dy = (at(x, y + 1) - at(x, y - 1)) * 0.5 * relief;
+            let normal = Vec3::new(-dx, -dy, 1.0).normalize();
+            let enc = |v: f32| ((v * 0.5 + 0.5).clamp(0.0, 1.0) * 255.0).round() as u8;
+            out.extend([enc(normal.x), enc(normal.y), enc(normal.z), 255]);
         }
     }
     out
@@ -300,5 +351,51 @@ mod ground_tests {
             .chunks(4)
             .fold((255u8, 0u8), |(a, b), p| (a.min(p[0]), b.max(p[0])));
         assert!(hi - lo > 60);
+    }
+
+    #[test]
+    fn cobblestone_normals_tilt_at_the_mortar_and_tile() {
+        let size = 64;
+        let nm = cobblestone_normals(size, 4, 1, 4.0);
+        assert_eq!(nm.len(), (size * size * 4) as usize);
+        assert_eq!(nm, cobblestone_normals(size, 4, 1, 4.0));
+        let tex = cobblestones(size, 4, 1);
+        let decode = |i: usize| {
+            Vec3::new(
+                nm[i * 4] as f32 / 127.5 - 1.0,
+                nm[i * 4 + 1] as f32 / 127.5 - 1.0,
+                nm[i * 4 + 2] as f32 / 127.5 - 1.0,
+            )
+        };
+        // Every normal is a unit vector out of the surface.
+        for i in 0..(size * size) as usize {
+            let n = decode(i);
+            assert!((n.length() - 1.0).abs() < 0.02, "texel {i}: {n}");
+            assert!(n.z > 0.2, "texel {i}: {n}");
+        }
+        // The stone tops (high gloss) are flatter than the stone borders next to the mortar.
+        let (mut top, mut top_n, mut rim, mut rim_n) = (0.0, 0, 0.0, 0);
+        for i in 0..(size * size) as usize {
+            let gloss = tex[i * 4 + 3];
+            if gloss > 170 {
+                top += decode(i).z;
+                top_n += 1;
+            } else if gloss < 110 {
+                rim += decode(i).z;
+                rim_n += 1;
+            }
+        }
+        assert!(top_n > 0 && rim_n > 0);
+        assert!(
+            top / top_n as f32 > rim / rim_n as f32 + 0.05,
+            "tops {} rims {}",
+            top / top_n as f32,
+            rim / rim_n as f32
+        );
+        // No step at the wrap-around seam beyond what the interior has.
+        let z = |x: usize, y: usize| nm[(y * size as usize + x) * 4 + 2] as i32;
+        let seam: i32 = (0..64).map(|y| (z(0, y) - z(63, y)).abs()).sum::<i32>();
+        let inner: i32 = (0..64).map(|y| (z(31, y) - z(32, y)).abs()).sum::<i32>();
+        assert!(seam <= inner * 2 + 64, "seam {seam} vs interior {inner}");
     }
 }

@@ -46,6 +46,9 @@ pub struct FurToggles {
     pub fins: bool,
     /// The opaque surface under the fur.
     pub skin: bool,
+    /// Shells cast into the shadow map (hashed alpha test), so fur shadows the ground, the skin
+    /// and other fur; off = only opaque surfaces cast.
+    pub cast_shadows: bool,
 }
 
 impl Default for FurToggles {
@@ -54,6 +57,7 @@ impl Default for FurToggles {
             shells: true,
             fins: true,
             skin: true,
+            cast_shadows: true,
         }
     }
 }
@@ -73,7 +77,12 @@ pub struct FrameScene<'a> {
     pub fog: glam::Vec4,
     pub fur: FurToggles,
     /// Shadow-map the directional light over these bounds (world space); None = no shadows.
+    /// The map is fitted to the part of them the camera sees (see `passes::shadow::fit_shadow`).
     pub shadows: Option<pelage_core::mesh::Aabb>,
+    /// Receivers farther than this from the eye may go unshadowed: a shorter distance buys a
+    /// sharper map near the camera. Infinite by default (the whole of `shadows` is covered
+    /// whenever the camera can see it).
+    pub shadow_distance: f32,
     /// Draw the 2002 way, for comparison benchmarks: re-skin in the vertex shader for the skin
     /// and every shell, one draw call per shell, no compute pre-pass, no fins.
     pub legacy_2002: bool,
@@ -95,6 +104,7 @@ impl<'a> FrameScene<'a> {
             fog: glam::Vec4::ZERO,
             fur: FurToggles::default(),
             shadows: None,
+            shadow_distance: f32::INFINITY,
             legacy_2002: false,
             skins: Vec::new(),
             objects: Vec::new(),

@@ -6,13 +6,14 @@ use crate::context::GpuContext;
 use crate::frame::{FrameScene, SceneObject};
 use crate::fur::{GpuFur, GpuFurTextures};
 use crate::gpu_mesh::GpuMesh;
-use crate::material::{GpuMaterial, ImageRef, MaterialDesc};
+use crate::material::{GpuMaterial, ImageRef, MaterialDesc, MaterialMaps, SpecularModel};
 use crate::passes::skin::GpuSkin;
 use crate::renderer::Renderer;
 use glam::{Mat4, Vec3, Vec4};
 use pelage_core::animation::Pose;
 use pelage_core::edges::welded_normals;
 use pelage_core::fur_look::FurLook;
+use pelage_core::material::{Material, TextureRef};
 use pelage_core::mesh::{Aabb, Mesh};
 use pelage_core::model::{Model, PoseMatrices};
 
@@ -38,16 +39,46 @@ pub struct GpuModel {
     matrices: PoseMatrices,
 }
 
-/// The base colour image of a material, when it has one that was loaded.
-pub fn base_color_image(model: &Model, material: Option<usize>) -> Option<ImageRef<'_>> {
-    let m = model.materials.get(material?)?;
-    let t = model.textures.get(m.base_color_texture?.texture)?;
+/// The image behind a texture slot, when it was loaded.
+fn texture_image(model: &Model, slot: Option<TextureRef>) -> Option<ImageRef<'_>> {
+    let t = model.textures.get(slot?.texture)?;
     let img = model.images.get(t.image?)?;
     Some(ImageRef {
         width: img.width,
         height: img.height,
         rgba: &img.rgba8,
     })
+}
+
+/// The base colour image of a material, when it has one that was loaded.
+pub fn base_color_image(model: &Model, material: Option<usize>) -> Option<ImageRef<'_>> {
+    texture_image(model, model.materials.get(material?)?.base_color_texture)
+}
+
+/// A glTF material as the renderer's description and maps: metallic-roughness onto
+/// Blinn-Phong, its normal map with the material's scale (see [`SpecularModel`]).
+pub fn material_of(model: &Model, material: Option<usize>) -> (MaterialDesc, MaterialMaps<'_>) {
+    let default = Material::default();
+    let m = material
+        .and_then(|i| model.materials.get(i))
+        .unwrap_or(&default);
+    let desc = MaterialDesc {
+        base_color: m.base_color_factor,
+        specular: Vec3::ONE,
+        shininess: 1.0,
+        normal_scale: m.normal_scale,
+        gloss_in_alpha: false,
+        model: SpecularModel::MetallicRoughness {
+            metallic: m.metallic_factor,
+            roughness: m.roughness_factor,
+        },
+    };
+    let maps = MaterialMaps {
+        base_color: texture_image(model, m.base_color_texture),
+        normal: texture_image(model, m.normal_texture),
+        specular: texture_image(model, m.metallic_roughness_texture),
+    };
+    (desc, maps)
 }
 
 fn base_color_factor(model: &Model, material: Option<usize>) -> Vec4 {
@@ -100,17 +131,8 @@ impl GpuModel {
                     }
                     _ => None,
                 };
-                let m = p.material.and_then(|i| model.materials.get(i));
-                let desc = MaterialDesc {
-                    base_color: base_color_factor(model, p.material),
-                    specular: Vec3::splat(if m.is_some_and(|m| m.roughness_factor < 0.5) {
-                        0.4
-                    } else {
-                        0.12
-                    }),
-                    shininess: 24.0,
-                };
-                let material = renderer.material(ctx, &desc, base_color_image(model, p.material));
+                let (desc, maps) = material_of(model, p.material);
+                let material = renderer.material_with_maps(ctx, &desc, &maps);
                 parts.push(GpuModelPart {
                     node,
                     mesh_index,

@@ -5,10 +5,10 @@ use crate::context::GpuContext;
 use crate::error::RenderError;
 use crate::frame::FrameScene;
 use crate::layouts::Layouts;
-use crate::material::{GpuMaterial, MaterialDesc};
+use crate::material::{GpuMaterial, MaterialDesc, MaterialMaps};
 use crate::passes::fur::{FinPass, LegacyPasses, ShellPass};
 use crate::passes::mesh::MeshPass;
-use crate::passes::shadow::{ShadowPass, light_view_proj};
+use crate::passes::shadow::{ShadowFit, ShadowPass, ShadowView, fit_shadow};
 use crate::passes::skin::SkinPass;
 use crate::target::{FrameBuffers, OffscreenTarget};
 use crate::uniforms::{FrameUniforms, ObjectUniforms};
@@ -74,6 +74,9 @@ pub struct Renderer {
     legacy: Option<LegacyPasses>,
     frame_buffer: wgpu::Buffer,
     frame_bind_group: wgpu::BindGroup,
+    /// The frame bind group with a 1x1 stand-in for the shadow map, for passes that draw into
+    /// the shadow map (a texture cannot be sampled and drawn into at once).
+    shadow_casting_bind_group: wgpu::BindGroup,
     object_buffer: wgpu::Buffer,
     object_bind_group: wgpu::BindGroup,
     object_stride: u64,
@@ -112,14 +115,62 @@ impl Renderer {
                     binding: 2,
                     resource: wgpu::BindingResource::Sampler(&shadow_pass.sampler),
                 },
+                wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: wgpu::BindingResource::TextureView(&shadow_pass.body_view),
+                },
+            ],
+        });
+        let stand_in = device
+            .create_texture(&wgpu::TextureDescriptor {
+                label: Some("Renderer::shadow_stand_in"),
+                size: wgpu::Extent3d {
+                    width: 1,
+                    height: 1,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: crate::target::DEPTH_FORMAT,
+                usage: wgpu::TextureUsages::TEXTURE_BINDING
+                    | wgpu::TextureUsages::RENDER_ATTACHMENT,
+                view_formats: &[],
+            })
+            .create_view(&Default::default());
+        let shadow_casting_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("Renderer::shadow_casting_bind_group"),
+            layout: &layouts.frame,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: frame_buffer.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(&stand_in),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::Sampler(&shadow_pass.sampler),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: wgpu::BindingResource::TextureView(&stand_in),
+                },
             ],
         });
         let align = device.limits().min_uniform_buffer_offset_alignment as u64;
         let object_stride = (size_of::<ObjectUniforms>() as u64).div_ceil(align) * align;
         let (object_buffer, object_bind_group) =
             Self::object_slots(device, &layouts, object_stride, 16);
-        let default_material =
-            GpuMaterial::new(device, &ctx.queue, &layouts, &MaterialDesc::default(), None);
+        let default_material = GpuMaterial::new(
+            device,
+            &ctx.queue,
+            &layouts,
+            &MaterialDesc::default(),
+            &MaterialMaps::default(),
+        );
         Renderer {
             layouts,
             settings,
@@ -131,6 +182,7 @@ impl Renderer {
             legacy: None,
             frame_buffer,
             frame_bind_group,
+            shadow_casting_bind_group,
             object_buffer,
             object_bind_group,
             object_stride,
@@ -171,14 +223,60 @@ impl Renderer {
         &self.skin_pass
     }
 
-    /// Makes a material in this renderer's layouts.
+    /// Makes a material in this renderer's layouts with (at most) a base colour map.
     pub fn material(
         &self,
         ctx: &GpuContext,
         desc: &MaterialDesc,
         base_color: Option<crate::ImageRef<'_>>,
     ) -> GpuMaterial {
-        GpuMaterial::new(&ctx.device, &ctx.queue, &self.layouts, desc, base_color)
+        let maps = MaterialMaps {
+            base_color,
+            ..Default::default()
+        };
+        self.material_with_maps(ctx, desc, &maps)
+    }
+
+    /// The cobblestone street's material (see [`crate::material::cobblestone_material`]).
+    pub fn cobblestone_material(
+        &self,
+        ctx: &GpuContext,
+        size: u32,
+        stones: u32,
+        seed: u64,
+    ) -> GpuMaterial {
+        crate::material::cobblestone_material(
+            &ctx.device,
+            &ctx.queue,
+            &self.layouts,
+            size,
+            stones,
+            seed,
+        )
+    }
+
+    /// Makes a material with colour, normal and specular maps.
+    pub fn material_with_maps(
+        &self,
+        ctx: &GpuContext,
+        desc: &MaterialDesc,
+        maps: &MaterialMaps<'_>,
+    ) -> GpuMaterial {
+        GpuMaterial::new(&ctx.device, &ctx.queue, &self.layouts, desc, maps)
+    }
+
+    /// The frame's shadow map fit (see [`fit_shadow`]).
+    fn shadow_fit(scene: &FrameScene<'_>, bounds: &Aabb, aspect: f32, size: u32) -> ShadowFit {
+        fit_shadow(
+            scene.light.direction,
+            bounds,
+            size,
+            Some(ShadowView {
+                camera: &scene.camera,
+                aspect,
+                distance: scene.shadow_distance,
+            }),
+        )
     }
 
     fn frame_uniforms(
@@ -188,16 +286,14 @@ impl Renderer {
     ) -> FrameUniforms {
         let (w, h) = (buffers.width as f32, buffers.height as f32);
         let (light_view_proj, shadow) = match &scene.shadows {
-            Some(b) => (
-                light_view_proj(scene.light.direction, b, shadow_size),
-                // Normal offset of about one and a half texels of the map.
-                Vec4::new(
-                    1.0,
-                    1.0 / shadow_size as f32,
-                    1.5 * b.diagonal() / shadow_size as f32,
-                    0.0,
-                ),
-            ),
+            Some(b) => {
+                let fit = Self::shadow_fit(scene, b, buffers.aspect(), shadow_size);
+                (
+                    fit.light_view_proj,
+                    // Normal offset of about one and a half texels of the map.
+                    Vec4::new(1.0, 1.0 / shadow_size as f32, 1.5 * fit.texel, 0.0),
+                )
+            }
             None => (glam::Mat4::IDENTITY, Vec4::ZERO),
         };
         FrameUniforms {
@@ -320,40 +416,75 @@ impl Renderer {
             self.skin_pass.record(&mut enc, &scene.skins);
             stats.skinned_vertices = scene.skins.iter().map(|s| s.vertex_count as u64).sum();
         }
-        // 2. Shadow map: depth from the light of everything opaque, skinned vertices included.
+        // 2. Shadow maps: depth from the light, skinned vertices included.
         if let Some(b) = &scene.shadows {
+            let fit = Self::shadow_fit(scene, b, target.buffers.aspect(), self.shadow_pass.size);
             let u = crate::uniforms::ShadowUniforms {
-                light_view_proj: light_view_proj(scene.light.direction, b, self.shadow_pass.size),
+                light_view_proj: fit.light_view_proj,
             };
             ctx.queue
                 .write_buffer(&self.shadow_pass.uniforms, 0, bytemuck::bytes_of(&u));
-            let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("ShadowPass::render_pass"),
-                color_attachments: &[],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &self.shadow_pass.view,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Store,
+            // Two maps when there is fur: the body's (opaque casters, read by the fur) and the
+            // full one (the fur's shells cast too, read by every opaque surface).
+            let has_fur = scene.objects.iter().any(|o| o.fur.is_some());
+            let fur_casts = has_fur && scene.fur.cast_shadows && scene.fur.shells;
+            let maps: &[(&wgpu::TextureView, bool)] = if has_fur {
+                &[
+                    (&self.shadow_pass.body_view, false),
+                    (&self.shadow_pass.view, fur_casts),
+                ]
+            } else {
+                &[(&self.shadow_pass.view, false)]
+            };
+            for &(view, with_fur) in maps {
+                let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+                    label: Some("ShadowPass::render_pass"),
+                    color_attachments: &[],
+                    depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                        view,
+                        depth_ops: Some(wgpu::Operations {
+                            load: wgpu::LoadOp::Clear(1.0),
+                            store: wgpu::StoreOp::Store,
+                        }),
+                        stencil_ops: None,
                     }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            pass.set_pipeline(&self.shadow_pass.pipeline);
-            pass.set_bind_group(0, &self.shadow_pass.bind_group, &[]);
-            for (i, o) in scene.objects.iter().enumerate() {
-                pass.set_bind_group(
-                    1,
-                    &self.object_bind_group,
-                    &[(i as u64 * self.object_stride) as u32],
-                );
-                pass.set_vertex_buffer(0, o.mesh.vertices.slice(..));
-                pass.set_index_buffer(o.mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-                pass.draw_indexed(0..o.mesh.index_count, 0, 0..1);
-                stats.draw_calls += 1;
+                    timestamp_writes: None,
+                    occlusion_query_set: None,
+                    multiview_mask: None,
+                });
+                pass.set_pipeline(&self.shadow_pass.pipeline);
+                pass.set_bind_group(0, &self.shadow_pass.bind_group, &[]);
+                for (i, o) in scene.objects.iter().enumerate() {
+                    pass.set_bind_group(
+                        1,
+                        &self.object_bind_group,
+                        &[(i as u64 * self.object_stride) as u32],
+                    );
+                    pass.set_vertex_buffer(0, o.mesh.vertices.slice(..));
+                    pass.set_index_buffer(o.mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+                    pass.draw_indexed(0..o.mesh.index_count, 0, 0..1);
+                    stats.draw_calls += 1;
+                }
+                // The fur casts too: a few shells, alpha tested (see shells.wgsl, vs_shadow).
+                if with_fur {
+                    pass.set_pipeline(&self.shell_pass.shadow_pipeline);
+                    pass.set_bind_group(0, &self.shadow_casting_bind_group, &[]);
+                    for (i, o) in scene.objects.iter().enumerate() {
+                        let Some(fur) = o.fur else { continue };
+                        pass.set_bind_group(1, &fur.bind_group, &[]);
+                        pass.set_bind_group(
+                            2,
+                            &self.object_bind_group,
+                            &[(i as u64 * self.object_stride) as u32],
+                        );
+                        pass.set_vertex_buffer(0, o.mesh.vertices.slice(..));
+                        pass.set_vertex_buffer(1, o.mesh.attributes.slice(..));
+                        pass.set_index_buffer(o.mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+                        let layers = ShellPass::shadow_layers(fur.look.shells);
+                        pass.draw_indexed(0..o.mesh.index_count, 0, 0..layers);
+                        stats.draw_calls += 1;
+                    }
+                }
             }
         }
         {
@@ -401,6 +532,7 @@ impl Renderer {
                         pass.set_bind_group(3, &skin.legacy_bind_group, &[]);
                         stats.skinned_vertices += skin.vertex_count as u64;
                     }
+                    _ if o.fur.is_some() => pass.set_pipeline(&self.mesh_pass.pipeline_under_fur),
                     _ => pass.set_pipeline(&self.mesh_pass.pipeline),
                 }
                 let material = o.material.unwrap_or(&self.default_material);

@@ -38,6 +38,11 @@ pub struct MaterialUniforms {
     pub base_color: Vec4,
     /// rgb specular colour, w Blinn-Phong exponent.
     pub specular: Vec4,
+    /// x normal-map scale (0 = no normal map), y gloss in the colour map's alpha (0/1),
+    /// z specular model (0 Blinn-Phong, 1 metallic-roughness).
+    pub params: Vec4,
+    /// Metallic-roughness: x metalness, y roughness.
+    pub pbr: Vec4,
 }
 
 /// Group 2, binding 0 (dynamic offset): per-object data. Mirrors WGSL `ObjectUniforms`.

@@ -9,10 +9,10 @@ use glam::{Mat4, Vec3, Vec4};
 use pelage_core::camera::{Camera, DirectionalLight};
 use pelage_core::creature::{self, CreatureParams};
 use pelage_core::mesh::Aabb;
-use pelage_core::procedural::{cobblestones, cube, ground};
+use pelage_core::procedural::{cube, ground};
 use pelage_render::{
-    FrameScene, GpuContext, GpuFurTextures, GpuMesh, GpuModel, ImageRef, MaterialDesc,
-    OffscreenTarget, Renderer, RendererSettings, SceneObject, posed_bounds,
+    FrameScene, GpuContext, GpuFurTextures, GpuMesh, GpuModel, MaterialDesc, OffscreenTarget,
+    Renderer, RendererSettings, SceneObject, posed_bounds,
 };
 use std::path::PathBuf;
 
@@ -139,26 +139,14 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         preset.look.length * size,
     );
     let street = street(&ctx, size);
-    let stone_tex = cobblestones(256, 8, 5);
-    let stone = renderer.material(
-        &ctx,
-        &MaterialDesc {
-            base_color: Vec4::ONE,
-            specular: Vec3::splat(0.2),
-            shininess: 32.0,
-        },
-        Some(ImageRef {
-            width: 256,
-            height: 256,
-            rgba: &stone_tex,
-        }),
-    );
+    let stone = renderer.cobblestone_material(&ctx, 256, 8, 5);
     let wood = renderer.material(
         &ctx,
         &MaterialDesc {
             base_color: Vec4::new(0.45, 0.3, 0.18, 1.0),
             specular: Vec3::splat(0.1),
             shininess: 16.0,
+            ..Default::default()
         },
         None,
     );

@@ -88,6 +88,25 @@ pub fn parse_direction(s: &str) -> Result<Vec3, String> {
         .ok_or_else(|| format!("direction '{s}' has zero length"))
 }
 
+/// Parses "R,G,B" as a linear colour, each channel 0..=100 (above 1 is a brighter light).
+pub fn parse_color(s: &str) -> Result<Vec3, String> {
+    let parts: Vec<&str> = s.split(',').collect();
+    if parts.len() != 3 {
+        return Err(format!("'{s}' is not R,G,B (for example 1.0,0.9,0.8)"));
+    }
+    let mut v = [0f32; 3];
+    for (i, p) in parts.iter().enumerate() {
+        v[i] = p
+            .trim()
+            .parse()
+            .map_err(|_| format!("'{p}' in '{s}' is not a number"))?;
+        if !(v[i].is_finite() && (0.0..=100.0).contains(&v[i])) {
+            return Err(format!("'{p}' in '{s}' is out of range 0..=100"));
+        }
+    }
+    Ok(Vec3::from(v))
+}
+
 /// A frame range "A..B" (B exclusive) of frame numbers.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct FrameRange {
@@ -173,8 +192,17 @@ pub struct RenderArgs {
     #[arg(long)]
     pub fur_length: Option<f32>,
     /// No shadow map (on by default: everything casts and receives, the fur included).
-    #[arg(long)]
+    #[arg(long, overrides_with = "shadows")]
     pub no_shadows: bool,
+    /// Shadow maps on (the default; undoes an earlier --no-shadows).
+    #[arg(long, overrides_with = "no_shadows")]
+    pub shadows: bool,
+    /// Colour of the light, R,G,B linear (default 1,1,1; above 1 is brighter).
+    #[arg(long, value_parser = parse_color)]
+    pub light_color: Option<Vec3>,
+    /// Colour of the fog, R,G,B linear (default: the background colour).
+    #[arg(long, value_parser = parse_color)]
+    pub fog_color: Option<Vec3>,
     /// No cobblestone ground under the subject.
     #[arg(long)]
     pub no_ground: bool,
@@ -190,20 +218,7 @@ struct Ground {
 }
 
 fn make_ground(ctx: &GpuContext, renderer: &Renderer, size: f32) -> Ground {
-    let tex = pelage_core::procedural::cobblestones(256, 8, 7);
-    let material = renderer.material(
-        ctx,
-        &MaterialDesc {
-            base_color: Vec4::ONE,
-            specular: Vec3::splat(0.15),
-            shininess: 24.0,
-        },
-        Some(pelage_render::ImageRef {
-            width: 256,
-            height: 256,
-            rgba: &tex,
-        }),
-    );
+    let material = renderer.cobblestone_material(ctx, 256, 8, 7);
     let mesh = GpuMesh::new(
         &ctx.device,
         &pelage_core::procedural::ground(size, 16, size / (size / 6.0).max(1e-6)),
@@ -254,6 +269,9 @@ pub fn render_shape(
         no_shells: false,
         fur_length: None,
         no_shadows: true,
+        shadows: false,
+        light_color: None,
+        fog_color: None,
         no_ground: true,
         fog: 0.0,
     };
@@ -272,6 +290,7 @@ fn shape_subject(ctx: &GpuContext, renderer: &Renderer, shape: Shape) -> Subject
             base_color: Vec4::new(0.75, 0.42, 0.22, 1.0),
             specular: Vec3::splat(0.35),
             shininess: 48.0,
+            ..Default::default()
         },
         None,
     );
@@ -305,7 +324,10 @@ fn render_frame(
     let mut scene = FrameScene::new(camera);
     let diag = bounds.diagonal().max(1e-6);
     if args.fog > 0.0 {
-        scene.fog = scene.clear.extend(args.fog / diag);
+        scene.fog = args
+            .fog_color
+            .unwrap_or(scene.clear)
+            .extend(args.fog / diag);
     }
     if let Some(g) = ground {
         // The ground sits under the subject's lowest point at this time.
@@ -331,6 +353,9 @@ fn render_frame(
             direction: dir,
             ..scene.light
         };
+    }
+    if let Some(color) = args.light_color {
+        scene.light.color = color;
     }
     scene.fur.fins = !args.no_fins;
     scene.fur.shells = !args.no_shells;
@@ -408,6 +433,7 @@ fn build_subject(
                     base_color: root.extend(1.0),
                     specular: Vec3::splat(0.05),
                     shininess: 16.0,
+                    ..Default::default()
                 },
                 None,
             );

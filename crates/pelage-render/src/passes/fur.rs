@@ -65,10 +65,17 @@ fn blended_pipeline(
     })
 }
 
+/// Shells that cast into the shadow map (at most; spread evenly from the root to the tip, each
+/// standing for its share of the shells with its opacity raised to match).
+pub const FUR_SHADOW_LAYERS: u32 = 8;
+
 #[derive(Debug)]
 pub struct ShellPass {
     pub pipeline: wgpu::RenderPipeline,
     pub pipeline_a2c: wgpu::RenderPipeline,
+    /// Depth only, into the shadow map: shells as hashed alpha-tested casters (`vs_shadow`,
+    /// `fs_shadow` in shells.wgsl).
+    pub shadow_pipeline: wgpu::RenderPipeline,
 }
 
 impl ShellPass {
@@ -97,7 +104,73 @@ impl ShellPass {
                 true,
                 None,
             ),
+            shadow_pipeline: Self::shadow_pipeline(device, layouts, &source),
         }
+    }
+
+    fn shadow_pipeline(
+        device: &wgpu::Device,
+        layouts: &Layouts,
+        source: &str,
+    ) -> wgpu::RenderPipeline {
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("ShellPass::shadow_shader"),
+            source: wgpu::ShaderSource::Wgsl(source.into()),
+        });
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("ShellPass::shadow_layout"),
+            bind_group_layouts: &[
+                Some(&layouts.frame),
+                Some(&layouts.fur),
+                Some(&layouts.object),
+            ],
+            immediate_size: 0,
+        });
+        let constants = [("shadow_layers", FUR_SHADOW_LAYERS as f64)];
+        let options = wgpu::PipelineCompilationOptions {
+            constants: &constants,
+            ..Default::default()
+        };
+        device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("ShellPass::shadow_pipeline"),
+            layout: Some(&layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_shadow"),
+                compilation_options: options.clone(),
+                buffers: &[Some(GpuVertex::LAYOUT), Some(GpuAttributes::LAYOUT)],
+            },
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some("fs_shadow"),
+                compilation_options: options,
+                targets: &[],
+            }),
+            primitive: wgpu::PrimitiveState {
+                cull_mode: None,
+                ..Default::default()
+            },
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::LessEqual),
+                stencil: Default::default(),
+                // As the opaque casters (ShadowPass::pipeline).
+                bias: wgpu::DepthBiasState {
+                    constant: 2,
+                    slope_scale: 2.0,
+                    clamp: 0.0,
+                },
+            }),
+            multisample: Default::default(),
+            multiview_mask: None,
+            cache: None,
+        })
+    }
+
+    /// Shell layers drawn into the shadow map for a fur of `shells` layers.
+    pub fn shadow_layers(shells: u32) -> u32 {
+        shells.min(FUR_SHADOW_LAYERS)
     }
 
     /// A shell pipeline from `source`; with `skin_layout` it is the 2002-style variant that

@@ -7,6 +7,8 @@ use crate::target::{DEPTH_FORMAT, SAMPLE_COUNT};
 #[derive(Debug)]
 pub struct MeshPass {
     pub pipeline: wgpu::RenderPipeline,
+    /// For the skin under fur (`fs_under_fur`: the body's shadow map).
+    pub pipeline_under_fur: wgpu::RenderPipeline,
 }
 
 impl MeshPass {
@@ -23,7 +25,19 @@ impl MeshPass {
             crate::shaders::mesh(),
             None,
         );
-        MeshPass { pipeline }
+        let pipeline_under_fur = Self::pipeline_with(
+            device,
+            layouts,
+            color_format,
+            "MeshPass::under_fur",
+            crate::shaders::mesh(),
+            None,
+            "fs_under_fur",
+        );
+        MeshPass {
+            pipeline,
+            pipeline_under_fur,
+        }
     }
 
     /// The pass's pipeline from `source`; with `skin_layout` it is the 2002-style variant that
@@ -35,6 +49,26 @@ impl MeshPass {
         label: &str,
         source: String,
         skin_layout: Option<&wgpu::BindGroupLayout>,
+    ) -> wgpu::RenderPipeline {
+        Self::pipeline_with(
+            device,
+            layouts,
+            color_format,
+            label,
+            source,
+            skin_layout,
+            "fs_main",
+        )
+    }
+
+    fn pipeline_with(
+        device: &wgpu::Device,
+        layouts: &Layouts,
+        color_format: wgpu::TextureFormat,
+        label: &str,
+        source: String,
+        skin_layout: Option<&wgpu::BindGroupLayout>,
+        fragment_entry: &str,
     ) -> wgpu::RenderPipeline {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some(&format!("{label}::shader")),
@@ -65,7 +99,7 @@ impl MeshPass {
             },
             fragment: Some(wgpu::FragmentState {
                 module: &module,
-                entry_point: Some("fs_main"),
+                entry_point: Some(fragment_entry),
                 compilation_options: Default::default(),
                 targets: &[Some(wgpu::ColorTargetState {
                     format: color_format,

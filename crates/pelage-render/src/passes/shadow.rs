@@ -3,14 +3,19 @@
 //! shaders (`shadow_factor` in common.wgsl); the shells sample it at their own height, which is
 //! how the fur self-shadows (see ARCHITECTURE.md).
 //!
-//! The map is an orthographic box around the scene's bounds, looking down the light. Its centre
-//! is snapped to whole texels in light space, so that moving the camera or the character by less
-//! than a texel does not make shadow edges shimmer.
+//! The map is an orthographic box looking down the light ([`fit_shadow`]): around the part of
+//! the scene the camera sees (a sphere around the view frustum, cut off where the scene's bounds
+//! end) when that is smaller than the scene, else around the scene's bounds. The box's size
+//! depends only on the frustum's shape and the bounds, not on where the camera looks, and its
+//! centre is snapped to whole texels in light space: moving or turning the camera does not make
+//! shadow edges shimmer. Depth always spans the whole scene, so casters outside the view still
+//! cast into it.
 
 use crate::layouts::Layouts;
 use crate::target::DEPTH_FORMAT;
 use crate::uniforms::ShadowUniforms;
 use glam::{Mat4, Vec3};
+use pelage_core::camera::Camera;
 use pelage_core::mesh::Aabb;
 
 /// Side of the square shadow map, in texels.
@@ -19,63 +24,147 @@ pub const SHADOW_MAP_SIZE: u32 = 2048;
 #[derive(Debug)]
 pub struct ShadowPass {
     pub pipeline: wgpu::RenderPipeline,
+    /// Everything casts: opaque objects and the fur's shells.
     pub view: wgpu::TextureView,
+    /// Opaque casters only, read by the fur itself (see common.wgsl, `body_shadow_factor`).
+    pub body_view: wgpu::TextureView,
     pub sampler: wgpu::Sampler,
     pub uniforms: wgpu::Buffer,
     pub bind_group: wgpu::BindGroup,
     pub size: u32,
 }
 
+/// A fitted shadow map: world to shadow clip space, and the size of one texel in world units.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShadowFit {
+    pub light_view_proj: Mat4,
+    pub texel: f32,
+    /// True when the map covers the camera's view rather than the whole of the bounds.
+    pub fitted_to_view: bool,
+}
+
 /// World to shadow clip space for light direction `to_light` (toward the light) covering
 /// `bounds`, snapped to texels of a `size` map. Depth runs 0 (nearest the light) to 1.
 pub fn light_view_proj(to_light: Vec3, bounds: &Aabb, size: u32) -> Mat4 {
+    fit_shadow(to_light, bounds, size, None).light_view_proj
+}
+
+/// Where the shadow map is fitted: the camera, its aspect ratio and the farthest distance from
+/// the eye at which receivers need shadows.
+#[derive(Debug, Clone, Copy)]
+pub struct ShadowView<'a> {
+    pub camera: &'a Camera,
+    pub aspect: f32,
+    pub distance: f32,
+}
+
+/// The sphere around the part of the view frustum that can hold shadowed receivers in the
+/// bounds' sphere: from the near plane to the nearest of the farthest point of that sphere,
+/// the far plane and the shadow distance. Its radius is rounded up to a power of 2^(1/8) so
+/// that small camera moves keep the same texel size.
+fn view_sphere(view: &ShadowView<'_>, bounds_center: Vec3, bounds_radius: f32) -> (Vec3, f32) {
+    let (camera, aspect) = (view.camera, view.aspect);
+    let forward = (camera.target - camera.eye).normalize_or(Vec3::NEG_Z);
+    let far = (camera.eye.distance(bounds_center) + bounds_radius)
+        .min(camera.far)
+        .min(view.distance)
+        .max(camera.near * 2.0);
+    let near = camera.near;
+    // Half-diagonal of the frustum slice at distance d, per unit distance.
+    let t = (camera.fov_y * 0.5).tan();
+    let k2 = t * t * (1.0 + aspect * aspect);
+    // Centre on the axis at distance c minimising the larger distance to the near and far
+    // corners: |c - near|^2 + near^2 k2 = |far - c|^2 + far^2 k2.
+    let c = ((far * far - near * near) * (1.0 + k2) / (2.0 * (far - near))).clamp(near, far);
+    let radius = ((far - c).powi(2) + far * far * k2).sqrt();
+    (camera.eye + forward * c, quantised_radius(radius))
+}
+
+/// `r` rounded up to a power of 2^(1/8): a box whose size changes a little (a character's posed
+/// bounds, a camera's reach) keeps its texel size, and so its shadow edges, until it changes by
+/// more than 9%.
+fn quantised_radius(r: f32) -> f32 {
+    let steps = (r.max(1e-3).log2() * 8.0).ceil();
+    2f32.powf(steps / 8.0)
+}
+
+/// Fits the shadow map of light direction `to_light` to `bounds` (all casters and receivers),
+/// or, when `view` sees less than that, to the view. Snapped to texels of a `size` map.
+pub fn fit_shadow(
+    to_light: Vec3,
+    bounds: &Aabb,
+    size: u32,
+    view: Option<ShadowView<'_>>,
+) -> ShadowFit {
     let dir = to_light.normalize_or(Vec3::Y);
     let center = if bounds.is_empty() {
         Vec3::ZERO
     } else {
         bounds.center()
     };
-    let radius = (bounds.diagonal() * 0.5).max(1e-3);
+    let scene_radius = quantised_radius(bounds.diagonal() * 0.5);
+    let (xy_center, radius, fitted_to_view) = match view {
+        Some(v) => {
+            let (c, r) = view_sphere(&v, center, scene_radius);
+            if r < scene_radius {
+                (c, r, true)
+            } else {
+                (center, scene_radius, false)
+            }
+        }
+        None => (center, scene_radius, false),
+    };
     let up = if dir.y.abs() > 0.99 { Vec3::Z } else { Vec3::Y };
     // Light space with its origin at the world origin, so snapping is relative to a fixed grid.
-    let view = glam::camera::rh::view::look_at_mat4(Vec3::ZERO, -dir, up);
+    let view_m = glam::camera::rh::view::look_at_mat4(Vec3::ZERO, -dir, up);
     let texel = 2.0 * radius / size as f32;
-    let c = view.transform_point3(center);
+    let c = view_m.transform_point3(xy_center);
+    let z = view_m.transform_point3(center).z;
     let snapped = Vec3::new(
         (c.x / texel).round() * texel,
         (c.y / texel).round() * texel,
-        c.z,
+        z,
     );
-    // Right-handed view looks down -z: the box spans z in [c.z - r, c.z + r].
+    // Right-handed view looks down -z: the box spans z in [z - r, z + r] of the whole scene.
     let proj = glam::camera::rh::proj::directx::orthographic(
         snapped.x - radius,
         snapped.x + radius,
         snapped.y - radius,
         snapped.y + radius,
-        -(snapped.z + radius),
-        -(snapped.z - radius),
+        -(snapped.z + scene_radius),
+        -(snapped.z - scene_radius),
     );
-    proj * view
+    ShadowFit {
+        light_view_proj: proj * view_m,
+        texel,
+        fitted_to_view,
+    }
 }
 
 impl ShadowPass {
     pub fn new(device: &wgpu::Device, layouts: &Layouts) -> ShadowPass {
         let size = SHADOW_MAP_SIZE.min(device.limits().max_texture_dimension_2d);
-        let texture = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("ShadowPass::map"),
-            size: wgpu::Extent3d {
-                width: size,
-                height: size,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: DEPTH_FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
-            view_formats: &[],
-        });
-        let view = texture.create_view(&Default::default());
+        let map = |label| {
+            device
+                .create_texture(&wgpu::TextureDescriptor {
+                    label: Some(label),
+                    size: wgpu::Extent3d {
+                        width: size,
+                        height: size,
+                        depth_or_array_layers: 1,
+                    },
+                    mip_level_count: 1,
+                    sample_count: 1,
+                    dimension: wgpu::TextureDimension::D2,
+                    format: DEPTH_FORMAT,
+                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                        | wgpu::TextureUsages::TEXTURE_BINDING,
+                    view_formats: &[],
+                })
+                .create_view(&Default::default())
+        };
+        let view = map("ShadowPass::map");
+        let body_view = map("ShadowPass::body_map");
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("ShadowPass::sampler"),
             mag_filter: wgpu::FilterMode::Linear,
@@ -152,6 +241,7 @@ impl ShadowPass {
         ShadowPass {
             pipeline,
             view,
+            body_view,
             sampler,
             uniforms,
             bind_group,
@@ -205,6 +295,99 @@ mod tests {
             (pa.x - pb.x).abs() < 1e-6 && (pa.y - pb.y).abs() < 1e-6,
             "{pa} {pb}"
         );
+    }
+
+    fn sv(camera: &Camera, aspect: f32) -> ShadowView<'_> {
+        ShadowView {
+            camera,
+            aspect,
+            distance: f32::INFINITY,
+        }
+    }
+
+    fn street() -> Aabb {
+        Aabb {
+            min: Vec3::new(-40.0, 0.0, -40.0),
+            max: Vec3::new(40.0, 6.0, 40.0),
+        }
+    }
+
+    fn close_camera(eye: Vec3, target: Vec3) -> Camera {
+        Camera {
+            near: 0.1,
+            far: 20.0,
+            ..Camera::look_at(eye, target)
+        }
+    }
+
+    #[test]
+    fn a_close_camera_gets_finer_texels_and_sees_all_it_can() {
+        let dir = Vec3::new(-0.4, 0.8, 0.6);
+        let whole = fit_shadow(dir, &street(), 2048, None);
+        let cam = close_camera(Vec3::new(3.0, 2.0, 5.0), Vec3::new(0.0, 0.5, 0.0));
+        let fit = fit_shadow(dir, &street(), 2048, Some(sv(&cam, 16.0 / 9.0)));
+        assert!(fit.fitted_to_view);
+        assert!(
+            fit.texel < whole.texel * 0.5,
+            "{} vs {}",
+            fit.texel,
+            whole.texel
+        );
+        // Every point the camera can see (inside the frustum, within the street) is in the map.
+        let vp = cam.view_projection(16.0 / 9.0).inverse();
+        for i in 0..200 {
+            let f = i as f32 / 200.0;
+            let ndc = Vec3::new(
+                (f * 7.3).fract() * 2.0 - 1.0,
+                (f * 3.1).fract() * 2.0 - 1.0,
+                (f * 5.7).fract(),
+            );
+            let p = vp.project_point3(ndc);
+            if !street().contains(p) {
+                continue;
+            }
+            let c = fit.light_view_proj.project_point3(p);
+            assert!(
+                c.x.abs() <= 1.0 && c.y.abs() <= 1.0 && (0.0..=1.0).contains(&c.z),
+                "{p} -> {c}"
+            );
+        }
+        // Casters anywhere in the street, even out of view, stay inside the depth range.
+        let c = fit
+            .light_view_proj
+            .project_point3(Vec3::new(-40.0, 6.0, 40.0));
+        assert!((0.0..=1.0).contains(&c.z), "{c}");
+    }
+
+    #[test]
+    fn turning_and_moving_the_camera_keeps_texel_size_and_grid() {
+        let dir = Vec3::new(-0.4, 0.8, 0.6);
+        let a = close_camera(Vec3::new(3.0, 2.0, 5.0), Vec3::new(0.0, 0.5, 0.0));
+        let b = close_camera(Vec3::new(3.01, 2.0, 5.003), Vec3::new(-1.0, 0.7, 0.3));
+        let fa = fit_shadow(dir, &street(), 2048, Some(sv(&a, 1.5)));
+        let fb = fit_shadow(dir, &street(), 2048, Some(sv(&b, 1.5)));
+        assert_eq!(fa.texel, fb.texel);
+        // A fixed world point moves by a whole number of texels between the two maps.
+        let p = Vec3::new(0.3, 0.0, 0.2);
+        let (pa, pb) = (
+            fa.light_view_proj.project_point3(p),
+            fb.light_view_proj.project_point3(p),
+        );
+        let texels = (pa.truncate() - pb.truncate()) * 2048.0 * 0.5;
+        assert!(
+            (texels.x - texels.x.round()).abs() < 1e-2
+                && (texels.y - texels.y.round()).abs() < 1e-2,
+            "{texels}"
+        );
+    }
+
+    #[test]
+    fn a_camera_that_sees_everything_falls_back_to_the_bounds() {
+        let dir = Vec3::new(-0.4, 0.8, 0.6);
+        let far = Camera::look_at(Vec3::new(0.0, 30.0, 60.0), Vec3::ZERO);
+        let fit = fit_shadow(dir, &bounds(), 2048, Some(sv(&far, 1.0)));
+        assert!(!fit.fitted_to_view);
+        assert_eq!(fit.light_view_proj, light_view_proj(dir, &bounds(), 2048));
     }
 
     #[test]

@@ -19,11 +19,12 @@ struct FrameUniforms {
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
 @group(0) @binding(1) var shadow_map: texture_depth_2d;
 @group(0) @binding(2) var shadow_sampler: sampler_comparison;
+@group(0) @binding(3) var body_shadow_map: texture_depth_2d;
 
-// Fraction of the directional light reaching `world_pos` (normal `n`): the shadow map compared
-// with 3x3 PCF, after pushing the point along the normal by the bias (normal-offset shadows,
-// against acne on surfaces at grazing angles). 1 outside the map and with shadows off.
-fn shadow_factor(world_pos: vec3<f32>, n: vec3<f32>) -> f32 {
+// Fraction of the directional light reaching `world_pos` (normal `n`) by the shadow map `map`,
+// compared with 3x3 PCF, after pushing the point along the normal by the bias (normal-offset
+// shadows, against acne on surfaces at grazing angles). 1 outside the map and with shadows off.
+fn pcf_shadow(map: texture_depth_2d, world_pos: vec3<f32>, n: vec3<f32>) -> f32 {
     if (frame.shadow.x < 0.5) {
         return 1.0;
     }
@@ -37,10 +38,21 @@ fn shadow_factor(world_pos: vec3<f32>, n: vec3<f32>) -> f32 {
     for (var y = -1; y <= 1; y = y + 1) {
         for (var x = -1; x <= 1; x = x + 1) {
             let o = vec2<f32>(f32(x), f32(y)) * frame.shadow.y;
-            lit = lit + textureSampleCompareLevel(shadow_map, shadow_sampler, uv + o, ndc.z);
+            lit = lit + textureSampleCompareLevel(map, shadow_sampler, uv + o, ndc.z);
         }
     }
     return lit / 9.0;
+}
+
+// Light reaching a surface point, shadowed by everything: opaque objects and the fur's shells.
+fn shadow_factor(world_pos: vec3<f32>, n: vec3<f32>) -> f32 {
+    return pcf_shadow(shadow_map, world_pos, n);
+}
+
+// Light reaching a point in the fur, shadowed by opaque objects only (the fur's own casters are
+// hashed stipple, which PCF over 9 texels cannot smooth inside the fur).
+fn body_shadow_factor(world_pos: vec3<f32>, n: vec3<f32>) -> f32 {
+    return pcf_shadow(body_shadow_map, world_pos, n);
 }
 
 // Hemisphere ambient: sky above, ground below, blended by the normal's height.

@@ -43,9 +43,10 @@ fn shade_fur(albedo: vec3<f32>, t: vec3<f32>, n: vec3<f32>, world_pos: vec3<f32>
     let l = normalize(frame.light_dir.xyz);
     let v = normalize(frame.camera_pos.xyz - world_pos);
     let kk = kajiya_kay(t, l, v, fur.lighting.w);
-    // The shadow map (of the opaque skin and scene) is sampled at each shell's own position, so
-    // fur on the far side of the body, or under another part, darkens: self-shadowing.
-    let wrap = mix(0.25, 1.0, clamp(dot(n, l), 0.0, 1.0)) * mix(0.2, 1.0, shadow_factor(world_pos, n));
+    // The body's shadow map (opaque casters only) is sampled at each shell's own position, so
+    // fur on the far side of the body, or under another part, darkens: self-shadowing. (The
+    // map with the fur's own stippled casters would read as noise here; see common.wgsl.)
+    let wrap = mix(0.25, 1.0, clamp(dot(n, l), 0.0, 1.0)) * mix(0.2, 1.0, body_shadow_factor(world_pos, n));
     let dark = fur_darkening(h);
     let ambient = fur.lighting.x * hemisphere_ambient(n);
     let diffuse = fur.lighting.y * kk.x * wrap * frame.light_color.rgb;

@@ -65,3 +65,51 @@ fn fs_main(in: ShellOut) -> @location(0) vec4<f32> {
     let albedo = fur.color.rgb * in.color.rgb * textureSample(fur_color_map, fur_sampler, in.uv).rgb;
     return vec4<f32>(shade_fur(albedo, t, n, in.world_pos, in.height), alpha);
 }
+
+// Shadow casting (ShellPass::shadow_pipeline): `shadow_layers` of the shells are drawn into the
+// light's depth map, spread evenly so that the outermost is among them. Each stands for
+// n / m shells, so its opacity is 1 - (1 - a)^(n/m), and it is alpha tested against a hash of
+// its position in the volume (hashed alpha testing, Wyman & McGuire 2017): the 3x3 PCF of the
+// receivers then averages the kept texels into a fractional shadow about as dense as the fur.
+// The hash follows the surface, not the map, so the pattern does not crawl as the map moves.
+override shadow_layers: u32 = 8u;
+
+struct ShellShadowOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) uv: vec2<f32>,
+    @location(1) @interpolate(flat) slice: u32,
+    @location(2) @interpolate(flat) stands_for: f32,
+};
+
+@vertex
+fn vs_shadow(v: VertexIn, @builtin(instance_index) j: u32) -> ShellShadowOut {
+    let n = max(u32(fur.shape.z), 1u);
+    let m = clamp(shadow_layers, 1u, n);
+    let k = ((j + 1u) * n) / m - 1u;
+    let s = shell_vertex(v, k);
+    var out: ShellShadowOut;
+    out.clip = frame.light_view_proj * vec4<f32>(s.world_pos, 1.0);
+    out.uv = s.uv;
+    out.slice = s.slice;
+    out.stands_for = f32(n) / f32(m);
+    return out;
+}
+
+fn hash_u32(x: u32) -> u32 {
+    var h = x;
+    h = (h ^ (h >> 16u)) * 0x7feb352du;
+    h = (h ^ (h >> 15u)) * 0x846ca68bu;
+    return h ^ (h >> 16u);
+}
+
+@fragment
+fn fs_shadow(in: ShellShadowOut) {
+    let uv = in.uv * fur.shape.y;
+    let a = clamp(textureSample(fur_volume, fur_sampler, uv, in.slice).a * fur.color.a, 0.0, 1.0);
+    let alpha = 1.0 - pow(1.0 - a, in.stands_for);
+    let cell = vec2<u32>(vec2<i32>(floor(uv * 256.0)) & vec2<i32>(0xffff));
+    let h = hash_u32(cell.x ^ hash_u32(cell.y ^ hash_u32(in.slice)));
+    if (alpha <= f32(h >> 8u) / 16777216.0) {
+        discard;
+    }
+}

@@ -22,6 +22,7 @@ fn render_shape(shape: Shape, color: Vec4) -> Option<Vec<u8>> {
                 base_color: color,
                 specular: Vec3::splat(0.35),
                 shininess: 48.0,
+                ..Default::default()
             },
             None,
         );

@@ -66,6 +66,7 @@ fn furry_sphere(
             base_color: root,
             specular: Vec3::splat(0.05),
             shininess: 16.0,
+            ..Default::default()
         },
         None,
     );
@@ -91,11 +92,13 @@ const FINS_ONLY: FurToggles = FurToggles {
     shells: false,
     fins: true,
     skin: true,
+    cast_shadows: true,
 };
 const SHELLS_ONLY: FurToggles = FurToggles {
     shells: true,
     fins: false,
     skin: true,
+    cast_shadows: true,
 };
 
 #[test]
@@ -156,6 +159,7 @@ fn fins_appear_only_at_silhouettes() {
         shells: false,
         fins: true,
         skin: false,
+        cast_shadows: true,
     };
     let Some(img) = with_gpu(|ctx| furry_sphere(ctx, Vec3::Z, toggles, &look(), SIZE)) else {
         return;

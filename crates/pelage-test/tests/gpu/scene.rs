@@ -5,11 +5,11 @@ use glam::{Mat4, Vec3, Vec4};
 use pelage_core::camera::{Camera, DirectionalLight};
 use pelage_core::fur_look::FurLook;
 use pelage_core::mesh::Aabb;
-use pelage_core::procedural::{Shape, cobblestones, ground};
+use pelage_core::procedural::{Shape, cobblestone_normals, cobblestones, ground};
 use pelage_render::frame::FurToggles;
 use pelage_render::{
-    FrameScene, GpuContext, GpuFur, GpuFurTextures, GpuMesh, ImageRef, MaterialDesc,
-    OffscreenTarget, Renderer, RendererSettings, SceneObject,
+    FrameScene, GpuContext, GpuFur, GpuFurTextures, GpuMesh, ImageRef, MaterialDesc, MaterialMaps,
+    OffscreenTarget, Renderer, RendererSettings, SceneObject, SpecularModel,
 };
 use pelage_test::{Tolerance, assert_golden, small_fur_bake, with_gpu};
 
@@ -21,20 +21,7 @@ fn sphere_on_ground(ctx: &GpuContext, shadows: bool, fog: f32, eye: Vec3) -> Vec
     let mut renderer = Renderer::new(ctx, RendererSettings::default());
     let sphere = GpuMesh::new(&ctx.device, &Shape::Sphere.build());
     let floor = GpuMesh::new(&ctx.device, &ground(12.0, 8, 6.0));
-    let tex = cobblestones(64, 4, 3);
-    let stone = renderer.material(
-        ctx,
-        &MaterialDesc {
-            base_color: Vec4::ONE,
-            specular: Vec3::splat(0.1),
-            shininess: 24.0,
-        },
-        Some(ImageRef {
-            width: 64,
-            height: 64,
-            rgba: &tex,
-        }),
-    );
+    let stone = renderer.cobblestone_material(ctx, 64, 4, 3);
     let orange = renderer.material(
         ctx,
         &MaterialDesc {
@@ -147,10 +134,11 @@ fn golden_fog_fades_distant_objects() {
 
 /// Fur self-shadowing: inside the fur, the side away from the light is darker with shadows on
 /// than with them off (the shells sample the shadow map at their own height), while the lit side
-/// keeps its brightness.
+/// keeps its brightness when only the body casts; with the fur casting too, the lit side stays
+/// clearly brighter than the far side.
 #[test]
 fn fur_self_shadows() {
-    let render = |ctx: &GpuContext, shadows: bool| {
+    let render = |ctx: &GpuContext, shadows: bool, fur_casts: bool| {
         let bake = small_fur_bake();
         let mesh = Shape::Sphere.build();
         let gpu = GpuMesh::new(&ctx.device, &mesh);
@@ -184,6 +172,7 @@ fn fur_self_shadows() {
             shells: true,
             fins: false,
             skin: true,
+            cast_shadows: fur_casts,
         };
         if shadows {
             scene.shadows = Some(Aabb {
@@ -199,7 +188,13 @@ fn fur_self_shadows() {
             .render_to_rgba8(ctx, &scene, &target)
             .expect("render")
     };
-    let Some((on, off)) = with_gpu(|ctx| (render(ctx, true), render(ctx, false))) else {
+    let Some((on, off, cast)) = with_gpu(|ctx| {
+        (
+            render(ctx, true, false),
+            render(ctx, false, false),
+            render(ctx, true, true),
+        )
+    }) else {
         return;
     };
     // The far side's fur (left of centre) and the lit side's (right of centre), inside the disc.
@@ -214,6 +209,18 @@ fn fur_self_shadows() {
     assert!(
         (lit_on - lit_off).abs() < lit_off * 0.05,
         "lit side changed: {lit_on} vs {lit_off}"
+    );
+    // With the fur casting as well, the far side is as dark or darker, and the lit side, though
+    // the grazing light now also passes through neighbouring fur, stays well above it.
+    let far_cast = luminance(&cast, 30, 56, 46, 72);
+    let lit_cast = luminance(&cast, 82, 56, 98, 72);
+    assert!(
+        far_cast <= far_on * 1.02,
+        "fur casting lightened the far side: {far_cast} vs {far_on}"
+    );
+    assert!(
+        lit_cast > far_cast * 1.3 && lit_cast > lit_off * 0.7,
+        "fur casting darkened the lit side too much: lit {lit_cast}, far {far_cast}, lit without shadows {lit_off}"
     );
 }
 
@@ -252,4 +259,175 @@ fn objects_outside_the_frustum_are_culled() {
     assert_eq!(all_stats.objects, 1);
     assert_eq!(one_stats.culled, 0);
     assert_eq!(all, one);
+}
+
+/// The cobblestone ground under a grazing light, seen from above at a slant; `bumped` false
+/// draws the same material with its normal map switched off.
+fn grazing_ground(ctx: &GpuContext, bumped: bool) -> Vec<u8> {
+    let mut renderer = Renderer::new(ctx, RendererSettings::default());
+    let floor = GpuMesh::new(&ctx.device, &ground(6.0, 4, 3.0));
+    let size = 64;
+    let color = cobblestones(size, 4, 3);
+    let normal = cobblestone_normals(size, 4, 3, 0.04 * size as f32 / 4.0);
+    let image = |rgba| ImageRef {
+        width: size,
+        height: size,
+        rgba,
+    };
+    let stone = renderer.material_with_maps(
+        ctx,
+        &MaterialDesc {
+            base_color: Vec4::ONE,
+            specular: Vec3::splat(0.35),
+            shininess: 40.0,
+            normal_scale: if bumped { 1.0 } else { 0.0 },
+            gloss_in_alpha: true,
+            model: SpecularModel::Phong,
+        },
+        &MaterialMaps {
+            base_color: Some(image(&color)),
+            normal: Some(image(&normal)),
+            specular: None,
+        },
+    );
+    let mut scene = FrameScene::new(Camera::look_at(
+        Vec3::new(0.0, 3.2, 2.4),
+        Vec3::new(0.0, 0.0, -0.2),
+    ));
+    // Eight degrees above the horizon, from the left.
+    scene.light = DirectionalLight {
+        direction: Vec3::new(-1.0, 0.14, -0.2).normalize(),
+        color: Vec3::splat(2.2),
+    };
+    let mut g = SceneObject::new(&floor, Mat4::IDENTITY);
+    g.material = Some(&stone);
+    scene.objects.push(g);
+    let target = OffscreenTarget::new(ctx, SIZE, SIZE).expect("target");
+    renderer
+        .render_to_rgba8(ctx, &scene, &target)
+        .expect("render")
+}
+
+/// Variance of the pixels' summed RGB over the whole image.
+fn variance(img: &[u8]) -> f64 {
+    let v: Vec<f64> = img
+        .chunks(4)
+        .map(|p| p[0] as f64 + p[1] as f64 + p[2] as f64)
+        .collect();
+    let mean = v.iter().sum::<f64>() / v.len() as f64;
+    v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / v.len() as f64
+}
+
+/// Bump mapping under a grazing light: the stones' sides facing the light catch it and the
+/// far sides fall dark, so the image has far more contrast than the flat-shaded ground with
+/// the same colour map.
+#[test]
+fn golden_bump_mapped_ground_under_a_grazing_light() {
+    let Some((bumped, flat)) =
+        with_gpu(|ctx| (grazing_ground(ctx, true), grazing_ground(ctx, false)))
+    else {
+        return;
+    };
+    assert_golden(
+        "bump-grazing-ground",
+        SIZE,
+        SIZE,
+        &bumped,
+        Tolerance::RENDER,
+    );
+    let (vb, vf) = (variance(&bumped), variance(&flat));
+    assert!(
+        vb > vf * 1.5,
+        "bumps add no relief: variance {vb} vs flat {vf}"
+    );
+    // And the normal map changes most pixels noticeably, not a few.
+    let diff: f64 = bumped
+        .chunks(4)
+        .zip(flat.chunks(4))
+        .map(|(b, f)| (b[0] as f64 - f[0] as f64).abs())
+        .sum::<f64>()
+        / (SIZE * SIZE) as f64;
+    assert!(diff > 4.0, "bumped and flat images hardly differ: {diff}");
+}
+
+/// A furry sphere over the ground, shadowed, with the fur casting into the shadow map or not.
+fn furry_sphere_on_ground(ctx: &GpuContext, fur_casts: bool) -> Vec<u8> {
+    let mut renderer = Renderer::new(ctx, RendererSettings::default());
+    let mesh = Shape::Sphere.build();
+    let sphere = GpuMesh::new(&ctx.device, &mesh);
+    let floor = GpuMesh::new(&ctx.device, &ground(12.0, 8, 6.0));
+    let stone = renderer.cobblestone_material(ctx, 64, 4, 3);
+    let bake = small_fur_bake();
+    let textures = GpuFurTextures::new(&ctx.device, &ctx.queue, &bake);
+    let look = FurLook {
+        shells: 8,
+        tiling: 2.0,
+        length: 0.12,
+        ..Default::default()
+    };
+    let fur = GpuFur::new(
+        &ctx.device,
+        &ctx.queue,
+        &renderer.layouts,
+        &textures,
+        &look,
+        look.length * sphere.bounds.diagonal(),
+        &mesh,
+        &sphere,
+        None,
+        Vec4::new(0.8, 0.7, 0.6, 1.0),
+    );
+    let mut scene = FrameScene::new(Camera::look_at(EYE, Vec3::new(0.0, 0.8, 0.0)));
+    scene.light = DirectionalLight {
+        direction: LIGHT.normalize(),
+        color: Vec3::ONE,
+    };
+    scene.shadows = Some(Aabb {
+        min: Vec3::new(-4.0, 0.0, -4.0),
+        max: Vec3::new(4.0, 2.5, 4.0),
+    });
+    scene.fur.fins = false;
+    scene.fur.cast_shadows = fur_casts;
+    let mut s = SceneObject::new(&sphere, Mat4::from_translation(Vec3::new(0.0, 1.3, 0.0)));
+    s.fur = Some(&fur);
+    let mut g = SceneObject::new(&floor, Mat4::IDENTITY);
+    g.material = Some(&stone);
+    scene.objects.extend([s, g]);
+    let target = OffscreenTarget::new(ctx, SIZE, SIZE).expect("target");
+    renderer
+        .render_to_rgba8(ctx, &scene, &target)
+        .expect("render")
+}
+
+/// The fur casts: with the shells in the shadow map the sphere's shadow on the ground grows a
+/// soft fringe (the ground around the bare sphere's shadow darkens), the lit ground far away
+/// stays as it was (no acne from the alpha-tested casters), and the image is deterministic.
+#[test]
+fn fur_casts_into_the_shadow_map() {
+    let Some((on, off, again)) = with_gpu(|ctx| {
+        (
+            furry_sphere_on_ground(ctx, true),
+            furry_sphere_on_ground(ctx, false),
+            furry_sphere_on_ground(ctx, true),
+        )
+    }) else {
+        return;
+    };
+    if std::env::var_os("PELAGE_DUMP").is_some() {
+        let _ = std::fs::write("/tmp/fur-cast-on.rgba", &on);
+        let _ = std::fs::write("/tmp/fur-cast-off.rgba", &off);
+    }
+    assert_eq!(on, again, "fur shadows are not deterministic");
+    let fringe_on = luminance(&on, 70, 80, 110, 100);
+    let fringe_off = luminance(&off, 70, 80, 110, 100);
+    assert!(
+        fringe_on < fringe_off * 0.95,
+        "fur casts no shadow: {fringe_on} vs {fringe_off}"
+    );
+    let lit_on = luminance(&on, 4, 110, 30, 126);
+    let lit_off = luminance(&off, 4, 110, 30, 126);
+    assert!(
+        (lit_on - lit_off).abs() < lit_off * 0.03,
+        "fur shadows leak onto lit ground: {lit_on} vs {lit_off}"
+    );
 }
