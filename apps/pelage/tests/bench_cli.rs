@@ -42,6 +42,26 @@ fn bench_quick_json_reports_every_scene() {
     ] {
         assert!(v[key].as_f64().is_some_and(f64::is_finite), "{key}: {v}");
     }
+    let clock = v["clock"].as_str().expect("clock");
+    assert!(clock == "gpu-timestamps" || clock == "wall", "{clock}");
+    for s in scenes {
+        assert!(s["wall_median_ms"].as_f64().unwrap() > 0.0, "{s}");
+    }
+    match v["fragment_counter"].as_str() {
+        Some("pipeline-statistics") => {
+            assert!(v["fur_fragments"].as_u64().unwrap() > 0, "{v}");
+            assert!(
+                v["fill_efficiency"]
+                    .as_f64()
+                    .is_some_and(|e| e.is_finite() && e > 0.0),
+                "{v}"
+            );
+            // Scene (2) has no fur.
+            assert_eq!(scenes[1]["fur_fragments"].as_u64(), Some(0), "{v}");
+        }
+        Some("none") => assert!(v["fur_fragments"].is_null() && v["fill_efficiency"].is_null()),
+        other => panic!("fragment_counter {other:?}"),
+    }
     // The 2002 way draws one call per shell (16), the skin, the ground, and the shadow map's two.
     assert_eq!(scenes[2]["draw_calls"].as_u64(), Some(16 + 2 + 2));
     // The default subject is the built-in creature.

@@ -120,6 +120,14 @@ pub fn ranked_adapters(
 }
 
 impl GpuContext {
+    /// Features requested on the device when the adapter offers them, and only then (so no
+    /// adapter is refused for lacking one): the queries of frame profiling
+    /// ([`crate::profile`]). Nothing else depends on them.
+    pub const OPTIONAL_FEATURES: wgpu::Features = wgpu::Features::TIMESTAMP_QUERY
+        .union(wgpu::Features::TIMESTAMP_QUERY_INSIDE_ENCODERS)
+        .union(wgpu::Features::TIMESTAMP_QUERY_INSIDE_PASSES)
+        .union(wgpu::Features::PIPELINE_STATISTICS_QUERY);
+
     /// A context with no window, for offscreen rendering and tests.
     pub fn headless() -> Result<GpuContext, RenderError> {
         let instance = wgpu::Instance::new(instance_descriptor());
@@ -147,7 +155,7 @@ impl GpuContext {
         let limits = wgpu::Limits::default().using_resolution(adapter.limits());
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("GpuContext::device"),
-            required_features: wgpu::Features::empty(),
+            required_features: adapter.features() & GpuContext::OPTIONAL_FEATURES,
             required_limits: limits,
             ..Default::default()
         }))

@@ -10,6 +10,7 @@ use crate::passes::fur::{FinPass, LegacyPasses, ShellPass};
 use crate::passes::mesh::MeshPass;
 use crate::passes::shadow::{ShadowPass, light_view_proj};
 use crate::passes::skin::SkinPass;
+use crate::profile::{FIN_STATS, FrameProfile, Profiler, SHELL_STATS};
 use crate::target::{FrameBuffers, OffscreenTarget};
 use crate::uniforms::{FrameUniforms, ObjectUniforms};
 use glam::Vec4;
@@ -79,6 +80,8 @@ pub struct Renderer {
     object_stride: u64,
     object_capacity: u64,
     default_material: GpuMaterial,
+    /// GPU timing and fragment counts, off unless [`Renderer::set_profiling`] turned them on.
+    profiler: Option<Profiler>,
 }
 
 impl Renderer {
@@ -136,6 +139,25 @@ impl Renderer {
             object_stride,
             object_capacity: 16,
             default_material,
+            profiler: None,
+        }
+    }
+
+    /// Turns frame profiling on or off (off by default): per-pass GPU times from timestamp
+    /// queries and fur fragment counts from pipeline statistics, where the device has them
+    /// (see [`crate::profile`]). While on, the skin pass is submitted on its own and waited for
+    /// (to time it by wall clock), and every frame must be followed by
+    /// [`Renderer::read_profile`] before the next one.
+    pub fn set_profiling(&mut self, ctx: &GpuContext, on: bool) {
+        self.profiler = on.then(|| Profiler::new(ctx));
+    }
+
+    /// Waits for the last frame and returns what the profiler measured (`None` when profiling
+    /// is off or no frame was drawn since the last read).
+    pub fn read_profile(&mut self, ctx: &GpuContext) -> Result<Option<FrameProfile>, RenderError> {
+        match &mut self.profiler {
+            Some(p) => p.read(ctx),
+            None => Ok(None),
         }
     }
 
@@ -315,9 +337,26 @@ impl Renderer {
                 self.settings.color_format,
             ));
         }
+        if let Some(p) = &mut self.profiler {
+            p.begin_frame();
+        }
         // 1. Skinning, once, for every pass below (the 2002 way re-skins per draw instead).
         if !legacy {
-            self.skin_pass.record(&mut enc, &scene.skins);
+            if let Some(p) = &mut self.profiler {
+                // Profiling: the skin pass alone, timed by wall clock.
+                let start = std::time::Instant::now();
+                let mut skin = ctx
+                    .device
+                    .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                        label: Some("Renderer::skin_profiled"),
+                    });
+                self.skin_pass.record(&mut skin, &scene.skins);
+                ctx.queue.submit([skin.finish()]);
+                ctx.wait_idle()?;
+                p.skin_wall_ms = start.elapsed().as_secs_f64() * 1e3;
+            } else {
+                self.skin_pass.record(&mut enc, &scene.skins);
+            }
             stats.skinned_vertices = scene.skins.iter().map(|s| s.vertex_count as u64).sum();
         }
         // 2. Shadow map: depth from the light of everything opaque, skinned vertices included.
@@ -338,7 +377,7 @@ impl Renderer {
                     }),
                     stencil_ops: None,
                 }),
-                timestamp_writes: None,
+                timestamp_writes: self.profiler.as_mut().and_then(Profiler::shadow_writes),
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
@@ -355,6 +394,9 @@ impl Renderer {
                 pass.draw_indexed(0..o.mesh.index_count, 0, 0..1);
                 stats.draw_calls += 1;
             }
+        }
+        if let Some(p) = &mut self.profiler {
+            p.mark_inside();
         }
         {
             let c = scene.clear;
@@ -382,7 +424,7 @@ impl Renderer {
                     }),
                     stencil_ops: None,
                 }),
-                timestamp_writes: None,
+                timestamp_writes: self.profiler.as_mut().and_then(Profiler::main_writes),
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
@@ -415,6 +457,12 @@ impl Renderer {
                 stats.triangles += o.mesh.triangle_count() as u64;
             }
 
+            let profiler = self.profiler.as_ref();
+            if let Some(p) = profiler {
+                p.after_opaque(&mut pass);
+                p.begin_stats(&mut pass, FIN_STATS);
+            }
+
             // 4. Fins, on silhouettes (faded out elsewhere in the vertex shader).
             if scene.fur.fins && !legacy {
                 pass.set_pipeline(&self.fin_pass.pipeline);
@@ -431,6 +479,12 @@ impl Renderer {
                     stats.fins += fur.fin_count as u64;
                     stats.triangles += 2 * fur.fin_count as u64;
                 }
+            }
+
+            if let Some(p) = profiler {
+                p.end_stats(&mut pass);
+                p.after_fins(&mut pass);
+                p.begin_stats(&mut pass, SHELL_STATS);
             }
 
             // 5. Shells: one instanced draw per furry object, innermost first.
@@ -469,6 +523,12 @@ impl Renderer {
                     stats.triangles += o.mesh.triangle_count() as u64 * fur.look.shells as u64;
                 }
             }
+            if let Some(p) = profiler {
+                p.end_stats(&mut pass);
+            }
+        }
+        if let Some(p) = &mut self.profiler {
+            p.resolve(&mut enc);
         }
         ctx.queue.submit([enc.finish()]);
         ctx.check()?;

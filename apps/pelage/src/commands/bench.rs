@@ -1,8 +1,23 @@
 //! `pelage bench`: frame benchmarks on the current adapter, with their baselines measured in
-//! the same run. Every frame is timed by wall clock with full synchronisation (submit, then
-//! wait for the GPU), after a warm-up; the table gives medians, minima and maxima. The derived
+//! the same run, after a warm-up; the table gives medians, minima and maxima. The derived
 //! figures are ratios of scenes measured side by side, which hold on noisy machines where
 //! absolute times do not.
+//!
+//! Clock: where the device has timestamp queries (`clock` = "gpu-timestamps"), a frame's time
+//! is the GPU time of its render passes (shadow + colour) plus the wall time of the compute
+//! skinning (submitted alone and waited for: compute timestamps are wrong on lavapipe); without
+//! them (`clock` = "wall"), the wall time of the whole frame with full synchronisation (submit,
+//! then wait for the GPU). The wall time is reported in both cases, and per-pass GPU medians
+//! where the device can split the colour pass (timestamps inside passes).
+//!
+//! Fill efficiency: the fur fragments of scene (1) are the fragment-shader invocations of its
+//! fin and shell draws, counted by a pipeline-statistics query where the device has one (per
+//! pixel of the 4x MSAA target, not per sample, discarded fragments included: an upper bound on
+//! the blended ones; see `pelage_render::profile`). Drivers count in their own unit (lavapipe
+//! counts shaded 4x4 blocks), so the probe's count of its known `width x height x layers` pixels
+//! calibrates the unit, and `fur_fragments` is in pixels. fill efficiency = (fur fragments /
+//! probe rate) / time of (1): the share of the frame that pure blended fill at the probe's rate
+//! would take.
 
 use crate::commands::render::{Size, parse_size};
 use crate::fur_preset;
@@ -49,9 +64,13 @@ pub struct BenchArgs {
     /// Fur preset (as `pelage render --fur`).
     #[arg(long, default_value = "presets/wolf.toml")]
     pub fur: String,
+    /// Make no GPU queries (timestamps, pipeline statistics): wall clock only, no fragment
+    /// counts. For checking that the queries do not change the times.
+    #[arg(long)]
+    pub no_queries: bool,
 }
 
-/// Timing of one scene.
+/// Timing of one scene: `median_ms`, `min_ms` and `max_ms` in the report's clock.
 #[derive(Debug, Clone, Serialize)]
 pub struct SceneTiming {
     pub name: String,
@@ -61,6 +80,23 @@ pub struct SceneTiming {
     pub frames: usize,
     pub triangles: u64,
     pub draw_calls: u32,
+    /// Median wall time of the whole frame (CPU work, submit, wait), ms.
+    pub wall_median_ms: f64,
+    /// Median per-pass times, ms, where measured (GPU timestamps; skinning by wall clock).
+    pub passes: PassTimes,
+    /// Median fragment-shader invocations of the fins and shells per frame, where counted, in
+    /// the driver's unit (see `probe_invocations_per_pixel`).
+    pub fur_fragments: Option<u64>,
+}
+
+/// Median per-pass times of a scene, ms.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct PassTimes {
+    pub skin_wall: Option<f64>,
+    pub shadow: Option<f64>,
+    pub opaque: Option<f64>,
+    pub fins: Option<f64>,
+    pub shells: Option<f64>,
 }
 
 /// What the benchmark reports.
@@ -70,6 +106,11 @@ pub struct BenchReport {
     pub width: u32,
     pub height: u32,
     pub asset: String,
+    /// "gpu-timestamps" or "wall" (see the module docs).
+    pub clock: String,
+    /// How fur fragments were counted: "pipeline-statistics", or "none" on devices without
+    /// pipeline-statistics queries (then the fragment figures are null).
+    pub fragment_counter: String,
     pub scenes: Vec<SceneTiming>,
     /// (fur on) / (fur off).
     pub fur_overhead: f64,
@@ -79,6 +120,18 @@ pub struct BenchReport {
     pub speedup_over_2002_with_fins: f64,
     /// Blended pixels per second of the fill probe.
     pub probe_pixels_per_second: f64,
+    /// Fragment-shader invocations of the fill probe per covered pixel, as the driver counts
+    /// (1 where it counts pixels, about 1/16 where it counts 4x4 blocks).
+    pub probe_invocations_per_pixel: Option<f64>,
+    /// Fragment-shader invocations of the fins and shells of scene (1) per frame, as counted.
+    pub fur_fragment_invocations: Option<u64>,
+    /// The same in pixels (divided by `probe_invocations_per_pixel`).
+    pub fur_fragments: Option<u64>,
+    /// (fur fragments of (1) / probe rate) / time of (1).
+    pub fill_efficiency: Option<f64>,
+    /// (fur fragments of (1) / probe rate) / (time of (1) - time of (2)): the same for the
+    /// time the fur adds to the frame, how close the fur's own draws come to pure blended fill.
+    pub fur_fill_efficiency: Option<f64>,
     /// Milliseconds per extra shell (least-squares slope over 8..64 shells) and the fit's R^2.
     pub ms_per_shell: f64,
     pub shell_fit_r2: f64,
@@ -87,7 +140,9 @@ pub struct BenchReport {
 fn median(v: &mut [f64]) -> f64 {
     v.sort_by(|a, b| a.total_cmp(b));
     let n = v.len();
-    if n % 2 == 1 {
+    if n == 0 {
+        f64::NAN
+    } else if n % 2 == 1 {
         v[n / 2]
     } else {
         (v[n / 2 - 1] + v[n / 2]) * 0.5
@@ -124,6 +179,19 @@ struct Bench<'a> {
     camera: Camera,
     warmup: usize,
     frames: usize,
+    /// GPU timestamps are available (the clock is "gpu-timestamps").
+    gpu_clock: bool,
+}
+
+/// Median of the values present, `None` when some frame lacks one.
+fn median_of(v: &[Option<f64>]) -> Option<f64> {
+    let mut all: Vec<f64> = v.iter().copied().collect::<Option<_>>()?;
+    (!all.is_empty()).then(|| median(&mut all))
+}
+
+fn min_max(v: &[f64]) -> (f64, f64) {
+    v.iter()
+        .fold((f64::MAX, 0f64), |(a, b), &t| (a.min(t), b.max(t)))
 }
 
 impl Bench<'_> {
@@ -136,6 +204,8 @@ impl Bench<'_> {
         fins: bool,
     ) -> anyhow::Result<SceneTiming> {
         let mut times = Vec::with_capacity(self.frames);
+        let mut walls = Vec::with_capacity(self.frames);
+        let mut profiles = Vec::with_capacity(self.frames);
         let mut last = None;
         for f in 0..self.warmup + self.frames {
             let t = f as f32 / 30.0;
@@ -153,17 +223,36 @@ impl Bench<'_> {
             let stats = self
                 .renderer
                 .render(self.ctx, &scene, (&self.target).into())?;
+            let profile = self.renderer.read_profile(self.ctx)?;
             self.ctx.wait_idle()?;
+            let wall = start.elapsed().as_secs_f64() * 1e3;
             if f >= self.warmup {
-                times.push(start.elapsed().as_secs_f64() * 1e3);
+                let p = profile.unwrap_or_default();
+                let gpu = p
+                    .gpu_ms(scene.shadows.is_some())
+                    .map(|g| g + p.skin_wall_ms);
+                times.push(if self.gpu_clock {
+                    gpu.unwrap_or(wall)
+                } else {
+                    wall
+                });
+                walls.push(wall);
+                profiles.push(p);
             }
             last = Some(stats);
         }
         self.ctx.check()?;
         let stats = last.unwrap_or_default();
-        let (min, max) = times
-            .iter()
-            .fold((f64::MAX, 0f64), |(a, b), &t| (a.min(t), b.max(t)));
+        let (min, max) = min_max(&times);
+        let pick = |f: fn(&pelage_render::FrameProfile) -> Option<f64>| {
+            median_of(&profiles.iter().map(f).collect::<Vec<_>>())
+        };
+        let fragments = median_of(
+            &profiles
+                .iter()
+                .map(|p| p.fur_fragments().map(|n| n as f64))
+                .collect::<Vec<_>>(),
+        );
         Ok(SceneTiming {
             name: name.to_owned(),
             median_ms: median(&mut times),
@@ -172,6 +261,15 @@ impl Bench<'_> {
             frames: self.frames,
             triangles: stats.triangles,
             draw_calls: stats.draw_calls,
+            wall_median_ms: median(&mut walls),
+            passes: PassTimes {
+                skin_wall: (!legacy).then(|| pick(|p| Some(p.skin_wall_ms))).flatten(),
+                shadow: pick(|p| p.shadow_ms),
+                opaque: pick(|p| p.opaque_ms),
+                fins: pick(|p| p.fins_ms),
+                shells: pick(|p| p.shells_ms),
+            },
+            fur_fragments: fragments.map(|n| n.round() as u64),
         })
     }
 
@@ -214,7 +312,15 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         None => Some(0),
     };
     let ctx = GpuContext::headless()?;
-    let renderer = Renderer::new(&ctx, RendererSettings::default());
+    let mut renderer = Renderer::new(&ctx, RendererSettings::default());
+    let support = pelage_render::ProfileSupport::of(&ctx);
+    let (gpu_clock, counted) = if args.no_queries {
+        (false, false)
+    } else {
+        (support.timestamps, support.pipeline_statistics)
+    };
+    // Profiling only where it measures something: it adds a sync after the skin pass.
+    renderer.set_profiling(&ctx, gpu_clock || counted);
     let mut gpu = GpuModel::new(&ctx, &renderer, &model, true);
     let preset = fur_preset::load(&args.fur)?;
     let bake = fur_preset::bake(&preset)?;
@@ -262,6 +368,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         camera,
         warmup,
         frames,
+        gpu_clock,
     };
 
     let progress = indicatif::ProgressBar::new(9);
@@ -307,20 +414,29 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     }
     b.set_shells(16);
     // Fill probe: 16 full-screen blended layers, the same count of blended layers as the fur.
-    let probe = FillProbe::new(&ctx.device, pelage_render::COLOR_FORMAT);
+    let mut probe = FillProbe::new(&ctx.device, pelage_render::COLOR_FORMAT);
+    if args.no_queries {
+        probe = probe.without_queries();
+    }
     let layers = 16u32;
     let mut times = Vec::new();
+    let mut walls = Vec::new();
+    let mut probe_invocations = None;
     for f in 0..warmup + frames {
         let start = Instant::now();
-        probe.draw(&ctx, (&b.target).into(), layers)?;
-        ctx.wait_idle()?;
+        let m = probe.draw(&ctx, (&b.target).into(), layers)?;
+        let wall = start.elapsed().as_secs_f64() * 1e3;
         if f >= warmup {
-            times.push(start.elapsed().as_secs_f64() * 1e3);
+            times.push(if gpu_clock {
+                m.gpu_ms.unwrap_or(wall)
+            } else {
+                wall
+            });
+            walls.push(wall);
+            probe_invocations = m.fragment_invocations;
         }
     }
-    let (min, max) = times
-        .iter()
-        .fold((f64::MAX, 0f64), |(a, c), &t| (a.min(t), c.max(t)));
+    let (min, max) = min_max(&times);
     let probe_ms = median(&mut times);
     step(
         "probe",
@@ -332,21 +448,49 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
             frames,
             triangles: layers as u64,
             draw_calls: 1,
+            wall_median_ms: median(&mut walls),
+            passes: PassTimes::default(),
+            fur_fragments: None,
         },
     );
     progress.finish_and_clear();
 
     let pixels = args.size.width as f64 * args.size.height as f64;
     let (ms_per_shell, shell_fit_r2) = fit(&shell_points);
+    let probe_rate = pixels * layers as f64 / (probe_ms / 1e3);
+    let per_pixel = probe_invocations
+        .filter(|&n| n > 0)
+        .map(|n| n as f64 / (pixels * layers as f64));
+    let fur_invocations = scenes[0].fur_fragments;
+    let fur_fragments = fur_invocations
+        .zip(per_pixel)
+        .map(|(n, k)| (n as f64 / k).round() as u64);
+    // Seconds the fur's fragments would take at the probe's blended rate.
+    let fill_seconds = fur_fragments.map(|n| n as f64 / probe_rate);
+    let fur_ms = scenes[0].median_ms - scenes[1].median_ms;
     let report = BenchReport {
         adapter: ctx.choice.to_string(),
         width: args.size.width,
         height: args.size.height,
         asset,
+        clock: if gpu_clock { "gpu-timestamps" } else { "wall" }.to_owned(),
+        fragment_counter: if counted {
+            "pipeline-statistics"
+        } else {
+            "none"
+        }
+        .to_owned(),
+        probe_invocations_per_pixel: per_pixel,
+        fur_fragment_invocations: fur_invocations,
+        fur_fragments,
+        fill_efficiency: fill_seconds.map(|t| t / (scenes[0].median_ms / 1e3)),
+        fur_fill_efficiency: fill_seconds
+            .filter(|_| fur_ms > 0.0)
+            .map(|t| t / (fur_ms / 1e3)),
         fur_overhead: scenes[0].median_ms / scenes[1].median_ms,
         speedup_over_2002: scenes[2].median_ms / scenes[3].median_ms,
         speedup_over_2002_with_fins: scenes[2].median_ms / scenes[0].median_ms,
-        probe_pixels_per_second: pixels * layers as f64 / (probe_ms / 1e3),
+        probe_pixels_per_second: probe_rate,
         ms_per_shell,
         shell_fit_r2,
         scenes,
@@ -356,17 +500,43 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         return Ok(());
     }
     println!(
-        "pelage bench on {} at {}x{} ({})",
-        report.adapter, report.width, report.height, report.asset
+        "pelage bench on {} at {}x{} ({}); clock: {}",
+        report.adapter, report.width, report.height, report.asset, report.clock
     );
     println!(
-        "{:<52} {:>9} {:>9} {:>9} {:>7} {:>10} {:>6}",
-        "scene", "median ms", "min", "max", "frames", "triangles", "draws"
+        "{:<52} {:>9} {:>9} {:>9} {:>9} {:>7} {:>10} {:>6}",
+        "scene", "median ms", "min", "max", "wall ms", "frames", "triangles", "draws"
     );
     for s in &report.scenes {
         println!(
-            "{:<52} {:>9.2} {:>9.2} {:>9.2} {:>7} {:>10} {:>6}",
-            s.name, s.median_ms, s.min_ms, s.max_ms, s.frames, s.triangles, s.draw_calls
+            "{:<52} {:>9.2} {:>9.2} {:>9.2} {:>9.2} {:>7} {:>10} {:>6}",
+            s.name,
+            s.median_ms,
+            s.min_ms,
+            s.max_ms,
+            s.wall_median_ms,
+            s.frames,
+            s.triangles,
+            s.draw_calls
+        );
+    }
+    let ms = |v: Option<f64>| v.map_or_else(|| "-".to_owned(), |v| format!("{v:.2}"));
+    println!(
+        "{:<52} {:>9} {:>9} {:>9} {:>9} {:>9} {:>12}",
+        "per-pass medians, ms", "skin", "shadow", "opaque", "fins", "shells", "fur invoc."
+    );
+    for s in report.scenes.iter().filter(|s| s.passes.shadow.is_some()) {
+        let p = &s.passes;
+        println!(
+            "{:<52} {:>9} {:>9} {:>9} {:>9} {:>9} {:>12}",
+            s.name,
+            ms(p.skin_wall),
+            ms(p.shadow),
+            ms(p.opaque),
+            ms(p.fins),
+            ms(p.shells),
+            s.fur_fragments
+                .map_or_else(|| "-".to_owned(), |n| n.to_string())
         );
     }
     println!(
@@ -381,6 +551,20 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         "fill probe:                           {:.0} Mpixel/s blended",
         report.probe_pixels_per_second / 1e6
     );
+    match (report.fur_fragments, report.fill_efficiency) {
+        (Some(n), Some(e)) => println!(
+            "fill efficiency:                      {e:.2} ({n} fur fragments in (1), {} invocations a pixel as counted; {} of the time the fur adds)",
+            report
+                .probe_invocations_per_pixel
+                .map_or_else(|| "-".to_owned(), |k| format!("{k:.4}")),
+            report
+                .fur_fill_efficiency
+                .map_or_else(|| "-".to_owned(), |e| format!("{e:.2}"))
+        ),
+        _ => println!(
+            "fill efficiency:                      - (no pipeline-statistics queries on this device)"
+        ),
+    }
     println!(
         "time per shell (8..64 shells):        {:.3} ms (R^2 {:.3})",
         report.ms_per_shell, report.shell_fit_r2

@@ -1,12 +1,32 @@
 //! FillProbe: a fill-rate probe for benchmarks. Draws `layers` blended full-screen triangles
 //! with a trivial shader into the same kind of target the fur uses (4x MSAA, no depth test), so
 //! `width x height x layers / time` is the blended pixel rate the fur's shells compete for.
+//! Where the device has them, [`FillProbe::draw`] also measures the pass's GPU time (timestamp
+//! queries) and its fragment-shader invocations (a pipeline-statistics query): the probe covers
+//! `width x height x layers` pixels, so the count tells how the driver counts (lavapipe counts
+//! shaded 4x4 blocks, not pixels) and calibrates the fur's counts.
 
 use crate::target::{DEPTH_FORMAT, SAMPLE_COUNT};
 
 #[derive(Debug)]
 pub struct FillProbe {
     pub pipeline: wgpu::RenderPipeline,
+    /// Timestamps at the beginning and end of the pass.
+    timestamps: Option<wgpu::QuerySet>,
+    /// Fragment-shader invocations of the pass.
+    stats: Option<wgpu::QuerySet>,
+    /// Resolve (timestamps at 0 and 8, invocations at 256) and read-back buffers.
+    resolve: wgpu::Buffer,
+    readback: wgpu::Buffer,
+}
+
+/// What one probe frame measured, where the device could.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ProbeMeasure {
+    /// GPU time of the pass, ms.
+    pub gpu_ms: Option<f64>,
+    /// Fragment-shader invocations, as the driver counts them.
+    pub fragment_invocations: Option<u64>,
 }
 
 impl FillProbe {
@@ -54,16 +74,63 @@ impl FillProbe {
             multiview_mask: None,
             cache: None,
         });
-        FillProbe { pipeline }
+        let features = device.features();
+        let timestamps = features.contains(wgpu::Features::TIMESTAMP_QUERY).then(|| {
+            device.create_query_set(&wgpu::QuerySetDescriptor {
+                label: Some("FillProbe::timestamps"),
+                ty: wgpu::QueryType::Timestamp,
+                count: 2,
+            })
+        });
+        let stats = features
+            .contains(wgpu::Features::PIPELINE_STATISTICS_QUERY)
+            .then(|| {
+                device.create_query_set(&wgpu::QuerySetDescriptor {
+                    label: Some("FillProbe::stats"),
+                    ty: wgpu::QueryType::PipelineStatistics(
+                        wgpu::PipelineStatisticsTypes::FRAGMENT_SHADER_INVOCATIONS,
+                    ),
+                    count: 1,
+                })
+            });
+        let buffer = |label, usage| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: 2 * wgpu::QUERY_RESOLVE_BUFFER_ALIGNMENT,
+                usage,
+                mapped_at_creation: false,
+            })
+        };
+        FillProbe {
+            pipeline,
+            timestamps,
+            stats,
+            resolve: buffer(
+                "FillProbe::resolve",
+                wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+            ),
+            readback: buffer(
+                "FillProbe::readback",
+                wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            ),
+        }
     }
 
-    /// Draws `layers` full-screen blended triangles into `target` and submits.
+    /// The same probe without GPU queries (wall-clock timing only).
+    pub fn without_queries(mut self) -> FillProbe {
+        self.timestamps = None;
+        self.stats = None;
+        self
+    }
+
+    /// Draws `layers` full-screen blended triangles into `target`, submits, and waits for the
+    /// GPU. Returns what the device could measure of the pass.
     pub fn draw(
         &self,
         ctx: &crate::GpuContext,
         target: crate::TargetViews<'_>,
         layers: u32,
-    ) -> Result<(), crate::RenderError> {
+    ) -> Result<ProbeMeasure, crate::RenderError> {
         let mut enc = ctx
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -89,14 +156,62 @@ impl FillProbe {
                     }),
                     stencil_ops: None,
                 }),
-                timestamp_writes: None,
+                timestamp_writes: self.timestamps.as_ref().map(|q| {
+                    wgpu::RenderPassTimestampWrites {
+                        query_set: q,
+                        beginning_of_pass_write_index: Some(0),
+                        end_of_pass_write_index: Some(1),
+                    }
+                }),
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
             pass.set_pipeline(&self.pipeline);
+            if let Some(q) = &self.stats {
+                pass.begin_pipeline_statistics_query(q, 0);
+            }
             pass.draw(0..3, 0..layers);
+            if self.stats.is_some() {
+                pass.end_pipeline_statistics_query();
+            }
+        }
+        let stats_at = wgpu::QUERY_RESOLVE_BUFFER_ALIGNMENT;
+        if let Some(q) = &self.timestamps {
+            enc.resolve_query_set(q, 0..2, &self.resolve, 0);
+        }
+        if let Some(q) = &self.stats {
+            enc.resolve_query_set(q, 0..1, &self.resolve, stats_at);
+        }
+        let measured = self.timestamps.is_some() || self.stats.is_some();
+        if measured {
+            enc.copy_buffer_to_buffer(&self.resolve, 0, &self.readback, 0, 2 * stats_at);
         }
         ctx.queue.submit([enc.finish()]);
-        ctx.check()
+        if !measured {
+            ctx.wait_idle()?;
+            return ctx.check().map(|()| ProbeMeasure::default());
+        }
+        let slice = self.readback.slice(..);
+        let (tx, rx) = std::sync::mpsc::channel();
+        slice.map_async(wgpu::MapMode::Read, move |r| {
+            let _ = tx.send(r);
+        });
+        ctx.wait_idle()?;
+        let failed = |e: &dyn std::fmt::Display| crate::RenderError::Readback(e.to_string());
+        rx.recv().map_err(|e| failed(&e))?.map_err(|e| failed(&e))?;
+        ctx.check()?;
+        let data = slice.get_mapped_range().map_err(|e| failed(&e))?;
+        let at = |i: usize| u64::from_le_bytes(data[i..i + 8].try_into().unwrap_or_default());
+        let period = ctx.queue.get_timestamp_period() as f64;
+        let measure = ProbeMeasure {
+            gpu_ms: self
+                .timestamps
+                .as_ref()
+                .map(|_| at(8).saturating_sub(at(0)) as f64 * period / 1e6),
+            fragment_invocations: self.stats.as_ref().map(|_| at(stats_at as usize)),
+        };
+        drop(data);
+        self.readback.unmap();
+        Ok(measure)
     }
 }

@@ -4,5 +4,6 @@
 mod basic;
 mod characters;
 mod fur;
+mod profile;
 mod scene;
 mod skinning;

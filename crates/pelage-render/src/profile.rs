@@ -1,0 +1,288 @@
+//! GPU profiling of frames, off by default ([`crate::Renderer::set_profiling`]): per-pass GPU
+//! times from timestamp queries and the fur's fragment-shader invocations from a pipeline
+//! statistics query, each used only where the device has the feature
+//! ([`GpuContext::OPTIONAL_FEATURES`](crate::GpuContext::OPTIONAL_FEATURES)).
+//!
+//! - **Timestamps**: the shadow pass and the colour pass carry `timestamp_writes` (beginning and
+//!   end). With `TIMESTAMP_QUERY_INSIDE_PASSES` the colour pass also writes a timestamp after the
+//!   opaque draws and after the fins, splitting it into opaque, fins and shells - except on
+//!   software rasterisers: lavapipe bins a whole render pass before it rasterises it, and the
+//!   timestamps it writes inside a pass do not bracket the draws between them (a frame with no
+//!   fins measured 350 ms "between" the fins' timestamps). There the split is left out.
+//! - **Skinning** (compute) is timed by wall clock: the skin pass is submitted on its own and
+//!   waited for, because compute-pass timestamps are wrong on some drivers (lavapipe).
+//! - **Fragments**: one `FRAGMENT_SHADER_INVOCATIONS` query around the fins and one around the
+//!   shells. What is counted is fragment-shader invocations, as the driver counts them: one per
+//!   covered pixel (not per sample: the 4x MSAA target runs the shader once per pixel, there is
+//!   no sample shading), including fragments that are then discarded for zero density and, on
+//!   some drivers, helper invocations of 2x2 quads. It is therefore an upper bound on the fur
+//!   fragments blended into the target.
+
+use crate::context::GpuContext;
+use crate::error::RenderError;
+
+/// Timestamp slots, in the order they are written in a frame.
+const SHADOW_BEGIN: u32 = 0;
+const SHADOW_END: u32 = 1;
+const MAIN_BEGIN: u32 = 2;
+const AFTER_OPAQUE: u32 = 3;
+const AFTER_FINS: u32 = 4;
+const MAIN_END: u32 = 5;
+const TIMESTAMPS: u32 = 6;
+/// Pipeline-statistics slots: fins, shells.
+pub(crate) const FIN_STATS: u32 = 0;
+pub(crate) const SHELL_STATS: u32 = 1;
+const STATS: u32 = 2;
+/// Each resolved query lands in its own 256-byte slot (the resolve alignment), so that any
+/// subset of written queries can be resolved.
+const SLOT: u64 = wgpu::QUERY_RESOLVE_BUFFER_ALIGNMENT;
+
+/// What one profiled frame measured. GPU times are `None` where the device lacks timestamp
+/// queries (or, for the split of the colour pass, timestamps inside passes); fragment counts are
+/// `None` without pipeline statistics queries.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct FrameProfile {
+    /// Compute skinning, wall clock (submitted alone, waited for), ms.
+    pub skin_wall_ms: f64,
+    /// Shadow map pass, GPU ms (`None` also when the frame has no shadows).
+    pub shadow_ms: Option<f64>,
+    /// The whole colour pass (opaque + fins + shells + MSAA resolve), GPU ms.
+    pub main_ms: Option<f64>,
+    /// Opaque draws inside the colour pass, GPU ms.
+    pub opaque_ms: Option<f64>,
+    /// Fins, GPU ms.
+    pub fins_ms: Option<f64>,
+    /// Shells (and the resolve at the end of the pass), GPU ms.
+    pub shells_ms: Option<f64>,
+    /// Fragment-shader invocations of the fins (see the module docs for what is counted).
+    pub fin_fragments: Option<u64>,
+    /// Fragment-shader invocations of the shells.
+    pub shell_fragments: Option<u64>,
+}
+
+impl FrameProfile {
+    /// Shadow + colour pass GPU time, when both are known (or the colour pass alone when the
+    /// frame had no shadows); skinning is not included (see [`FrameProfile::skin_wall_ms`]).
+    pub fn gpu_ms(&self, shadows: bool) -> Option<f64> {
+        match (shadows, self.shadow_ms, self.main_ms) {
+            (true, Some(s), Some(m)) => Some(s + m),
+            (false, _, Some(m)) => Some(m),
+            _ => None,
+        }
+    }
+
+    /// Fur fragments: fins + shells, when counted.
+    pub fn fur_fragments(&self) -> Option<u64> {
+        Some(self.fin_fragments? + self.shell_fragments?)
+    }
+}
+
+/// What frame profiling can measure on a device.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ProfileSupport {
+    /// Timestamp queries on render passes (GPU times of the shadow and colour passes).
+    pub timestamps: bool,
+    /// Timestamps inside passes that bracket the draws between them (the colour pass split into
+    /// opaque, fins and shells): not on software rasterisers (see the module docs).
+    pub inside_passes: bool,
+    /// Pipeline-statistics queries (fur fragment counts).
+    pub pipeline_statistics: bool,
+}
+
+impl ProfileSupport {
+    pub fn of(ctx: &GpuContext) -> ProfileSupport {
+        let f = ctx.device.features();
+        let timestamps = f.contains(wgpu::Features::TIMESTAMP_QUERY);
+        ProfileSupport {
+            timestamps,
+            inside_passes: timestamps
+                && f.contains(wgpu::Features::TIMESTAMP_QUERY_INSIDE_PASSES)
+                && !ctx.is_software(),
+            pipeline_statistics: f.contains(wgpu::Features::PIPELINE_STATISTICS_QUERY),
+        }
+    }
+}
+
+/// Query sets and buffers of the profiler, made by [`crate::Renderer::set_profiling`].
+#[derive(Debug)]
+pub(crate) struct Profiler {
+    timestamps: Option<wgpu::QuerySet>,
+    inside_passes: bool,
+    stats: Option<wgpu::QuerySet>,
+    period_ns: f64,
+    resolve: wgpu::Buffer,
+    readback: wgpu::Buffer,
+    /// Timestamp slots written by the last frame.
+    written: [bool; TIMESTAMPS as usize],
+    pub(crate) skin_wall_ms: f64,
+    pending: bool,
+}
+
+impl Profiler {
+    pub(crate) fn new(ctx: &GpuContext) -> Profiler {
+        let features = ctx.device.features();
+        let timestamps = features.contains(wgpu::Features::TIMESTAMP_QUERY).then(|| {
+            ctx.device.create_query_set(&wgpu::QuerySetDescriptor {
+                label: Some("Profiler::timestamps"),
+                ty: wgpu::QueryType::Timestamp,
+                count: TIMESTAMPS,
+            })
+        });
+        let stats = features
+            .contains(wgpu::Features::PIPELINE_STATISTICS_QUERY)
+            .then(|| {
+                ctx.device.create_query_set(&wgpu::QuerySetDescriptor {
+                    label: Some("Profiler::stats"),
+                    ty: wgpu::QueryType::PipelineStatistics(
+                        wgpu::PipelineStatisticsTypes::FRAGMENT_SHADER_INVOCATIONS,
+                    ),
+                    count: STATS,
+                })
+            });
+        let size = SLOT * (TIMESTAMPS + STATS) as u64;
+        let resolve = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("Profiler::resolve"),
+            size,
+            usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        });
+        let readback = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("Profiler::readback"),
+            size,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        Profiler {
+            inside_passes: ProfileSupport::of(ctx).inside_passes,
+            timestamps,
+            stats,
+            period_ns: ctx.queue.get_timestamp_period() as f64,
+            resolve,
+            readback,
+            written: [false; TIMESTAMPS as usize],
+            skin_wall_ms: 0.0,
+            pending: false,
+        }
+    }
+
+    fn writes(&mut self, begin: u32, end: u32) -> Option<wgpu::RenderPassTimestampWrites<'_>> {
+        let query_set = self.timestamps.as_ref()?;
+        self.written[begin as usize] = true;
+        self.written[end as usize] = true;
+        Some(wgpu::RenderPassTimestampWrites {
+            query_set,
+            beginning_of_pass_write_index: Some(begin),
+            end_of_pass_write_index: Some(end),
+        })
+    }
+
+    /// Starts a frame: nothing written yet.
+    pub(crate) fn begin_frame(&mut self) {
+        self.written = [false; TIMESTAMPS as usize];
+        self.skin_wall_ms = 0.0;
+    }
+
+    pub(crate) fn shadow_writes(&mut self) -> Option<wgpu::RenderPassTimestampWrites<'_>> {
+        self.writes(SHADOW_BEGIN, SHADOW_END)
+    }
+
+    pub(crate) fn main_writes(&mut self) -> Option<wgpu::RenderPassTimestampWrites<'_>> {
+        self.writes(MAIN_BEGIN, MAIN_END)
+    }
+
+    /// Marks the slots the colour pass writes inside itself (call before the pass borrows the
+    /// query set).
+    pub(crate) fn mark_inside(&mut self) {
+        if self.inside_passes {
+            self.written[AFTER_OPAQUE as usize] = true;
+            self.written[AFTER_FINS as usize] = true;
+        }
+    }
+
+    /// Timestamp after the opaque draws (inside the colour pass), where supported.
+    pub(crate) fn after_opaque(&self, pass: &mut wgpu::RenderPass<'_>) {
+        if let (true, Some(q)) = (self.inside_passes, &self.timestamps) {
+            pass.write_timestamp(q, AFTER_OPAQUE);
+        }
+    }
+
+    /// Timestamp after the fins (inside the colour pass), where supported.
+    pub(crate) fn after_fins(&self, pass: &mut wgpu::RenderPass<'_>) {
+        if let (true, Some(q)) = (self.inside_passes, &self.timestamps) {
+            pass.write_timestamp(q, AFTER_FINS);
+        }
+    }
+
+    pub(crate) fn begin_stats(&self, pass: &mut wgpu::RenderPass<'_>, slot: u32) {
+        if let Some(q) = &self.stats {
+            pass.begin_pipeline_statistics_query(q, slot);
+        }
+    }
+
+    pub(crate) fn end_stats(&self, pass: &mut wgpu::RenderPass<'_>) {
+        if self.stats.is_some() {
+            pass.end_pipeline_statistics_query();
+        }
+    }
+
+    /// Resolves what the frame wrote and copies it to the read-back buffer.
+    pub(crate) fn resolve(&mut self, enc: &mut wgpu::CommandEncoder) {
+        if let Some(q) = &self.timestamps {
+            for i in 0..TIMESTAMPS {
+                if self.written[i as usize] {
+                    enc.resolve_query_set(q, i..i + 1, &self.resolve, SLOT * i as u64);
+                }
+            }
+        }
+        if let Some(q) = &self.stats {
+            for i in 0..STATS {
+                enc.resolve_query_set(q, i..i + 1, &self.resolve, SLOT * (TIMESTAMPS + i) as u64);
+            }
+        }
+        enc.copy_buffer_to_buffer(&self.resolve, 0, &self.readback, 0, self.resolve.size());
+        self.pending = true;
+    }
+
+    /// Waits for the last profiled frame and reads what it measured.
+    pub(crate) fn read(&mut self, ctx: &GpuContext) -> Result<Option<FrameProfile>, RenderError> {
+        if !self.pending {
+            return Ok(None);
+        }
+        self.pending = false;
+        let slice = self.readback.slice(..);
+        let (tx, rx) = std::sync::mpsc::channel();
+        slice.map_async(wgpu::MapMode::Read, move |r| {
+            let _ = tx.send(r);
+        });
+        ctx.wait_idle()?;
+        rx.recv()
+            .map_err(|e| RenderError::Readback(e.to_string()))?
+            .map_err(|e| RenderError::Readback(e.to_string()))?;
+        ctx.check()?;
+        let data = slice
+            .get_mapped_range()
+            .map_err(|e| RenderError::Readback(e.to_string()))?;
+        let value = |slot: u32| {
+            let at = (SLOT * slot as u64) as usize;
+            u64::from_le_bytes(data[at..at + 8].try_into().unwrap_or_default())
+        };
+        let ms = |a: u32, b: u32| {
+            (self.timestamps.is_some() && self.written[a as usize] && self.written[b as usize])
+                .then(|| value(b).saturating_sub(value(a)) as f64 * self.period_ns / 1e6)
+        };
+        let stats = self.stats.is_some();
+        let profile = FrameProfile {
+            skin_wall_ms: self.skin_wall_ms,
+            shadow_ms: ms(SHADOW_BEGIN, SHADOW_END),
+            main_ms: ms(MAIN_BEGIN, MAIN_END),
+            opaque_ms: ms(MAIN_BEGIN, AFTER_OPAQUE),
+            fins_ms: ms(AFTER_OPAQUE, AFTER_FINS),
+            shells_ms: ms(AFTER_FINS, MAIN_END),
+            fin_fragments: stats.then(|| value(TIMESTAMPS + FIN_STATS)),
+            shell_fragments: stats.then(|| value(TIMESTAMPS + SHELL_STATS)),
+        };
+        drop(data);
+        self.readback.unmap();
+        Ok(Some(profile))
+    }
+}
