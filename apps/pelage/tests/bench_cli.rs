@@ -31,7 +31,7 @@ fn bench_quick_json_reports_every_scene() {
     for s in scenes {
         assert!(s["median_ms"].as_f64().unwrap() > 0.0, "{s}");
         assert!(s["min_ms"].as_f64().unwrap() <= s["median_ms"].as_f64().unwrap());
-        assert_eq!(s["frames"].as_u64(), Some(5));
+        assert_eq!(s["frames"].as_u64(), Some(4));
     }
     for key in [
         "fur_overhead",

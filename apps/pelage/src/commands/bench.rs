@@ -338,7 +338,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         look.length * bounds.diagonal(),
     );
     let camera = Camera::framing(&bounds, Vec3::new(1.0, 0.35, 0.8), 40f32.to_radians());
-    let (warmup, frames) = if args.quick { (2, 5) } else { (5, 30) };
+    let (warmup, frames) = if args.quick { (1, 4) } else { (5, 30) };
     let target = OffscreenTarget::new(&ctx, args.size.width, args.size.height)?;
     let size = bounds.diagonal();
     let ground = GpuMesh::new(
