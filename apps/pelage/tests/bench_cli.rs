@@ -62,8 +62,9 @@ fn bench_quick_json_reports_every_scene() {
         Some("none") => assert!(v["fur_fragments"].is_null() && v["fill_efficiency"].is_null()),
         other => panic!("fragment_counter {other:?}"),
     }
-    // The 2002 way draws one call per shell (16), the skin, the ground, and the shadow map's two.
-    assert_eq!(scenes[2]["draw_calls"].as_u64(), Some(16 + 2 + 2));
+    // The 2002 way draws one call per shell (16), the skin, the ground, and the shadow maps':
+    // the body's map (skin, ground) and the full one (skin, ground, the fur's casting shells).
+    assert_eq!(scenes[2]["draw_calls"].as_u64(), Some(16 + 2 + 2 + 3));
     // The default subject is the built-in creature.
     let o = Command::new(env!("CARGO_BIN_EXE_pelage"))
         .args(["bench", "--quick", "--json", "--size", "48x32", "--fur"])
