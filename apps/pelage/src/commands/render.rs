@@ -67,11 +67,11 @@ pub fn parse_size(s: &str) -> Result<Size, String> {
     })
 }
 
-/// Parses "X,Y,Z" as a non-zero direction.
-pub fn parse_direction(s: &str) -> Result<Vec3, String> {
+/// Parses "A,B,C" as three finite numbers; `example` shows the form in the error.
+fn parse_triple(s: &str, form: &str, example: &str) -> Result<Vec3, String> {
     let parts: Vec<&str> = s.split(',').collect();
     if parts.len() != 3 {
-        return Err(format!("'{s}' is not X,Y,Z (for example -0.4,0.8,0.6)"));
+        return Err(format!("'{s}' is not {form} (for example {example})"));
     }
     let mut v = [0f32; 3];
     for (i, p) in parts.iter().enumerate() {
@@ -83,28 +83,23 @@ pub fn parse_direction(s: &str) -> Result<Vec3, String> {
             return Err(format!("'{p}' in '{s}' is not finite"));
         }
     }
-    Vec3::from(v)
+    Ok(Vec3::from(v))
+}
+
+/// Parses "X,Y,Z" as a non-zero direction.
+pub fn parse_direction(s: &str) -> Result<Vec3, String> {
+    parse_triple(s, "X,Y,Z", "-0.4,0.8,0.6")?
         .try_normalize()
         .ok_or_else(|| format!("direction '{s}' has zero length"))
 }
 
 /// Parses "R,G,B" as a linear colour, each channel 0..=100 (above 1 is a brighter light).
 pub fn parse_color(s: &str) -> Result<Vec3, String> {
-    let parts: Vec<&str> = s.split(',').collect();
-    if parts.len() != 3 {
-        return Err(format!("'{s}' is not R,G,B (for example 1.0,0.9,0.8)"));
+    let c = parse_triple(s, "R,G,B", "1.0,0.9,0.8")?;
+    if c.cmplt(Vec3::ZERO).any() || c.cmpgt(Vec3::splat(100.0)).any() {
+        return Err(format!("colour '{s}' is out of range 0..=100"));
     }
-    let mut v = [0f32; 3];
-    for (i, p) in parts.iter().enumerate() {
-        v[i] = p
-            .trim()
-            .parse()
-            .map_err(|_| format!("'{p}' in '{s}' is not a number"))?;
-        if !(v[i].is_finite() && (0.0..=100.0).contains(&v[i])) {
-            return Err(format!("'{p}' in '{s}' is out of range 0..=100"));
-        }
-    }
-    Ok(Vec3::from(v))
+    Ok(c)
 }
 
 /// A frame range "A..B" (B exclusive) of frame numbers.
@@ -599,5 +594,18 @@ mod tests {
         );
         assert!(parse_direction("1,2").is_err());
         assert!(parse_direction("1,nan,2").is_err());
+    }
+
+    #[test]
+    fn colours_parse_within_range() {
+        assert_eq!(parse_color("1.5, 0.9,0").unwrap(), Vec3::new(1.5, 0.9, 0.0));
+        assert!(
+            parse_color("1,-0.1,0")
+                .unwrap_err()
+                .contains("out of range")
+        );
+        assert!(parse_color("1,1,1e9").unwrap_err().contains("out of range"));
+        assert!(parse_color("1,1").unwrap_err().contains("R,G,B"));
+        assert!(parse_color("1,x,1").unwrap_err().contains("not a number"));
     }
 }

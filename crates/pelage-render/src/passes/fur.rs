@@ -150,18 +150,7 @@ impl ShellPass {
                 cull_mode: None,
                 ..Default::default()
             },
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::LessEqual),
-                stencil: Default::default(),
-                // As the opaque casters (ShadowPass::pipeline).
-                bias: wgpu::DepthBiasState {
-                    constant: 2,
-                    slope_scale: 2.0,
-                    clamp: 0.0,
-                },
-            }),
+            depth_stencil: Some(crate::passes::shadow::caster_depth_state()),
             multisample: Default::default(),
             multiview_mask: None,
             cache: None,

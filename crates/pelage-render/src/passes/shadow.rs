@@ -34,6 +34,22 @@ pub struct ShadowPass {
     pub size: u32,
 }
 
+/// Depth state of every shadow caster's pipeline: slope-scaled bias against acne (the normal
+/// offset in the shaders does the rest).
+pub fn caster_depth_state() -> wgpu::DepthStencilState {
+    wgpu::DepthStencilState {
+        format: DEPTH_FORMAT,
+        depth_write_enabled: Some(true),
+        depth_compare: Some(wgpu::CompareFunction::LessEqual),
+        stencil: Default::default(),
+        bias: wgpu::DepthBiasState {
+            constant: 2,
+            slope_scale: 2.0,
+            clamp: 0.0,
+        },
+    }
+}
+
 /// A fitted shadow map: world to shadow clip space, and the size of one texel in world units.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ShadowFit {
@@ -222,18 +238,7 @@ impl ShadowPass {
                 cull_mode: None,
                 ..Default::default()
             },
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::LessEqual),
-                stencil: Default::default(),
-                // Slope-scaled bias against acne; the normal offset in the shaders does the rest.
-                bias: wgpu::DepthBiasState {
-                    constant: 2,
-                    slope_scale: 2.0,
-                    clamp: 0.0,
-                },
-            }),
+            depth_stencil: Some(caster_depth_state()),
             multisample: Default::default(),
             multiview_mask: None,
             cache: None,
