@@ -31,7 +31,7 @@ fn bench_quick_json_reports_every_scene() {
     for s in scenes {
         assert!(s["median_ms"].as_f64().unwrap() > 0.0, "{s}");
         assert!(s["min_ms"].as_f64().unwrap() <= s["median_ms"].as_f64().unwrap());
-        assert_eq!(s["frames"].as_u64(), Some(5));
+        assert_eq!(s["frames"].as_u64(), Some(4));
     }
     for key in [
         "fur_overhead",
@@ -42,8 +42,29 @@ fn bench_quick_json_reports_every_scene() {
     ] {
         assert!(v[key].as_f64().is_some_and(f64::is_finite), "{key}: {v}");
     }
-    // The 2002 way draws one call per shell (16), the skin, the ground, and the shadow map's two.
-    assert_eq!(scenes[2]["draw_calls"].as_u64(), Some(16 + 2 + 2));
+    let clock = v["clock"].as_str().expect("clock");
+    assert!(clock == "gpu-timestamps" || clock == "wall", "{clock}");
+    for s in scenes {
+        assert!(s["wall_median_ms"].as_f64().unwrap() > 0.0, "{s}");
+    }
+    match v["fragment_counter"].as_str() {
+        Some("pipeline-statistics") => {
+            assert!(v["fur_fragments"].as_u64().unwrap() > 0, "{v}");
+            assert!(
+                v["fill_efficiency"]
+                    .as_f64()
+                    .is_some_and(|e| e.is_finite() && e > 0.0),
+                "{v}"
+            );
+            // Scene (2) has no fur.
+            assert_eq!(scenes[1]["fur_fragments"].as_u64(), Some(0), "{v}");
+        }
+        Some("none") => assert!(v["fur_fragments"].is_null() && v["fill_efficiency"].is_null()),
+        other => panic!("fragment_counter {other:?}"),
+    }
+    // The 2002 way draws one call per shell (16), the skin, the ground, and the shadow maps':
+    // the body's map (skin, ground) and the full one (skin, ground, the fur's casting shells).
+    assert_eq!(scenes[2]["draw_calls"].as_u64(), Some(16 + 2 + 2 + 3));
     // The default subject is the built-in creature.
     let o = Command::new(env!("CARGO_BIN_EXE_pelage"))
         .args(["bench", "--quick", "--json", "--size", "48x32", "--fur"])

@@ -5,5 +5,6 @@ mod basic;
 mod characters;
 mod fur;
 mod lines;
+mod profile;
 mod scene;
 mod skinning;

@@ -3,14 +3,13 @@
 
 use super::load::{Loaded, clip_names};
 use super::overlay::EdgeLists;
-use glam::{Vec3, Vec4};
 use pelage_core::fur_look::FurLook;
 use pelage_core::mesh::Aabb;
 use pelage_core::model::Model;
 use pelage_render::target::FrameBuffers;
 use pelage_render::{
-    GpuContext, GpuFurTextures, GpuMaterial, GpuMesh, GpuModel, ImageRef, MaterialDesc,
-    RenderError, Renderer, TargetViews, posed_bounds,
+    GpuContext, GpuFurTextures, GpuMaterial, GpuMesh, GpuModel, RenderError, Renderer, TargetViews,
+    posed_bounds,
 };
 
 /// A loaded model on the GPU.
@@ -88,20 +87,7 @@ pub struct Ground {
 
 impl Ground {
     pub fn new(ctx: &GpuContext, renderer: &Renderer, size: f32) -> Ground {
-        let tex = pelage_core::procedural::cobblestones(256, 8, 7);
-        let material = renderer.material(
-            ctx,
-            &MaterialDesc {
-                base_color: Vec4::ONE,
-                specular: Vec3::splat(0.15),
-                shininess: 24.0,
-            },
-            Some(ImageRef {
-                width: 256,
-                height: 256,
-                rgba: &tex,
-            }),
-        );
+        let material = renderer.cobblestone_material(ctx, 256, 8, 7);
         let mesh = GpuMesh::new(&ctx.device, &pelage_core::procedural::ground(size, 16, 6.0));
         Ground { mesh, material }
     }
