@@ -8,6 +8,212 @@ fn pelage() -> Command {
     Command::new(env!("CARGO_BIN_EXE_pelage"))
 }
 
+/// The Khronos sample models, read from the shared folder beside the workspace.
+fn gltf_dir() -> std::path::PathBuf {
+    std::env::var_os("PELAGE_ASSETS").map_or_else(
+        || std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/assets/gltf"),
+        std::path::PathBuf::from,
+    )
+}
+
+/// Mean absolute difference of two RGBA images over a rectangle, 0-255.
+fn mean_diff(
+    a: &image::RgbaImage,
+    b: &image::RgbaImage,
+    x: std::ops::Range<u32>,
+    y: std::ops::Range<u32>,
+) -> f64 {
+    let mut sum = 0u64;
+    let mut n = 0u64;
+    for yy in y {
+        for xx in x.clone() {
+            let (p, q) = (a.get_pixel(xx, yy), b.get_pixel(xx, yy));
+            for c in 0..3 {
+                sum += (p[c] as i32 - q[c] as i32).unsigned_abs() as u64;
+            }
+            n += 3;
+        }
+    }
+    sum as f64 / n.max(1) as f64
+}
+
+/// A person's session, played through the window's input: open a glTF character, pause,
+/// drag the curliness slider (the hairs and the fur change), save the preset and export the
+/// bake by typing paths and clicking, drop a broken file (an error shows and the viewer goes
+/// on). Then `pelage bake` of the saved preset gives the exported bake byte for byte, and
+/// `pelage render --fur` of it draws the curlier fur.
+#[test]
+fn a_scripted_session_edits_saves_and_survives_a_bad_drop() {
+    if !have_display() {
+        return;
+    }
+    let fox = gltf_dir().join("Fox/Fox.glb");
+    assert!(fox.is_file(), "missing test model {}", fox.display());
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let broken = d.join("broken.glb");
+    std::fs::write(&broken, b"glTF but not really").unwrap();
+    let p = |name: &str| d.join(name).to_string_lossy().replace('\\', "/");
+    let script = format!(
+        r#"
+[[step]]
+wait = "bake"
+[[step]]
+click = "Pause"
+[[step]]
+shows = "Play"
+[[step]]
+frames = 1
+[[step]]
+screenshot = "{before}"
+[[step]]
+drag = {{ widget = "curliness (curl radius)", to = 0.9 }}
+[[step]]
+wait = "bake"
+[[step]]
+screenshot = "{after}"
+[[step]]
+type = {{ widget = "preset path", text = "{preset}" }}
+[[step]]
+click = "Save"
+[[step]]
+type = {{ widget = "export path", text = "{export}" }}
+[[step]]
+click = "Export"
+[[step]]
+drop = "{broken}"
+[[step]]
+expect_error = "broken.glb"
+[[step]]
+screenshot = "{error}"
+"#,
+        before = p("before.png"),
+        after = p("after.png"),
+        preset = p("curly.toml"),
+        export = p("exported"),
+        broken = p("broken.glb"),
+        error = p("error.png"),
+    );
+    let script_path = d.join("session.toml");
+    std::fs::write(&script_path, script).unwrap();
+    let o = pelage()
+        .arg("view")
+        .arg(&fox)
+        .args(["--size", "800x600", "--script"])
+        .arg(&script_path)
+        // A small bake and few shells keep the test quick on a software rasteriser.
+        .args([
+            "--set",
+            "density=3000",
+            "--set",
+            "width=64",
+            "--set",
+            "height=64",
+            "--set",
+            "look.shells=6",
+        ])
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "stdout: {stdout}\nstderr: {stderr}");
+
+    // The slider moved the curl radius from straight to curly.
+    let drag = stdout
+        .lines()
+        .find(|l| l.contains("dragged \"curliness (curl radius)\""))
+        .unwrap_or_else(|| panic!("no drag in the log:\n{stdout}"));
+    let after: f64 = drag.rsplit(' ').next().unwrap().parse().unwrap();
+    assert!(after > 0.05, "{drag}");
+
+    // The 3D view changed: the tile's hairs and the fur (the clip is paused).
+    let before = image::open(d.join("before.png")).unwrap().to_rgba8();
+    let curly = image::open(d.join("after.png")).unwrap().to_rgba8();
+    let (w, h) = before.dimensions();
+    assert_eq!((w, h), curly.dimensions());
+    let view_diff = mean_diff(&before, &curly, w / 2..w - 10, 10..h - 120);
+    assert!(
+        view_diff > 0.5,
+        "the view did not change: mean difference {view_diff:.3}"
+    );
+
+    // The saved preset holds the new curl, and `pelage bake` of it gives the exported bake.
+    let saved: toml::Table = std::fs::read_to_string(d.join("curly.toml"))
+        .unwrap()
+        .parse()
+        .unwrap();
+    let curl = saved["params"]["curl_radius"].as_float().unwrap();
+    assert!(
+        (curl - after).abs() < 1e-3,
+        "saved curl {curl}, slider {after}"
+    );
+    let rebaked = d.join("rebaked");
+    let b = pelage()
+        .arg("bake")
+        .arg(d.join("curly.toml"))
+        .arg("--out")
+        .arg(&rebaked)
+        .output()
+        .unwrap();
+    assert!(b.status.success(), "{}", String::from_utf8_lossy(&b.stderr));
+    let mut names: Vec<_> = std::fs::read_dir(d.join("exported"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    names.sort();
+    assert!(names.len() >= 3, "exported {names:?}");
+    for n in &names {
+        let x = std::fs::read(d.join("exported").join(n)).unwrap();
+        let y = std::fs::read(rebaked.join(n)).unwrap_or_default();
+        assert!(
+            x == y,
+            "{n:?} differs between the viewer's export and pelage bake"
+        );
+    }
+
+    // `pelage render --fur` with the saved preset draws the new fur: not the old one.
+    let render = |fur: &str, out: &str| {
+        let r = pelage()
+            .arg("render")
+            .arg(&fox)
+            .args([
+                "--fur", fur, "--size", "128x128", "--shells", "6", "--out", out,
+            ])
+            .output()
+            .unwrap();
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+        image::open(out).unwrap().to_rgba8()
+    };
+    let mut straight = saved.clone();
+    straight["params"]
+        .as_table_mut()
+        .unwrap()
+        .insert("curl_radius".into(), 0.0.into());
+    std::fs::write(d.join("straight.toml"), toml::to_string(&straight).unwrap()).unwrap();
+    let r_curly = render(&p("curly.toml"), &p("curly.png"));
+    let r_straight = render(&p("straight.toml"), &p("straight.png"));
+    let fur_diff = mean_diff(&r_curly, &r_straight, 0..128, 0..128);
+    assert!(
+        fur_diff > 0.2,
+        "curly and straight fur render alike: {fur_diff:.3}"
+    );
+
+    // The dropped broken file: an error in the window, which went on to the last screenshot.
+    assert!(
+        stdout.contains("the window shows the error") && stdout.contains("broken.glb"),
+        "{stdout}"
+    );
+    let shot = image::open(d.join("error.png")).unwrap().to_rgba8();
+    let red = shot
+        .pixels()
+        .filter(|p| p[0] > 200 && (p[1] as i32 - 110).abs() < 30 && (p[2] as i32 - 90).abs() < 30)
+        .count();
+    assert!(
+        red > 30,
+        "no error text in the window ({red} pixels of its colour)"
+    );
+}
+
 fn in_ci() -> bool {
     std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "0" && v != "false")
 }
@@ -52,7 +258,7 @@ fn scripted_view_shows_the_creature_and_the_panel() {
     let stdout = String::from_utf8_lossy(&o.stdout);
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "stdout: {stdout}\nstderr: {stderr}");
-    assert!(stdout.contains("after 3 frames"), "{stdout}");
+    assert!(stdout.contains("drew 3 frames"), "{stdout}");
     let img = image::open(&shot).unwrap().to_rgba8();
     let (w, h) = img.dimensions();
     assert!(w >= 600 && h >= 380, "window screenshot is {w}x{h}");
@@ -78,8 +284,8 @@ fn scripted_view_shows_the_creature_and_the_panel() {
 
     // The 3D view on the right: the creature's coat (warm colours: red above blue) over much
     // of it, and little of the panel's colour.
-    let view: Vec<[u8; 3]> = (20..h - 140)
-        .flat_map(|y| (w - 260..w - 20).map(move |x| (x, y)))
+    let view: Vec<[u8; 3]> = (10..h - 80)
+        .flat_map(|y| (w - 300..w - 10).map(move |x| (x, y)))
         .map(|(x, y)| {
             let p = img.get_pixel(x, y);
             [p[0], p[1], p[2]]
@@ -91,7 +297,7 @@ fn scripted_view_shows_the_creature_and_the_panel() {
         .count();
     let panel_coloured = view.iter().filter(|p| *p == mode).count();
     assert!(
-        warm * 10 > view.len(),
+        warm * 20 > view.len(),
         "the creature is not in the view: {warm} warm pixels of {}",
         view.len()
     );

@@ -66,8 +66,10 @@ pub fn run(args: BakeArgs) -> anyhow::Result<()> {
         bail!("pelage bake needs a PRESET and --out DIR (or --list)");
     };
     let (source, text) = load_preset(preset)?;
-    let mut params: FurParams =
-        toml::from_str(&text).map_err(|e| anyhow::anyhow!("{source}: {e}"))?;
+    // A FurParams file, or a fur preset (`[params]`, `bake`, `[look]`, as `pelage view`
+    // saves): its bake is what is baked.
+    let base = Path::new(preset).parent().unwrap_or(Path::new("."));
+    let mut params: FurParams = crate::fur_preset::parse(&text, &source, base)?.params;
     if let Some(seed) = args.seed {
         params.seed = seed;
     }

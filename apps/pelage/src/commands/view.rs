@@ -13,6 +13,7 @@ pub mod orbit;
 pub mod overlay;
 pub mod panel;
 pub mod rebake;
+pub mod script;
 
 use crate::commands::render::{Size, parse_size};
 use crate::fur_preset;
@@ -39,15 +40,17 @@ pub struct ViewArgs {
     #[arg(long, value_parser = parse_size, default_value = "1100x700")]
     pub size: Size,
     /// Scripted run: draw this many frames after the first bake, save --screenshot, exit.
-    #[arg(long, requires = "screenshot")]
+    #[arg(long, requires = "screenshot", conflicts_with = "script")]
     pub frames: Option<u32>,
     /// Where the scripted run writes its screenshot of the window (PNG).
     #[arg(long, requires = "frames")]
     pub screenshot: Option<PathBuf>,
+    /// Scripted run: play the steps of this TOML file through the window's input (drag a
+    /// slider, type, click, press a key, drop a file, take a screenshot, expect an error),
+    /// print what each did, exit. See `view/script.rs` for the steps.
+    #[arg(long, value_name = "FILE")]
+    pub script: Option<PathBuf>,
 }
-
-/// Most frames a scripted run may ask for.
-const MAX_SCRIPT_FRAMES: u32 = 10_000;
 
 /// The startup preset: `--fur`, else the wolf preset for the creature, else `guard`.
 fn startup_preset(spec: Option<&str>, builtin: bool) -> anyhow::Result<fur_preset::FurPreset> {
@@ -105,11 +108,20 @@ fn native_options(size: Size) -> eframe::NativeOptions {
 
 pub fn run(args: ViewArgs) -> anyhow::Result<()> {
     if let Some(n) = args.frames
-        && !(1..=MAX_SCRIPT_FRAMES).contains(&n)
+        && !(1..=script::MAX_FRAMES).contains(&n)
     {
-        bail!("--frames {n} is out of range 1..={MAX_SCRIPT_FRAMES}");
+        bail!("--frames {n} is out of range 1..={}", script::MAX_FRAMES);
     }
-    let scripted = args.frames.is_some();
+    let steps = match (&args.script, args.frames, &args.screenshot) {
+        (Some(file), _, _) => Some(script::load(file)?),
+        (None, Some(frames), Some(path)) => Some(vec![
+            script::Step::Wait(script::WaitFor::Bake),
+            script::Step::Frames(frames),
+            script::Step::Screenshot(path.clone()),
+        ]),
+        _ => None,
+    };
+    let scripted = steps.is_some();
     let builtin = args.asset.is_none();
     let mut preset = startup_preset(args.fur.as_deref(), builtin)?;
     for s in &args.settings {
@@ -123,14 +135,10 @@ pub fn run(args: ViewArgs) -> anyhow::Result<()> {
         bail!("{e}");
     }
     let outcome = Arc::new(Mutex::new(None));
-    let script = match (args.frames, &args.screenshot) {
-        (Some(frames), Some(path)) => Some(app::Script {
-            frames,
-            screenshot: path.clone(),
-            outcome: outcome.clone(),
-        }),
-        _ => None,
-    };
+    let script = steps.map(|steps| app::Script {
+        steps,
+        outcome: outcome.clone(),
+    });
     let startup = app::Startup {
         loaded,
         params: preset.params,
@@ -157,13 +165,11 @@ pub fn run(args: ViewArgs) -> anyhow::Result<()> {
         .take();
     match result {
         Some(Ok(r)) => {
+            for line in &r.log {
+                println!("{line}");
+            }
             println!(
-                "wrote {} ({}x{}) after {} frames: {:.1} ms a frame, first bake {}, {} triangles, {} shells, {} fins",
-                args.screenshot
-                    .as_deref()
-                    .map_or_else(String::new, |p| p.display().to_string()),
-                r.width,
-                r.height,
+                "done after {} frames: {:.1} ms a frame, first bake {}, {} triangles, {} shells, {} fins",
                 r.frames,
                 r.mean_frame_ms,
                 r.bake_ms

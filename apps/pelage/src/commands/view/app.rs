@@ -8,6 +8,7 @@ use super::orbit::OrbitCamera;
 use super::overlay::{self, PreviewPlacement};
 use super::panel;
 use super::rebake::{Debounce, Rebaker};
+use super::script::{self, Observed, Request, Runner, named};
 use crate::fur_preset;
 use egui::{Color32, RichText};
 use glam::{Mat4, Vec3, Vec4};
@@ -37,9 +38,10 @@ type Shot = (PathBuf, Arc<egui::ColorImage>);
 /// What a scripted run (`--frames N --screenshot FILE`) reports back to `pelage view`.
 #[derive(Debug, Clone)]
 pub struct ScriptReport {
+    /// One line per step.
+    pub log: Vec<String>,
+    /// Frames drawn during the run.
     pub frames: u32,
-    pub width: usize,
-    pub height: usize,
     /// Mean time between frames over the run's rendered frames.
     pub mean_frame_ms: f64,
     /// Wall time of the first bake on the worker.
@@ -47,12 +49,11 @@ pub struct ScriptReport {
     pub stats: FrameStats,
 }
 
-/// A scripted run: render `frames` frames once the first bake has arrived, then save a
-/// screenshot of the whole window and close.
+/// A scripted run: its steps, played through the window's input (see [`super::script`]);
+/// the window closes after the last.
 #[derive(Debug)]
 pub struct Script {
-    pub frames: u32,
-    pub screenshot: PathBuf,
+    pub steps: Vec<script::Step>,
     pub outcome: Arc<Mutex<Option<Result<ScriptReport, String>>>>,
 }
 
@@ -80,11 +81,8 @@ struct Toggles {
 }
 
 struct ScriptState {
-    script: Script,
-    counted: u32,
-    calls: u32,
-    requested: bool,
-    started: Option<Instant>,
+    runner: Runner,
+    outcome: Arc<Mutex<Option<Result<ScriptReport, String>>>>,
 }
 
 pub struct ViewerApp {
@@ -219,12 +217,9 @@ impl ViewerApp {
             gpu_failed: false,
             shots: channel(),
             shot_count: 0,
-            script: startup.script.map(|script| ScriptState {
-                script,
-                counted: 0,
-                calls: 0,
-                requested: false,
-                started: None,
+            script: startup.script.map(|s| ScriptState {
+                runner: Runner::new(s.steps),
+                outcome: s.outcome,
             }),
         };
         match startup.loaded {
@@ -298,6 +293,10 @@ impl ViewerApp {
         let Some(done) = self.rebaker.poll() else {
             return;
         };
+        if !self.first_bake_done {
+            // Frame times are reported from the first bake on.
+            self.frame_intervals.clear();
+        }
         self.first_bake_done = true;
         match done.result {
             Ok((bake, hairs)) => {
@@ -450,33 +449,50 @@ impl ViewerApp {
             .show(ui, |ui| {
                 let t = &mut self.show;
                 ui.horizontal_wrapped(|ui| {
-                    ui.checkbox(&mut t.fur, "fur");
-                    ui.checkbox(&mut t.shells, "shells");
-                    ui.checkbox(&mut t.fins, "fins");
-                    ui.checkbox(&mut t.shadows, "shadows");
-                    ui.checkbox(&mut t.fog, "fog");
-                    ui.checkbox(&mut t.ground, "ground");
-                    ui.checkbox(&mut t.wireframe, "wireframe");
-                    ui.checkbox(&mut t.skeleton, "skeleton");
-                    ui.checkbox(&mut t.hairs, "tile hairs");
+                    for (v, label) in [
+                        (&mut t.fur, "fur"),
+                        (&mut t.shells, "shells"),
+                        (&mut t.fins, "fins"),
+                        (&mut t.shadows, "shadows"),
+                        (&mut t.fog, "fog"),
+                        (&mut t.ground, "ground"),
+                        (&mut t.wireframe, "wireframe"),
+                        (&mut t.skeleton, "skeleton"),
+                        (&mut t.hairs, "tile hairs"),
+                    ] {
+                        let r = ui.checkbox(v, label);
+                        named(ui, label, &r);
+                    }
                 });
                 let mut shells = self.look.shells;
-                if ui
-                    .add(egui::Slider::new(&mut shells, 1..=FurLook::MAX_SHELLS).text("shells"))
-                    .changed()
-                {
+                if panel::u32_slider(
+                    ui,
+                    &mut shells,
+                    1,
+                    FurLook::MAX_SHELLS,
+                    "shell count",
+                    false,
+                ) {
                     self.look.shells = shells;
                     if let Some(s) = self.subject.as_mut() {
                         s.set_look(&self.gpu, &self.look);
                     }
                 }
-                ui.add(
-                    egui::Slider::new(&mut self.light_azimuth, -180.0..=180.0)
-                        .text("light azimuth"),
+                panel::f32_slider(
+                    ui,
+                    &mut self.light_azimuth,
+                    -180.0,
+                    180.0,
+                    "light azimuth",
+                    false,
                 );
-                ui.add(
-                    egui::Slider::new(&mut self.light_elevation, 5.0..=90.0)
-                        .text("light elevation"),
+                panel::f32_slider(
+                    ui,
+                    &mut self.light_elevation,
+                    5.0,
+                    90.0,
+                    "light elevation",
+                    false,
                 );
             });
         egui::CollapsingHeader::new("Fur look")
@@ -514,22 +530,31 @@ impl ViewerApp {
         });
         ui.separator();
         ui.label("Preset (TOML)");
-        ui.text_edit_singleline(&mut self.preset_path);
+        let r = ui.text_edit_singleline(&mut self.preset_path);
+        named(ui, "preset path", &r);
         ui.horizontal(|ui| {
-            if ui.button("Save").clicked() {
+            let r = ui.button("Save");
+            named(ui, "Save", &r);
+            if r.clicked() {
                 self.save_preset();
             }
-            if ui.button("Load").clicked() {
+            let r = ui.button("Load");
+            named(ui, "Load", &r);
+            if r.clicked() {
                 self.load_preset();
             }
         });
         ui.label("Export the bake (KTX2 + PNG + TOML) to");
-        ui.text_edit_singleline(&mut self.export_path);
+        let r = ui.text_edit_singleline(&mut self.export_path);
+        named(ui, "export path", &r);
         ui.horizontal(|ui| {
-            if ui.button("Export").clicked() {
+            let r = ui.button("Export");
+            named(ui, "Export", &r);
+            if r.clicked() {
                 self.export_bake();
             }
-            ui.checkbox(&mut self.export_force, "overwrite");
+            let r = ui.checkbox(&mut self.export_force, "overwrite");
+            named(ui, "overwrite", &r);
         });
     }
 
@@ -552,10 +577,10 @@ impl ViewerApp {
                         ui.selectable_value(&mut self.clip, Some(i), name);
                     }
                 });
-            if ui
-                .button(if self.playing { "Pause" } else { "Play" })
-                .clicked()
-            {
+            let label = if self.playing { "Pause" } else { "Play" };
+            let r = ui.button(label);
+            named(ui, label, &r);
+            if r.clicked() {
                 self.playing = !self.playing;
             }
             let duration = self
@@ -593,7 +618,9 @@ impl ViewerApp {
         if let Some(e) = self.error.clone() {
             ui.horizontal(|ui| {
                 ui.colored_label(Color32::from_rgb(255, 110, 90), format!("error: {e}"));
-                if ui.small_button("dismiss").clicked() {
+                let r = ui.small_button("dismiss");
+                named(ui, "dismiss", &r);
+                if r.clicked() {
                     self.error = None;
                 }
             });
@@ -744,46 +771,59 @@ impl ViewerApp {
         drawn
     }
 
-    /// Advances a scripted run: counts drawn frames, asks for the screenshot, gives up on
-    /// errors.
-    fn run_script(&mut self, ctx: &egui::Context, drawn: bool) {
-        let fail = self.error.clone();
+    /// Moves a scripted run on after a frame: its screenshots, its next step, its end.
+    fn run_script(
+        &mut self,
+        ctx: &egui::Context,
+        drawn: bool,
+        saved: Option<(PathBuf, [usize; 2], Result<(), String>)>,
+    ) {
+        let now = Instant::now();
+        let seen = Observed {
+            drawn,
+            bake_idle: self.first_bake_done
+                && self.rebaker.pending.is_none()
+                && self.debounce.remaining(now).is_none(),
+            error: self.error.clone().or_else(|| self.params_error.clone()),
+        };
         let Some(st) = self.script.as_mut() else {
             return;
         };
-        st.calls += 1;
-        let outcome = st.script.outcome.clone();
-        let finish = |r: Result<ScriptReport, String>| {
-            if let Ok(mut o) = outcome.lock() {
-                o.get_or_insert(r);
-            }
-            ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+        let from_shot =
+            saved.and_then(|(path, size, r)| st.runner.screenshot_saved(&path, size, &r));
+        let request = match from_shot {
+            Some(r) => r,
+            None => st.runner.after_frame(ctx, &seen),
         };
-        if let Some(e) = fail {
-            return finish(Err(e));
-        }
-        if st.calls > st.script.frames + 2000 {
-            return finish(Err(format!(
-                "gave up after {} frames without a screenshot",
-                st.calls
-            )));
-        }
-        if drawn && self.first_bake_done && !st.requested {
-            if st.started.is_none() {
-                st.started = Some(Instant::now());
-                self.frame_intervals.clear();
+        match request {
+            Request::Nothing => {}
+            Request::Screenshot(path) => self.request_screenshot(ctx, path),
+            Request::Finish(result) => {
+                let n = self.frame_intervals.len().max(1) as f64;
+                let report = result.map(|()| ScriptReport {
+                    log: st.runner.log.clone(),
+                    frames: st.runner.frames,
+                    mean_frame_ms: self.frame_intervals.iter().sum::<f64>() / n,
+                    bake_ms: self.first_bake_ms,
+                    stats: self.stats,
+                });
+                if let Ok(mut o) = st.outcome.lock() {
+                    o.get_or_insert(report);
+                }
+                ctx.send_viewport_cmd(egui::ViewportCommand::Close);
             }
-            st.counted += 1;
-        }
-        if st.counted >= st.script.frames && !st.requested {
-            st.requested = true;
-            let path = st.script.screenshot.clone();
-            self.request_screenshot(ctx, path);
         }
     }
 }
 
 impl eframe::App for ViewerApp {
+    /// A scripted run's input events join the window's.
+    fn raw_input_hook(&mut self, ctx: &egui::Context, raw_input: &mut egui::RawInput) {
+        if let Some(st) = self.script.as_mut() {
+            st.runner.input(ctx, raw_input);
+        }
+    }
+
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
         let now = Instant::now();
@@ -818,26 +858,8 @@ impl eframe::App for ViewerApp {
             .show(ui, |ui| self.central(ui))
             .inner;
 
-        if let Some((path, size, result)) = self.save_screenshots()
-            && let Some(st) = self.script.as_ref().filter(|s| s.requested)
-            && path == st.script.screenshot
-        {
-            let n = self.frame_intervals.len().max(1) as f64;
-            let report = result.map(|()| ScriptReport {
-                frames: st.counted,
-                width: size[0],
-                height: size[1],
-                mean_frame_ms: self.frame_intervals.iter().sum::<f64>() / n,
-                bake_ms: self.first_bake_ms,
-                stats: self.stats,
-            });
-            if let Ok(mut o) = st.script.outcome.lock() {
-                o.get_or_insert(report);
-            }
-            ctx.send_viewport_cmd(egui::ViewportCommand::Close);
-            return;
-        }
-        self.run_script(&ctx, drawn);
+        let saved = self.save_screenshots();
+        self.run_script(&ctx, drawn, saved);
 
         if self.playing || self.script.is_some() || self.rebaker.pending.is_some() {
             ctx.request_repaint();

@@ -4,6 +4,7 @@
 //! (density x segments, slices x width x height) are reported by `FurParams::validate`, which
 //! the caller shows.
 
+use super::script::{named, named_slider};
 use egui::{ComboBox, DragValue, Slider, Ui};
 use pelage_core::fur::FurParams;
 use pelage_core::fur_look::FurLook;
@@ -17,28 +18,33 @@ pub struct Edited {
     pub look: bool,
 }
 
-fn f32_slider(ui: &mut Ui, v: &mut f32, lo: f32, hi: f32, label: &str, log: bool) -> bool {
-    ui.add(Slider::new(v, lo..=hi).text(label).logarithmic(log))
-        .changed()
+pub fn f32_slider(ui: &mut Ui, v: &mut f32, lo: f32, hi: f32, label: &str, log: bool) -> bool {
+    let r = ui.add(Slider::new(v, lo..=hi).text(label).logarithmic(log));
+    named_slider(ui, label, &r, *v as f64);
+    r.changed()
 }
 
-fn u32_slider(ui: &mut Ui, v: &mut u32, lo: u32, hi: u32, label: &str, log: bool) -> bool {
-    ui.add(Slider::new(v, lo..=hi).text(label).logarithmic(log))
-        .changed()
+pub fn u32_slider(ui: &mut Ui, v: &mut u32, lo: u32, hi: u32, label: &str, log: bool) -> bool {
+    let r = ui.add(Slider::new(v, lo..=hi).text(label).logarithmic(log));
+    named_slider(ui, label, &r, *v as f64);
+    r.changed()
 }
 
 /// A power of two from `lo` to `hi`, picked from a list.
 fn pow2_picker(ui: &mut Ui, v: &mut u32, lo: u32, hi: u32, label: &str) -> bool {
     let mut changed = false;
-    ComboBox::from_id_salt(label)
+    let r = ComboBox::from_id_salt(label)
         .selected_text(v.to_string())
         .show_ui(ui, |ui| {
             let mut p = lo;
             while p <= hi {
-                changed |= ui.selectable_value(v, p, p.to_string()).changed();
+                let item = ui.selectable_value(v, p, p.to_string());
+                named(ui, &format!("{label} {p}"), &item);
+                changed |= item.changed();
                 p *= 2;
             }
         });
+    named(ui, label, &r.response);
     ui.label(label);
     changed
 }
@@ -86,7 +92,14 @@ pub fn params_ui(ui: &mut Ui, p: &mut FurParams) -> bool {
     c |= f32_slider(ui, &mut p.azimuth, -360.0, 360.0, "azimuth (deg)", false);
     c |= f32_slider(ui, &mut p.spread, 0.0, 90.0, "spread (deg)", false);
     ui.label("Shape");
-    c |= f32_slider(ui, &mut p.curl_radius, 0.0, 0.1, "curl radius", false);
+    c |= f32_slider(
+        ui,
+        &mut p.curl_radius,
+        0.0,
+        0.1,
+        "curliness (curl radius)",
+        false,
+    );
     c |= f32_slider(ui, &mut p.curl_turns, 0.0, 32.0, "curl turns", false);
     c |= f32_slider(ui, &mut p.clumping, 0.0, 1.0, "clumping", false);
     c |= f32_slider(ui, &mut p.clump_size, 0.005, 0.5, "clump size", true);
