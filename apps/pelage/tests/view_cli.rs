@@ -81,6 +81,8 @@ type = {{ widget = "export path", text = "{export}" }}
 [[step]]
 click = "Export"
 [[step]]
+wait = "export"
+[[step]]
 drop = "{broken}"
 [[step]]
 expect_error = "broken.glb"

@@ -6,19 +6,18 @@ use super::gpu::{Ground, Subject, ViewTarget};
 use super::load::{self, Loaded};
 use super::orbit::OrbitCamera;
 use super::overlay::{self, PreviewPlacement};
-use super::panel;
 use super::rebake::{Debounce, Rebaker};
-use super::script::{self, Observed, Request, Runner, named};
+use super::script::{self, Observed, Request, Runner};
 use crate::fur_preset;
-use egui::{Color32, RichText};
-use glam::{Mat4, Vec3, Vec4};
-use pelage_core::camera::DirectionalLight;
+
+mod controls;
+mod scene;
+use glam::Vec3;
 use pelage_core::fur::{FurBake, FurParams};
 use pelage_core::fur_look::FurLook;
 use pelage_core::mesh::Aabb;
 use pelage_render::{
-    FrameScene, FrameStats, GpuContext, GpuFurTextures, LineVertex, RenderError, Renderer,
-    RendererSettings, SceneObject,
+    FrameStats, GpuContext, GpuFurTextures, LineVertex, Renderer, RendererSettings,
 };
 use std::path::{Path, PathBuf};
 use std::sync::mpsc::{Receiver, Sender, channel};
@@ -110,7 +109,9 @@ pub struct ViewerApp {
     rebaker: Rebaker,
     debounce: Debounce,
     edited_at: Option<Instant>,
-    bake: Option<FurBake>,
+    bake: Option<Arc<FurBake>>,
+    /// An export being written on a worker thread: where, and its result when done.
+    export: Option<(PathBuf, Receiver<Result<usize, String>>)>,
     textures: Option<GpuFurTextures>,
     hairs: Option<pelage_core::fur::Hairs>,
     hair_lines: Vec<LineVertex>,
@@ -199,6 +200,7 @@ impl ViewerApp {
             debounce: Debounce::default(),
             edited_at: None,
             bake: None,
+            export: None,
             textures: None,
             hairs: None,
             hair_lines: Vec::new(),
@@ -311,7 +313,7 @@ impl ViewerApp {
                     self.edit_to_fur_ms = Some(t.elapsed().as_secs_f64() * 1e3);
                 }
                 self.textures = Some(textures);
-                self.bake = Some(bake);
+                self.bake = Some(Arc::new(bake));
                 self.hairs = Some(hairs);
                 self.update_hair_lines();
             }
@@ -347,18 +349,65 @@ impl ViewerApp {
         }
     }
 
-    fn export_bake(&mut self) {
-        let Some(bake) = &self.bake else {
+    /// Writes the bake as `pelage bake` does, on a worker thread (KTX2 and PNG encoding of a
+    /// large volume takes a while); [`Self::poll_export`] reports the result.
+    fn export_bake(&mut self, ctx: &egui::Context) {
+        if self.export.is_some() {
+            return;
+        }
+        let Some(bake) = self.bake.clone() else {
             self.error = Some("no bake to export yet".into());
             return;
         };
         let dir = PathBuf::from(self.export_path.trim());
-        match pelage_asset::fur_output::write_bake(&dir, bake, self.export_force) {
-            Ok(files) => {
-                self.status = format!("exported {} files to {}", files.len(), dir.display())
+        let force = self.export_force;
+        let (tx, rx) = channel();
+        let wake = ctx.clone();
+        let to = dir.clone();
+        let spawned = std::thread::Builder::new()
+            .name("pelage-view-export".into())
+            .spawn(move || {
+                let r = pelage_asset::fur_output::write_bake(&to, &bake, force)
+                    .map(|files| files.len())
+                    .map_err(|e| format!("exporting to {}: {e}", to.display()));
+                let _ = tx.send(r);
+                wake.request_repaint();
+            });
+        match spawned {
+            Ok(_) => {
+                self.status = format!("exporting to {}...", dir.display());
+                self.export = Some((dir, rx));
             }
-            Err(e) => self.error = Some(format!("exporting to {}: {e}", dir.display())),
+            Err(e) => self.error = Some(format!("exporting: cannot start a thread: {e}")),
         }
+    }
+
+    /// Takes a finished export's result; with `wait`, blocks until it is done (on exit, so
+    /// that no export is cut short).
+    fn poll_export(&mut self, wait: bool) {
+        let Some((dir, rx)) = &self.export else {
+            return;
+        };
+        let r = if wait {
+            rx.recv().ok()
+        } else {
+            match rx.try_recv() {
+                Ok(r) => Some(r),
+                Err(std::sync::mpsc::TryRecvError::Empty) => return,
+                Err(std::sync::mpsc::TryRecvError::Disconnected) => None,
+            }
+        };
+        match r {
+            Some(Ok(n)) => self.status = format!("exported {n} files to {}", dir.display()),
+            Some(Err(e)) => self.error = Some(e),
+            None => {
+                self.error = Some(format!(
+                    "exporting to {}: the export thread died",
+                    dir.display()
+                ))
+            }
+        }
+        self.export = None;
     }
 
     fn request_screenshot(&mut self, ctx: &egui::Context, path: PathBuf) {
@@ -437,340 +486,6 @@ impl ViewerApp {
         self.time = self.time.clamp(0.0, duration.max(0.0));
     }
 
-    fn side_panel(&mut self, ui: &mut egui::Ui) {
-        ui.heading("pelage view");
-        if let Some(s) = &self.subject {
-            ui.label(format!("{} ({} triangles)", s.name, s.gpu.triangle_count()));
-        }
-        ui.label(RichText::new(self.gpu.choice.to_string()).small());
-        ui.separator();
-        egui::CollapsingHeader::new("View")
-            .default_open(true)
-            .show(ui, |ui| {
-                let t = &mut self.show;
-                ui.horizontal_wrapped(|ui| {
-                    for (v, label) in [
-                        (&mut t.fur, "fur"),
-                        (&mut t.shells, "shells"),
-                        (&mut t.fins, "fins"),
-                        (&mut t.shadows, "shadows"),
-                        (&mut t.fog, "fog"),
-                        (&mut t.ground, "ground"),
-                        (&mut t.wireframe, "wireframe"),
-                        (&mut t.skeleton, "skeleton"),
-                        (&mut t.hairs, "tile hairs"),
-                    ] {
-                        let r = ui.checkbox(v, label);
-                        named(ui, label, &r);
-                    }
-                });
-                let mut shells = self.look.shells;
-                if panel::u32_slider(
-                    ui,
-                    &mut shells,
-                    1,
-                    FurLook::MAX_SHELLS,
-                    "shell count",
-                    false,
-                ) {
-                    self.look.shells = shells;
-                    if let Some(s) = self.subject.as_mut() {
-                        s.set_look(&self.gpu, &self.look);
-                    }
-                }
-                panel::f32_slider(
-                    ui,
-                    &mut self.light_azimuth,
-                    -180.0,
-                    180.0,
-                    "light azimuth",
-                    false,
-                );
-                panel::f32_slider(
-                    ui,
-                    &mut self.light_elevation,
-                    5.0,
-                    90.0,
-                    "light elevation",
-                    false,
-                );
-            });
-        egui::CollapsingHeader::new("Fur look")
-            .default_open(false)
-            .show(ui, |ui| {
-                if panel::look_ui(ui, &mut self.look)
-                    && let Some(s) = self.subject.as_mut()
-                {
-                    s.set_look(&self.gpu, &self.look);
-                }
-            });
-        egui::CollapsingHeader::new("Fur bake")
-            .default_open(true)
-            .show(ui, |ui| {
-                if panel::params_ui(ui, &mut self.params) {
-                    let now = Instant::now();
-                    self.debounce.touch(now);
-                    self.edited_at = Some(now);
-                    self.params_error = self.params.validate().err().map(|e| e.to_string());
-                }
-            });
-        if let Some(e) = &self.params_error {
-            ui.colored_label(Color32::from_rgb(255, 110, 90), e);
-        }
-        ui.horizontal(|ui| {
-            if self.rebaker.pending.is_some() || self.debounce.remaining(Instant::now()).is_some() {
-                ui.spinner();
-                ui.label("baking...");
-            } else if let Some(ms) = self.bake_ms {
-                ui.label(format!("baked in {ms:.0} ms"));
-            }
-            if let Some(ms) = self.edit_to_fur_ms {
-                ui.label(format!("(edit to fur {ms:.0} ms)"));
-            }
-        });
-        ui.separator();
-        ui.label("Preset (TOML)");
-        let r = ui.text_edit_singleline(&mut self.preset_path);
-        named(ui, "preset path", &r);
-        ui.horizontal(|ui| {
-            let r = ui.button("Save");
-            named(ui, "Save", &r);
-            if r.clicked() {
-                self.save_preset();
-            }
-            let r = ui.button("Load");
-            named(ui, "Load", &r);
-            if r.clicked() {
-                self.load_preset();
-            }
-        });
-        ui.label("Export the bake (KTX2 + PNG + TOML) to");
-        let r = ui.text_edit_singleline(&mut self.export_path);
-        named(ui, "export path", &r);
-        ui.horizontal(|ui| {
-            let r = ui.button("Export");
-            named(ui, "Export", &r);
-            if r.clicked() {
-                self.export_bake();
-            }
-            let r = ui.checkbox(&mut self.export_force, "overwrite");
-            named(ui, "overwrite", &r);
-        });
-    }
-
-    fn timeline(&mut self, ui: &mut egui::Ui) {
-        ui.horizontal(|ui| {
-            let clips: Vec<String> = self
-                .subject
-                .as_ref()
-                .map(|s| s.clips.clone())
-                .unwrap_or_default();
-            let label = self
-                .clip
-                .and_then(|c| clips.get(c).cloned())
-                .unwrap_or_else(|| "rest pose".into());
-            egui::ComboBox::from_id_salt("clip")
-                .selected_text(label)
-                .show_ui(ui, |ui| {
-                    ui.selectable_value(&mut self.clip, None, "rest pose");
-                    for (i, name) in clips.iter().enumerate() {
-                        ui.selectable_value(&mut self.clip, Some(i), name);
-                    }
-                });
-            let label = if self.playing { "Pause" } else { "Play" };
-            let r = ui.button(label);
-            named(ui, label, &r);
-            if r.clicked() {
-                self.playing = !self.playing;
-            }
-            let duration = self
-                .subject
-                .as_ref()
-                .zip(self.clip)
-                .and_then(|(s, c)| s.model.clips.get(c))
-                .map_or(0.0, |c| c.duration());
-            ui.add(
-                egui::Slider::new(&mut self.time, 0.0..=duration.max(1e-3))
-                    .text("s")
-                    .max_decimals(2),
-            );
-            ui.add(
-                egui::Slider::new(&mut self.speed, 0.05..=4.0)
-                    .text("speed")
-                    .logarithmic(true),
-            );
-        });
-        ui.horizontal(|ui| {
-            let s = &self.stats;
-            ui.label(format!(
-                "frame {:.1} ms ({:.1} fps), render {:.1} ms | {} triangles, {} draw calls, {} shells, {} fins, {} culled",
-                self.frame_ms,
-                if self.frame_ms > 0.0 { 1e3 / self.frame_ms } else { 0.0 },
-                self.render_ms,
-                s.triangles,
-                s.draw_calls,
-                s.shells,
-                s.fins,
-                s.culled
-            ));
-        });
-        ui.label(RichText::new(&self.status).small());
-        if let Some(e) = self.error.clone() {
-            ui.horizontal(|ui| {
-                ui.colored_label(Color32::from_rgb(255, 110, 90), format!("error: {e}"));
-                let r = ui.small_button("dismiss");
-                named(ui, "dismiss", &r);
-                if r.clicked() {
-                    self.error = None;
-                }
-            });
-        }
-    }
-
-    /// Draws the scene into the view target of `width` x `height` pixels.
-    fn render_scene(&mut self, width: u32, height: u32) -> Result<bool, RenderError> {
-        if self
-            .target
-            .as_ref()
-            .is_none_or(|t| t.size() != (width, height))
-        {
-            let target = ViewTarget::new(&self.gpu, width, height)?;
-            let mut egui_renderer = self.rs.renderer.write();
-            match self.texture {
-                Some(id) => egui_renderer.update_egui_texture_from_wgpu_texture(
-                    &self.rs.device,
-                    &target.egui_view,
-                    wgpu::FilterMode::Linear,
-                    id,
-                ),
-                None => {
-                    self.texture = Some(egui_renderer.register_native_texture(
-                        &self.rs.device,
-                        &target.egui_view,
-                        wgpu::FilterMode::Linear,
-                    ))
-                }
-            }
-            self.target = Some(target);
-        }
-        let (Some(target), Some(subject)) = (&self.target, self.subject.as_mut()) else {
-            return Ok(false);
-        };
-        let pose = subject.model.pose(self.clip, self.time);
-        subject.gpu.update(&self.gpu, &subject.model, &pose);
-        let subject = &*subject;
-        self.lines.clear();
-        if self.show.hairs {
-            self.lines.extend_from_slice(&self.hair_lines);
-        }
-        if self.show.wireframe || self.show.skeleton {
-            let m = subject.model.evaluate(&pose);
-            if self.show.wireframe {
-                overlay::wireframe(
-                    &subject.model,
-                    &subject.edges,
-                    &m,
-                    Vec4::new(0.3, 0.9, 1.0, 0.5),
-                    &mut self.lines,
-                );
-            }
-            if self.show.skeleton {
-                overlay::skeleton(&subject.model, &m, &mut self.lines);
-            }
-        }
-        let rest = subject.rest;
-        let diag = rest.diagonal().max(1e-6);
-        let mut scene = FrameScene::new(self.orbit.camera(FOV_Y));
-        scene.light = DirectionalLight {
-            direction: light_direction(self.light_azimuth, self.light_elevation),
-            color: Vec3::splat(LIGHT_COLOR),
-        };
-        scene.clear = CLEAR;
-        scene.time = self.time;
-        if self.show.fog {
-            scene.fog = scene.clear.extend(0.3 / diag);
-        }
-        if self.show.shadows {
-            let r = Vec3::new(diag, 0.0, diag) * 0.6;
-            scene.shadows = Some(Aabb {
-                min: rest.min - r,
-                max: rest.max + r + Vec3::Y * diag * 0.2,
-            });
-        }
-        scene.fur.shells = self.show.shells;
-        scene.fur.fins = self.show.fins;
-        if let Some(g) = self.ground.as_ref().filter(|_| self.show.ground) {
-            let at = Vec3::new(rest.center().x, rest.min.y, rest.center().z);
-            let mut o = SceneObject::new(&g.mesh, Mat4::from_translation(at));
-            o.material = Some(&g.material);
-            scene.objects.push(o);
-        }
-        // Skinned parts move with the clip: left unculled (no posed bounds per frame).
-        subject.gpu.add_to(&mut scene, self.show.fur);
-        scene.lines = &self.lines;
-        let started = Instant::now();
-        self.stats = self.renderer.render(&self.gpu, &scene, target.views())?;
-        self.render_ms = started.elapsed().as_secs_f64() * 1e3;
-        Ok(true)
-    }
-
-    fn central(&mut self, ui: &mut egui::Ui) -> bool {
-        let size = ui.available_size();
-        let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
-        let shift = ui.input(|i| i.modifiers.shift);
-        let delta = response.drag_delta();
-        if response.dragged_by(egui::PointerButton::Secondary)
-            || response.dragged_by(egui::PointerButton::Middle)
-            || (response.dragged_by(egui::PointerButton::Primary) && shift)
-        {
-            self.orbit.pan(delta.x, delta.y, rect.height(), FOV_Y);
-        } else if response.dragged_by(egui::PointerButton::Primary) {
-            self.orbit.orbit(delta.x, delta.y);
-        }
-        if response.hovered() {
-            let scroll = ui.input(|i| i.smooth_scroll_delta.y);
-            if scroll != 0.0 {
-                self.orbit.zoom(scroll / 40.0);
-            }
-        }
-        let ppp = ui.pixels_per_point();
-        let (w, h) = (
-            (rect.width() * ppp).round() as u32,
-            (rect.height() * ppp).round() as u32,
-        );
-        if self.gpu_failed || w == 0 || h == 0 {
-            // Minimised or squeezed to nothing: nothing to draw.
-            return false;
-        }
-        let drawn = match self.render_scene(w, h) {
-            Ok(d) => d,
-            Err(e) => {
-                if matches!(e, RenderError::DeviceLost(_)) {
-                    self.gpu_failed = true;
-                }
-                self.error = Some(format!("rendering: {e}"));
-                false
-            }
-        };
-        if let (true, Some(id)) = (drawn, self.texture) {
-            ui.painter().image(
-                id,
-                rect,
-                egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
-                Color32::WHITE,
-            );
-        } else if self.subject.is_none() {
-            ui.painter().text(
-                rect.center(),
-                egui::Align2::CENTER_CENTER,
-                "drop a .gltf or .glb file here",
-                egui::FontId::proportional(18.0),
-                Color32::GRAY,
-            );
-        }
-        drawn
-    }
-
     /// Moves a scripted run on after a frame: its screenshots, its next step, its end.
     fn run_script(
         &mut self,
@@ -784,6 +499,7 @@ impl ViewerApp {
             bake_idle: self.first_bake_done
                 && self.rebaker.pending.is_none()
                 && self.debounce.remaining(now).is_none(),
+            export_idle: self.export.is_none(),
             error: self.error.clone().or_else(|| self.params_error.clone()),
         };
         let Some(st) = self.script.as_mut() else {
@@ -817,6 +533,13 @@ impl ViewerApp {
 }
 
 impl eframe::App for ViewerApp {
+    fn on_exit(&mut self) {
+        self.poll_export(true);
+        if let Some(e) = &self.error {
+            log::warn!("{e}");
+        }
+    }
+
     /// A scripted run's input events join the window's.
     fn raw_input_hook(&mut self, ctx: &egui::Context, raw_input: &mut egui::RawInput) {
         if let Some(st) = self.script.as_mut() {
@@ -841,6 +564,7 @@ impl eframe::App for ViewerApp {
             self.frame_intervals.push(ms);
         }
         self.poll_bake();
+        self.poll_export(false);
         if self.debounce.due(now) {
             self.request_bake();
         }
@@ -861,7 +585,11 @@ impl eframe::App for ViewerApp {
         let saved = self.save_screenshots();
         self.run_script(&ctx, drawn, saved);
 
-        if self.playing || self.script.is_some() || self.rebaker.pending.is_some() {
+        if self.playing
+            || self.script.is_some()
+            || self.rebaker.pending.is_some()
+            || self.export.is_some()
+        {
             ctx.request_repaint();
         } else if let Some(left) = self.debounce.remaining(Instant::now()) {
             ctx.request_repaint_after(left + Duration::from_millis(5));

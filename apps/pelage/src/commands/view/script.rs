@@ -19,8 +19,7 @@ use std::sync::Arc;
 pub enum Step {
     /// Draw this many frames.
     Frames(u32),
-    /// Wait until the fur bake in flight (and any edit still being debounced) has arrived and
-    /// been drawn.
+    /// Wait for background work to finish: `"bake"` or `"export"`.
     Wait(WaitFor),
     /// Press on a slider's track at `to` (0 = left end, 1 = right end), drag, release.
     Drag { widget: String, to: f32 },
@@ -43,7 +42,10 @@ pub enum Step {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum WaitFor {
+    /// The fur bake in flight (and any edit still being debounced) has arrived and been drawn.
     Bake,
+    /// The export under way has been written.
+    Export,
 }
 
 #[derive(Debug, Deserialize)]
@@ -163,6 +165,8 @@ pub struct Observed {
     pub drawn: bool,
     /// No bake is in flight or waiting out its debounce, and the first one has arrived.
     pub bake_idle: bool,
+    /// No export is being written.
+    pub export_idle: bool,
     /// The error the window shows, if any.
     pub error: Option<String>,
 }
@@ -398,8 +402,11 @@ impl Runner {
             Step::Wait(WaitFor::Bake) => {
                 if seen.bake_idle && seen.drawn {
                     self.next("the bake has arrived".into());
-                } else {
-                    self.phase += 1;
+                }
+            }
+            Step::Wait(WaitFor::Export) => {
+                if seen.export_idle {
+                    self.next("the export is written".into());
                 }
             }
             Step::Drag { widget, to } => {
@@ -572,6 +579,7 @@ mod tests {
         let busy = Observed {
             drawn: true,
             bake_idle: false,
+            export_idle: true,
             error: None,
         };
         let idle = Observed {
@@ -592,6 +600,7 @@ mod tests {
         let shown = Observed {
             drawn: true,
             bake_idle: true,
+            export_idle: true,
             error: Some("loading bad.glb: not a glTF".into()),
         };
         let mut r = Runner::new(vec![Step::Frames(1)]);
@@ -621,6 +630,7 @@ mod tests {
         let seen = Observed {
             drawn: true,
             bake_idle: true,
+            export_idle: true,
             error: None,
         };
         for _ in 0..MISSING_WIDGET_FRAMES {
