@@ -13,6 +13,26 @@ pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 /// MSAA sample count: 4 is the one count every WebGPU adapter supports beside 1.
 pub const SAMPLE_COUNT: u32 = 4;
 
+/// Depth state of a pipeline drawing into the frame's depth buffer.
+pub fn frame_depth(write: bool, compare: wgpu::CompareFunction) -> Option<wgpu::DepthStencilState> {
+    Some(wgpu::DepthStencilState {
+        format: DEPTH_FORMAT,
+        depth_write_enabled: Some(write),
+        depth_compare: Some(compare),
+        stencil: Default::default(),
+        bias: Default::default(),
+    })
+}
+
+/// Multisample state of a pipeline drawing into the frame's buffers.
+pub fn frame_multisample(alpha_to_coverage: bool) -> wgpu::MultisampleState {
+    wgpu::MultisampleState {
+        count: SAMPLE_COUNT,
+        alpha_to_coverage_enabled: alpha_to_coverage,
+        ..Default::default()
+    }
+}
+
 /// Largest side accepted for a target; also bounded by the device's 2D texture limit.
 pub const MAX_TARGET_SIDE: u32 = 16384;
 

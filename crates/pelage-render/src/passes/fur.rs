@@ -4,7 +4,7 @@
 
 use crate::gpu_mesh::{GpuAttributes, GpuVertex};
 use crate::layouts::Layouts;
-use crate::target::{DEPTH_FORMAT, SAMPLE_COUNT};
+use crate::target::{frame_depth, frame_multisample};
 
 #[allow(clippy::too_many_arguments)] // one descriptor's worth of choices, each named at the call
 fn blended_pipeline(
@@ -47,19 +47,9 @@ fn blended_pipeline(
             cull_mode,
             ..Default::default()
         },
-        depth_stencil: Some(wgpu::DepthStencilState {
-            format: DEPTH_FORMAT,
-            // Alpha-to-coverage resolves order by depth, so it writes depth; blending must not.
-            depth_write_enabled: Some(alpha_to_coverage),
-            depth_compare: Some(wgpu::CompareFunction::Less),
-            stencil: Default::default(),
-            bias: Default::default(),
-        }),
-        multisample: wgpu::MultisampleState {
-            count: SAMPLE_COUNT,
-            alpha_to_coverage_enabled: alpha_to_coverage,
-            ..Default::default()
-        },
+        // Alpha-to-coverage resolves order by depth, so it writes depth; blending must not.
+        depth_stencil: frame_depth(alpha_to_coverage, wgpu::CompareFunction::Less),
+        multisample: frame_multisample(alpha_to_coverage),
         multiview_mask: None,
         cache: None,
     })

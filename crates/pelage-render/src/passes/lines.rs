@@ -5,7 +5,7 @@
 //! skeleton inside the body) skips the depth test.
 
 use crate::layouts::Layouts;
-use crate::target::{DEPTH_FORMAT, SAMPLE_COUNT};
+use crate::target::{frame_depth, frame_multisample};
 use bytemuck::{Pod, Zeroable};
 use glam::{Vec3, Vec4};
 
@@ -98,17 +98,8 @@ impl LinePass {
                     topology: wgpu::PrimitiveTopology::LineList,
                     ..Default::default()
                 },
-                depth_stencil: Some(wgpu::DepthStencilState {
-                    format: DEPTH_FORMAT,
-                    depth_write_enabled: Some(false),
-                    depth_compare: Some(compare),
-                    stencil: Default::default(),
-                    bias: Default::default(),
-                }),
-                multisample: wgpu::MultisampleState {
-                    count: SAMPLE_COUNT,
-                    ..Default::default()
-                },
+                depth_stencil: frame_depth(false, compare),
+                multisample: frame_multisample(false),
                 multiview_mask: None,
                 cache: None,
             })

@@ -2,7 +2,7 @@
 
 use crate::gpu_mesh::{GpuAttributes, GpuVertex};
 use crate::layouts::Layouts;
-use crate::target::{DEPTH_FORMAT, SAMPLE_COUNT};
+use crate::target::{frame_depth, frame_multisample};
 
 #[derive(Debug)]
 pub struct MeshPass {
@@ -113,17 +113,8 @@ impl MeshPass {
                 cull_mode: Some(wgpu::Face::Back),
                 ..Default::default()
             },
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Less),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
-            multisample: wgpu::MultisampleState {
-                count: SAMPLE_COUNT,
-                ..Default::default()
-            },
+            depth_stencil: frame_depth(true, wgpu::CompareFunction::Less),
+            multisample: frame_multisample(false),
             multiview_mask: None,
             cache: None,
         })

@@ -6,7 +6,7 @@
 //! `width x height x layers` pixels, so the count tells how the driver counts (lavapipe counts
 //! shaded 4x4 blocks, not pixels) and calibrates the fur's counts.
 
-use crate::target::{DEPTH_FORMAT, SAMPLE_COUNT};
+use crate::target::{frame_depth, frame_multisample};
 
 #[derive(Debug)]
 pub struct FillProbe {
@@ -60,17 +60,8 @@ impl FillProbe {
                 })],
             }),
             primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(false),
-                depth_compare: Some(wgpu::CompareFunction::Always),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
-            multisample: wgpu::MultisampleState {
-                count: SAMPLE_COUNT,
-                ..Default::default()
-            },
+            depth_stencil: frame_depth(false, wgpu::CompareFunction::Always),
+            multisample: frame_multisample(false),
             multiview_mask: None,
             cache: None,
         });

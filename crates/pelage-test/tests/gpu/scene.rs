@@ -132,6 +132,32 @@ fn golden_fog_fades_distant_objects() {
     );
 }
 
+/// A unit sphere with 8 shells of the small test fur, `length` x its diagonal long.
+fn furry_sphere(ctx: &GpuContext, renderer: &Renderer, length: f32) -> (GpuMesh, GpuFur) {
+    let mesh = Shape::Sphere.build();
+    let gpu = GpuMesh::new(&ctx.device, &mesh);
+    let textures = GpuFurTextures::new(&ctx.device, &ctx.queue, &small_fur_bake());
+    let look = FurLook {
+        shells: 8,
+        tiling: 2.0,
+        length,
+        ..Default::default()
+    };
+    let fur = GpuFur::new(
+        &ctx.device,
+        &ctx.queue,
+        &renderer.layouts,
+        &textures,
+        &look,
+        look.length * gpu.bounds.diagonal(),
+        &mesh,
+        &gpu,
+        None,
+        Vec4::new(0.8, 0.7, 0.6, 1.0),
+    );
+    (gpu, fur)
+}
+
 /// Fur self-shadowing: inside the fur, the side away from the light is darker with shadows on
 /// than with them off (the shells sample the shadow map at their own height), while the lit side
 /// keeps its brightness when only the body casts; with the fur casting too, the lit side stays
@@ -139,29 +165,8 @@ fn golden_fog_fades_distant_objects() {
 #[test]
 fn fur_self_shadows() {
     let render = |ctx: &GpuContext, shadows: bool, fur_casts: bool| {
-        let bake = small_fur_bake();
-        let mesh = Shape::Sphere.build();
-        let gpu = GpuMesh::new(&ctx.device, &mesh);
         let mut renderer = Renderer::new(ctx, RendererSettings::default());
-        let textures = GpuFurTextures::new(&ctx.device, &ctx.queue, &bake);
-        let look = FurLook {
-            shells: 8,
-            tiling: 2.0,
-            length: 0.08,
-            ..Default::default()
-        };
-        let fur = GpuFur::new(
-            &ctx.device,
-            &ctx.queue,
-            &renderer.layouts,
-            &textures,
-            &look,
-            look.length * gpu.bounds.diagonal(),
-            &mesh,
-            &gpu,
-            None,
-            Vec4::new(0.8, 0.7, 0.6, 1.0),
-        );
+        let (gpu, fur) = furry_sphere(ctx, &renderer, 0.08);
         // Light from +x, camera from +z: the left half of the image is the far side.
         let mut scene = FrameScene::new(Camera::look_at(Vec3::new(0.0, 0.0, 4.5), Vec3::ZERO));
         scene.light = DirectionalLight {
@@ -353,30 +358,9 @@ fn golden_bump_mapped_ground_under_a_grazing_light() {
 /// A furry sphere over the ground, shadowed, with the fur casting into the shadow map or not.
 fn furry_sphere_on_ground(ctx: &GpuContext, fur_casts: bool) -> Vec<u8> {
     let mut renderer = Renderer::new(ctx, RendererSettings::default());
-    let mesh = Shape::Sphere.build();
-    let sphere = GpuMesh::new(&ctx.device, &mesh);
+    let (sphere, fur) = furry_sphere(ctx, &renderer, 0.12);
     let floor = GpuMesh::new(&ctx.device, &ground(12.0, 8, 6.0));
     let stone = renderer.cobblestone_material(ctx, 64, 4, 3);
-    let bake = small_fur_bake();
-    let textures = GpuFurTextures::new(&ctx.device, &ctx.queue, &bake);
-    let look = FurLook {
-        shells: 8,
-        tiling: 2.0,
-        length: 0.12,
-        ..Default::default()
-    };
-    let fur = GpuFur::new(
-        &ctx.device,
-        &ctx.queue,
-        &renderer.layouts,
-        &textures,
-        &look,
-        look.length * sphere.bounds.diagonal(),
-        &mesh,
-        &sphere,
-        None,
-        Vec4::new(0.8, 0.7, 0.6, 1.0),
-    );
     let mut scene = FrameScene::new(Camera::look_at(EYE, Vec3::new(0.0, 0.8, 0.0)));
     scene.light = DirectionalLight {
         direction: LIGHT.normalize(),
