@@ -500,6 +500,7 @@ impl ViewerApp {
                 && self.rebaker.pending.is_none()
                 && self.debounce.remaining(now).is_none(),
             export_idle: self.export.is_none(),
+            edit_to_fur_ms: self.edit_to_fur_ms,
             error: self.error.clone().or_else(|| self.params_error.clone()),
         };
         let Some(st) = self.script.as_mut() else {

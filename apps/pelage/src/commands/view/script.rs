@@ -167,6 +167,8 @@ pub struct Observed {
     pub bake_idle: bool,
     /// No export is being written.
     pub export_idle: bool,
+    /// Time from the last bake edit to its fur being drawn, ms (the window shows it too).
+    pub edit_to_fur_ms: Option<f64>,
     /// The error the window shows, if any.
     pub error: Option<String>,
 }
@@ -401,7 +403,13 @@ impl Runner {
             }
             Step::Wait(WaitFor::Bake) => {
                 if seen.bake_idle && seen.drawn {
-                    self.next("the bake has arrived".into());
+                    let line = match seen.edit_to_fur_ms {
+                        Some(ms) => {
+                            format!("the bake has arrived ({ms:.0} ms from the edit to the fur)")
+                        }
+                        None => "the bake has arrived".into(),
+                    };
+                    self.next(line);
                 }
             }
             Step::Wait(WaitFor::Export) => {
@@ -580,6 +588,7 @@ mod tests {
             drawn: true,
             bake_idle: false,
             export_idle: true,
+            edit_to_fur_ms: None,
             error: None,
         };
         let idle = Observed {
@@ -601,6 +610,7 @@ mod tests {
             drawn: true,
             bake_idle: true,
             export_idle: true,
+            edit_to_fur_ms: None,
             error: Some("loading bad.glb: not a glTF".into()),
         };
         let mut r = Runner::new(vec![Step::Frames(1)]);
@@ -631,6 +641,7 @@ mod tests {
             drawn: true,
             bake_idle: true,
             export_idle: true,
+            edit_to_fur_ms: None,
             error: None,
         };
         for _ in 0..MISSING_WIDGET_FRAMES {
