@@ -238,12 +238,27 @@ fn have_display() -> bool {
 
 #[test]
 fn scripted_view_shows_the_creature_and_the_panel() {
+    scripted_view(None);
+}
+
+/// The same through wgpu's GL backend (llvmpipe through EGL), which cannot view the sRGB frame
+/// as linear for egui: the viewer copies it instead, and no validation error is raised.
+#[test]
+fn scripted_view_runs_on_gl_too() {
+    scripted_view(Some("gl"));
+}
+
+fn scripted_view(backend: Option<&str>) {
     if !have_display() {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
     let shot = dir.path().join("view.png");
-    let o = pelage()
+    let mut cmd = pelage();
+    if let Some(b) = backend {
+        cmd.env("WGPU_BACKEND", b);
+    }
+    let o = cmd
         .args(["view", "--frames", "3", "--size", "640x400", "--screenshot"])
         .arg(&shot)
         // A small bake keeps the test quick on a software rasteriser.
@@ -261,6 +276,10 @@ fn scripted_view_shows_the_creature_and_the_panel() {
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "stdout: {stdout}\nstderr: {stderr}");
     assert!(stdout.contains("drew 3 frames"), "{stdout}");
+    assert!(
+        !stderr.contains("Validation Error"),
+        "wgpu validation errors:\n{stderr}"
+    );
     let img = image::open(&shot).unwrap().to_rgba8();
     let (w, h) = img.dimensions();
     assert!(w >= 600 && h >= 380, "window screenshot is {w}x{h}");

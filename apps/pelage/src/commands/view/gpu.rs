@@ -99,8 +99,13 @@ impl Ground {
 #[derive(Debug)]
 pub struct ViewTarget {
     pub buffers: FrameBuffers,
-    /// The view the renderer resolves into (sRGB: shaders write linear light).
+    /// The texture the renderer resolves into (sRGB: shaders write linear light).
+    color: wgpu::Texture,
+    /// Its view.
     pub view: wgpu::TextureView,
+    /// Where devices that cannot view an sRGB texture as linear (`VIEW_FORMATS`, missing on
+    /// GL) get egui's copy: the same bytes in a texture of egui's format.
+    egui_copy: Option<wgpu::Texture>,
     /// The same texels for egui, read as they are stored.
     pub egui_view: wgpu::TextureView,
 }
@@ -111,33 +116,79 @@ const EGUI_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 impl ViewTarget {
     pub fn new(ctx: &GpuContext, width: u32, height: u32) -> Result<ViewTarget, RenderError> {
         let buffers = FrameBuffers::new(ctx, width, height, pelage_render::COLOR_FORMAT)?;
-        let color = ctx.device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("ViewTarget::color"),
-            size: wgpu::Extent3d {
-                width,
-                height,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: pelage_render::COLOR_FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+        let reinterpret = ctx
+            .adapter
+            .get_downlevel_capabilities()
+            .flags
+            .contains(wgpu::DownlevelFlags::VIEW_FORMATS);
+        let texture = |label: &str, format, usage, view_formats: &[wgpu::TextureFormat]| {
+            ctx.device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size: wgpu::Extent3d {
+                    width,
+                    height,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats,
+            })
+        };
+        let color = texture(
+            "ViewTarget::color",
+            pelage_render::COLOR_FORMAT,
+            wgpu::TextureUsages::RENDER_ATTACHMENT
                 | wgpu::TextureUsages::TEXTURE_BINDING
                 | wgpu::TextureUsages::COPY_SRC,
-            view_formats: &[EGUI_FORMAT],
-        });
+            if reinterpret { &[EGUI_FORMAT] } else { &[] },
+        );
         let view = color.create_view(&Default::default());
-        let egui_view = color.create_view(&wgpu::TextureViewDescriptor {
-            label: Some("ViewTarget::egui_view"),
-            format: Some(EGUI_FORMAT),
-            ..Default::default()
+        // sRGB and linear formats of the same texels are copy-compatible: where a view cannot
+        // reinterpret them, a copy after each frame does.
+        let egui_copy = (!reinterpret).then(|| {
+            texture(
+                "ViewTarget::egui_copy",
+                EGUI_FORMAT,
+                wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+                &[],
+            )
         });
+        let egui_view = match &egui_copy {
+            Some(t) => t.create_view(&Default::default()),
+            None => color.create_view(&wgpu::TextureViewDescriptor {
+                label: Some("ViewTarget::egui_view"),
+                format: Some(EGUI_FORMAT),
+                ..Default::default()
+            }),
+        };
         Ok(ViewTarget {
             buffers,
+            color,
             view,
+            egui_copy,
             egui_view,
         })
+    }
+
+    /// After a frame is rendered: brings egui's copy up to date where there is one.
+    pub fn present_to_egui(&self, ctx: &GpuContext) {
+        let Some(copy) = &self.egui_copy else {
+            return;
+        };
+        let mut enc = ctx
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("ViewTarget::present_to_egui"),
+            });
+        enc.copy_texture_to_texture(
+            self.color.as_image_copy(),
+            copy.as_image_copy(),
+            self.color.size(),
+        );
+        ctx.queue.submit([enc.finish()]);
     }
 
     pub fn size(&self) -> (u32, u32) {

@@ -95,6 +95,7 @@ impl ViewerApp {
         scene.lines = &self.lines;
         let started = Instant::now();
         self.stats = self.renderer.render(&self.gpu, &scene, target.views())?;
+        target.present_to_egui(&self.gpu);
         self.render_ms = started.elapsed().as_secs_f64() * 1e3;
         Ok(true)
     }
