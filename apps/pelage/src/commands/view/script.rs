@@ -54,6 +54,8 @@ struct ScriptFile {
     step: Vec<Step>,
 }
 
+/// Largest script file read.
+const MAX_SCRIPT_BYTES: u64 = 4 << 20;
 /// Most steps a script may hold, and most frames a `frames` step may ask for.
 pub const MAX_STEPS: usize = 10_000;
 pub const MAX_FRAMES: u32 = 10_000;
@@ -65,6 +67,15 @@ const MISSING_WIDGET_FRAMES: u32 = 10;
 
 /// Reads a script file; errors name the file and the problem.
 pub fn load(path: &Path) -> anyhow::Result<Vec<Step>> {
+    let len = std::fs::metadata(path)
+        .map_err(|e| anyhow::anyhow!("reading the script {}: {e}", path.display()))?
+        .len();
+    if len > MAX_SCRIPT_BYTES {
+        anyhow::bail!(
+            "the script {} is {len} bytes, more than the {MAX_SCRIPT_BYTES} allowed",
+            path.display()
+        );
+    }
     let text = std::fs::read_to_string(path)
         .map_err(|e| anyhow::anyhow!("reading the script {}: {e}", path.display()))?;
     parse(&text).map_err(|e| anyhow::anyhow!("the script {}: {e}", path.display()))
