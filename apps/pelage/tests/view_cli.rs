@@ -88,6 +88,12 @@ drop = "{broken}"
 expect_error = "broken.glb"
 [[step]]
 screenshot = "{error}"
+[[step]]
+resize = [560, 420]
+[[step]]
+resize = [900, 640]
+[[step]]
+screenshot = "{resized}"
 "#,
         before = p("before.png"),
         after = p("after.png"),
@@ -95,6 +101,7 @@ screenshot = "{error}"
         export = p("exported"),
         broken = p("broken.glb"),
         error = p("error.png"),
+        resized = p("resized.png"),
     );
     let script_path = d.join("session.toml");
     std::fs::write(&script_path, script).unwrap();
@@ -214,6 +221,11 @@ screenshot = "{error}"
         red > 30,
         "no error text in the window ({red} pixels of its colour)"
     );
+
+    // Resized smaller, then larger: the window went on drawing at its new size.
+    let resized = image::open(d.join("resized.png")).unwrap().to_rgba8();
+    assert_eq!(resized.dimensions(), (900, 640), "{stdout}");
+    assert!(stdout.contains("resized the window to 560x420"), "{stdout}");
 }
 
 fn in_ci() -> bool {

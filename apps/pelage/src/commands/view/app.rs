@@ -515,6 +515,13 @@ impl ViewerApp {
         match request {
             Request::Nothing => {}
             Request::Screenshot(path) => self.request_screenshot(ctx, path),
+            Request::Resize([w, h]) => {
+                let ppp = ctx.pixels_per_point();
+                ctx.send_viewport_cmd(egui::ViewportCommand::InnerSize(egui::vec2(
+                    w as f32 / ppp,
+                    h as f32 / ppp,
+                )));
+            }
             Request::Finish(result) => {
                 let n = self.frame_intervals.len().max(1) as f64;
                 let report = result.map(|()| ScriptReport {

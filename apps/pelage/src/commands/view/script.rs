@@ -37,6 +37,8 @@ pub enum Step {
     ExpectError(String),
     /// The window must be showing the widget of this name (the "Play" button after a pause).
     Shows(String),
+    /// Resize the window's inner area to [width, height] (as a person dragging its border).
+    Resize([u32; 2]),
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
@@ -54,6 +56,10 @@ struct ScriptFile {
     step: Vec<Step>,
 }
 
+/// Largest window side a `resize` step may ask for.
+const MAX_WINDOW_SIDE: u32 = 8192;
+/// Frames a `resize` step waits for the window to take its new size.
+const RESIZE_FRAMES: u32 = 30;
 /// Largest script file read.
 const MAX_SCRIPT_BYTES: u64 = 4 << 20;
 /// Most steps a script may hold, and most frames a `frames` step may ask for.
@@ -104,6 +110,13 @@ pub fn parse(text: &str) -> Result<Vec<Step>, String> {
             }
             Step::Key(k) if egui::Key::from_name(k).is_none() => {
                 Some(format!("key \"{k}\" is not a key name egui knows"))
+            }
+            Step::Resize([w, h])
+                if !(1..=MAX_WINDOW_SIDE).contains(w) || !(1..=MAX_WINDOW_SIDE).contains(h) =>
+            {
+                Some(format!(
+                    "resize to {w}x{h} is outside 1..={MAX_WINDOW_SIDE} a side"
+                ))
             }
             _ => None,
         };
@@ -189,6 +202,7 @@ pub struct Observed {
 pub enum Request {
     Nothing,
     Screenshot(PathBuf),
+    Resize([u32; 2]),
     /// The script ended (Ok) or failed (Err): close the window.
     Finish(Result<(), String>),
 }
@@ -476,6 +490,26 @@ impl Runner {
                 }
                 self.phase += 1;
             }
+            Step::Resize([w, h]) => {
+                if self.phase == 0 {
+                    self.phase = 1;
+                    return Request::Resize([*w, *h]);
+                }
+                self.phase += 1;
+                let size = ctx.content_rect().size() * ctx.pixels_per_point();
+                let now = [size.x.round() as u32, size.y.round() as u32];
+                // The 3D view may be squeezed to nothing at a small size: not drawn, no error.
+                if now == [*w, *h] {
+                    self.next(format!("resized the window to {w}x{h}"));
+                } else if self.phase > RESIZE_FRAMES {
+                    return Request::Finish(Err(format!(
+                        "step {}: the window did not take the size {w}x{h} (it is {}x{})",
+                        self.at + 1,
+                        now[0],
+                        now[1]
+                    )));
+                }
+            }
             Step::Shows(name) => {
                 if placed(ctx, name).is_none() {
                     return widget_missing(name);
@@ -561,11 +595,13 @@ mod tests {
             [[step]]
             frames = 2
             [[step]]
+            resize = [320, 200]
+            [[step]]
             screenshot = "s.png"
             "#,
         )
         .unwrap();
-        assert_eq!(steps.len(), 10);
+        assert_eq!(steps.len(), 11);
         assert_eq!(
             steps[1],
             Step::Drag {
@@ -573,7 +609,8 @@ mod tests {
                 to: 0.8
             }
         );
-        assert_eq!(steps[9], Step::Screenshot("s.png".into()));
+        assert_eq!(steps[9], Step::Resize([320, 200]));
+        assert_eq!(steps[10], Step::Screenshot("s.png".into()));
         for (bad, says) in [
             ("", "step"),
             ("[[step]]\nclik = \"Save\"", "clik"),
@@ -585,6 +622,8 @@ mod tests {
             ),
             ("[[step]]\nkey = \"Sapce\"", "Sapce"),
             ("[[step]]\nwait = \"forever\"", "forever"),
+            ("[[step]]\nresize = [0, 100]", "outside"),
+            ("[[step]]\nresize = [100]", "resize"),
         ] {
             let e = parse(bad).unwrap_err();
             assert!(e.contains(says), "{bad:?}: {e}");
