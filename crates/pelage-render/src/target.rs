@@ -55,6 +55,32 @@ pub fn check_size(ctx: &GpuContext, width: u32, height: u32) -> Result<(), Rende
     Ok(())
 }
 
+/// A 2D texture of one mip level: what every target here is made of.
+pub fn target_texture(
+    ctx: &GpuContext,
+    label: &str,
+    (width, height): (u32, u32),
+    format: wgpu::TextureFormat,
+    sample_count: u32,
+    usage: wgpu::TextureUsages,
+    view_formats: &[wgpu::TextureFormat],
+) -> wgpu::Texture {
+    ctx.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
+        size: wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage,
+        view_formats,
+    })
+}
+
 impl FrameBuffers {
     pub fn new(
         ctx: &GpuContext,
@@ -63,31 +89,19 @@ impl FrameBuffers {
         format: wgpu::TextureFormat,
     ) -> Result<FrameBuffers, RenderError> {
         check_size(ctx, width, height)?;
-        let size = wgpu::Extent3d {
-            width,
-            height,
-            depth_or_array_layers: 1,
+        let attachment = |label, format| {
+            target_texture(
+                ctx,
+                label,
+                (width, height),
+                format,
+                SAMPLE_COUNT,
+                wgpu::TextureUsages::RENDER_ATTACHMENT,
+                &[],
+            )
         };
-        let msaa = ctx.device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("FrameBuffers::msaa"),
-            size,
-            mip_level_count: 1,
-            sample_count: SAMPLE_COUNT,
-            dimension: wgpu::TextureDimension::D2,
-            format,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-            view_formats: &[],
-        });
-        let depth = ctx.device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("FrameBuffers::depth"),
-            size,
-            mip_level_count: 1,
-            sample_count: SAMPLE_COUNT,
-            dimension: wgpu::TextureDimension::D2,
-            format: DEPTH_FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-            view_formats: &[],
-        });
+        let msaa = attachment("FrameBuffers::msaa", format);
+        let depth = attachment("FrameBuffers::depth", DEPTH_FORMAT);
         Ok(FrameBuffers {
             width,
             height,
@@ -114,20 +128,15 @@ pub struct OffscreenTarget {
 impl OffscreenTarget {
     pub fn new(ctx: &GpuContext, width: u32, height: u32) -> Result<OffscreenTarget, RenderError> {
         let buffers = FrameBuffers::new(ctx, width, height, COLOR_FORMAT)?;
-        let color = ctx.device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("OffscreenTarget::color"),
-            size: wgpu::Extent3d {
-                width,
-                height,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: COLOR_FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-            view_formats: &[],
-        });
+        let color = target_texture(
+            ctx,
+            "OffscreenTarget::color",
+            (width, height),
+            COLOR_FORMAT,
+            1,
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            &[],
+        );
         let color_view = color.create_view(&Default::default());
         Ok(OffscreenTarget {
             buffers,

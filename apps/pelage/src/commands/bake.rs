@@ -3,12 +3,12 @@
 //! folder with pelage-asset's `fur_output`. This module only wires those together: no fur
 //! logic and no file format lives here.
 
-use anyhow::{Context, bail};
+use anyhow::bail;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use pelage_asset::fur_output;
-use pelage_core::fur::{self, BakeStep, FurParams, presets};
-use std::path::{Path, PathBuf};
+use pelage_core::fur::{self, BakeStep, presets};
+use std::path::PathBuf;
 
 #[derive(Debug, Args)]
 pub struct BakeArgs {
@@ -37,24 +37,6 @@ fn describe(text: &str) -> &str {
         .unwrap_or("")
 }
 
-/// Reads the preset named on the command line: (where it came from, its TOML text).
-fn load_preset(preset: &str) -> anyhow::Result<(String, String)> {
-    let path = Path::new(preset);
-    if path.exists() {
-        let text = std::fs::read_to_string(path)
-            .with_context(|| format!("{}: cannot read preset", path.display()))?;
-        return Ok((path.display().to_string(), text));
-    }
-    if let Some(text) = presets::builtin(preset) {
-        return Ok((format!("built-in preset `{preset}`"), text.to_owned()));
-    }
-    let names: Vec<&str> = presets::builtin_names().collect();
-    bail!(
-        "{preset}: no such preset file, and no built-in preset of that name (built-ins: {})",
-        names.join(", ")
-    )
-}
-
 pub fn run(args: BakeArgs) -> anyhow::Result<()> {
     if args.list {
         for (name, text) in presets::BUILTIN {
@@ -65,11 +47,11 @@ pub fn run(args: BakeArgs) -> anyhow::Result<()> {
     let (Some(preset), Some(out)) = (args.preset.as_deref(), args.out.as_deref()) else {
         bail!("pelage bake needs a PRESET and --out DIR (or --list)");
     };
-    let (source, text) = load_preset(preset)?;
-    // A FurParams file, or a fur preset (`[params]`, `bake`, `[look]`, as `pelage view`
-    // saves): its bake is what is baked.
-    let base = Path::new(preset).parent().unwrap_or(Path::new("."));
-    let mut params: FurParams = crate::fur_preset::parse(&text, &source, base)?.params;
+    // A built-in name, a FurParams file, or a fur preset (`[params]`, `bake`, `[look]`, as
+    // `pelage view` saves): its bake is what is baked.
+    let crate::fur_preset::FurPreset {
+        source, mut params, ..
+    } = crate::fur_preset::load(preset)?;
     if let Some(seed) = args.seed {
         params.seed = seed;
     }

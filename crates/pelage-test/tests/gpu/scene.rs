@@ -98,11 +98,16 @@ fn shadows_darken_only_what_the_sphere_hides() {
         "no shadow: {shadow_on} vs {shadow_off}"
     );
     // Far corner of lit ground, bottom left: unchanged within noise (no acne).
-    let lit_on = luminance(&on, 4, 110, 30, 126);
-    let lit_off = luminance(&off, 4, 110, 30, 126);
+    assert_lit_ground_unchanged(&on, &off, "acne on lit ground");
+}
+
+/// The far corner of lit ground (bottom left) is the same within 3% in `on` and `off`.
+fn assert_lit_ground_unchanged(on: &[u8], off: &[u8], what: &str) {
+    let lit_on = luminance(on, 4, 110, 30, 126);
+    let lit_off = luminance(off, 4, 110, 30, 126);
     assert!(
         (lit_on - lit_off).abs() < lit_off * 0.03,
-        "acne on lit ground: {lit_on} vs {lit_off}"
+        "{what}: {lit_on} vs {lit_off}"
     );
 }
 
@@ -397,10 +402,6 @@ fn fur_casts_into_the_shadow_map() {
     }) else {
         return;
     };
-    if std::env::var_os("PELAGE_DUMP").is_some() {
-        let _ = std::fs::write("/tmp/fur-cast-on.rgba", &on);
-        let _ = std::fs::write("/tmp/fur-cast-off.rgba", &off);
-    }
     assert_eq!(on, again, "fur shadows are not deterministic");
     let fringe_on = luminance(&on, 70, 80, 110, 100);
     let fringe_off = luminance(&off, 70, 80, 110, 100);
@@ -408,10 +409,5 @@ fn fur_casts_into_the_shadow_map() {
         fringe_on < fringe_off * 0.95,
         "fur casts no shadow: {fringe_on} vs {fringe_off}"
     );
-    let lit_on = luminance(&on, 4, 110, 30, 126);
-    let lit_off = luminance(&off, 4, 110, 30, 126);
-    assert!(
-        (lit_on - lit_off).abs() < lit_off * 0.03,
-        "fur shadows leak onto lit ground: {lit_on} vs {lit_off}"
-    );
+    assert_lit_ground_unchanged(&on, &off, "fur shadows leak onto lit ground");
 }

@@ -6,7 +6,7 @@ use super::overlay::EdgeLists;
 use pelage_core::fur_look::FurLook;
 use pelage_core::mesh::Aabb;
 use pelage_core::model::Model;
-use pelage_render::target::FrameBuffers;
+use pelage_render::target::{FrameBuffers, target_texture};
 use pelage_render::{
     GpuContext, GpuFurTextures, GpuMaterial, GpuMesh, GpuModel, RenderError, Renderer, TargetViews,
     posed_bounds,
@@ -121,21 +121,8 @@ impl ViewTarget {
             .get_downlevel_capabilities()
             .flags
             .contains(wgpu::DownlevelFlags::VIEW_FORMATS);
-        let texture = |label: &str, format, usage, view_formats: &[wgpu::TextureFormat]| {
-            ctx.device.create_texture(&wgpu::TextureDescriptor {
-                label: Some(label),
-                size: wgpu::Extent3d {
-                    width,
-                    height,
-                    depth_or_array_layers: 1,
-                },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format,
-                usage,
-                view_formats,
-            })
+        let texture = |label, format, usage, view_formats: &[wgpu::TextureFormat]| {
+            target_texture(ctx, label, (width, height), format, 1, usage, view_formats)
         };
         let color = texture(
             "ViewTarget::color",
