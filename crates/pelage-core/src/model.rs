@@ -96,6 +96,16 @@ pub enum ModelError {
     DefaultScene { index: usize, count: usize },
 }
 
+/// A clip asked for by a name or index the model does not have.
+#[derive(Debug, Clone, thiserror::Error, PartialEq, Eq)]
+#[error("no clip {key:?}; the asset has {}: [{}]", clips.len(), clips.join(", "))]
+pub struct ClipNotFound {
+    /// What was asked for.
+    pub key: String,
+    /// The clips there are, as "index name".
+    pub clips: Vec<String>,
+}
+
 /// World and joint matrices of one pose.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct PoseMatrices {
@@ -207,6 +217,29 @@ impl Model {
         match clip {
             Some(c) => Pose::sample(&self.hierarchy, &self.clips[c], time),
             None => Pose::rest(&self.hierarchy),
+        }
+    }
+
+    /// The clip named `key` (exact name first), else the clip at index `key`.
+    pub fn find_clip(&self, key: &str) -> Result<usize, ClipNotFound> {
+        if let Some(i) = self
+            .clips
+            .iter()
+            .position(|c| c.name.as_deref() == Some(key))
+        {
+            return Ok(i);
+        }
+        match key.parse::<usize>() {
+            Ok(i) if i < self.clips.len() => Ok(i),
+            _ => Err(ClipNotFound {
+                key: key.to_owned(),
+                clips: self
+                    .clips
+                    .iter()
+                    .enumerate()
+                    .map(|(i, c)| format!("{i} {}", c.name.as_deref().unwrap_or("(unnamed)")))
+                    .collect(),
+            }),
         }
     }
 

@@ -5,8 +5,10 @@
 //! optional world-space bounds override for skinned characters), the frustum test and the
 //! [`DrawList`] the renderer walks: opaque objects front to back (so early depth rejection saves
 //! fill), blended ones (fur shells and fins) back to front (so `SrcAlpha, 1-SrcAlpha` composes
-//! correctly between objects). It also owns [`FrameCounts`], the per-frame statistics that the
-//! renderer completes with its triangle, shell and fin counts.
+//! correctly between objects). The same culling and sorting serve callers without a graph
+//! ([`draw_list_into`] over a flat list of [`Candidate`]s: the renderer's own frame). It also owns
+//! [`FrameStats`], the per-frame statistics: the draw list fills the object counts, the renderer
+//! completes them with its triangle, draw-call, shell and fin counts.
 //!
 //! Drawables are named by a plain `u32` id that the renderer maps to its GPU objects, so this
 //! module must not depend on wgpu, gltf or image (nor on any renderer type).
@@ -35,6 +37,9 @@ pub enum Blend {
     Opaque,
     /// Alpha-blended, depth write off (fur shells and fins): drawn back to front.
     Blended,
+    /// An opaque surface carrying blended layers (a furry body: its skin, then its fur): in
+    /// both lists.
+    Both,
 }
 
 /// What a node draws: the renderer's id for it, its local-space bounds and its blend kind.
@@ -183,45 +188,85 @@ impl SceneGraph {
     /// [`SceneGraph::visible`] into an existing list, reusing its allocations frame to frame.
     pub fn visible_into(&self, view_proj: Mat4, eye: Vec3, list: &mut DrawList) {
         debug_assert!(!self.dirty, "SceneGraph::visible before update()");
-        list.opaque.clear();
-        list.blended.clear();
-        list.stats = FrameCounts::default();
-        let frustum = Frustum::from_view_projection(view_proj);
-        for (i, node) in self.nodes.iter().enumerate() {
-            let Some(d) = node.drawable else { continue };
-            list.stats.objects += 1;
-            let b = node.world_bounds;
-            // A box we cannot bound (empty or non-finite: e.g. a skinned override not yet
-            // computed) is kept, not culled: culling must never hide something visible.
-            let known = !b.is_empty() && b.min.is_finite() && b.max.is_finite();
-            if known && !frustum.intersects_aabb(&b) {
-                list.stats.culled += 1;
-                continue;
-            }
-            list.stats.drawn += 1;
-            let center = if known {
-                b.center()
-            } else {
-                node.world.w_axis.truncate()
-            };
-            let item = Item {
+        let candidates = self.nodes.iter().enumerate().filter_map(|(i, node)| {
+            let d = node.drawable?;
+            Some(Candidate {
                 id: d.id,
                 node: NodeId(i as u32),
-                bounds: b,
-                distance: eye.distance(center),
-            };
-            match d.blend {
-                Blend::Opaque => list.opaque.push(item),
-                Blend::Blended => list.blended.push(item),
-            }
-        }
-        // Ties (equal distance) fall to id, then node, so the order never depends on float noise
-        // in an unstable sort or on anything but the scene itself.
-        list.opaque
-            .sort_unstable_by(|a, b| a.distance.total_cmp(&b.distance).then_with(|| tie(a, b)));
-        list.blended
-            .sort_unstable_by(|a, b| b.distance.total_cmp(&a.distance).then_with(|| tie(a, b)));
+                bounds: node.world_bounds,
+                origin: node.world.w_axis.truncate(),
+                blend: d.blend,
+            })
+        });
+        draw_list_into(candidates, view_proj, eye, list);
     }
+}
+
+/// One object offered to [`draw_list_into`]: its id, world bounds and blend kind.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Candidate {
+    /// The caller's handle, carried into the [`Item`].
+    pub id: u32,
+    /// The node it belongs to (callers without a graph may use `NodeId::from_index(id)`).
+    pub node: NodeId,
+    /// World-space bounds; empty or non-finite bounds are never culled.
+    pub bounds: Aabb,
+    /// Where to measure the distance from when the bounds are unknown (the object's origin).
+    pub origin: Vec3,
+    pub blend: Blend,
+}
+
+impl NodeId {
+    /// The handle of the node at `index`, for callers that cull a flat list through
+    /// [`draw_list_into`] (the id means nothing to a [`SceneGraph`] then).
+    pub fn from_index(index: usize) -> NodeId {
+        NodeId(index as u32)
+    }
+}
+
+/// Frustum culling and draw order of `candidates` seen through `view_proj` from `eye`, into
+/// `list` (its allocations reused): opaque front to back, blended back to front, ties by id then
+/// node so the order depends on the scene alone. Fills `objects`, `drawn` and `culled` of
+/// `list.stats` and zeroes the rest.
+pub fn draw_list_into(
+    candidates: impl IntoIterator<Item = Candidate>,
+    view_proj: Mat4,
+    eye: Vec3,
+    list: &mut DrawList,
+) {
+    list.opaque.clear();
+    list.blended.clear();
+    list.stats = FrameStats::default();
+    let frustum = Frustum::from_view_projection(view_proj);
+    for c in candidates {
+        list.stats.objects += 1;
+        let b = c.bounds;
+        // A box we cannot bound (empty or non-finite: e.g. a skinned override not yet
+        // computed) is kept, not culled: culling must never hide something visible.
+        let known = !b.is_empty() && b.min.is_finite() && b.max.is_finite();
+        if known && !frustum.intersects_aabb(&b) {
+            list.stats.culled += 1;
+            continue;
+        }
+        list.stats.drawn += 1;
+        let center = if known { b.center() } else { c.origin };
+        let item = Item {
+            id: c.id,
+            node: c.node,
+            bounds: b,
+            distance: eye.distance(center),
+        };
+        if matches!(c.blend, Blend::Opaque | Blend::Both) {
+            list.opaque.push(item);
+        }
+        if matches!(c.blend, Blend::Blended | Blend::Both) {
+            list.blended.push(item);
+        }
+    }
+    list.opaque
+        .sort_unstable_by(|a, b| a.distance.total_cmp(&b.distance).then_with(|| tie(a, b)));
+    list.blended
+        .sort_unstable_by(|a, b| b.distance.total_cmp(&a.distance).then_with(|| tie(a, b)));
 }
 
 fn tie(a: &Item, b: &Item) -> Ordering {
@@ -255,16 +300,25 @@ pub struct Item {
     pub distance: f32,
 }
 
-/// Per-frame statistics. The scene graph fills `objects`, `drawn` and `culled`; the renderer adds
-/// `triangles`, `shells` and `fins` as it records its draws.
+/// Counts of what a frame drew. The draw list fills `objects`, `drawn` and `culled`; the
+/// renderer adds the rest as it records its draws.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct FrameCounts {
-    /// Nodes with a drawable.
+pub struct FrameStats {
+    /// Objects offered for drawing (nodes with a drawable).
     pub objects: u32,
+    /// Objects inside the view frustum.
     pub drawn: u32,
+    /// Objects left out because their bounds lie outside the view frustum.
     pub culled: u32,
+    /// Triangles submitted (each shell and fin counted).
     pub triangles: u64,
-    pub shells: u64,
+    /// Draw calls recorded, shadow maps included.
+    pub draw_calls: u32,
+    /// Vertices skinned (by the compute pass, or per draw on the 2002 path).
+    pub skinned_vertices: u64,
+    /// Shell layers drawn, summed over objects.
+    pub shells: u32,
+    /// Fin quads drawn.
     pub fins: u64,
 }
 
@@ -273,7 +327,7 @@ pub struct FrameCounts {
 pub struct DrawList {
     pub opaque: Vec<Item>,
     pub blended: Vec<Item>,
-    pub stats: FrameCounts,
+    pub stats: FrameStats,
 }
 
 /// Six planes `(n, d)` with the inside where `n . p + d >= 0`.
@@ -369,11 +423,11 @@ mod tests {
         assert!(list.blended.is_empty());
         assert_eq!(
             list.stats,
-            FrameCounts {
+            FrameStats {
                 objects: 6,
                 drawn: 1,
                 culled: 5,
-                ..FrameCounts::default()
+                ..FrameStats::default()
             }
         );
     }

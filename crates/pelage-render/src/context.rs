@@ -165,12 +165,15 @@ impl GpuContext {
             message: e.to_string(),
         })?;
 
-        Ok(Self::from_parts(instance, adapter, device, queue))
+        let ctx = Self::from_parts(instance, adapter, device, queue);
+        ctx.install_error_handler();
+        Ok(ctx)
     }
 
-    /// Wraps a device made elsewhere (a window toolkit's, such as eframe's) and installs the
-    /// same error sink and device-lost callback as [`GpuContext::with_instance`], so
-    /// [`GpuContext::check`] reports its errors. The callbacks replace any the device had.
+    /// Wraps a device made elsewhere (a window toolkit's, such as eframe's, or a host engine's).
+    /// No error handler is installed: the device keeps whatever its owner set, and
+    /// [`GpuContext::check`] reports nothing until [`GpuContext::install_error_handler`] is
+    /// called (pelage's own programs do; a host with its own handler should not).
     pub fn from_parts(
         instance: wgpu::Instance,
         adapter: wgpu::Adapter,
@@ -178,31 +181,37 @@ impl GpuContext {
         queue: wgpu::Queue,
     ) -> GpuContext {
         let choice = AdapterChoice::of(&adapter.get_info());
-        let sink = Arc::new(Mutex::new(ErrorSink::default()));
-        let s = sink.clone();
-        device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
-            log::error!("wgpu: {e}");
-            if let Ok(mut s) = s.lock() {
-                s.errors.push(e.to_string());
-            }
-        }));
-        let s = sink.clone();
-        device.set_device_lost_callback(move |reason, message| {
-            // Dropping the device on purpose also reports a loss; that is not an error.
-            if reason != wgpu::DeviceLostReason::Destroyed
-                && let Ok(mut s) = s.lock()
-            {
-                s.lost = Some(format!("{reason:?}: {message}"));
-            }
-        });
         GpuContext {
             instance,
             adapter,
             device,
             queue,
             choice,
-            sink,
+            sink: Arc::new(Mutex::new(ErrorSink::default())),
         }
+    }
+
+    /// Installs pelage's uncaptured-error handler and device-lost callback on the device, so
+    /// that [`GpuContext::check`] reports what wgpu raised. They replace any the device had.
+    pub fn install_error_handler(&self) {
+        let s = self.sink.clone();
+        self.device
+            .on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
+                log::error!("wgpu: {e}");
+                if let Ok(mut s) = s.lock() {
+                    s.errors.push(e.to_string());
+                }
+            }));
+        let s = self.sink.clone();
+        self.device
+            .set_device_lost_callback(move |reason, message| {
+                // Dropping the device on purpose also reports a loss; that is not an error.
+                if reason != wgpu::DeviceLostReason::Destroyed
+                    && let Ok(mut s) = s.lock()
+                {
+                    s.lost = Some(format!("{reason:?}: {message}"));
+                }
+            });
     }
 
     /// Returns the first error wgpu reported since the last check (device loss first), clearing

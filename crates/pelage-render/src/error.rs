@@ -24,6 +24,10 @@ pub enum RenderError {
     Readback(String),
     #[error("invalid target size {width}x{height}: each side must be 1..={max}")]
     TargetSize { width: u32, height: u32, max: u32 },
+    /// A window surface could not be configured or acquired.
     #[error("window surface: {0}")]
     Surface(String),
+    /// Buffers or a mesh handed to the fur passes do not fit together.
+    #[error("fur geometry: {0}")]
+    Geometry(String),
 }

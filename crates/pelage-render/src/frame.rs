@@ -11,15 +11,14 @@ use pelage_core::camera::{Camera, DirectionalLight};
 /// One mesh instance to draw.
 #[derive(Debug, Clone, Copy)]
 pub struct SceneObject<'a> {
+    /// Its buffers (skinned vertices for a skinned mesh).
     pub mesh: &'a GpuMesh,
     /// The renderer's default material when `None`.
     pub material: Option<&'a GpuMaterial>,
+    /// Model to world (identity for vertices skinned into world space).
     pub transform: Mat4,
     /// Shell-and-fin fur grown on this mesh.
     pub fur: Option<&'a GpuFur>,
-    /// The compute skin that writes this mesh's vertices, if any (the 2002-style comparison
-    /// re-skins with it in the vertex shader instead).
-    pub skin: Option<&'a GpuSkin>,
     /// World-space bounds, for culling and sorting; None = the mesh's rest bounds moved by
     /// `transform` (right for rigid objects; skinned ones should give their posed bounds).
     pub bounds: Option<pelage_core::mesh::Aabb>,
@@ -33,7 +32,6 @@ impl<'a> SceneObject<'a> {
             material: None,
             transform,
             fur: None,
-            skin: None,
             bounds: None,
         }
     }
@@ -83,9 +81,6 @@ pub struct FrameScene<'a> {
     /// sharper map near the camera. Infinite by default (the whole of `shadows` is covered
     /// whenever the camera can see it).
     pub shadow_distance: f32,
-    /// Draw the 2002 way, for comparison benchmarks: re-skin in the vertex shader for the skin
-    /// and every shell, one draw call per shell, no compute pre-pass, no fins.
-    pub legacy_2002: bool,
     /// Skinning to run (compute, once) before anything is drawn.
     pub skins: Vec<&'a GpuSkin>,
     pub objects: Vec<SceneObject<'a>>,
@@ -107,7 +102,6 @@ impl<'a> FrameScene<'a> {
             fur: FurToggles::default(),
             shadows: None,
             shadow_distance: f32::INFINITY,
-            legacy_2002: false,
             skins: Vec::new(),
             objects: Vec::new(),
             lines: &[],

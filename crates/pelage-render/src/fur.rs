@@ -87,18 +87,70 @@ impl GpuFurTextures {
     }
 }
 
-/// Fur on one mesh: look, colour map and fin geometry.
+/// The buffers fur is drawn from: the skinned vertices ([`GpuVertex`](crate::GpuVertex) layout,
+/// `VERTEX | STORAGE`), the static attributes ([`GpuAttributes`](crate::gpu_mesh::GpuAttributes),
+/// `VERTEX | STORAGE`) and the `u32` triangle list (`INDEX`). Cloned handles of the same buffers.
+#[derive(Debug, Clone)]
+pub struct FurGeometry {
+    /// Skinned (or static) positions, normals and tangents, written by whoever skins the mesh.
+    pub vertices: wgpu::Buffer,
+    /// UV and vertex colour (alpha = local fur length).
+    pub attributes: wgpu::Buffer,
+    /// Triangle list indices.
+    pub indices: wgpu::Buffer,
+    /// Number of indices.
+    pub index_count: u32,
+}
+
+impl FurGeometry {
+    /// The buffers of a pelage [`GpuMesh`].
+    pub fn of(mesh: &GpuMesh) -> FurGeometry {
+        FurGeometry {
+            vertices: mesh.vertices.clone(),
+            attributes: mesh.attributes.clone(),
+            indices: mesh.indices.clone(),
+            index_count: mesh.index_count,
+        }
+    }
+}
+
+/// Fur on one mesh: look, colour map, geometry and fin edges.
 #[derive(Debug)]
 pub struct GpuFur {
+    /// How it is drawn (shell count, lighting, fins...).
     pub look: FurLook,
+    /// The buffers the shells and fins read.
+    pub geometry: FurGeometry,
+    /// The fur's uniform buffer (group 1, binding 0).
     pub uniforms: wgpu::Buffer,
+    /// Group 1 of the shell and fin passes.
     pub bind_group: wgpu::BindGroup,
+    /// Group 3 of the fin pass: vertices, attributes and edges as storage.
     pub fin_bind_group: wgpu::BindGroup,
+    /// Fin quads (mesh edges); 0 for a mesh without triangles.
     pub fin_count: u32,
     /// Fur length in world units.
     pub length: f32,
     base_color: Vec4,
     slices: u32,
+}
+
+/// What fur is made from, besides its geometry: the baked textures, the look, the length, the
+/// CPU mesh (for the fin edges, UVs and colours) and the colour map.
+#[derive(Debug, Clone, Copy)]
+pub struct FurDesc<'a> {
+    /// The bake's volume and fin textures.
+    pub textures: &'a GpuFurTextures,
+    /// How it is drawn.
+    pub look: &'a FurLook,
+    /// Fur length at full length (vertex colour alpha 1), in world units.
+    pub length: f32,
+    /// The mesh it grows on, in the vertex order of the geometry.
+    pub mesh: &'a Mesh,
+    /// Colour map (sRGB RGBA8); white when None.
+    pub color_map: Option<ImageRef<'a>>,
+    /// Linear RGBA factor on the colour map.
+    pub base_color: Vec4,
 }
 
 /// Fur uniforms for `look` with fur `length` in world units and a base colour factor.
@@ -135,12 +187,39 @@ impl GpuFur {
         color_map: Option<ImageRef<'_>>,
         base_color: Vec4,
     ) -> GpuFur {
+        let desc = FurDesc {
+            textures,
+            look,
+            length,
+            mesh,
+            color_map,
+            base_color,
+        };
+        Self::with_geometry(device, queue, layouts, &desc, FurGeometry::of(gpu_mesh))
+    }
+
+    /// Fur described by `desc`, drawn from `geometry` (whose vertex order is `desc.mesh`'s).
+    pub fn with_geometry(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        layouts: &Layouts,
+        desc: &FurDesc<'_>,
+        geometry: FurGeometry,
+    ) -> GpuFur {
+        let FurDesc {
+            textures,
+            look,
+            length,
+            mesh,
+            base_color,
+            ..
+        } = *desc;
         let uniforms = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("GpuFur::uniforms"),
             contents: bytemuck::bytes_of(&fur_uniforms(look, length, textures.slices, base_color)),
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
-        let color = upload_srgb_image(device, queue, "GpuFur::color_map", color_map);
+        let color = upload_srgb_image(device, queue, "GpuFur::color_map", desc.color_map);
         let color_view = color.create_view(&Default::default());
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("GpuFur::bind_group"),
@@ -194,11 +273,11 @@ impl GpuFur {
             entries: &[
                 wgpu::BindGroupEntry {
                     binding: 0,
-                    resource: gpu_mesh.vertices.as_entire_binding(),
+                    resource: geometry.vertices.as_entire_binding(),
                 },
                 wgpu::BindGroupEntry {
                     binding: 1,
-                    resource: gpu_mesh.attributes.as_entire_binding(),
+                    resource: geometry.attributes.as_entire_binding(),
                 },
                 wgpu::BindGroupEntry {
                     binding: 2,
@@ -208,6 +287,7 @@ impl GpuFur {
         });
         GpuFur {
             look: look.clone(),
+            geometry,
             uniforms,
             bind_group,
             fin_bind_group,
@@ -216,6 +296,11 @@ impl GpuFur {
             base_color,
             slices: textures.slices,
         }
+    }
+
+    /// Triangles of the mesh the fur grows on.
+    pub fn triangle_count(&self) -> u64 {
+        self.geometry.index_count as u64 / 3
     }
 
     /// Changes the shell count (and the rest of the look) keeping the colour factor it was made

@@ -136,39 +136,7 @@ impl GpuMesh {
         ctx: &crate::GpuContext,
     ) -> Result<Vec<GpuVertex>, crate::RenderError> {
         let size = self.vertex_count as u64 * size_of::<GpuVertex>() as u64;
-        let staging = ctx.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("GpuMesh::readback"),
-            size,
-            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            mapped_at_creation: false,
-        });
-        let mut enc = ctx
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("GpuMesh::readback"),
-            });
-        enc.copy_buffer_to_buffer(&self.vertices, 0, &staging, 0, size);
-        let index = ctx.queue.submit([enc.finish()]);
-        let slice = staging.slice(..);
-        let (tx, rx) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |r| {
-            let _ = tx.send(r);
-        });
-        let err = |e: String| crate::RenderError::Readback(e);
-        ctx.device
-            .poll(wgpu::PollType::Wait {
-                submission_index: Some(index),
-                timeout: None,
-            })
-            .map_err(|e| err(e.to_string()))?;
-        rx.recv()
-            .map_err(|e| err(e.to_string()))?
-            .map_err(|e| err(e.to_string()))?;
-        ctx.check()?;
-        let data = slice.get_mapped_range().map_err(|e| err(e.to_string()))?;
-        let out = bytemuck::cast_slice(&data).to_vec();
-        drop(data);
-        staging.unmap();
-        Ok(out)
+        let bytes = crate::readback::read_buffer(ctx, &self.vertices, size)?;
+        Ok(bytemuck::pod_collect_to_vec(&bytes))
     }
 }

@@ -3,10 +3,14 @@
 
 use crate::uniforms::{FrameUniforms, FurUniforms, MaterialUniforms, ObjectUniforms};
 
-#[derive(Debug)]
+/// The bind group layouts every pipeline is made with (cloned handles share the same layouts).
+#[derive(Debug, Clone)]
 pub struct Layouts {
+    /// Group 0: frame uniforms, shadow map, comparison sampler, the body's shadow map.
     pub frame: wgpu::BindGroupLayout,
+    /// Group 1 of opaque surfaces: uniforms, base colour, sampler, normal and specular maps.
     pub material: wgpu::BindGroupLayout,
+    /// Group 2: one object's uniforms at a dynamic offset.
     pub object: wgpu::BindGroupLayout,
     /// Group 1 of the fur passes: uniforms, volume (2D array), fin texture, colour map, sampler.
     pub fur: wgpu::BindGroupLayout,
@@ -57,6 +61,7 @@ fn uniform_entry(binding: u32, size: usize, dynamic: bool) -> wgpu::BindGroupLay
 }
 
 impl Layouts {
+    /// Makes every layout on `device`.
     pub fn new(device: &wgpu::Device) -> Layouts {
         let frame = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("Layouts::frame"),
@@ -148,5 +153,40 @@ impl Layouts {
             fur,
             fin_geometry,
         }
+    }
+
+    /// A group 0 bind group: `uniforms` ([`FrameUniforms`]), the shadow map read by opaque
+    /// surfaces, the comparison sampler, and the map read by the fur and the skin under it.
+    pub fn frame_bind_group(
+        &self,
+        device: &wgpu::Device,
+        label: &str,
+        uniforms: &wgpu::Buffer,
+        shadow_map: &wgpu::TextureView,
+        sampler: &wgpu::Sampler,
+        body_shadow_map: &wgpu::TextureView,
+    ) -> wgpu::BindGroup {
+        device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some(label),
+            layout: &self.frame,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: uniforms.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(shadow_map),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::Sampler(sampler),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: wgpu::BindingResource::TextureView(body_shadow_map),
+                },
+            ],
+        })
     }
 }

@@ -124,7 +124,7 @@ impl GpuModel {
                                 &ctx.device,
                                 renderer.skin_pass(),
                                 cpu_mesh,
-                                &mesh,
+                                &mesh.vertices,
                                 joints,
                             ),
                         ))
@@ -214,7 +214,6 @@ impl GpuModel {
                 material: Some(&part.material),
                 transform: part.transform,
                 fur: if with_fur { part.fur.as_ref() } else { None },
-                skin: part.skin.as_ref().map(|(_, s)| s),
                 // Skinned vertices are in world space: their rest bounds say nothing about where
                 // they are, so without posed bounds the part is drawn unculled.
                 bounds: if part.skin.is_some() {

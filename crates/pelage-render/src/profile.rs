@@ -20,6 +20,7 @@
 
 use crate::context::GpuContext;
 use crate::error::RenderError;
+use crate::hooks::{FrameHooks, Mark, PassKind};
 
 /// Timestamp slots, in the order they are written in a frame.
 const SHADOW_BEGIN: u32 = 0;
@@ -30,8 +31,8 @@ const AFTER_FINS: u32 = 4;
 const MAIN_END: u32 = 5;
 const TIMESTAMPS: u32 = 6;
 /// Pipeline-statistics slots: fins, shells.
-pub(crate) const FIN_STATS: u32 = 0;
-pub(crate) const SHELL_STATS: u32 = 1;
+const FIN_STATS: u32 = 0;
+const SHELL_STATS: u32 = 1;
 const STATS: u32 = 2;
 /// Each resolved query lands in its own 256-byte slot (the resolve alignment), so that any
 /// subset of written queries can be resolved.
@@ -105,7 +106,7 @@ impl ProfileSupport {
 
 /// Query sets and buffers of the profiler, made by [`crate::Renderer::set_profiling`].
 #[derive(Debug)]
-pub(crate) struct Profiler {
+pub struct Profiler {
     timestamps: Option<wgpu::QuerySet>,
     inside_passes: bool,
     stats: Option<wgpu::QuerySet>,
@@ -114,12 +115,13 @@ pub(crate) struct Profiler {
     readback: wgpu::Buffer,
     /// Timestamp slots written by the last frame.
     written: [bool; TIMESTAMPS as usize],
-    pub(crate) skin_wall_ms: f64,
+    skin_wall_ms: f64,
     pending: bool,
 }
 
 impl Profiler {
-    pub(crate) fn new(ctx: &GpuContext) -> Profiler {
+    /// Query sets for what `ctx`'s device can measure.
+    pub fn new(ctx: &GpuContext) -> Profiler {
         let features = ctx.device.features();
         let timestamps = features.contains(wgpu::Features::TIMESTAMP_QUERY).then(|| {
             ctx.device.create_query_set(&wgpu::QuerySetDescriptor {
@@ -176,25 +178,15 @@ impl Profiler {
         })
     }
 
-    /// Starts a frame: nothing written yet.
-    pub(crate) fn begin_frame(&mut self) {
-        self.written = [false; TIMESTAMPS as usize];
-        self.skin_wall_ms = 0.0;
-    }
-
-    pub(crate) fn shadow_writes(&mut self) -> Option<wgpu::RenderPassTimestampWrites<'_>> {
-        self.writes(SHADOW_BEGIN, SHADOW_END)
-    }
-
     /// The shadow maps' passes, `first` and `last` of them: the begin stamp on the first, the
     /// end stamp on the last, so the span covers them all.
-    pub(crate) fn shadow_span_writes(
+    fn shadow_span_writes(
         &mut self,
         first: bool,
         last: bool,
     ) -> Option<wgpu::RenderPassTimestampWrites<'_>> {
         if first && last {
-            return self.shadow_writes();
+            return self.writes(SHADOW_BEGIN, SHADOW_END);
         }
         let query_set = self.timestamps.as_ref()?;
         if first {
@@ -210,47 +202,88 @@ impl Profiler {
         })
     }
 
-    pub(crate) fn main_writes(&mut self) -> Option<wgpu::RenderPassTimestampWrites<'_>> {
-        self.writes(MAIN_BEGIN, MAIN_END)
-    }
-
-    /// Marks the slots the colour pass writes inside itself (call before the pass borrows the
-    /// query set).
-    pub(crate) fn mark_inside(&mut self) {
-        if self.inside_passes {
-            self.written[AFTER_OPAQUE as usize] = true;
-            self.written[AFTER_FINS as usize] = true;
-        }
-    }
-
-    /// Timestamp after the opaque draws (inside the colour pass), where supported.
-    pub(crate) fn after_opaque(&self, pass: &mut wgpu::RenderPass<'_>) {
+    fn timestamp(&self, pass: &mut wgpu::RenderPass<'_>, slot: u32) {
         if let (true, Some(q)) = (self.inside_passes, &self.timestamps) {
-            pass.write_timestamp(q, AFTER_OPAQUE);
+            pass.write_timestamp(q, slot);
         }
     }
 
-    /// Timestamp after the fins (inside the colour pass), where supported.
-    pub(crate) fn after_fins(&self, pass: &mut wgpu::RenderPass<'_>) {
-        if let (true, Some(q)) = (self.inside_passes, &self.timestamps) {
-            pass.write_timestamp(q, AFTER_FINS);
-        }
-    }
-
-    pub(crate) fn begin_stats(&self, pass: &mut wgpu::RenderPass<'_>, slot: u32) {
+    fn begin_stats(&self, pass: &mut wgpu::RenderPass<'_>, slot: u32) {
         if let Some(q) = &self.stats {
             pass.begin_pipeline_statistics_query(q, slot);
         }
     }
 
-    pub(crate) fn end_stats(&self, pass: &mut wgpu::RenderPass<'_>) {
+    fn end_stats(&self, pass: &mut wgpu::RenderPass<'_>) {
         if self.stats.is_some() {
             pass.end_pipeline_statistics_query();
         }
     }
+}
+
+impl FrameHooks for Profiler {
+    fn begin_frame(&mut self) {
+        self.written = [false; TIMESTAMPS as usize];
+        self.skin_wall_ms = 0.0;
+    }
+
+    /// The skin pass alone, submitted and waited for, timed by wall clock.
+    fn skin(
+        &mut self,
+        ctx: &GpuContext,
+        _enc: &mut wgpu::CommandEncoder,
+        record: &mut dyn FnMut(&mut wgpu::CommandEncoder),
+    ) -> Result<(), RenderError> {
+        let start = std::time::Instant::now();
+        let mut skin = ctx
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("Profiler::skin"),
+            });
+        record(&mut skin);
+        ctx.queue.submit([skin.finish()]);
+        ctx.wait_idle()?;
+        self.skin_wall_ms = start.elapsed().as_secs_f64() * 1e3;
+        Ok(())
+    }
+
+    fn timestamps(
+        &mut self,
+        kind: PassKind,
+        first: bool,
+        last: bool,
+    ) -> Option<wgpu::RenderPassTimestampWrites<'_>> {
+        match kind {
+            PassKind::Shadow => self.shadow_span_writes(first, last),
+            PassKind::Main => {
+                // The slots the colour pass writes inside itself are marked now, before the
+                // pass borrows the query set.
+                if self.inside_passes {
+                    self.written[AFTER_OPAQUE as usize] = true;
+                    self.written[AFTER_FINS as usize] = true;
+                }
+                self.writes(MAIN_BEGIN, MAIN_END)
+            }
+        }
+    }
+
+    fn mark(&self, pass: &mut wgpu::RenderPass<'_>, mark: Mark) {
+        match mark {
+            Mark::BeforeFins => {
+                self.timestamp(pass, AFTER_OPAQUE);
+                self.begin_stats(pass, FIN_STATS);
+            }
+            Mark::BeforeShells => {
+                self.end_stats(pass);
+                self.timestamp(pass, AFTER_FINS);
+                self.begin_stats(pass, SHELL_STATS);
+            }
+            Mark::AfterShells => self.end_stats(pass),
+        }
+    }
 
     /// Resolves what the frame wrote and copies it to the read-back buffer.
-    pub(crate) fn resolve(&mut self, enc: &mut wgpu::CommandEncoder) {
+    fn end_frame(&mut self, enc: &mut wgpu::CommandEncoder) {
         if let Some(q) = &self.timestamps {
             for i in 0..TIMESTAMPS {
                 if self.written[i as usize] {
@@ -268,45 +301,35 @@ impl Profiler {
     }
 
     /// Waits for the last profiled frame and reads what it measured.
-    pub(crate) fn read(&mut self, ctx: &GpuContext) -> Result<Option<FrameProfile>, RenderError> {
+    fn read_profile(&mut self, ctx: &GpuContext) -> Result<Option<FrameProfile>, RenderError> {
         if !self.pending {
             return Ok(None);
         }
         self.pending = false;
-        let slice = self.readback.slice(..);
-        let (tx, rx) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |r| {
-            let _ = tx.send(r);
-        });
-        ctx.wait_idle()?;
-        rx.recv()
-            .map_err(|e| RenderError::Readback(e.to_string()))?
-            .map_err(|e| RenderError::Readback(e.to_string()))?;
-        ctx.check()?;
-        let data = slice
-            .get_mapped_range()
-            .map_err(|e| RenderError::Readback(e.to_string()))?;
-        let value = |slot: u32| {
-            let at = (SLOT * slot as u64) as usize;
-            u64::from_le_bytes(data[at..at + 8].try_into().unwrap_or_default())
-        };
-        let ms = |a: u32, b: u32| {
-            (self.timestamps.is_some() && self.written[a as usize] && self.written[b as usize])
-                .then(|| value(b).saturating_sub(value(a)) as f64 * self.period_ns / 1e6)
-        };
+        let written = self.written;
+        let timestamps = self.timestamps.is_some();
         let stats = self.stats.is_some();
-        let profile = FrameProfile {
-            skin_wall_ms: self.skin_wall_ms,
-            shadow_ms: ms(SHADOW_BEGIN, SHADOW_END),
-            main_ms: ms(MAIN_BEGIN, MAIN_END),
-            opaque_ms: ms(MAIN_BEGIN, AFTER_OPAQUE),
-            fins_ms: ms(AFTER_OPAQUE, AFTER_FINS),
-            shells_ms: ms(AFTER_FINS, MAIN_END),
-            fin_fragments: stats.then(|| value(TIMESTAMPS + FIN_STATS)),
-            shell_fragments: stats.then(|| value(TIMESTAMPS + SHELL_STATS)),
-        };
-        drop(data);
-        self.readback.unmap();
+        let (period_ns, skin_wall_ms) = (self.period_ns, self.skin_wall_ms);
+        let profile = crate::readback::map_read(ctx, &self.readback, |data| {
+            let value = |slot: u32| {
+                let at = (SLOT * slot as u64) as usize;
+                u64::from_le_bytes(data[at..at + 8].try_into().unwrap_or_default())
+            };
+            let ms = |a: u32, b: u32| {
+                (timestamps && written[a as usize] && written[b as usize])
+                    .then(|| value(b).saturating_sub(value(a)) as f64 * period_ns / 1e6)
+            };
+            FrameProfile {
+                skin_wall_ms,
+                shadow_ms: ms(SHADOW_BEGIN, SHADOW_END),
+                main_ms: ms(MAIN_BEGIN, MAIN_END),
+                opaque_ms: ms(MAIN_BEGIN, AFTER_OPAQUE),
+                fins_ms: ms(AFTER_OPAQUE, AFTER_FINS),
+                shells_ms: ms(AFTER_FINS, MAIN_END),
+                fin_fragments: stats.then(|| value(TIMESTAMPS + FIN_STATS)),
+                shell_fragments: stats.then(|| value(TIMESTAMPS + SHELL_STATS)),
+            }
+        })?;
         Ok(Some(profile))
     }
 }

@@ -13,23 +13,53 @@ pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 /// MSAA sample count: 4 is the one count every WebGPU adapter supports beside 1.
 pub const SAMPLE_COUNT: u32 = 4;
 
-/// Depth state of a pipeline drawing into the frame's depth buffer.
-pub fn frame_depth(write: bool, compare: wgpu::CompareFunction) -> Option<wgpu::DepthStencilState> {
-    Some(wgpu::DepthStencilState {
-        format: DEPTH_FORMAT,
-        depth_write_enabled: Some(write),
-        depth_compare: Some(compare),
-        stencil: Default::default(),
-        bias: Default::default(),
-    })
+/// The attachments a pipeline draws into: colour format, depth format and sample count. pelage's
+/// own frames use [`TargetFormat::new`] (4x MSAA, `Depth32Float`); a host program embedding the
+/// fur passes gives its own (see [`crate::FurRenderer`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct TargetFormat {
+    /// Format of the colour attachment (the multisampled one when `samples` > 1).
+    pub color: wgpu::TextureFormat,
+    /// Format of the depth attachment; the fur tests depth against it and never writes it
+    /// (except with alpha-to-coverage).
+    pub depth: wgpu::TextureFormat,
+    /// MSAA sample count of both attachments (1 or 4 on every WebGPU adapter).
+    pub samples: u32,
 }
 
-/// Multisample state of a pipeline drawing into the frame's buffers.
-pub fn frame_multisample(alpha_to_coverage: bool) -> wgpu::MultisampleState {
-    wgpu::MultisampleState {
-        count: SAMPLE_COUNT,
-        alpha_to_coverage_enabled: alpha_to_coverage,
-        ..Default::default()
+impl TargetFormat {
+    /// pelage's frame: `color` with [`DEPTH_FORMAT`] and [`SAMPLE_COUNT`] samples.
+    pub fn new(color: wgpu::TextureFormat) -> TargetFormat {
+        TargetFormat {
+            color,
+            depth: DEPTH_FORMAT,
+            samples: SAMPLE_COUNT,
+        }
+    }
+
+    /// Depth state of a pipeline drawing into this target's depth buffer.
+    pub fn depth_state(
+        &self,
+        write: bool,
+        compare: wgpu::CompareFunction,
+    ) -> Option<wgpu::DepthStencilState> {
+        Some(wgpu::DepthStencilState {
+            format: self.depth,
+            depth_write_enabled: Some(write),
+            depth_compare: Some(compare),
+            stencil: Default::default(),
+            bias: Default::default(),
+        })
+    }
+
+    /// Multisample state of a pipeline drawing into this target. Alpha-to-coverage needs more
+    /// than one sample and is left off otherwise.
+    pub fn multisample(&self, alpha_to_coverage: bool) -> wgpu::MultisampleState {
+        wgpu::MultisampleState {
+            count: self.samples,
+            alpha_to_coverage_enabled: alpha_to_coverage && self.samples > 1,
+            ..Default::default()
+        }
     }
 }
 
@@ -111,8 +141,44 @@ impl FrameBuffers {
         })
     }
 
+    /// Width over height.
     pub fn aspect(&self) -> f32 {
         self.width as f32 / self.height as f32
+    }
+
+    /// Begins the frame's colour pass: both attachments cleared (colour to `clear`, linear RGB),
+    /// resolved into `resolve`, the multisampled contents discarded.
+    pub fn begin_pass<'e>(
+        &self,
+        enc: &'e mut wgpu::CommandEncoder,
+        label: &str,
+        resolve: &wgpu::TextureView,
+        clear: wgpu::Color,
+        timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) -> wgpu::RenderPass<'e> {
+        enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some(label),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &self.msaa_view,
+                depth_slice: None,
+                resolve_target: Some(resolve),
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(clear),
+                    store: wgpu::StoreOp::Discard,
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &self.depth_view,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Discard,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        })
     }
 }
 
@@ -186,31 +252,13 @@ impl OffscreenTarget {
                 depth_or_array_layers: 1,
             },
         );
-        let index = ctx.queue.submit([enc.finish()]);
-        let slice = buffer.slice(..);
-        let (tx, rx) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |r| {
-            let _ = tx.send(r);
-        });
-        ctx.device
-            .poll(wgpu::PollType::Wait {
-                submission_index: Some(index),
-                timeout: None,
-            })
-            .map_err(|e| RenderError::Readback(e.to_string()))?;
-        rx.recv()
-            .map_err(|e| RenderError::Readback(e.to_string()))?
-            .map_err(|e| RenderError::Readback(e.to_string()))?;
-        ctx.check()?;
-        let data = slice
-            .get_mapped_range()
-            .map_err(|e| RenderError::Readback(e.to_string()))?;
-        let mut out = Vec::with_capacity((unpadded * h) as usize);
-        for row in data.chunks_exact(padded as usize) {
-            out.extend_from_slice(&row[..unpadded as usize]);
-        }
-        drop(data);
-        buffer.unmap();
-        Ok(out)
+        ctx.queue.submit([enc.finish()]);
+        crate::readback::map_read(ctx, &buffer, |data| {
+            let mut out = Vec::with_capacity((unpadded * h) as usize);
+            for row in data.chunks_exact(padded as usize) {
+                out.extend_from_slice(&row[..unpadded as usize]);
+            }
+            out
+        })
     }
 }

@@ -29,8 +29,8 @@ use pelage_core::mesh::Aabb;
 use pelage_core::model::Model;
 use pelage_render::passes::probe::FillProbe;
 use pelage_render::{
-    FrameScene, GpuContext, GpuFurTextures, GpuMesh, GpuModel, OffscreenTarget, Renderer,
-    RendererSettings, SceneObject, posed_bounds,
+    FrameScene, GpuContext, GpuFurTextures, GpuMesh, GpuModel, LegacyRenderer, OffscreenTarget,
+    Renderer, RendererSettings, SceneObject, posed_bounds,
 };
 use serde::Serialize;
 use std::path::PathBuf;
@@ -172,6 +172,9 @@ struct Bench<'a> {
     ground_at: Mat4,
     shadows: Aabb,
     renderer: Renderer,
+    /// The 2002 path and, per model part, its skin's group for re-skinning per draw.
+    legacy: LegacyRenderer,
+    legacy_skins: Vec<Option<(wgpu::BindGroup, u32)>>,
     target: OffscreenTarget,
     model: &'a Model,
     gpu: GpuModel,
@@ -213,16 +216,26 @@ impl Bench<'_> {
             self.gpu
                 .update(self.ctx, self.model, &self.model.pose(self.clip, t));
             let mut scene = FrameScene::new(self.camera);
-            scene.legacy_2002 = legacy;
             scene.fur.fins = fins;
             scene.shadows = Some(self.shadows);
             scene
                 .objects
                 .push(SceneObject::new(&self.ground, self.ground_at));
             self.gpu.add_to(&mut scene, fur);
-            let stats = self
-                .renderer
-                .render(self.ctx, &scene, (&self.target).into())?;
+            let target = (&self.target).into();
+            let stats = if legacy {
+                // The ground first, then the model's parts in order, as `add_to` put them.
+                let skins: Vec<_> = std::iter::once(None)
+                    .chain(
+                        self.legacy_skins
+                            .iter()
+                            .map(|s| s.as_ref().map(|(g, n)| (g, *n))),
+                    )
+                    .collect();
+                (self.legacy).render(self.ctx, &mut self.renderer, &scene, &skins, target)?
+            } else {
+                self.renderer.render(self.ctx, &scene, target)?
+            };
             let profile = self.renderer.read_profile(self.ctx)?;
             self.ctx.wait_idle()?;
             let wall = start.elapsed().as_secs_f64() * 1e3;
@@ -305,9 +318,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         ),
     };
     let clip = match &args.clip {
-        Some(k) => {
-            Some(crate::commands::pose::find_clip(&model, k).with_context(|| asset.clone())?)
-        }
+        Some(k) => Some(model.find_clip(k).with_context(|| asset.clone())?),
         None if model.clips.is_empty() => None,
         None => Some(0),
     };
@@ -355,12 +366,20 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         min: bounds.min - r,
         max: bounds.max + r,
     };
+    let legacy = LegacyRenderer::new(&ctx.device, &renderer);
+    let legacy_skins = (gpu.parts.iter())
+        .map(|p| {
+            (p.skin.as_ref()).map(|(_, s)| (legacy.skin_bind_group(&ctx.device, s), s.vertex_count))
+        })
+        .collect();
     let mut b = Bench {
         ctx: &ctx,
         ground,
         ground_at,
         shadows,
         renderer,
+        legacy,
+        legacy_skins,
         target,
         model: &model,
         gpu,

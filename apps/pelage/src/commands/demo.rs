@@ -104,17 +104,8 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
     };
     let model = creature::build(&params).context("cannot build the creature")?;
     let clip = model
-        .clips
-        .iter()
-        .position(|c| c.name.as_deref() == Some(args.clip.as_str()))
-        .with_context(|| {
-            let names: Vec<_> = model.clips.iter().filter_map(|c| c.name.clone()).collect();
-            format!(
-                "--clip {}: the creature has no such clip (it has: {})",
-                args.clip,
-                names.join(", ")
-            )
-        })?;
+        .find_clip(&args.clip)
+        .with_context(|| format!("--clip {}: the creature has no such clip", args.clip))?;
     let mut preset = fur_preset::load(&args.fur)?;
     if let Some(n) = args.shells {
         preset.look.shells = n;

@@ -51,33 +51,6 @@ pub struct PosedPrimitive {
     pub positions: Vec<f32>,
 }
 
-/// Finds a clip by exact name first, then by index.
-pub fn find_clip(model: &Model, key: &str) -> anyhow::Result<usize> {
-    if let Some(i) = model
-        .clips
-        .iter()
-        .position(|c| c.name.as_deref() == Some(key))
-    {
-        return Ok(i);
-    }
-    match key.parse::<usize>() {
-        Ok(i) if i < model.clips.len() => Ok(i),
-        _ => {
-            let names: Vec<String> = model
-                .clips
-                .iter()
-                .enumerate()
-                .map(|(i, c)| format!("{i} {}", c.name.as_deref().unwrap_or("(unnamed)")))
-                .collect();
-            anyhow::bail!(
-                "no clip {key:?}; the asset has {}: [{}]",
-                model.clips.len(),
-                names.join(", ")
-            )
-        }
-    }
-}
-
 /// Poses `model` and collects the output document.
 pub fn pose(
     model: &Model,
@@ -134,7 +107,7 @@ pub fn run(args: PoseArgs) -> anyhow::Result<()> {
     let clip = args
         .clip
         .as_deref()
-        .map(|k| find_clip(&model, k))
+        .map(|k| model.find_clip(k))
         .transpose()
         .with_context(|| args.asset.display().to_string())?;
     if clip.is_none() && args.time.is_some() {

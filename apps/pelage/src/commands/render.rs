@@ -1,6 +1,5 @@
 //! `pelage render`: one still image of a built-in mesh (later: a glTF character, with fur).
 
-use crate::commands::pose::find_clip;
 use crate::fur_preset;
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
@@ -362,7 +361,6 @@ fn render_frame(
             material: Some(material),
             transform: Mat4::IDENTITY,
             fur: fur.as_ref(),
-            skin: None,
             bounds: None,
         }),
         Subject::Model { gpu, .. } => gpu.add_to_with_bounds(&mut scene, true, Some(bounds)),
@@ -382,9 +380,11 @@ fn build_subject(
         Some(path) => {
             let model = pelage_asset::gltf::import(path, &ImportOptions::default())?;
             let clip = match &args.clip {
-                Some(key) => {
-                    Some(find_clip(&model, key).with_context(|| path.display().to_string())?)
-                }
+                Some(key) => Some(
+                    model
+                        .find_clip(key)
+                        .with_context(|| path.display().to_string())?,
+                ),
                 None => None,
             };
             let furry = args.fur.is_some() && !args.no_fur;

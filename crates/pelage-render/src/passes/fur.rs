@@ -1,11 +1,16 @@
 //! ShellPass and FinPass: the fur. Both blend over the opaque skin with depth test on and depth
 //! write off; fins first, then the shells innermost first (NVIDIA's 2007 order), so each shell
-//! blends over the ones below it.
+//! blends over the ones below it. Both are driven by [`crate::FurRenderer`], which binds the
+//! frame (group 0) and object slots (group 2) before calling them.
 
+use crate::fur::GpuFur;
 use crate::gpu_mesh::{GpuAttributes, GpuVertex};
 use crate::layouts::Layouts;
-use crate::target::{frame_depth, frame_multisample};
+use crate::target::TargetFormat;
+use pelage_core::scene_graph::FrameStats;
 
+/// A blended fur pipeline; `alpha_to_coverage` makes it write depth and resolve order by
+/// coverage instead of blending.
 #[allow(clippy::too_many_arguments)] // one descriptor's worth of choices, each named at the call
 fn blended_pipeline(
     device: &wgpu::Device,
@@ -13,11 +18,12 @@ fn blended_pipeline(
     layout: &wgpu::PipelineLayout,
     module: &wgpu::ShaderModule,
     buffers: &[Option<wgpu::VertexBufferLayout<'_>>],
-    color_format: wgpu::TextureFormat,
+    target: &TargetFormat,
     cull_mode: Option<wgpu::Face>,
     alpha_to_coverage: bool,
     vs_entry: &str,
 ) -> wgpu::RenderPipeline {
+    let a2c = alpha_to_coverage && target.samples > 1;
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(label),
         layout: Some(layout),
@@ -32,8 +38,8 @@ fn blended_pipeline(
             entry_point: Some("fs_main"),
             compilation_options: Default::default(),
             targets: &[Some(wgpu::ColorTargetState {
-                format: color_format,
-                blend: if alpha_to_coverage {
+                format: target.color,
+                blend: if a2c {
                     None
                 } else {
                     Some(wgpu::BlendState::ALPHA_BLENDING)
@@ -48,8 +54,8 @@ fn blended_pipeline(
             ..Default::default()
         },
         // Alpha-to-coverage resolves order by depth, so it writes depth; blending must not.
-        depth_stencil: frame_depth(alpha_to_coverage, wgpu::CompareFunction::Less),
-        multisample: frame_multisample(alpha_to_coverage),
+        depth_stencil: target.depth_state(a2c, wgpu::CompareFunction::Less),
+        multisample: target.multisample(a2c),
         multiview_mask: None,
         cache: None,
     })
@@ -59,36 +65,29 @@ fn blended_pipeline(
 /// standing for its share of the shells with its opacity raised to match).
 pub const FUR_SHADOW_LAYERS: u32 = 8;
 
+/// The shells: one instanced draw per furry object (instance k = shell k), and the shells'
+/// shadow casters.
 #[derive(Debug)]
 pub struct ShellPass {
+    /// Blended shells.
     pub pipeline: wgpu::RenderPipeline,
+    /// Alpha-to-coverage shells (depth written); the blended pipeline on single-sample targets.
     pub pipeline_a2c: wgpu::RenderPipeline,
-    /// Depth only, into the shadow map: shells as hashed alpha-tested casters (`vs_shadow`,
-    /// `fs_shadow` in shells.wgsl).
+    /// Depth only, into a `Depth32Float` shadow map: shells as hashed alpha-tested casters
+    /// (`vs_shadow`, `fs_shadow` in shells.wgsl).
     pub shadow_pipeline: wgpu::RenderPipeline,
 }
 
 impl ShellPass {
-    pub fn new(
-        device: &wgpu::Device,
-        layouts: &Layouts,
-        color_format: wgpu::TextureFormat,
-    ) -> ShellPass {
+    /// The shell pipelines for `target`.
+    pub fn new(device: &wgpu::Device, layouts: &Layouts, target: &TargetFormat) -> ShellPass {
         let source = crate::shaders::shells();
         ShellPass {
-            pipeline: Self::pipeline(
-                device,
-                layouts,
-                color_format,
-                "ShellPass",
-                &source,
-                false,
-                None,
-            ),
+            pipeline: Self::pipeline(device, layouts, target, "ShellPass", &source, false, None),
             pipeline_a2c: Self::pipeline(
                 device,
                 layouts,
-                color_format,
+                target,
                 "ShellPass::a2c",
                 &source,
                 true,
@@ -157,7 +156,7 @@ impl ShellPass {
     pub fn pipeline(
         device: &wgpu::Device,
         layouts: &Layouts,
-        color_format: wgpu::TextureFormat,
+        target: &TargetFormat,
         label: &str,
         source: &str,
         alpha_to_coverage: bool,
@@ -184,7 +183,7 @@ impl ShellPass {
             &layout,
             &module,
             &buffers,
-            color_format,
+            target,
             Some(wgpu::Face::Back),
             alpha_to_coverage,
             if skin_layout.is_some() {
@@ -194,19 +193,48 @@ impl ShellPass {
             },
         )
     }
+
+    /// Binds `fur`'s material (group 1) and geometry; the caller binds groups 0 and 2.
+    pub fn bind_fur(pass: &mut wgpu::RenderPass<'_>, fur: &GpuFur) {
+        pass.set_bind_group(1, &fur.bind_group, &[]);
+        pass.set_vertex_buffer(0, fur.geometry.vertices.slice(..));
+        pass.set_vertex_buffer(1, fur.geometry.attributes.slice(..));
+        pass.set_index_buffer(fur.geometry.indices.slice(..), wgpu::IndexFormat::Uint32);
+    }
+
+    /// Records `fur`'s shells: one instanced draw, innermost shell first.
+    pub fn record(&self, pass: &mut wgpu::RenderPass<'_>, fur: &GpuFur, stats: &mut FrameStats) {
+        pass.set_pipeline(if fur.look.alpha_to_coverage {
+            &self.pipeline_a2c
+        } else {
+            &self.pipeline
+        });
+        Self::bind_fur(pass, fur);
+        pass.draw_indexed(0..fur.geometry.index_count, 0, 0..fur.look.shells);
+        stats.draw_calls += 1;
+        stats.shells += fur.look.shells;
+        stats.triangles += fur.triangle_count() * fur.look.shells as u64;
+    }
+
+    /// Records `fur`'s shadow casters (pipeline [`ShellPass::shadow_pipeline`] must be set).
+    pub fn record_casters(pass: &mut wgpu::RenderPass<'_>, fur: &GpuFur, stats: &mut FrameStats) {
+        Self::bind_fur(pass, fur);
+        let layers = Self::shadow_layers(fur.look.shells);
+        pass.draw_indexed(0..fur.geometry.index_count, 0, 0..layers);
+        stats.draw_calls += 1;
+    }
 }
 
+/// The fins: one instanced draw of 6 vertices per edge, per furry object.
 #[derive(Debug)]
 pub struct FinPass {
+    /// Blended fins, seen from both sides.
     pub pipeline: wgpu::RenderPipeline,
 }
 
 impl FinPass {
-    pub fn new(
-        device: &wgpu::Device,
-        layouts: &Layouts,
-        color_format: wgpu::TextureFormat,
-    ) -> FinPass {
+    /// The fin pipeline for `target`.
+    pub fn new(device: &wgpu::Device, layouts: &Layouts, target: &TargetFormat) -> FinPass {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("FinPass::shader"),
             source: wgpu::ShaderSource::Wgsl(crate::shaders::fins().into()),
@@ -228,49 +256,24 @@ impl FinPass {
             &layout,
             &module,
             &[],
-            color_format,
+            target,
             None,
             false,
             "vs_main",
         );
         FinPass { pipeline }
     }
-}
 
-/// The 2002 way, for comparison benchmarks: opaque skin and shells re-skinned in the vertex
-/// shader, one draw call per shell, no compute pre-pass (and no fins, which makes the
-/// comparison conservative: the modern path draws fins too).
-#[derive(Debug)]
-pub struct LegacyPasses {
-    pub mesh: wgpu::RenderPipeline,
-    pub shells: wgpu::RenderPipeline,
-}
-
-impl LegacyPasses {
-    pub fn new(
-        device: &wgpu::Device,
-        layouts: &Layouts,
-        skin_layout: &wgpu::BindGroupLayout,
-        color_format: wgpu::TextureFormat,
-    ) -> LegacyPasses {
-        LegacyPasses {
-            mesh: crate::passes::mesh::MeshPass::pipeline(
-                device,
-                layouts,
-                color_format,
-                "LegacyPasses::mesh",
-                crate::shaders::legacy_mesh(),
-                Some(skin_layout),
-            ),
-            shells: ShellPass::pipeline(
-                device,
-                layouts,
-                color_format,
-                "LegacyPasses::shells",
-                &crate::shaders::legacy_shells(),
-                false,
-                Some(skin_layout),
-            ),
+    /// Records `fur`'s fins, when its look has them (pipeline [`FinPass::pipeline`] must be set).
+    pub fn record(pass: &mut wgpu::RenderPass<'_>, fur: &GpuFur, stats: &mut FrameStats) {
+        if !fur.look.fins || fur.fin_count == 0 {
+            return;
         }
+        pass.set_bind_group(1, &fur.bind_group, &[]);
+        pass.set_bind_group(3, &fur.fin_bind_group, &[]);
+        pass.draw(0..6, 0..fur.fin_count);
+        stats.draw_calls += 1;
+        stats.fins += fur.fin_count as u64;
+        stats.triangles += 2 * fur.fin_count as u64;
     }
 }

@@ -4,10 +4,12 @@
 //! behind the character is hidden and one in front is visible; a line marked `on_top` (a
 //! skeleton inside the body) skips the depth test.
 
+use crate::frame_context::FrameContext;
 use crate::layouts::Layouts;
-use crate::target::{frame_depth, frame_multisample};
+use crate::target::TargetFormat;
 use bytemuck::{Pod, Zeroable};
 use glam::{Vec3, Vec4};
+use pelage_core::scene_graph::FrameStats;
 
 /// One end of a line: world-space position and linear RGBA colour. Consecutive pairs form
 /// a line list.
@@ -60,11 +62,7 @@ pub struct LinePass {
 }
 
 impl LinePass {
-    pub fn new(
-        device: &wgpu::Device,
-        layouts: &Layouts,
-        color_format: wgpu::TextureFormat,
-    ) -> LinePass {
+    pub fn new(device: &wgpu::Device, layouts: &Layouts, target: &TargetFormat) -> LinePass {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("LinePass::shader"),
             source: wgpu::ShaderSource::Wgsl(crate::shaders::lines().into()),
@@ -89,7 +87,7 @@ impl LinePass {
                     entry_point: Some("fs_main"),
                     compilation_options: Default::default(),
                     targets: &[Some(wgpu::ColorTargetState {
-                        format: color_format,
+                        format: target.color,
                         blend: Some(wgpu::BlendState::ALPHA_BLENDING),
                         write_mask: wgpu::ColorWrites::ALL,
                     })],
@@ -98,8 +96,8 @@ impl LinePass {
                     topology: wgpu::PrimitiveTopology::LineList,
                     ..Default::default()
                 },
-                depth_stencil: frame_depth(false, compare),
-                multisample: frame_multisample(false),
+                depth_stencil: target.depth_state(false, compare),
+                multisample: target.multisample(false),
                 multiview_mask: None,
                 cache: None,
             })
@@ -146,28 +144,31 @@ impl LinePass {
         }
     }
 
-    /// Draws what the last [`LinePass::prepare`] uploaded; group 0 (the frame) must be set.
-    /// Returns the number of draw calls recorded.
-    pub fn record(&self, pass: &mut wgpu::RenderPass<'_>) -> u32 {
+    /// Draws what the last [`LinePass::prepare`] uploaded, with the frame's group 0.
+    pub fn record(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        frame: &FrameContext<'_, '_>,
+        stats: &mut FrameStats,
+    ) {
         let Some(b) = self
             .buffer
             .as_ref()
             .filter(|_| self.tested + self.on_top > 0)
         else {
-            return 0;
+            return;
         };
+        pass.set_bind_group(0, frame.frame_bind_group, &[]);
         pass.set_vertex_buffer(0, b.slice(..));
-        let mut draws = 0;
         if self.tested > 0 {
             pass.set_pipeline(&self.pipeline);
             pass.draw(0..self.tested, 0..1);
-            draws += 1;
+            stats.draw_calls += 1;
         }
         if self.on_top > 0 {
             pass.set_pipeline(&self.pipeline_on_top);
             pass.draw(self.tested..self.tested + self.on_top, 0..1);
-            draws += 1;
+            stats.draw_calls += 1;
         }
-        draws
     }
 }

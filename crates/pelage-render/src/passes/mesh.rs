@@ -1,26 +1,27 @@
 //! MeshPass: opaque, lit, depth-tested surfaces (skin, ground, props).
 
+use crate::frame_context::FrameContext;
 use crate::gpu_mesh::{GpuAttributes, GpuVertex};
 use crate::layouts::Layouts;
-use crate::target::{frame_depth, frame_multisample};
+use crate::target::TargetFormat;
+use pelage_core::scene_graph::FrameStats;
 
+/// Opaque surfaces: one draw per visible object, front to back.
 #[derive(Debug)]
 pub struct MeshPass {
+    /// Surfaces read the full shadow map.
     pub pipeline: wgpu::RenderPipeline,
     /// For the skin under fur (`fs_under_fur`: the body's shadow map).
     pub pipeline_under_fur: wgpu::RenderPipeline,
 }
 
 impl MeshPass {
-    pub fn new(
-        device: &wgpu::Device,
-        layouts: &Layouts,
-        color_format: wgpu::TextureFormat,
-    ) -> MeshPass {
+    /// The pass's pipelines for `target`.
+    pub fn new(device: &wgpu::Device, layouts: &Layouts, target: &TargetFormat) -> MeshPass {
         let pipeline = Self::pipeline(
             device,
             layouts,
-            color_format,
+            target,
             "MeshPass",
             crate::shaders::mesh(),
             None,
@@ -28,7 +29,7 @@ impl MeshPass {
         let pipeline_under_fur = Self::pipeline_with(
             device,
             layouts,
-            color_format,
+            target,
             "MeshPass::under_fur",
             crate::shaders::mesh(),
             None,
@@ -45,7 +46,7 @@ impl MeshPass {
     pub fn pipeline(
         device: &wgpu::Device,
         layouts: &Layouts,
-        color_format: wgpu::TextureFormat,
+        target: &TargetFormat,
         label: &str,
         source: String,
         skin_layout: Option<&wgpu::BindGroupLayout>,
@@ -53,7 +54,7 @@ impl MeshPass {
         Self::pipeline_with(
             device,
             layouts,
-            color_format,
+            target,
             label,
             source,
             skin_layout,
@@ -64,7 +65,7 @@ impl MeshPass {
     fn pipeline_with(
         device: &wgpu::Device,
         layouts: &Layouts,
-        color_format: wgpu::TextureFormat,
+        target: &TargetFormat,
         label: &str,
         source: String,
         skin_layout: Option<&wgpu::BindGroupLayout>,
@@ -102,7 +103,7 @@ impl MeshPass {
                 entry_point: Some(fragment_entry),
                 compilation_options: Default::default(),
                 targets: &[Some(wgpu::ColorTargetState {
-                    format: color_format,
+                    format: target.color,
                     blend: None,
                     write_mask: wgpu::ColorWrites::ALL,
                 })],
@@ -113,10 +114,53 @@ impl MeshPass {
                 cull_mode: Some(wgpu::Face::Back),
                 ..Default::default()
             },
-            depth_stencil: frame_depth(true, wgpu::CompareFunction::Less),
-            multisample: frame_multisample(false),
+            depth_stencil: target.depth_state(true, wgpu::CompareFunction::Less),
+            multisample: target.multisample(false),
             multiview_mask: None,
             cache: None,
         })
+    }
+
+    /// Draws the visible objects front to back (a furry object's skin with
+    /// [`MeshPass::pipeline_under_fur`], or not at all when the frame hides it).
+    pub fn record(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        frame: &FrameContext<'_, '_>,
+        stats: &mut FrameStats,
+    ) {
+        pass.set_bind_group(0, frame.frame_bind_group, &[]);
+        for item in &frame.list.opaque {
+            let i = item.id as usize;
+            let o = &frame.scene.objects[i];
+            if o.fur.is_some() && !frame.scene.fur.skin {
+                continue;
+            }
+            pass.set_pipeline(if o.fur.is_some() {
+                &self.pipeline_under_fur
+            } else {
+                &self.pipeline
+            });
+            Self::draw_object(pass, frame, i, stats);
+        }
+    }
+
+    /// Binds object `i`'s material, slot and buffers and draws it (the pipeline is set).
+    pub fn draw_object(
+        pass: &mut wgpu::RenderPass<'_>,
+        frame: &FrameContext<'_, '_>,
+        i: usize,
+        stats: &mut FrameStats,
+    ) {
+        let o = &frame.scene.objects[i];
+        let material = o.material.unwrap_or(frame.default_material);
+        pass.set_bind_group(1, &material.bind_group, &[]);
+        frame.objects.bind(pass, 2, i);
+        pass.set_vertex_buffer(0, o.mesh.vertices.slice(..));
+        pass.set_vertex_buffer(1, o.mesh.attributes.slice(..));
+        pass.set_index_buffer(o.mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+        pass.draw_indexed(0..o.mesh.index_count, 0, 0..1);
+        stats.draw_calls += 1;
+        stats.triangles += o.mesh.triangle_count() as u64;
     }
 }

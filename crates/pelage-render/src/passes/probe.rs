@@ -6,7 +6,7 @@
 //! `width x height x layers` pixels, so the count tells how the driver counts (lavapipe counts
 //! shaded 4x4 blocks, not pixels) and calibrates the fur's counts.
 
-use crate::target::{frame_depth, frame_multisample};
+use crate::target::TargetFormat;
 
 #[derive(Debug)]
 pub struct FillProbe {
@@ -30,7 +30,9 @@ pub struct ProbeMeasure {
 }
 
 impl FillProbe {
+    /// The probe for targets of `color_format` (pelage's 4x MSAA frame buffers).
     pub fn new(device: &wgpu::Device, color_format: wgpu::TextureFormat) -> FillProbe {
+        let target = TargetFormat::new(color_format);
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("FillProbe::shader"),
             source: wgpu::ShaderSource::Wgsl(crate::shaders::probe().into()),
@@ -60,8 +62,8 @@ impl FillProbe {
                 })],
             }),
             primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: frame_depth(false, wgpu::CompareFunction::Always),
-            multisample: frame_multisample(false),
+            depth_stencil: target.depth_state(false, wgpu::CompareFunction::Always),
+            multisample: target.multisample(false),
             multiview_mask: None,
             cache: None,
         });
@@ -128,35 +130,19 @@ impl FillProbe {
                 label: Some("FillProbe::frame"),
             });
         {
-            let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("FillProbe::render_pass"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &target.buffers.msaa_view,
-                    depth_slice: None,
-                    resolve_target: Some(target.resolve),
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                        store: wgpu::StoreOp::Discard,
-                    },
-                })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &target.buffers.depth_view,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Discard,
-                    }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: self.timestamps.as_ref().map(|q| {
-                    wgpu::RenderPassTimestampWrites {
+            let mut pass = target.buffers.begin_pass(
+                &mut enc,
+                "FillProbe::render_pass",
+                target.resolve,
+                wgpu::Color::BLACK,
+                self.timestamps
+                    .as_ref()
+                    .map(|q| wgpu::RenderPassTimestampWrites {
                         query_set: q,
                         beginning_of_pass_write_index: Some(0),
                         end_of_pass_write_index: Some(1),
-                    }
-                }),
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
+                    }),
+            );
             pass.set_pipeline(&self.pipeline);
             if let Some(q) = &self.stats {
                 pass.begin_pipeline_statistics_query(q, 0);
@@ -182,27 +168,16 @@ impl FillProbe {
             ctx.wait_idle()?;
             return ctx.check().map(|()| ProbeMeasure::default());
         }
-        let slice = self.readback.slice(..);
-        let (tx, rx) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |r| {
-            let _ = tx.send(r);
-        });
-        ctx.wait_idle()?;
-        let failed = |e: &dyn std::fmt::Display| crate::RenderError::Readback(e.to_string());
-        rx.recv().map_err(|e| failed(&e))?.map_err(|e| failed(&e))?;
-        ctx.check()?;
-        let data = slice.get_mapped_range().map_err(|e| failed(&e))?;
-        let at = |i: usize| u64::from_le_bytes(data[i..i + 8].try_into().unwrap_or_default());
         let period = ctx.queue.get_timestamp_period() as f64;
-        let measure = ProbeMeasure {
-            gpu_ms: self
-                .timestamps
-                .as_ref()
-                .map(|_| at(8).saturating_sub(at(0)) as f64 * period / 1e6),
-            fragment_invocations: self.stats.as_ref().map(|_| at(stats_at as usize)),
-        };
-        drop(data);
-        self.readback.unmap();
-        Ok(measure)
+        crate::readback::map_read(ctx, &self.readback, |data| {
+            let at = |i: usize| u64::from_le_bytes(data[i..i + 8].try_into().unwrap_or_default());
+            ProbeMeasure {
+                gpu_ms: self
+                    .timestamps
+                    .as_ref()
+                    .map(|_| at(8).saturating_sub(at(0)) as f64 * period / 1e6),
+                fragment_invocations: self.stats.as_ref().map(|_| at(stats_at as usize)),
+            }
+        })
     }
 }

@@ -11,27 +11,70 @@
 //! shadow edges shimmer. Depth always spans the whole scene, so casters outside the view still
 //! cast into it.
 
+use crate::frame_context::FrameContext;
+use crate::fur_renderer::FurRenderer;
+use crate::hooks::{FrameHooks, PassKind};
 use crate::layouts::Layouts;
 use crate::target::DEPTH_FORMAT;
 use crate::uniforms::ShadowUniforms;
 use glam::{Mat4, Vec3};
 use pelage_core::camera::Camera;
 use pelage_core::mesh::Aabb;
+use pelage_core::scene_graph::FrameStats;
 
 /// Side of the square shadow map, in texels.
 pub const SHADOW_MAP_SIZE: u32 = 2048;
 
+/// The light's depth maps and the pipeline that draws opaque casters into them.
 #[derive(Debug)]
 pub struct ShadowPass {
+    /// Opaque casters (depth only).
     pub pipeline: wgpu::RenderPipeline,
     /// Everything casts: opaque objects and the fur's shells.
     pub view: wgpu::TextureView,
     /// Opaque casters only, read by the fur itself (see common.wgsl, `body_shadow_factor`).
     pub body_view: wgpu::TextureView,
+    /// The comparison sampler the receivers' 3x3 PCF uses.
     pub sampler: wgpu::Sampler,
+    /// The light's view-projection ([`ShadowUniforms`]), group 0 of the caster pipeline.
     pub uniforms: wgpu::Buffer,
+    /// Group 0 of the caster pipeline.
     pub bind_group: wgpu::BindGroup,
+    /// Side of the maps in texels.
     pub size: u32,
+}
+
+/// The sampler every shadow lookup uses: linear comparison (`LessEqual`), so 3x3 PCF taps are
+/// themselves filtered.
+pub fn comparison_sampler(device: &wgpu::Device) -> wgpu::Sampler {
+    device.create_sampler(&wgpu::SamplerDescriptor {
+        label: Some("shadow::comparison_sampler"),
+        mag_filter: wgpu::FilterMode::Linear,
+        min_filter: wgpu::FilterMode::Linear,
+        compare: Some(wgpu::CompareFunction::LessEqual),
+        ..Default::default()
+    })
+}
+
+/// A 1x1 depth texture standing in for a shadow map where none is bound, or where the map is
+/// the one being drawn (a texture cannot be sampled and drawn into at once).
+pub fn stand_in_map(device: &wgpu::Device) -> wgpu::TextureView {
+    device
+        .create_texture(&wgpu::TextureDescriptor {
+            label: Some("shadow::stand_in_map"),
+            size: wgpu::Extent3d {
+                width: 1,
+                height: 1,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: DEPTH_FORMAT,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::RENDER_ATTACHMENT,
+            view_formats: &[],
+        })
+        .create_view(&Default::default())
 }
 
 /// Depth state of every shadow caster's pipeline: slope-scaled bias against acne (the normal
@@ -158,6 +201,7 @@ pub fn fit_shadow(
 }
 
 impl ShadowPass {
+    /// The maps (at most [`SHADOW_MAP_SIZE`], within the device's limit) and caster pipeline.
     pub fn new(device: &wgpu::Device, layouts: &Layouts) -> ShadowPass {
         let size = SHADOW_MAP_SIZE.min(device.limits().max_texture_dimension_2d);
         let map = |label| {
@@ -181,13 +225,7 @@ impl ShadowPass {
         };
         let view = map("ShadowPass::map");
         let body_view = map("ShadowPass::body_map");
-        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("ShadowPass::sampler"),
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
-            compare: Some(wgpu::CompareFunction::LessEqual),
-            ..Default::default()
-        });
+        let sampler = comparison_sampler(device);
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("ShadowPass::layout"),
             entries: &[wgpu::BindGroupLayoutEntry {
@@ -251,6 +289,59 @@ impl ShadowPass {
             uniforms,
             bind_group,
             size,
+        }
+    }
+}
+
+impl ShadowPass {
+    /// Draws the frame's shadow maps, when it has shadows: every object (culled or not: things
+    /// out of view cast into it), and with fur two maps: the body's (opaque casters only, read
+    /// by the fur and the skin under it) and the full one (the fur's shells cast too, read by
+    /// every other opaque surface).
+    pub fn record(
+        &self,
+        enc: &mut wgpu::CommandEncoder,
+        frame: &FrameContext<'_, '_>,
+        fur: &FurRenderer,
+        hooks: &mut dyn FrameHooks,
+        stats: &mut FrameStats,
+    ) {
+        if frame.scene.shadows.is_none() {
+            return;
+        }
+        let maps: &[(&wgpu::TextureView, bool)] = if frame.fur.instances.is_empty() {
+            &[(&self.view, false)]
+        } else {
+            &[(&self.body_view, false), (&self.view, true)]
+        };
+        for (k, &(view, with_fur)) in maps.iter().enumerate() {
+            let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("ShadowPass::render_pass"),
+                color_attachments: &[],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Store,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: hooks.timestamps(PassKind::Shadow, k == 0, k + 1 == maps.len()),
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_pipeline(&self.pipeline);
+            pass.set_bind_group(0, &self.bind_group, &[]);
+            for (i, o) in frame.scene.objects.iter().enumerate() {
+                frame.objects.bind(&mut pass, 1, i);
+                pass.set_vertex_buffer(0, o.mesh.vertices.slice(..));
+                pass.set_index_buffer(o.mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..o.mesh.index_count, 0, 0..1);
+                stats.draw_calls += 1;
+            }
+            if with_fur {
+                fur.record_shadow_casters(&mut pass, frame.fur, stats);
+            }
         }
     }
 }

@@ -1,10 +1,10 @@
 //! SkinPass: compute skinning, once per frame, before every other pass. Each [`GpuSkin`] reads
 //! a primitive's rest vertices and influences and the skin's joint matrices and writes the
-//! posed, world-space vertices into the primitive's [`GpuMesh::vertices`], which the shadow,
+//! posed, world-space vertices into the primitive's [`GpuMesh::vertices`](crate::GpuMesh), which the shadow,
 //! opaque, fin and shell passes all read. Skinning once and reusing the result for every shell
 //! is what makes the fur cheap (the 2002 way re-skinned in the vertex shader per shell).
 
-use crate::gpu_mesh::{GpuMesh, pack_vertices};
+use crate::gpu_mesh::pack_vertices;
 use bytemuck::{Pod, Zeroable};
 use glam::Mat4;
 use pelage_core::mesh::Mesh;
@@ -32,9 +32,6 @@ pub struct GpuInfluence {
 pub struct SkinPass {
     pub pipeline: wgpu::ComputePipeline,
     pub layout: wgpu::BindGroupLayout,
-    /// Group 3 of the 2002-style comparison passes: rest vertices, influences, joints, read in
-    /// the vertex shader.
-    pub legacy_layout: wgpu::BindGroupLayout,
 }
 
 fn storage(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
@@ -88,25 +85,7 @@ impl SkinPass {
             compilation_options: Default::default(),
             cache: None,
         });
-        let vertex_storage = |binding| wgpu::BindGroupLayoutEntry {
-            binding,
-            visibility: wgpu::ShaderStages::VERTEX,
-            ty: wgpu::BindingType::Buffer {
-                ty: wgpu::BufferBindingType::Storage { read_only: true },
-                has_dynamic_offset: false,
-                min_binding_size: None,
-            },
-            count: None,
-        };
-        let legacy_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("SkinPass::legacy_layout"),
-            entries: &[vertex_storage(0), vertex_storage(1), vertex_storage(2)],
-        });
-        SkinPass {
-            pipeline,
-            layout,
-            legacy_layout,
-        }
+        SkinPass { pipeline, layout }
     }
 
     /// Records one dispatch per skin, all in one compute pass.
@@ -127,7 +106,7 @@ impl SkinPass {
 }
 
 /// Per-primitive skinning state: rest vertices, influences, joint matrices, and the bind group
-/// that writes into the primitive's [`GpuMesh`].
+/// that writes into the primitive's [`GpuMesh`](crate::GpuMesh).
 #[derive(Debug)]
 pub struct GpuSkin {
     pub rest: wgpu::Buffer,
@@ -135,20 +114,19 @@ pub struct GpuSkin {
     pub joints: wgpu::Buffer,
     pub params: wgpu::Buffer,
     pub bind_group: wgpu::BindGroup,
-    /// The same buffers for re-skinning in the vertex shader (2002-style comparison only).
-    pub legacy_bind_group: wgpu::BindGroup,
     pub vertex_count: u32,
     pub joint_count: u32,
 }
 
 impl GpuSkin {
-    /// Skinning of `mesh` (its rest pose, with joints and weights) into `target`, for a skin of
-    /// `joint_count` joints.
+    /// Skinning of `mesh` (its rest pose, with joints and weights) into `target`, a buffer of
+    /// [`GpuVertex`](crate::GpuVertex)es with `STORAGE` usage (a [`GpuMesh`](crate::GpuMesh)'s `vertices`, or a
+    /// host program's own), for a skin of `joint_count` joints.
     pub fn new(
         device: &wgpu::Device,
         pass: &SkinPass,
         mesh: &Mesh,
-        target: &GpuMesh,
+        target: &wgpu::Buffer,
         joint_count: u32,
     ) -> GpuSkin {
         let n = mesh.vertex_count();
@@ -210,30 +188,11 @@ impl GpuSkin {
                 },
                 wgpu::BindGroupEntry {
                     binding: 4,
-                    resource: target.vertices.as_entire_binding(),
-                },
-            ],
-        });
-        let legacy_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("GpuSkin::legacy_bind_group"),
-            layout: &pass.legacy_layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: rest.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: influences.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: joints.as_entire_binding(),
+                    resource: target.as_entire_binding(),
                 },
             ],
         });
         GpuSkin {
-            legacy_bind_group,
             rest,
             influences,
             joints,

@@ -33,7 +33,6 @@ fn render_shape(shape: Shape, color: Vec4) -> Option<Vec<u8>> {
             material: Some(&material),
             transform: Mat4::IDENTITY,
             fur: None,
-            skin: None,
             bounds: None,
         });
         let target = OffscreenTarget::new(ctx, SIZE, SIZE).expect("target");

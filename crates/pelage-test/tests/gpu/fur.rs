@@ -11,8 +11,8 @@ use pelage_core::model::Model;
 use pelage_core::procedural::Shape;
 use pelage_render::frame::FurToggles;
 use pelage_render::{
-    FrameScene, GpuContext, GpuFur, GpuFurTextures, GpuMesh, GpuModel, MaterialDesc,
-    OffscreenTarget, Renderer, RendererSettings, SceneObject, posed_bounds,
+    FrameScene, GpuContext, GpuFur, GpuFurTextures, GpuMesh, GpuModel, LegacyRenderer,
+    MaterialDesc, OffscreenTarget, Renderer, RendererSettings, SceneObject, posed_bounds,
 };
 use pelage_test::{Tolerance, assert_golden, gltf_assets, small_fur_bake, with_gpu};
 use std::sync::OnceLock;
@@ -78,7 +78,6 @@ fn furry_sphere(
         material: Some(&material),
         transform: Mat4::IDENTITY,
         fur: Some(&fur),
-        skin: None,
         bounds: None,
     });
     let target = OffscreenTarget::new(ctx, size, size).expect("target");
@@ -324,15 +323,28 @@ fn the_2002_way_draws_the_same_fur() {
         );
         gpu.update(ctx, model, &pose);
         let target = OffscreenTarget::new(ctx, 96, 96).expect("target");
+        let old = LegacyRenderer::new(&ctx.device, &renderer);
+        let groups: Vec<_> = (gpu.parts.iter())
+            .map(|p| {
+                (p.skin.as_ref())
+                    .map(|(_, s)| (old.skin_bind_group(&ctx.device, s), s.vertex_count))
+            })
+            .collect();
+        let skins: Vec<_> = groups
+            .iter()
+            .map(|g| g.as_ref().map(|(g, n)| (g, *n)))
+            .collect();
         let mut frame = |legacy: bool| {
             let mut scene =
                 FrameScene::new(Camera::framing(&bounds, Vec3::new(1.0, 0.3, 0.6), 0.7));
-            scene.legacy_2002 = legacy;
             scene.fur.fins = false;
             gpu.add_to(&mut scene, true);
-            let stats = renderer
-                .render(ctx, &scene, (&target).into())
-                .expect("render");
+            let stats = if legacy {
+                old.render(ctx, &mut renderer, &scene, &skins, (&target).into())
+            } else {
+                renderer.render(ctx, &scene, (&target).into())
+            }
+            .expect("render");
             (target.read_rgba8(ctx).expect("read"), stats)
         };
         (frame(false), frame(true))

@@ -124,7 +124,7 @@ fn gpu_skinning_handles_a_thousand_joints() {
             &ctx.device,
             renderer.skin_pass(),
             &mesh,
-            &gpu_mesh,
+            &gpu_mesh.vertices,
             n as u32,
         );
         gpu_skin.update_joints(&ctx.queue, &joints);

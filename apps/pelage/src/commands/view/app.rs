@@ -156,6 +156,8 @@ impl ViewerApp {
             rs.device.clone(),
             rs.queue.clone(),
         );
+        // The viewer is pelage's own program: it reports wgpu errors in its window.
+        gpu.install_error_handler();
         log::info!("viewer rendering on {}", gpu.choice);
         let renderer = Renderer::new(&gpu, RendererSettings::default());
         let egui_ctx = cc.egui_ctx.clone();

@@ -1,0 +1,403 @@
+//! [`FurRenderer`]: shell-and-fin fur recorded into a render pass that someone else owns.
+//!
+//! A host program (an engine, a tool, pelage's own [`crate::Renderer`]) makes one for the
+//! colour format, depth format and sample count of its pass, makes a [`GpuFur`] per furry mesh
+//! from a fur bake and the host's own vertex buffer, and each frame calls
+//! [`FurRenderer::prepare`] (camera, light, transforms) before its pass and
+//! [`FurRenderer::record`] inside it, after its opaque geometry: fins, then shells innermost
+//! first, blended, depth-tested against what the pass drew, depth never written.
+//!
+//! The vertex buffer holds [`GpuVertex`](crate::GpuVertex)es (48 bytes: position, normal,
+//! tangent as `vec4<f32>`), in the mesh's vertex order, with `VERTEX | STORAGE` usage (the fins
+//! read it as storage). A host that skins on the GPU writes it from its own compute pass, or runs
+//! pelage's [`SkinPass`](crate::passes::skin::SkinPass) into it; a host that skins in its vertex
+//! shader runs the `SkinPass` once per frame into this buffer for the fur (its own draws are
+//! untouched). Shadows are optional: [`FurRenderer::set_shadow_map`] binds a depth texture the
+//! host rendered from its light, and [`FurShadow`] says how it maps the world.
+//!
+//! Nothing here installs a device error handler or reads files; errors surface through the
+//! host's own wgpu error handling.
+
+use crate::error::RenderError;
+use crate::fur::{FurDesc, FurGeometry, GpuFur};
+use crate::gpu_mesh::{GpuVertex, pack_attributes};
+use crate::layouts::Layouts;
+use crate::object_slots::ObjectSlots;
+use crate::passes::fur::{FinPass, ShellPass};
+use crate::target::{DEPTH_FORMAT, TargetFormat};
+use crate::uniforms::FrameUniforms;
+use glam::{Mat4, Vec3, Vec4};
+use pelage_core::camera::{Camera, DirectionalLight};
+use pelage_core::scene_graph::FrameStats;
+use wgpu::util::DeviceExt;
+
+/// How the world maps into the host's shadow map.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FurShadow {
+    /// World to the map's clip space (x, y in -1..1, z in 0..1 with smaller = nearer the light).
+    pub light_view_proj: Mat4,
+    /// One texel of the map, in uv units (1 / map size): the 3x3 PCF footprint.
+    pub texel: f32,
+    /// Normal offset at lookup, in world units (about 1.5 texels of the map in world units).
+    pub normal_offset: f32,
+}
+
+/// The camera, light and environment the fur is lit and seen with.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FurView {
+    /// World to clip space (WebGPU depth 0..1).
+    pub view_proj: Mat4,
+    /// World to view space.
+    pub view: Mat4,
+    /// Eye position, world space.
+    pub eye: Vec3,
+    /// Target size in pixels.
+    pub viewport: (u32, u32),
+    /// Seconds, for time-varying effects.
+    pub time: f32,
+    /// Unit vector toward the light, and its linear RGB colour.
+    pub light: DirectionalLight,
+    /// Hemisphere ambient from above and below, linear RGB.
+    pub sky: Vec3,
+    /// Ambient from below.
+    pub ground: Vec3,
+    /// Fog colour (linear RGB) and density per world unit; density 0 = no fog.
+    pub fog: Vec4,
+    /// The host's shadow map, when [`FurRenderer::set_shadow_map`] bound one.
+    pub shadow: Option<FurShadow>,
+}
+
+impl FurView {
+    /// A view through `camera` into a `width` x `height` target, with pelage's default light
+    /// and ambient, no fog, no shadow.
+    pub fn new(camera: &Camera, width: u32, height: u32) -> FurView {
+        let aspect = width.max(1) as f32 / height.max(1) as f32;
+        FurView {
+            view_proj: camera.view_projection(aspect),
+            view: camera.view(),
+            eye: camera.eye,
+            viewport: (width.max(1), height.max(1)),
+            time: 0.0,
+            light: DirectionalLight::default(),
+            sky: Vec3::new(0.20, 0.22, 0.26),
+            ground: Vec3::new(0.08, 0.07, 0.06),
+            fog: Vec4::ZERO,
+            shadow: None,
+        }
+    }
+
+    /// The frame uniforms of this view (what the fur shaders read at group 0).
+    pub fn uniforms(&self) -> FrameUniforms {
+        let (w, h) = (self.viewport.0 as f32, self.viewport.1 as f32);
+        let (light_view_proj, shadow) = match self.shadow {
+            Some(s) => (
+                s.light_view_proj,
+                Vec4::new(1.0, s.texel, s.normal_offset, 0.0),
+            ),
+            None => (Mat4::IDENTITY, Vec4::ZERO),
+        };
+        FrameUniforms {
+            view_proj: self.view_proj,
+            view: self.view,
+            light_view_proj,
+            shadow,
+            camera_pos: self.eye.extend(self.time),
+            light_dir: self.light.direction.normalize_or(Vec3::Y).extend(0.0),
+            light_color: self.light.color.extend(0.0),
+            sky_color: self.sky.extend(0.0),
+            ground_color: self.ground.extend(0.0),
+            fog: self.fog,
+            viewport: Vec4::new(w, h, 1.0 / w, 1.0 / h),
+        }
+    }
+}
+
+/// One furry object of a frame: its fur and where it stands (identity for vertices skinned into
+/// world space).
+#[derive(Debug, Clone, Copy)]
+pub struct FurInstance<'a> {
+    /// The fur.
+    pub fur: &'a GpuFur,
+    /// Model to world.
+    pub transform: Mat4,
+}
+
+/// What [`FurRenderer`] draws in one frame: every furry object (all of them cast shadows), the
+/// ones in view in drawing order (back to front), and which parts are on.
+#[derive(Debug, Clone, Default)]
+pub struct FurDraws<'a> {
+    /// Every furry object; slot i holds `instances[i]`'s transform.
+    pub instances: Vec<FurInstance<'a>>,
+    /// Indices into `instances` of the objects to draw, back to front.
+    pub visible: Vec<u32>,
+    /// Draw the shells.
+    pub shells: bool,
+    /// Draw the fins.
+    pub fins: bool,
+    /// Draw shadow casters in [`FurRenderer::record_shadow_casters`].
+    pub cast_shadows: bool,
+}
+
+impl<'a> FurDraws<'a> {
+    /// Every instance visible, in the order given (give them back to front), all parts on.
+    pub fn new(instances: Vec<FurInstance<'a>>) -> FurDraws<'a> {
+        let visible = (0..instances.len() as u32).collect();
+        FurDraws {
+            instances,
+            visible,
+            shells: true,
+            fins: true,
+            cast_shadows: true,
+        }
+    }
+
+    fn each_visible(&self) -> impl Iterator<Item = (usize, &'a GpuFur)> + '_ {
+        self.visible.iter().filter_map(|&i| {
+            let i = i as usize;
+            Some((i, self.instances.get(i)?.fur))
+        })
+    }
+}
+
+/// Shells and fins for one kind of render pass (colour format, depth format, sample count).
+#[derive(Debug)]
+pub struct FurRenderer {
+    layouts: Layouts,
+    target: TargetFormat,
+    shells: ShellPass,
+    fins: FinPass,
+    frame_buffer: wgpu::Buffer,
+    frame_bind_group: wgpu::BindGroup,
+    /// The frame group with 1x1 stand-ins for the shadow maps, for drawing into a shadow map.
+    casting_bind_group: wgpu::BindGroup,
+    shadow_sampler: wgpu::Sampler,
+    stand_in: wgpu::TextureView,
+    objects: ObjectSlots,
+}
+
+impl FurRenderer {
+    /// The fur pipelines for passes of `target`, with their own bind group layouts.
+    pub fn new(device: &wgpu::Device, target: TargetFormat) -> FurRenderer {
+        Self::with_layouts(device, Layouts::new(device), target)
+    }
+
+    /// [`FurRenderer::new`] sharing `layouts` (pelage's renderer shares its own).
+    pub fn with_layouts(
+        device: &wgpu::Device,
+        layouts: Layouts,
+        target: TargetFormat,
+    ) -> FurRenderer {
+        let shells = ShellPass::new(device, &layouts, &target);
+        let fins = FinPass::new(device, &layouts, &target);
+        let frame_buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("FurRenderer::frame_uniforms"),
+            size: size_of::<FrameUniforms>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let shadow_sampler = crate::passes::shadow::comparison_sampler(device);
+        let stand_in = crate::passes::shadow::stand_in_map(device);
+        let bind = |label, map: &wgpu::TextureView| {
+            layouts.frame_bind_group(device, label, &frame_buffer, map, &shadow_sampler, map)
+        };
+        let frame_bind_group = bind("FurRenderer::frame_bind_group", &stand_in);
+        let casting_bind_group = bind("FurRenderer::casting_bind_group", &stand_in);
+        let objects = ObjectSlots::new(device, &layouts, "FurRenderer::object_uniforms", 8);
+        FurRenderer {
+            layouts,
+            target,
+            shells,
+            fins,
+            frame_buffer,
+            frame_bind_group,
+            casting_bind_group,
+            shadow_sampler,
+            stand_in,
+            objects,
+        }
+    }
+
+    /// The bind group layouts fur is made with ([`GpuFur::new`] takes them).
+    pub fn layouts(&self) -> &Layouts {
+        &self.layouts
+    }
+
+    /// The kind of pass this renderer records into.
+    pub fn target(&self) -> TargetFormat {
+        self.target
+    }
+
+    /// Binds the depth texture the fur reads its shadow from (a `texture_depth_2d`, compared
+    /// with `LessEqual`), or none. The map is mapped by [`FurView::shadow`].
+    pub fn set_shadow_map(&mut self, device: &wgpu::Device, map: Option<&wgpu::TextureView>) {
+        let map = map.unwrap_or(&self.stand_in);
+        self.frame_bind_group = self.layouts.frame_bind_group(
+            device,
+            "FurRenderer::frame_bind_group",
+            &self.frame_buffer,
+            map,
+            &self.shadow_sampler,
+            map,
+        );
+    }
+
+    /// Fur described by `desc` on the host's `vertices` ([`GpuVertex`] layout, `VERTEX |
+    /// STORAGE`, in `desc.mesh`'s vertex order). The UVs, colours and triangles come from
+    /// `desc.mesh`.
+    pub fn create_fur(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        desc: &FurDesc<'_>,
+        vertices: &wgpu::Buffer,
+    ) -> Result<GpuFur, RenderError> {
+        let needed = desc.mesh.vertex_count() as u64 * size_of::<GpuVertex>() as u64;
+        if vertices.size() < needed {
+            return Err(RenderError::Geometry(format!(
+                "the vertex buffer holds {} bytes, but {} vertices of {} bytes need {needed}",
+                vertices.size(),
+                desc.mesh.vertex_count(),
+                size_of::<GpuVertex>()
+            )));
+        }
+        let usage = wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::STORAGE;
+        if !vertices.usage().contains(usage) {
+            return Err(RenderError::Geometry(format!(
+                "the vertex buffer's usage {:?} lacks VERTEX | STORAGE",
+                vertices.usage()
+            )));
+        }
+        if let Some(&i) = desc
+            .mesh
+            .indices
+            .iter()
+            .find(|&&i| i as usize >= desc.mesh.vertex_count())
+        {
+            return Err(RenderError::Geometry(format!(
+                "index {i} is past the mesh's {} vertices",
+                desc.mesh.vertex_count()
+            )));
+        }
+        desc.look
+            .validate()
+            .map_err(|e| RenderError::Geometry(e.to_string()))?;
+        let attributes = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("FurRenderer::attributes"),
+            contents: bytemuck::cast_slice(&pack_attributes(desc.mesh)),
+            usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::STORAGE,
+        });
+        let indices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("FurRenderer::indices"),
+            contents: bytemuck::cast_slice(&desc.mesh.indices),
+            usage: wgpu::BufferUsages::INDEX,
+        });
+        let geometry = FurGeometry {
+            vertices: vertices.clone(),
+            attributes,
+            indices,
+            index_count: desc.mesh.indices.len() as u32,
+        };
+        Ok(GpuFur::with_geometry(
+            device,
+            queue,
+            &self.layouts,
+            desc,
+            geometry,
+        ))
+    }
+
+    /// Uploads the view and every instance's transform; call before the pass that records.
+    pub fn prepare(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        view: &FurView,
+        draws: &FurDraws<'_>,
+    ) {
+        self.prepare_uniforms(device, queue, &view.uniforms(), draws);
+    }
+
+    /// [`FurRenderer::prepare`] from frame uniforms made elsewhere (pelage's renderer).
+    pub fn prepare_uniforms(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        uniforms: &FrameUniforms,
+        draws: &FurDraws<'_>,
+    ) {
+        queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(uniforms));
+        self.objects.write(
+            device,
+            queue,
+            &self.layouts,
+            draws.instances.iter().map(|d| d.transform),
+        );
+    }
+
+    /// Fins, then shells, of the visible instances, into `pass` (a pass of this renderer's
+    /// [`TargetFormat`], after the opaque geometry).
+    pub fn record(&self, pass: &mut wgpu::RenderPass<'_>, draws: &FurDraws<'_>) -> FrameStats {
+        let mut stats = FrameStats::default();
+        self.record_fins(pass, draws, &mut stats);
+        self.record_shells(pass, draws, &mut stats);
+        stats
+    }
+
+    /// The fins alone (when `draws.fins`).
+    pub fn record_fins(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        draws: &FurDraws<'_>,
+        stats: &mut FrameStats,
+    ) {
+        if !draws.fins {
+            return;
+        }
+        pass.set_pipeline(&self.fins.pipeline);
+        pass.set_bind_group(0, &self.frame_bind_group, &[]);
+        for (i, fur) in draws.each_visible() {
+            self.objects.bind(pass, 2, i);
+            FinPass::record(pass, fur, stats);
+        }
+    }
+
+    /// The shells alone (when `draws.shells`), one instanced draw per object.
+    pub fn record_shells(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        draws: &FurDraws<'_>,
+        stats: &mut FrameStats,
+    ) {
+        if !draws.shells {
+            return;
+        }
+        pass.set_bind_group(0, &self.frame_bind_group, &[]);
+        for (i, fur) in draws.each_visible() {
+            self.objects.bind(pass, 2, i);
+            self.shells.record(pass, fur, stats);
+        }
+    }
+
+    /// Every instance's shells as shadow casters into a `Depth32Float` shadow map pass whose
+    /// light the uploaded view's [`FurShadow::light_view_proj`] describes (when
+    /// `draws.cast_shadows` and `draws.shells`).
+    pub fn record_shadow_casters(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        draws: &FurDraws<'_>,
+        stats: &mut FrameStats,
+    ) {
+        if !(draws.cast_shadows && draws.shells) || draws.instances.is_empty() {
+            return;
+        }
+        pass.set_pipeline(&self.shells.shadow_pipeline);
+        pass.set_bind_group(0, &self.casting_bind_group, &[]);
+        for (i, d) in draws.instances.iter().enumerate() {
+            self.objects.bind(pass, 2, i);
+            ShellPass::record_casters(pass, d.fur, stats);
+        }
+    }
+}
+
+/// The shadow casters' depth format.
+pub const SHADOW_DEPTH_FORMAT: wgpu::TextureFormat = DEPTH_FORMAT;

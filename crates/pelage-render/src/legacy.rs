@@ -1,0 +1,172 @@
+//! The 2002 way of drawing fur, kept for comparison benchmarks only (`pelage bench`): the skin
+//! and every shell re-skinned in the vertex shader (4-matrix blend per vertex per draw), one draw
+//! call per shell, no compute pre-pass, no fins (which makes the comparison conservative: the
+//! modern path draws fins too). It reuses the [`Renderer`]'s uniforms, shadow maps and passes,
+//! and draws the same image as [`Renderer::render`] without fins (a GPU test checks it).
+
+use crate::context::GpuContext;
+use crate::error::RenderError;
+use crate::frame::FrameScene;
+use crate::frame_context::FrameContext;
+use crate::hooks::{Mark, PassKind};
+use crate::passes::fur::ShellPass;
+use crate::passes::mesh::MeshPass;
+use crate::passes::skin::GpuSkin;
+use crate::renderer::{Renderer, TargetViews, clear_color};
+use crate::target::TargetFormat;
+use pelage_core::scene_graph::FrameStats;
+
+/// Pipelines of the 2002 path and the layout of its skin group (group 3).
+#[derive(Debug)]
+pub struct LegacyRenderer {
+    mesh: wgpu::RenderPipeline,
+    shells: wgpu::RenderPipeline,
+    skin_layout: wgpu::BindGroupLayout,
+}
+
+impl LegacyRenderer {
+    /// The 2002-style pipelines for `renderer`'s targets.
+    pub fn new(device: &wgpu::Device, renderer: &Renderer) -> LegacyRenderer {
+        let vertex_storage = |binding| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::VERTEX,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Storage { read_only: true },
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        };
+        let skin_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("LegacyRenderer::skin_layout"),
+            entries: &[vertex_storage(0), vertex_storage(1), vertex_storage(2)],
+        });
+        let target = TargetFormat::new(renderer.settings.color_format);
+        let layouts = &renderer.layouts;
+        LegacyRenderer {
+            mesh: MeshPass::pipeline(
+                device,
+                layouts,
+                &target,
+                "LegacyRenderer::mesh",
+                crate::shaders::legacy_mesh(),
+                Some(&skin_layout),
+            ),
+            shells: ShellPass::pipeline(
+                device,
+                layouts,
+                &target,
+                "LegacyRenderer::shells",
+                &crate::shaders::legacy_shells(),
+                false,
+                Some(&skin_layout),
+            ),
+            skin_layout,
+        }
+    }
+
+    /// Group 3 for re-skinning `skin` in the vertex shader: its rest vertices, influences and
+    /// joint matrices.
+    pub fn skin_bind_group(&self, device: &wgpu::Device, skin: &GpuSkin) -> wgpu::BindGroup {
+        fn entry(binding: u32, buffer: &wgpu::Buffer) -> wgpu::BindGroupEntry<'_> {
+            wgpu::BindGroupEntry {
+                binding,
+                resource: buffer.as_entire_binding(),
+            }
+        }
+        device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("LegacyRenderer::skin_bind_group"),
+            layout: &self.skin_layout,
+            entries: &[
+                entry(0, &skin.rest),
+                entry(1, &skin.influences),
+                entry(2, &skin.joints),
+            ],
+        })
+    }
+
+    /// Draws `scene` the 2002 way. `skins[i]` (bind groups from
+    /// [`LegacyRenderer::skin_bind_group`], with each skin's vertex count) re-skins
+    /// `scene.objects[i]`; objects without one are drawn as they are. `scene.skins` is not run.
+    pub fn render(
+        &self,
+        ctx: &GpuContext,
+        renderer: &mut Renderer,
+        scene: &FrameScene<'_>,
+        skins: &[Option<(&wgpu::BindGroup, u32)>],
+        target: TargetViews<'_>,
+    ) -> Result<FrameStats, RenderError> {
+        let fur = renderer.prepare(ctx, scene, target.buffers);
+        let r = &mut *renderer;
+        let mut stats = r.list.stats;
+        let frame = FrameContext {
+            scene,
+            list: &r.list,
+            fur: &fur,
+            frame_bind_group: &r.frame_bind_group,
+            objects: &r.objects,
+            default_material: &r.default_material,
+        };
+        let mut enc = ctx.device.create_command_encoder(&Default::default());
+        r.hooks.begin_frame();
+        (r.shadow_pass).record(&mut enc, &frame, &r.fur, r.hooks.as_mut(), &mut stats);
+        {
+            let writes = r.hooks.timestamps(PassKind::Main, true, true);
+            let mut pass = (target.buffers).begin_pass(
+                &mut enc,
+                "LegacyRenderer::main_pass",
+                target.resolve,
+                clear_color(scene),
+                writes,
+            );
+            pass.set_bind_group(0, frame.frame_bind_group, &[]);
+            for item in &frame.list.opaque {
+                let i = item.id as usize;
+                let o = &scene.objects[i];
+                if o.fur.is_some() && !scene.fur.skin {
+                    continue;
+                }
+                match skins.get(i).copied().flatten() {
+                    Some((group, vertices)) => {
+                        pass.set_pipeline(&self.mesh);
+                        pass.set_bind_group(3, group, &[]);
+                        stats.skinned_vertices += vertices as u64;
+                    }
+                    None if o.fur.is_some() => pass.set_pipeline(&r.mesh_pass.pipeline_under_fur),
+                    None => pass.set_pipeline(&r.mesh_pass.pipeline),
+                }
+                MeshPass::draw_object(&mut pass, &frame, i, &mut stats);
+            }
+            r.hooks.mark(&mut pass, Mark::BeforeFins);
+            r.hooks.mark(&mut pass, Mark::BeforeShells);
+            if scene.fur.shells {
+                pass.set_pipeline(&self.shells);
+                for item in &frame.list.blended {
+                    let i = item.id as usize;
+                    let (Some(f), Some((group, vertices))) =
+                        (scene.objects[i].fur, skins.get(i).copied().flatten())
+                    else {
+                        continue;
+                    };
+                    // One draw call per shell, each re-skinning every vertex.
+                    ShellPass::bind_fur(&mut pass, f);
+                    frame.objects.bind(&mut pass, 2, i);
+                    pass.set_bind_group(3, group, &[]);
+                    for k in 0..f.look.shells {
+                        pass.draw_indexed(0..f.geometry.index_count, 0, k..k + 1);
+                    }
+                    stats.draw_calls += f.look.shells;
+                    stats.skinned_vertices += vertices as u64 * f.look.shells as u64;
+                    stats.shells += f.look.shells;
+                    stats.triangles += f.triangle_count() * f.look.shells as u64;
+                }
+            }
+            r.hooks.mark(&mut pass, Mark::AfterShells);
+            r.line_pass.record(&mut pass, &frame, &mut stats);
+        }
+        r.hooks.end_frame(&mut enc);
+        ctx.queue.submit([enc.finish()]);
+        ctx.check()?;
+        Ok(stats)
+    }
+}
