@@ -1,8 +1,10 @@
 //! pelage-asset: files in and out. glTF 2.0 scenes become pelage-core types here, and textures
 //! leave as PNG and KTX2. This is the only crate that names `gltf::` types; nothing here touches
-//! the GPU.
+//! the GPU. Fur presets ([`fur_preset`]) are resolved here too: they are files, or built-ins
+//! embedded in the binary.
 
 pub mod fur_output;
+pub mod fur_preset;
 pub mod gif;
 pub mod glb_writer;
 pub mod gltf;

@@ -148,7 +148,9 @@ pub struct InvalidParams {
 /// A preset that could not be read: bad TOML, a wrong type, an unknown key, or a bad value.
 #[derive(Debug, thiserror::Error)]
 pub enum PresetError {
-    #[error("{0}")]
+    /// Not valid TOML, or a field of the wrong type or name (line, column and field in the
+    /// message). Transparent: the chain of causes must not print it twice.
+    #[error(transparent)]
     Toml(#[from] toml::de::Error),
     #[error(transparent)]
     Invalid(#[from] InvalidParams),
