@@ -1,7 +1,9 @@
 //! How fur is drawn on a character: the render-side knobs of shell-and-fin fur, as opposed to
 //! [`crate::fur::FurParams`], which describe the hairs baked into the volume. A fur preset (TOML)
-//! names a bake and gives a `FurLook`; every field has a default and a validated range.
+//! names a bake and gives a `FurLook`; every field has a default and a validated range, both
+//! written once in [`FurLook::FIELDS`].
 
+use crate::field_table::{FieldSpec, Hint, Notation, field};
 use serde::{Deserialize, Serialize};
 
 /// Render-side fur parameters.
@@ -70,57 +72,71 @@ impl Default for FurLook {
 #[error("fur look: {field} = {value} is out of range {range}")]
 pub struct LookError {
     pub field: &'static str,
+    /// The value as given, formatted.
     pub value: String,
-    pub range: &'static str,
-}
-
-fn check(
-    field: &'static str,
-    v: f32,
-    lo: f32,
-    hi: f32,
-    range: &'static str,
-) -> Result<(), LookError> {
-    if v.is_finite() && (lo..=hi).contains(&v) {
-        Ok(())
-    } else {
-        Err(LookError {
-            field,
-            value: v.to_string(),
-            range,
-        })
-    }
+    /// The allowed range, from [`FurLook::FIELDS`].
+    pub range: String,
 }
 
 impl FurLook {
     pub const MAX_SHELLS: u32 = 64;
 
+    /// Every field with its label, range and editing hints, in the viewer's order: the one
+    /// place the ranges are written ([`validate`](Self::validate) and the viewer's panel read
+    /// them from here).
+    pub const FIELDS: &'static [FieldSpec<FurLook>] = &[
+        FieldSpec::int(
+            field!(FurLook: U32 shells),
+            "shells",
+            1,
+            Self::MAX_SHELLS as u64,
+        ),
+        // Valid up to the whole diagonal; most fur is a few percent of it.
+        FieldSpec::float(field!(FurLook: F32 length), "fur length (x size)", 0.0, 1.0)
+            .track(0.0, 0.2),
+        FieldSpec::float(field!(FurLook: F32 tiling), "tiling", 0.01, 1000.0).log(),
+        FieldSpec::float(field!(FurLook: F32 density), "density", 0.0, 10.0),
+        FieldSpec::float(field!(FurLook: F32 spacing), "spacing", 0.1, 10.0).log(),
+        FieldSpec::float(
+            field!(FurLook: F32 root_darkening),
+            "root darkening",
+            0.0,
+            1.0,
+        ),
+        FieldSpec::float(field!(FurLook: Vec3 comb), "comb", -100.0, 100.0)
+            .hint(Hint::Drag)
+            .step(0.02),
+        FieldSpec::float(
+            field!(FurLook: F32 comb_strength),
+            "comb strength",
+            0.0,
+            10.0,
+        ),
+        FieldSpec::float(field!(FurLook: Vec3 tint), "tint", 0.0, 10.0)
+            .hint(Hint::Color)
+            .step(0.01),
+        FieldSpec::float(field!(FurLook: F32 ka), "ka (ambient)", 0.0, 10.0).section("Kajiya-Kay"),
+        FieldSpec::float(field!(FurLook: F32 kd), "kd (diffuse)", 0.0, 10.0),
+        FieldSpec::float(field!(FurLook: F32 ks), "ks (specular)", 0.0, 10.0),
+        FieldSpec::float(field!(FurLook: F32 exponent), "exponent", 1.0, 1000.0).log(),
+        FieldSpec::flag(field!(FurLook: Bool fins), "draw fins").section("Fins"),
+        FieldSpec::float(field!(FurLook: F32 fin_opacity), "fin opacity", 0.0, 1.0),
+        FieldSpec::float(field!(FurLook: F32 fin_fade), "fin fade (|N.V|)", 0.01, 1.0),
+        FieldSpec::flag(field!(FurLook: Bool alpha_to_coverage), "alpha to coverage"),
+    ];
+
+    /// Checks every field against [`FurLook::FIELDS`]; the error names the first bad field,
+    /// its value and its range.
     pub fn validate(&self) -> Result<(), LookError> {
-        if !(1..=Self::MAX_SHELLS).contains(&self.shells) {
-            return Err(LookError {
-                field: "shells",
-                value: self.shells.to_string(),
-                range: "1..=64",
-            });
+        for spec in Self::FIELDS {
+            if let Err(v) = spec.check(self) {
+                return Err(LookError {
+                    field: spec.name,
+                    value: v.to_string(),
+                    range: spec.range_text(Notation::Interval),
+                });
+            }
         }
-        check("length", self.length, 0.0, 1.0, "0..=1")?;
-        check("tiling", self.tiling, 0.01, 1000.0, "0.01..=1000")?;
-        for c in self.comb {
-            check("comb", c, -100.0, 100.0, "-100..=100 per component")?;
-        }
-        check("comb_strength", self.comb_strength, 0.0, 10.0, "0..=10")?;
-        check("spacing", self.spacing, 0.1, 10.0, "0.1..=10")?;
-        check("root_darkening", self.root_darkening, 0.0, 1.0, "0..=1")?;
-        check("density", self.density, 0.0, 10.0, "0..=10")?;
-        for c in self.tint {
-            check("tint", c, 0.0, 10.0, "0..=10 per channel")?;
-        }
-        check("ka", self.ka, 0.0, 10.0, "0..=10")?;
-        check("kd", self.kd, 0.0, 10.0, "0..=10")?;
-        check("ks", self.ks, 0.0, 10.0, "0..=10")?;
-        check("exponent", self.exponent, 1.0, 1000.0, "1..=1000")?;
-        check("fin_opacity", self.fin_opacity, 0.0, 1.0, "0..=1")?;
-        check("fin_fade", self.fin_fade, 0.01, 1.0, "0.01..=1")?;
         Ok(())
     }
 
@@ -184,5 +200,92 @@ mod tests {
         assert_eq!(e.field, "length");
         let e: Result<FurLook, _> = toml::from_str("shels = 3");
         assert!(e.unwrap_err().to_string().contains("shels"));
+    }
+
+    /// The serialised keys of a default `FurLook`: its fields, as serde sees them.
+    fn keys() -> Vec<String> {
+        let text = toml::to_string(&FurLook::default()).unwrap();
+        let table: toml::Table = toml::from_str(&text).unwrap();
+        table.keys().cloned().collect()
+    }
+
+    #[test]
+    fn the_table_lists_every_field_once_and_the_defaults_are_in_range() {
+        let keys = keys();
+        assert_eq!(keys.len(), 17, "{keys:?}");
+        let problems = crate::field_table::audit(FurLook::FIELDS, &keys, &FurLook::default());
+        assert!(problems.is_empty(), "{problems:#?}");
+    }
+
+    #[test]
+    fn each_field_is_checked_at_its_tables_bounds() {
+        // Just past either end of every numeric field's range is refused, naming the field
+        // and the table's range; each end itself is accepted.
+        use crate::field_table::{Range, Value};
+        for spec in FurLook::FIELDS {
+            let outside = match spec.range {
+                Range::Int { min, max } => vec![
+                    (Value::Int(min), true),
+                    (Value::Int(max), true),
+                    (Value::Int(max + 1), false),
+                    (Value::Int(min.saturating_sub(1)), min == 0),
+                ],
+                Range::Float { min, max } => {
+                    let v = |x: f32| match spec.get(&FurLook::default()) {
+                        Value::Vec3(_) => Value::Vec3([1.0f32.clamp(min, max), x, x]),
+                        _ => Value::Float(x),
+                    };
+                    vec![
+                        (v(min), true),
+                        (v(max), true),
+                        (v(min - 0.5 * min.abs().max(0.01)), false),
+                        (v(max * 1.5 + 0.01), false),
+                        (v(f32::NAN), false),
+                    ]
+                }
+                Range::Any => continue,
+            };
+            for (value, ok) in outside {
+                let mut l = FurLook::default();
+                assert!(spec.set(&mut l, value), "{}", spec.name);
+                match l.validate() {
+                    Ok(()) => assert!(ok, "{} = {value} was accepted", spec.name),
+                    Err(e) => {
+                        assert!(!ok, "{} = {value}: {e}", spec.name);
+                        assert_eq!(e.field, spec.name);
+                        assert!(e.to_string().contains(&spec.range_text(Notation::Interval)));
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn long_fur_past_the_sliders_track_is_valid() {
+        let l = FurLook {
+            length: 0.5,
+            ..Default::default()
+        };
+        l.validate().unwrap();
+        let e = FurLook {
+            length: 1.5,
+            ..Default::default()
+        }
+        .validate()
+        .unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "fur look: length = 1.5 is out of range 0..=1"
+        );
+        let e = FurLook {
+            tint: [1.0, 20.0, 1.0],
+            ..Default::default()
+        }
+        .validate()
+        .unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "fur look: tint = [1.0, 20.0, 1.0] is out of range 0..=10 per component"
+        );
     }
 }

@@ -9,6 +9,7 @@ pub mod animation;
 pub mod camera;
 pub mod creature;
 pub mod edges;
+pub mod field_table;
 pub mod fur;
 pub mod fur_look;
 pub mod hair_lighting;

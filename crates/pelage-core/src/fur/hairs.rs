@@ -189,17 +189,10 @@ fn grow_hair(p: &FurParams, index: u64, pts: &mut [Vec3], rs: &mut [f32]) {
 mod tests {
     use super::*;
 
-    fn small() -> FurParams {
-        FurParams {
-            density: 300,
-            ..FurParams::default()
-        }
-    }
-
     #[test]
     fn hairs_start_on_the_tile_and_stay_above_the_surface() {
-        let h = generate(&small());
-        assert_eq!(h.len(), 300);
+        let h = generate(&FurParams::small());
+        assert_eq!(h.len(), FurParams::small().density as usize);
         for i in 0..h.len() {
             let (pts, rs) = h.hair(i);
             assert_eq!(pts[0].z, 0.0);
@@ -215,7 +208,7 @@ mod tests {
             length_jitter: 0.0,
             curl_radius: 0.004,
             curl_turns: 2.0,
-            ..small()
+            ..FurParams::small()
         };
         let h = generate(&p);
         let want = p.length * p.shell_height;
@@ -232,9 +225,15 @@ mod tests {
 
     #[test]
     fn same_seed_same_hairs_other_seed_other_hairs() {
-        let a = generate(&small());
-        assert_eq!(a, generate(&small()));
-        assert_ne!(a, generate(&FurParams { seed: 2, ..small() }));
+        let a = generate(&FurParams::small());
+        assert_eq!(a, generate(&FurParams::small()));
+        assert_ne!(
+            a,
+            generate(&FurParams {
+                seed: 2,
+                ..FurParams::small()
+            })
+        );
     }
 
     #[test]
@@ -247,7 +246,7 @@ mod tests {
                 clump_size: 0.25,
                 spread: 0.0,
                 length_jitter: 0.0,
-                ..small()
+                ..FurParams::small()
             };
             let h = generate(&p);
             let mut tips: Vec<(i32, i32)> = (0..h.len())

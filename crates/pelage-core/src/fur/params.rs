@@ -3,7 +3,7 @@
 //! A preset may give only some fields (`#[serde(default)]` fills the rest from
 //! [`FurParams::default`]); an unknown key is an error naming the key
 //! (`#[serde(deny_unknown_fields)]`). [`FurParams::validate`] checks every field against its
-//! range and reports every bad field at once, each with its name, its value and the range
+//! range in [`FurParams::FIELDS`] (the one table of ranges) and reports every bad field at once, each with its name, its value and the range
 //! allowed. The ranges also bound the memory a bake can ask for, so a preset with absurd sizes
 //! (100 000 slices, a billion hairs) is refused before anything is allocated.
 //!
@@ -13,6 +13,7 @@
 //! how tall the fur volume is in tile widths, and hair `length` is in shell heights (1 = an
 //! upright hair just reaches the top shell). Angles are in degrees.
 
+use crate::field_table::{FieldSpec, Hint, Notation, Rule, field};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -154,53 +155,25 @@ pub enum PresetError {
     Invalid(#[from] InvalidParams),
 }
 
-/// Collects range failures; each check names the field so the message can.
-struct Checker(Vec<FieldError>);
-
-impl Checker {
-    fn float(&mut self, field: &'static str, v: f32, lo: f32, hi: f32) {
-        // `contains` is false for NaN, so NaN is reported like any other bad value.
-        if !(lo..=hi).contains(&v) {
-            self.0.push(FieldError {
-                field,
-                value: format!("{v}"),
-                allowed: format!("{lo} to {hi}"),
-            });
-        }
-    }
-
-    fn int(&mut self, field: &'static str, v: u32, lo: u32, hi: u32) {
-        if !(lo..=hi).contains(&v) {
-            self.0.push(FieldError {
-                field,
-                value: v.to_string(),
-                allowed: format!("{lo} to {hi}"),
-            });
-        }
-    }
-
-    fn pow2(&mut self, field: &'static str, v: u32, lo: u32, hi: u32) {
-        if !(lo..=hi).contains(&v) || !v.is_power_of_two() {
-            self.0.push(FieldError {
-                field,
-                value: v.to_string(),
-                allowed: format!("a power of two from {lo} to {hi}"),
-            });
-        }
-    }
-
-    fn color(&mut self, field: &'static str, c: [f32; 3]) {
-        if !c.iter().all(|v| (0.0..=1.0).contains(v)) {
-            self.0.push(FieldError {
-                field,
-                value: format!("{c:?}"),
-                allowed: "three components, each 0 to 1".into(),
-            });
-        }
-    }
-}
-
 impl FurParams {
+    /// A small, fast bake for tests and previews: 2000 hairs (thicker than the default, so the
+    /// sparse fur still covers the slices) in 4 slices of 64 x 64, a 64 x 32 fin texture and a
+    /// 64-pixel preview; everything else as [`FurParams::default`]. A bake of it takes a few
+    /// milliseconds even in a debug build.
+    pub fn small() -> FurParams {
+        FurParams {
+            density: 2000,
+            thickness: 0.006,
+            slices: 4,
+            width: 64,
+            height: 64,
+            fin_width: 64,
+            fin_height: 32,
+            preview_size: 64,
+            ..FurParams::default()
+        }
+    }
+
     /// Parses a TOML preset (fields not given take their defaults) and validates it.
     pub fn from_toml_str(text: &str) -> Result<FurParams, PresetError> {
         let params: FurParams = toml::from_str(text)?;
@@ -214,51 +187,112 @@ impl FurParams {
         toml::to_string(self).unwrap_or_default()
     }
 
-    /// Checks every field against its range; the error lists each field that is out of range.
-    pub fn validate(&self) -> Result<(), InvalidParams> {
-        let mut c = Checker(Vec::new());
+    /// Every field with its label, range and editing hints, in the order of the struct: the
+    /// one place the ranges are written ([`validate`](Self::validate) and the viewer's panel
+    /// read them from here). The limits on products of fields are in `validate`.
+    pub const FIELDS: &'static [FieldSpec<FurParams>] = &[
         // TOML integers are signed 64-bit: a larger seed could not be written back out.
-        if self.seed > i64::MAX as u64 {
-            c.0.push(FieldError {
-                field: "seed",
-                value: self.seed.to_string(),
-                allowed: format!("0 to {}", i64::MAX),
-            });
-        }
-        c.int("density", self.density, 1, 1_000_000);
-        c.int("segments", self.segments, 1, 64);
-        c.float("length", self.length, 0.01, 4.0);
-        c.float("length_jitter", self.length_jitter, 0.0, 1.0);
-        c.float("thickness", self.thickness, 0.0001, 0.05);
-        c.float("thickness_jitter", self.thickness_jitter, 0.0, 1.0);
-        c.float("taper", self.taper, 0.0, 1.0);
-        c.float("inclination", self.inclination, 0.0, 90.0);
-        c.float("azimuth", self.azimuth, -360.0, 360.0);
-        c.float("spread", self.spread, 0.0, 90.0);
-        c.float("curl_radius", self.curl_radius, 0.0, 0.1);
-        c.float("curl_turns", self.curl_turns, 0.0, 32.0);
-        c.float("clumping", self.clumping, 0.0, 1.0);
-        c.float("clump_size", self.clump_size, 0.005, 0.5);
-        c.float("stiffness", self.stiffness, 0.0, 1.0);
-        c.float("gravity", self.gravity, 0.0, 1.0);
-        c.color("root_color", self.root_color);
-        c.color("tip_color", self.tip_color);
-        c.float("shell_height", self.shell_height, 0.005, 1.0);
-        c.int("slices", self.slices, 1, 64);
-        c.pow2("width", self.width, 4, 4096);
-        c.pow2("height", self.height, 4, 4096);
-        c.int("fin_width", self.fin_width, 4, 4096);
-        c.int("fin_height", self.fin_height, 4, 4096);
-        if self.fin_depth != 0.0 {
-            c.float("fin_depth", self.fin_depth, 0.001, 1.0);
-        }
-        c.int("preview_size", self.preview_size, 32, 2048);
+        FieldSpec::int(field!(FurParams: U64 seed), "seed", 0, i64::MAX as u64).hint(Hint::Drag),
+        FieldSpec::int(
+            field!(FurParams: U32 density),
+            "density (hairs/tile)",
+            1,
+            1_000_000,
+        )
+        .log()
+        .section("Hairs"),
+        FieldSpec::int(field!(FurParams: U32 segments), "segments", 1, 64),
+        FieldSpec::float(field!(FurParams: F32 length), "length", 0.01, 4.0),
+        FieldSpec::float(
+            field!(FurParams: F32 length_jitter),
+            "length jitter",
+            0.0,
+            1.0,
+        ),
+        FieldSpec::float(field!(FurParams: F32 thickness), "thickness", 0.0001, 0.05).log(),
+        FieldSpec::float(
+            field!(FurParams: F32 thickness_jitter),
+            "thickness jitter",
+            0.0,
+            1.0,
+        ),
+        FieldSpec::float(field!(FurParams: F32 taper), "taper", 0.0, 1.0),
+        FieldSpec::float(
+            field!(FurParams: F32 inclination),
+            "inclination (deg)",
+            0.0,
+            90.0,
+        )
+        .section("Direction"),
+        FieldSpec::float(
+            field!(FurParams: F32 azimuth),
+            "azimuth (deg)",
+            -360.0,
+            360.0,
+        ),
+        FieldSpec::float(field!(FurParams: F32 spread), "spread (deg)", 0.0, 90.0),
+        FieldSpec::float(
+            field!(FurParams: F32 curl_radius),
+            "curliness (curl radius)",
+            0.0,
+            0.1,
+        )
+        .section("Shape"),
+        FieldSpec::float(field!(FurParams: F32 curl_turns), "curl turns", 0.0, 32.0),
+        FieldSpec::float(field!(FurParams: F32 clumping), "clumping", 0.0, 1.0),
+        FieldSpec::float(field!(FurParams: F32 clump_size), "clump size", 0.005, 0.5).log(),
+        FieldSpec::float(field!(FurParams: F32 stiffness), "stiffness", 0.0, 1.0),
+        FieldSpec::float(field!(FurParams: F32 gravity), "gravity", 0.0, 1.0),
+        FieldSpec::float(field!(FurParams: Vec3 root_color), "root colour", 0.0, 1.0)
+            .hint(Hint::Color),
+        FieldSpec::float(field!(FurParams: Vec3 tip_color), "tip colour", 0.0, 1.0)
+            .hint(Hint::Color),
+        FieldSpec::float(
+            field!(FurParams: F32 shell_height),
+            "shell height",
+            0.005,
+            1.0,
+        )
+        .log()
+        .section("Volume"),
+        FieldSpec::int(field!(FurParams: U32 slices), "slices", 1, 64),
+        FieldSpec::int(field!(FurParams: U32 width), "width", 4, 4096).rule(Rule::PowerOfTwo),
+        FieldSpec::int(field!(FurParams: U32 height), "height", 4, 4096).rule(Rule::PowerOfTwo),
+        FieldSpec::int(field!(FurParams: U32 fin_width), "fin width", 4, 4096).log(),
+        FieldSpec::int(field!(FurParams: U32 fin_height), "fin height", 4, 4096).log(),
+        FieldSpec::float(field!(FurParams: F32 fin_depth), "fin depth", 0.001, 1.0)
+            .log()
+            .rule(Rule::ZeroIsAuto { manual: 0.05 }),
+        FieldSpec::int(
+            field!(FurParams: U32 preview_size),
+            "preview size",
+            32,
+            2048,
+        )
+        .log(),
+    ];
+
+    /// Checks every field against [`FurParams::FIELDS`], then the limits on products of
+    /// fields; the error lists each field that is out of range.
+    pub fn validate(&self) -> Result<(), InvalidParams> {
+        let mut errors: Vec<FieldError> = Self::FIELDS
+            .iter()
+            .filter_map(|spec| {
+                let value = spec.check(self).err()?;
+                Some(FieldError {
+                    field: spec.name,
+                    value: value.to_string(),
+                    allowed: spec.range_text(Notation::Words),
+                })
+            })
+            .collect();
         // Joint limits: each field may be in range and their product still absurd. Checked only
         // when the factors themselves passed, so one bad field gives one message.
-        let failed = |c: &Checker, names: &[&str]| c.0.iter().any(|e| names.contains(&e.field));
+        let failed =
+            |errors: &[FieldError], names: &[&str]| errors.iter().any(|e| names.contains(&e.field));
         let points = u64::from(self.density) * (u64::from(self.segments) + 1);
-        if points > MAX_HAIR_POINTS && !failed(&c, &["density", "segments"]) {
-            c.0.push(FieldError {
+        if points > MAX_HAIR_POINTS && !failed(&errors, &["density", "segments"]) {
+            errors.push(FieldError {
                 field: "density",
                 value: format!(
                     "{} (x {} points per hair = {points} points)",
@@ -269,8 +303,8 @@ impl FurParams {
             });
         }
         let voxels = u64::from(self.slices) * u64::from(self.width) * u64::from(self.height);
-        if voxels > MAX_VOXELS && !failed(&c, &["slices", "width", "height"]) {
-            c.0.push(FieldError {
+        if voxels > MAX_VOXELS && !failed(&errors, &["slices", "width", "height"]) {
+            errors.push(FieldError {
                 field: "slices",
                 value: format!(
                     "{} (x {} x {} = {voxels} voxels)",
@@ -279,10 +313,10 @@ impl FurParams {
                 allowed: format!("slices * width * height at most {MAX_VOXELS}"),
             });
         }
-        if c.0.is_empty() {
+        if errors.is_empty() {
             Ok(())
         } else {
-            Err(InvalidParams { fields: c.0 })
+            Err(InvalidParams { fields: errors })
         }
     }
 }
@@ -395,5 +429,76 @@ mod tests {
         let text = p.to_toml_string();
         assert!(text.contains("curl_turns"), "{text}");
         assert_eq!(FurParams::from_toml_str(&text).unwrap(), p);
+    }
+
+    /// The serialised keys of a default `FurParams`: its fields, as serde sees them.
+    fn keys() -> Vec<String> {
+        let table: toml::Table = toml::from_str(&FurParams::default().to_toml_string()).unwrap();
+        table.keys().cloned().collect()
+    }
+
+    #[test]
+    fn the_table_lists_every_field_once_and_the_defaults_are_in_range() {
+        let keys = keys();
+        assert_eq!(keys.len(), 27, "{keys:?}");
+        for p in [FurParams::default(), FurParams::small()] {
+            let problems = crate::field_table::audit(FurParams::FIELDS, &keys, &p);
+            assert!(problems.is_empty(), "{problems:#?}");
+            p.validate().unwrap();
+        }
+    }
+
+    #[test]
+    fn every_fields_error_gives_the_tables_range() {
+        // Each numeric field set past its maximum is refused alone, with the table's range in
+        // the message (the joint limits do not fire on a field that failed by itself).
+        use crate::field_table::{Range, Value};
+        for spec in FurParams::FIELDS {
+            let mut p = FurParams::default();
+            let value = match (spec.range, spec.get(&p)) {
+                (Range::Int { max, .. }, _) => Value::Int(max + 1),
+                (Range::Float { max, .. }, Value::Vec3(_)) => Value::Vec3([0.0, max + 1.0, 0.0]),
+                (Range::Float { max, .. }, _) => Value::Float(max + 1.0),
+                (Range::Any, _) => continue,
+            };
+            assert!(spec.set(&mut p, value), "{}", spec.name);
+            let e = p.validate().unwrap_err();
+            assert_eq!(e.fields.len(), 1, "{}: {e}", spec.name);
+            let want = format!(
+                "`{}` = {value} is out of range (allowed: {})",
+                spec.name,
+                spec.range_text(crate::field_table::Notation::Words)
+            );
+            assert_eq!(e.fields[0].to_string(), want);
+        }
+    }
+
+    #[test]
+    fn fin_depth_is_automatic_at_zero_else_in_range() {
+        for (depth, ok) in [
+            (0.0, true),
+            (0.0005, false),
+            (0.001, true),
+            (1.0, true),
+            (2.0, false),
+        ] {
+            let p = FurParams {
+                fin_depth: depth,
+                ..FurParams::default()
+            };
+            assert_eq!(p.validate().is_ok(), ok, "fin_depth {depth}");
+        }
+        let e = FurParams {
+            fin_depth: -1.0,
+            ..FurParams::default()
+        }
+        .validate()
+        .unwrap_err();
+        assert!(
+            e.to_string().contains(
+                "`fin_depth` = -1 is out of range (allowed: 0 (automatic) or 0.001 to 1)"
+            ),
+            "{e}"
+        );
     }
 }

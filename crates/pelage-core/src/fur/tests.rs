@@ -4,21 +4,6 @@
 use super::*;
 use glam::Vec3;
 
-/// A small bake: 4 slices of 64 x 64, quick in debug builds.
-fn small() -> FurParams {
-    FurParams {
-        density: 2000,
-        slices: 4,
-        width: 64,
-        height: 64,
-        fin_width: 64,
-        fin_height: 32,
-        preview_size: 64,
-        thickness: 0.006,
-        ..FurParams::default()
-    }
-}
-
 fn decode(t: &[u8]) -> Vec3 {
     Vec3::new(t[0] as f32, t[1] as f32, t[2] as f32) / 255.0 * 2.0 - Vec3::ONE
 }
@@ -34,10 +19,14 @@ fn mean_tangent(v: &FurVolume) -> Vec3 {
 
 #[test]
 fn same_seed_gives_identical_bytes_and_another_seed_differs() {
-    let a = bake(&small()).unwrap();
-    let b = bake(&small()).unwrap();
+    let a = bake(&FurParams::small()).unwrap();
+    let b = bake(&FurParams::small()).unwrap();
     assert!(a == b, "two bakes of the same preset differ");
-    let c = bake(&FurParams { seed: 2, ..small() }).unwrap();
+    let c = bake(&FurParams {
+        seed: 2,
+        ..FurParams::small()
+    })
+    .unwrap();
     assert_ne!(a.volume.levels[0], c.volume.levels[0]);
     assert_ne!(a.fin, c.fin);
 }
@@ -48,7 +37,7 @@ fn bytes_do_not_depend_on_the_thread_count() {
         curl_radius: 0.01,
         curl_turns: 2.0,
         clumping: 0.5,
-        ..small()
+        ..FurParams::small()
     };
     let one = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
@@ -74,7 +63,7 @@ fn alpha_integrates_to_the_hairs_volume() {
         gravity: 0.0,
         thickness: 0.008,
         taper: 0.5,
-        ..small()
+        ..FurParams::small()
     };
     let hairs = hairs::generate(&p);
     let mut expected = 0.0f64;
@@ -114,7 +103,7 @@ fn tangents_are_unit_wherever_there_is_hair() {
         curl_radius: 0.01,
         curl_turns: 3.0,
         spread: 40.0,
-        ..small()
+        ..FurParams::small()
     };
     let out = bake(&p).unwrap();
     let mut covered = 0;
@@ -130,7 +119,7 @@ fn tangents_are_unit_wherever_there_is_hair() {
 
 #[test]
 fn a_hair_across_the_edge_covers_both_sides() {
-    let p = small();
+    let p = FurParams::small();
     // One hair leaning from x = 0.99 past the right edge, one from y = 0.005 past the top edge.
     let line = |a: Vec3, b: Vec3| {
         let pts: Vec<Vec3> = (0..5).map(|i| a.lerp(b, i as f32 / 4.0)).collect();
@@ -160,7 +149,7 @@ fn edge_columns_look_like_interior_columns() {
     let out = bake(&FurParams {
         density: 6000,
         inclination: 50.0,
-        ..small()
+        ..FurParams::small()
     })
     .unwrap();
     let w = 64;
@@ -193,7 +182,7 @@ fn longer_hair_fills_more_slices() {
             inclination: 0.0,
             spread: 0.0,
             gravity: 0.0,
-            ..small()
+            ..FurParams::small()
         };
         let v = bake(&p).unwrap().volume;
         (0..8)
@@ -213,7 +202,7 @@ fn direction_angles_rotate_the_mean_tangent() {
             azimuth,
             spread: 5.0,
             gravity: 0.0,
-            ..small()
+            ..FurParams::small()
         };
         mean_tangent(&bake(&p).unwrap().volume)
     };
@@ -238,7 +227,7 @@ fn gravity_droops_limp_hair() {
             inclination: 30.0,
             gravity: 1.0,
             stiffness,
-            ..small()
+            ..FurParams::small()
         };
         mean_tangent(&bake(&p).unwrap().volume).z
     };
@@ -253,7 +242,7 @@ fn fin_shows_hair_from_the_root_at_the_bottom_to_the_tip_at_the_top() {
         inclination: 0.0,
         spread: 0.0,
         gravity: 0.0,
-        ..small()
+        ..FurParams::small()
     };
     let fin = bake(&p).unwrap().fin;
     let row_alpha = |y: usize| -> u32 {
@@ -275,7 +264,7 @@ fn fin_shows_hair_from_the_root_at_the_bottom_to_the_tip_at_the_top() {
 
 #[test]
 fn preview_draws_hair_in_both_panels() {
-    let out = bake(&small()).unwrap();
+    let out = bake(&FurParams::small()).unwrap();
     let pv = &out.preview;
     assert_eq!((pv.width, pv.height), (128, 64));
     let bg = pv.pixels[..4].to_vec();
@@ -287,7 +276,7 @@ fn preview_draws_hair_in_both_panels() {
 
 #[test]
 fn volume_has_a_full_mip_chain() {
-    let out = bake(&small()).unwrap();
+    let out = bake(&FurParams::small()).unwrap();
     let v = &out.volume;
     assert_eq!(v.levels.len(), 7);
     assert_eq!(v.levels[6].len(), 4 * 4);
@@ -299,7 +288,7 @@ fn invalid_params_are_refused_before_baking() {
     let e = bake(&FurParams {
         slices: 100_000,
         density: 1_000_000_000,
-        ..small()
+        ..FurParams::small()
     })
     .unwrap_err();
     let msg = e.to_string();
