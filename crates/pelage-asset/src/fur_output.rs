@@ -122,30 +122,19 @@ mod tests {
     use super::*;
     use pelage_core::fur::{FurParams, bake};
 
-    fn small() -> FurParams {
-        FurParams {
-            density: 500,
-            slices: 4,
-            width: 32,
-            height: 32,
-            fin_width: 32,
-            fin_height: 16,
-            preview_size: 32,
-            ..FurParams::default()
-        }
-    }
-
     #[test]
     fn writes_every_file_and_the_volume_reads_back() {
         let dir = tempfile::tempdir().unwrap();
         let out = dir.path().join("bake");
-        let b = bake(&small()).unwrap();
+        let b = bake(&FurParams::small()).unwrap();
         let files = write_bake(&out, &b, false).unwrap();
         assert_eq!(files.len(), 1 + 4 + 3);
         let bytes = std::fs::read(out.join("fur.ktx2")).unwrap();
         let reader = ktx2::Reader::new(&bytes[..]).unwrap();
         assert_eq!(reader.header().layer_count, 4);
-        assert_eq!(reader.header().level_count, 6);
+        // A full mip chain: 64 x 64 down to 1 x 1.
+        assert_eq!(b.params.width, 64);
+        assert_eq!(reader.header().level_count, 7);
         for (l, level) in reader.levels().enumerate() {
             assert!(level.data == &b.volume.levels[l][..], "level {l}");
         }
@@ -164,7 +153,7 @@ mod tests {
     fn a_non_empty_folder_needs_force_and_force_removes_stale_slices() {
         let dir = tempfile::tempdir().unwrap();
         std::fs::write(dir.path().join("slice_07.png"), b"old").unwrap();
-        let b = bake(&small()).unwrap();
+        let b = bake(&FurParams::small()).unwrap();
         let e = write_bake(dir.path(), &b, false).unwrap_err();
         assert!(e.to_string().contains("--force"), "{e}");
         assert!(!dir.path().join("fur.ktx2").exists());

@@ -164,24 +164,11 @@ impl Debounce {
 mod tests {
     use super::*;
 
-    fn small() -> FurParams {
-        FurParams {
-            density: 200,
-            slices: 4,
-            width: 32,
-            height: 32,
-            fin_width: 32,
-            fin_height: 16,
-            preview_size: 32,
-            ..FurParams::default()
-        }
-    }
-
     #[test]
     fn the_worker_bakes_the_newest_request() {
         let mut r = Rebaker::new(|| {});
-        r.request(FurParams { seed: 1, ..small() }).unwrap();
-        let id = r.request(FurParams { seed: 2, ..small() }).unwrap();
+        r.request(FurParams { seed: 1, ..FurParams::small() }).unwrap();
+        let id = r.request(FurParams { seed: 2, ..FurParams::small() }).unwrap();
         let deadline = Instant::now() + Duration::from_secs(60);
         let mut got = None;
         while Instant::now() < deadline {
@@ -197,7 +184,7 @@ mod tests {
         let (bake, hairs) = b.result.unwrap();
         assert_eq!(bake.params.seed, 2);
         assert_eq!(bake.volume.slices, 4);
-        assert_eq!(hairs.len(), 200);
+        assert_eq!(hairs.len(), FurParams::small().density as usize);
         assert!(r.pending.is_none());
     }
 
@@ -205,7 +192,7 @@ mod tests {
     fn invalid_parameters_come_back_as_an_error() {
         let e = bake(&FurParams {
             slices: 0,
-            ..small()
+            ..FurParams::small()
         })
         .unwrap_err();
         assert!(e.contains("slices"), "{e}");
