@@ -1,11 +1,16 @@
-//! The fur design panel's widgets: every [`FurParams`] field (the bake) and every [`FurLook`]
-//! field (how it is drawn) as a slider, picker or checkbox limited to the field's valid
-//! range, so an invalid value cannot be entered; the joint limits that sliders cannot express
-//! (density x segments, slices x width x height) are reported by `FurParams::validate`, which
-//! the caller shows.
+//! The fur design panel's widgets, generated from the field tables ([`FurParams::FIELDS`], the
+//! bake, and [`FurLook::FIELDS`], how it is drawn): each field gets the widget its kind and
+//! hint ask for (slider, drag value, power-of-two picker, colour picker, checkbox) with the
+//! table's label, range and step, so an invalid value cannot be entered. A slider whose table
+//! gives a narrower track (`FieldSpec::track`) still shows a loaded value outside the track
+//! and accepts one typed in, up to the field's full range: a valid value is never clamped.
+//! The joint limits that widgets cannot express (density x segments, slices x width x height)
+//! are reported by `FurParams::validate`, which the caller shows.
 
 use super::script::{named, named_slider};
-use egui::{ComboBox, DragValue, Slider, Ui};
+use egui::emath::Numeric;
+use egui::{ComboBox, DragValue, Slider, SliderClamping, Ui};
+use pelage_core::field_table::{Access, FieldSpec, Hint, Range, Rule};
 use pelage_core::fur::FurParams;
 use pelage_core::fur_look::FurLook;
 
@@ -24,24 +29,21 @@ pub fn f32_slider(ui: &mut Ui, v: &mut f32, lo: f32, hi: f32, label: &str, log: 
     r.changed()
 }
 
-pub fn u32_slider(ui: &mut Ui, v: &mut u32, lo: u32, hi: u32, label: &str, log: bool) -> bool {
-    let r = ui.add(Slider::new(v, lo..=hi).text(label).logarithmic(log));
-    named_slider(ui, label, &r, *v as f64);
-    r.changed()
-}
-
 /// A power of two from `lo` to `hi`, picked from a list.
 fn pow2_picker(ui: &mut Ui, v: &mut u32, lo: u32, hi: u32, label: &str) -> bool {
     let mut changed = false;
     let r = ComboBox::from_id_salt(label)
         .selected_text(v.to_string())
         .show_ui(ui, |ui| {
-            let mut p = lo;
+            let mut p = lo.max(1);
             while p <= hi {
                 let item = ui.selectable_value(v, p, p.to_string());
                 named(ui, &format!("{label} {p}"), &item);
                 changed |= item.changed();
-                p *= 2;
+                match p.checked_mul(2) {
+                    Some(next) => p = next,
+                    None => break,
+                }
             }
         });
     named(ui, label, &r.response);
@@ -49,134 +51,154 @@ fn pow2_picker(ui: &mut Ui, v: &mut u32, lo: u32, hi: u32, label: &str) -> bool 
     changed
 }
 
+/// A number edited as its table entry says: a slider over the range (or over the entry's
+/// track, showing and accepting values past it up to the range) or a drag value. A value typed
+/// past the range is brought back into it; a typed NaN is refused.
+fn number<N: Numeric>(ui: &mut Ui, spec: &FieldSpec<impl Sized>, label: &str, v: &mut N) -> bool {
+    let Some((min, max)) = spec.bounds() else {
+        return false;
+    };
+    let before = *v;
+    let changed = match spec.hint {
+        Hint::Drag | Hint::Color => {
+            ui.horizontal(|ui| {
+                let speed = if spec.step > 0.0 { spec.step } else { 1.0 };
+                let r = ui.add(DragValue::new(v).range(min..=max).speed(speed));
+                named(ui, label, &r);
+                ui.label(label);
+                r.changed()
+            })
+            .inner
+        }
+        Hint::Linear | Hint::Log => {
+            let (lo, hi) = spec
+                .track
+                .map_or((min, max), |(lo, hi)| (f64::from(lo), f64::from(hi)));
+            let mut slider = Slider::new(v, N::from_f64(lo)..=N::from_f64(hi))
+                .text(label)
+                .logarithmic(spec.hint == Hint::Log);
+            if spec.track.is_some() {
+                // The track is a working range, not a limit: keep what was loaded or typed.
+                slider = slider.clamping(SliderClamping::Never);
+            }
+            if spec.step > 0.0 {
+                slider = slider.step_by(spec.step);
+            }
+            let r = ui.add(slider);
+            named_slider(ui, label, &r, v.to_f64());
+            r.changed()
+        }
+    };
+    let x = v.to_f64();
+    if x.is_nan() {
+        *v = before;
+    } else if x < min || x > max {
+        *v = N::from_f64(x.clamp(min, max));
+    }
+    changed
+}
+
+/// Three components: a colour picker (plus drag values when the range goes past 1) or three
+/// drag values, each limited to the entry's range.
+fn vec3(ui: &mut Ui, spec: &FieldSpec<impl Sized>, label: &str, v: &mut [f32; 3]) -> bool {
+    let Range::Float { min, max } = spec.range else {
+        return false;
+    };
+    let speed = if spec.step > 0.0 { spec.step } else { 0.01 };
+    let mut changed = false;
+    ui.horizontal(|ui| {
+        if spec.hint == Hint::Color {
+            // The picker round-trips the colour through its own colour space on every frame:
+            // only a change the user made is written back, so a loaded colour stays exact.
+            let mut picked = *v;
+            let r = ui.color_edit_button_rgb(&mut picked);
+            named(ui, label, &r);
+            if r.changed() {
+                changed = true;
+                for (c, p) in v.iter_mut().zip(picked) {
+                    if !p.is_nan() {
+                        *c = p.clamp(min, max);
+                    }
+                }
+            }
+        } else {
+            ui.label(label);
+        }
+        // The colour picker edits 0..1; a range past that is reached by the drags.
+        if spec.hint != Hint::Color || max > 1.0 {
+            for (i, c) in v.iter_mut().enumerate() {
+                let r = ui.add(DragValue::new(c).speed(speed).range(min..=max));
+                named(ui, &format!("{label} {i}"), &r);
+                changed |= r.changed();
+            }
+        }
+        if spec.hint == Hint::Color {
+            ui.label(label);
+        }
+    });
+    changed
+}
+
+/// One field of `t`, with the widget its table entry asks for, labelled `label` (usually
+/// `spec.label`). Returns true when it changed.
+pub fn field_ui<T>(ui: &mut Ui, spec: &FieldSpec<T>, label: &str, t: &mut T) -> bool {
+    match (spec.access, spec.rule, spec.range) {
+        (Access::Bool(_, m), ..) => {
+            let r = ui.checkbox(m(t), label);
+            named(ui, label, &r);
+            r.changed()
+        }
+        (Access::U32(_, m), Rule::PowerOfTwo, Range::Int { min, max }) => {
+            let clamp = |x: u64| u32::try_from(x).unwrap_or(u32::MAX);
+            pow2_picker(ui, m(t), clamp(min), clamp(max), label)
+        }
+        (Access::U32(_, m), ..) => number(ui, spec, label, m(t)),
+        (Access::U64(_, m), ..) => number(ui, spec, label, m(t)),
+        (Access::F32(_, m), Rule::ZeroIsAuto { manual }, _) => {
+            let v = m(t);
+            ui.horizontal(|ui| {
+                let mut auto = *v == 0.0;
+                let auto_label = format!("auto {label}");
+                let r = ui.checkbox(&mut auto, &auto_label);
+                named(ui, &auto_label, &r);
+                let mut changed = false;
+                if r.changed() {
+                    *v = if auto { 0.0 } else { manual };
+                    changed = true;
+                }
+                if !auto {
+                    changed |= number(ui, spec, label, v);
+                }
+                changed
+            })
+            .inner
+        }
+        (Access::F32(_, m), ..) => number(ui, spec, label, m(t)),
+        (Access::Vec3(_, m), ..) => vec3(ui, spec, label, m(t)),
+    }
+}
+
+/// Every field of a table, in its order, under the table's section headings. Returns true
+/// when one changed.
+pub fn table_ui<T>(ui: &mut Ui, table: &[FieldSpec<T>], t: &mut T) -> bool {
+    let mut changed = false;
+    for spec in table {
+        if let Some(title) = spec.section {
+            ui.label(title);
+        }
+        changed |= field_ui(ui, spec, spec.label, t);
+    }
+    changed
+}
+
 /// The bake parameters. Returns true when one changed.
 pub fn params_ui(ui: &mut Ui, p: &mut FurParams) -> bool {
-    let mut c = false;
-    ui.horizontal(|ui| {
-        c |= ui
-            .add(DragValue::new(&mut p.seed).range(0..=i64::MAX as u64))
-            .changed();
-        ui.label("seed");
-    });
-    ui.label("Hairs");
-    c |= u32_slider(
-        ui,
-        &mut p.density,
-        1,
-        1_000_000,
-        "density (hairs/tile)",
-        true,
-    );
-    c |= u32_slider(ui, &mut p.segments, 1, 64, "segments", false);
-    c |= f32_slider(ui, &mut p.length, 0.01, 4.0, "length", false);
-    c |= f32_slider(ui, &mut p.length_jitter, 0.0, 1.0, "length jitter", false);
-    c |= f32_slider(ui, &mut p.thickness, 0.0001, 0.05, "thickness", true);
-    c |= f32_slider(
-        ui,
-        &mut p.thickness_jitter,
-        0.0,
-        1.0,
-        "thickness jitter",
-        false,
-    );
-    c |= f32_slider(ui, &mut p.taper, 0.0, 1.0, "taper", false);
-    ui.label("Direction");
-    c |= f32_slider(
-        ui,
-        &mut p.inclination,
-        0.0,
-        90.0,
-        "inclination (deg)",
-        false,
-    );
-    c |= f32_slider(ui, &mut p.azimuth, -360.0, 360.0, "azimuth (deg)", false);
-    c |= f32_slider(ui, &mut p.spread, 0.0, 90.0, "spread (deg)", false);
-    ui.label("Shape");
-    c |= f32_slider(
-        ui,
-        &mut p.curl_radius,
-        0.0,
-        0.1,
-        "curliness (curl radius)",
-        false,
-    );
-    c |= f32_slider(ui, &mut p.curl_turns, 0.0, 32.0, "curl turns", false);
-    c |= f32_slider(ui, &mut p.clumping, 0.0, 1.0, "clumping", false);
-    c |= f32_slider(ui, &mut p.clump_size, 0.005, 0.5, "clump size", true);
-    c |= f32_slider(ui, &mut p.stiffness, 0.0, 1.0, "stiffness", false);
-    c |= f32_slider(ui, &mut p.gravity, 0.0, 1.0, "gravity", false);
-    ui.horizontal(|ui| {
-        c |= ui.color_edit_button_rgb(&mut p.root_color).changed();
-        ui.label("root colour");
-        c |= ui.color_edit_button_rgb(&mut p.tip_color).changed();
-        ui.label("tip colour");
-    });
-    ui.label("Volume");
-    c |= f32_slider(ui, &mut p.shell_height, 0.005, 1.0, "shell height", true);
-    c |= u32_slider(ui, &mut p.slices, 1, 64, "slices", false);
-    ui.horizontal(|ui| {
-        c |= pow2_picker(ui, &mut p.width, 4, 4096, "width");
-        c |= pow2_picker(ui, &mut p.height, 4, 4096, "height");
-    });
-    c |= u32_slider(ui, &mut p.fin_width, 4, 4096, "fin width", true);
-    c |= u32_slider(ui, &mut p.fin_height, 4, 4096, "fin height", true);
-    ui.horizontal(|ui| {
-        let mut auto = p.fin_depth == 0.0;
-        if ui.checkbox(&mut auto, "auto fin depth").changed() {
-            p.fin_depth = if auto { 0.0 } else { 0.05 };
-            c = true;
-        }
-        if !auto {
-            c |= ui
-                .add(Slider::new(&mut p.fin_depth, 0.001..=1.0).logarithmic(true))
-                .changed();
-        }
-    });
-    c |= u32_slider(ui, &mut p.preview_size, 32, 2048, "preview size", true);
-    c
+    table_ui(ui, FurParams::FIELDS, p)
 }
 
 /// The look (render-side) parameters. Returns true when one changed.
 pub fn look_ui(ui: &mut Ui, l: &mut FurLook) -> bool {
-    let mut c = false;
-    c |= u32_slider(ui, &mut l.shells, 1, FurLook::MAX_SHELLS, "shells", false);
-    c |= f32_slider(ui, &mut l.length, 0.0, 0.2, "fur length (x size)", false);
-    c |= f32_slider(ui, &mut l.tiling, 0.01, 1000.0, "tiling", true);
-    c |= f32_slider(ui, &mut l.density, 0.0, 10.0, "density", false);
-    c |= f32_slider(ui, &mut l.spacing, 0.1, 10.0, "spacing", true);
-    c |= f32_slider(ui, &mut l.root_darkening, 0.0, 1.0, "root darkening", false);
-    ui.horizontal(|ui| {
-        ui.label("comb");
-        for v in &mut l.comb {
-            c |= ui
-                .add(DragValue::new(v).speed(0.02).range(-100.0..=100.0))
-                .changed();
-        }
-    });
-    c |= f32_slider(ui, &mut l.comb_strength, 0.0, 10.0, "comb strength", false);
-    ui.horizontal(|ui| {
-        // The colour picker edits 0..1; the tint's range (up to 10) is reached by the drags.
-        c |= ui.color_edit_button_rgb(&mut l.tint).changed();
-        for v in &mut l.tint {
-            c |= ui
-                .add(DragValue::new(v).speed(0.01).range(0.0..=10.0))
-                .changed();
-        }
-        ui.label("tint");
-    });
-    ui.label("Kajiya-Kay");
-    c |= f32_slider(ui, &mut l.ka, 0.0, 10.0, "ka (ambient)", false);
-    c |= f32_slider(ui, &mut l.kd, 0.0, 10.0, "kd (diffuse)", false);
-    c |= f32_slider(ui, &mut l.ks, 0.0, 10.0, "ks (specular)", false);
-    c |= f32_slider(ui, &mut l.exponent, 1.0, 1000.0, "exponent", true);
-    ui.label("Fins");
-    c |= ui.checkbox(&mut l.fins, "fins").changed();
-    c |= f32_slider(ui, &mut l.fin_opacity, 0.0, 1.0, "fin opacity", false);
-    c |= f32_slider(ui, &mut l.fin_fade, 0.01, 1.0, "fin fade (|N.V|)", false);
-    c |= ui
-        .checkbox(&mut l.alpha_to_coverage, "alpha to coverage")
-        .changed();
-    c
+    table_ui(ui, FurLook::FIELDS, l)
 }
 
 /// Applies `key=value` (TOML value syntax) to the preset: `params.KEY` or a bare FurParams key
@@ -264,5 +286,72 @@ mod tests {
         }
         // A refused setting changes nothing.
         assert_eq!((p, l), before);
+    }
+
+    /// Draws `ui` over `t` for a few frames with no input, as a window does before anyone
+    /// touches it; returns whether any frame reported a change.
+    fn show<T>(t: &mut T, ui: impl Fn(&mut Ui, &mut T) -> bool) -> bool {
+        let ctx = egui::Context::default();
+        let mut changed = false;
+        for _ in 0..3 {
+            ctx.run_ui(egui::RawInput::default(), |u| {
+                egui::ScrollArea::vertical().show(u, |u| changed |= ui(u, t));
+            })
+            .drop_without_applying_deltas();
+        }
+        changed
+    }
+
+    #[test]
+    fn a_loaded_value_past_the_sliders_track_is_kept() {
+        // look.length is valid up to 1, its slider's track runs to 0.2.
+        let spec = pelage_core::field_table::find(FurLook::FIELDS, "length").unwrap();
+        let track = spec.track.unwrap();
+        assert!(0.5 > track.1, "{track:?}");
+        let mut l = FurLook {
+            length: 0.5,
+            shells: 64,
+            tiling: 900.0,
+            ..FurLook::default()
+        };
+        l.validate().unwrap();
+        let loaded = l.clone();
+        assert!(!show(&mut l, look_ui), "drawing the panel reported an edit");
+        assert_eq!(l, loaded);
+        // The view section's shell count, drawn from the same entry.
+        let shells = pelage_core::field_table::find(FurLook::FIELDS, "shells").unwrap();
+        show(&mut l, |ui, l| field_ui(ui, shells, "shell count", l));
+        assert_eq!(l, loaded);
+    }
+
+    #[test]
+    fn drawing_the_panels_changes_no_valid_value() {
+        // Each end of every range, and the small bake's sizes: nothing is moved by a widget.
+        let mut p = FurParams {
+            seed: i64::MAX as u64,
+            density: 1,
+            thickness: 0.05,
+            azimuth: -360.0,
+            width: 4096,
+            height: 4,
+            fin_depth: 0.001,
+            preview_size: 2048,
+            ..FurParams::small()
+        };
+        p.validate().unwrap();
+        let loaded = p.clone();
+        assert!(!show(&mut p, params_ui));
+        assert_eq!(p, loaded);
+        let mut l = FurLook {
+            comb: [-100.0, 0.0, 100.0],
+            tint: [10.0, 0.0, 2.5],
+            exponent: 1000.0,
+            fins: false,
+            ..FurLook::default()
+        };
+        l.validate().unwrap();
+        let loaded = l.clone();
+        show(&mut l, look_ui);
+        assert_eq!(l, loaded);
     }
 }

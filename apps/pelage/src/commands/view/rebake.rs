@@ -167,8 +167,17 @@ mod tests {
     #[test]
     fn the_worker_bakes_the_newest_request() {
         let mut r = Rebaker::new(|| {});
-        r.request(FurParams { seed: 1, ..FurParams::small() }).unwrap();
-        let id = r.request(FurParams { seed: 2, ..FurParams::small() }).unwrap();
+        r.request(FurParams {
+            seed: 1,
+            ..FurParams::small()
+        })
+        .unwrap();
+        let id = r
+            .request(FurParams {
+                seed: 2,
+                ..FurParams::small()
+            })
+            .unwrap();
         let deadline = Instant::now() + Duration::from_secs(60);
         let mut got = None;
         while Instant::now() < deadline {

@@ -5,6 +5,7 @@ use super::ViewerApp;
 use crate::commands::view::panel;
 use crate::commands::view::script::named;
 use egui::{Color32, RichText};
+use pelage_core::field_table;
 use pelage_core::fur_look::FurLook;
 use std::time::Instant;
 
@@ -36,19 +37,12 @@ impl ViewerApp {
                         named(ui, label, &r);
                     }
                 });
-                let mut shells = self.look.shells;
-                if panel::u32_slider(
-                    ui,
-                    &mut shells,
-                    1,
-                    FurLook::MAX_SHELLS,
-                    "shell count",
-                    false,
-                ) {
-                    self.look.shells = shells;
-                    if let Some(s) = self.subject.as_mut() {
-                        s.set_look(&self.gpu, &self.look);
-                    }
+                // The look's shell count again, where the view toggles are.
+                if let Some(spec) = field_table::find(FurLook::FIELDS, "shells")
+                    && panel::field_ui(ui, spec, "shell count", &mut self.look)
+                    && let Some(s) = self.subject.as_mut()
+                {
+                    s.set_look(&self.gpu, &self.look);
                 }
                 panel::f32_slider(
                     ui,
