@@ -150,7 +150,8 @@ pub fn field_ui<T>(ui: &mut Ui, spec: &FieldSpec<T>, label: &str, t: &mut T) -> 
         }
         (Access::U32(_, m), Rule::PowerOfTwo, Range::Int { min, max }) => {
             let clamp = |x: u64| u32::try_from(x).unwrap_or(u32::MAX);
-            pow2_picker(ui, m(t), clamp(min), clamp(max), label)
+            ui.horizontal(|ui| pow2_picker(ui, m(t), clamp(min), clamp(max), label))
+                .inner
         }
         (Access::U32(_, m), ..) => number(ui, spec, label, m(t)),
         (Access::U64(_, m), ..) => number(ui, spec, label, m(t)),
