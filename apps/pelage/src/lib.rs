@@ -6,8 +6,8 @@ use clap::{Parser, Subcommand};
 use std::ffi::OsString;
 use std::process::ExitCode;
 
+pub mod cli;
 pub mod commands;
-pub mod fur_preset;
 
 /// Real-time fur on animated characters.
 #[derive(Debug, Parser)]
@@ -39,11 +39,14 @@ pub enum Command {
     View(commands::view::ViewArgs),
 }
 
-/// Exit status for an error: 2 when no GPU adapter could be had, 1 otherwise.
+/// Exit status when no GPU adapter could be had (2 is clap's, for usage errors).
+pub const EXIT_NO_ADAPTER: u8 = 3;
+
+/// Exit status for an error: [`EXIT_NO_ADAPTER`] when no GPU adapter could be had, 1 otherwise.
 pub fn exit_code(err: &anyhow::Error) -> u8 {
     for cause in err.chain() {
         if let Some(pelage_render::RenderError::NoAdapter { .. }) = cause.downcast_ref() {
-            return 2;
+            return EXIT_NO_ADAPTER;
         }
     }
     1

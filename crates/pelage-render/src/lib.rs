@@ -25,6 +25,7 @@ pub mod profile;
 pub mod readback;
 pub mod renderer;
 pub mod shaders;
+pub mod stage;
 pub mod target;
 pub mod uniforms;
 
@@ -42,4 +43,5 @@ pub use passes::skin::GpuSkin;
 pub use pelage_core::scene_graph::FrameStats;
 pub use profile::{FrameProfile, ProfileSupport};
 pub use renderer::{Renderer, RendererSettings, TargetViews};
+pub use stage::Stage;
 pub use target::{COLOR_FORMAT, DEPTH_FORMAT, OffscreenTarget, SAMPLE_COUNT, TargetFormat};

@@ -5,7 +5,6 @@
 
 use anyhow::bail;
 use clap::Args;
-use indicatif::{ProgressBar, ProgressStyle};
 use pelage_asset::fur_output;
 use pelage_core::fur::{self, BakeStep, presets};
 use std::path::PathBuf;
@@ -49,9 +48,9 @@ pub fn run(args: BakeArgs) -> anyhow::Result<()> {
     };
     // A built-in name, a FurParams file, or a fur preset (`[params]`, `bake`, `[look]`, as
     // `pelage view` saves): its bake is what is baked.
-    let crate::fur_preset::FurPreset {
+    let pelage_asset::fur_preset::FurPreset {
         source, mut params, ..
-    } = crate::fur_preset::load(preset)?;
+    } = pelage_asset::fur_preset::load(preset)?;
     if let Some(seed) = args.seed {
         params.seed = seed;
     }
@@ -61,12 +60,7 @@ pub fn run(args: BakeArgs) -> anyhow::Result<()> {
     // Refuse a non-empty folder before the work, not after it.
     fur_output::prepare_dir(out, args.force)?;
 
-    let bar = ProgressBar::new(params.bake_steps());
-    bar.set_style(
-        ProgressStyle::with_template("{spinner} baking {msg:<8} [{bar:30}] {pos}/{len} {elapsed}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar())
-            .progress_chars("=> "),
-    );
+    let bar = crate::cli::progress(params.bake_steps(), "baking", "steps");
     bar.set_message("starting");
     let started = std::time::Instant::now();
     let baked = fur::bake_with_progress(&params, &|step| {

@@ -19,10 +19,10 @@
 //! probe rate) / time of (1): the share of the frame that pure blended fill at the probe's rate
 //! would take.
 
-use crate::commands::render::{Size, parse_size};
-use crate::fur_preset;
+use crate::cli::{self, Size, parse_size};
 use anyhow::{Context, bail};
 use glam::{Mat4, Vec3};
+use pelage_asset::fur_preset;
 use pelage_asset::gltf::ImportOptions;
 use pelage_core::camera::Camera;
 use pelage_core::mesh::Aabb;
@@ -30,7 +30,7 @@ use pelage_core::model::Model;
 use pelage_render::passes::probe::FillProbe;
 use pelage_render::{
     FrameScene, GpuContext, GpuFurTextures, GpuMesh, GpuModel, LegacyRenderer, OffscreenTarget,
-    Renderer, RendererSettings, SceneObject, posed_bounds,
+    Renderer, RendererSettings, SceneObject, Stage, posed_bounds,
 };
 use serde::Serialize;
 use std::path::PathBuf;
@@ -61,8 +61,8 @@ pub struct BenchArgs {
     /// Mesh detail of the built-in creature (about 20,000 x D^2 triangles).
     #[arg(long, default_value_t = 1.0)]
     pub detail: f32,
-    /// Fur preset (as `pelage render --fur`).
-    #[arg(long, default_value = "presets/wolf.toml")]
+    /// Fur preset (as `pelage render --fur`; `wolf` is built in).
+    #[arg(long, default_value = "wolf")]
     pub fur: String,
     /// Make no GPU queries (timestamps, pipeline statistics): wall clock only, no fragment
     /// counts. For checking that the queries do not change the times.
@@ -334,7 +334,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     renderer.set_profiling(&ctx, gpu_clock || counted);
     let mut gpu = GpuModel::new(&ctx, &renderer, &model, true);
     let preset = fur_preset::load(&args.fur)?;
-    let bake = fur_preset::bake(&preset)?;
+    let bake = cli::bake(&preset)?;
     let textures = GpuFurTextures::new(&ctx.device, &ctx.queue, &bake);
     let rest = model.pose(clip, 0.0);
     let bounds = posed_bounds(&model, &rest);
@@ -356,16 +356,9 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         &ctx.device,
         &pelage_core::procedural::ground(size * 8.0, 8, 16.0),
     );
-    let ground_at = Mat4::from_translation(Vec3::new(
-        bounds.center().x,
-        bounds.min.y,
-        bounds.center().z,
-    ));
-    let r = Vec3::new(size, 0.0, size);
-    let shadows = Aabb {
-        min: bounds.min - r,
-        max: bounds.max + r,
-    };
+    let stage = Stage::around(bounds);
+    let ground_at = stage.ground_transform();
+    let shadows = stage.shadow_bounds();
     let legacy = LegacyRenderer::new(&ctx.device, &renderer);
     let legacy_skins = (gpu.parts.iter())
         .map(|p| {
@@ -390,11 +383,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         gpu_clock,
     };
 
-    let progress = indicatif::ProgressBar::new(9);
-    progress.set_style(
-        indicatif::ProgressStyle::with_template("benchmarking {bar:30} {pos}/{len} {msg}")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
+    let progress = cli::progress(9, "benchmarking", "scenes");
     let mut scenes = Vec::new();
     let mut step = |name: &str, s: SceneTiming| {
         progress.set_message(name.to_owned());

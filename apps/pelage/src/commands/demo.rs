@@ -2,17 +2,16 @@
 //! shadowed and fogged, under a camera that follows it and slowly orbits. Writes numbered PNG
 //! frames and an animated GIF. Everything is generated: nothing to download.
 
-use crate::commands::render::{Size, parse_size};
-use crate::fur_preset;
+use crate::cli::{self, Size, parse_size};
 use anyhow::{Context, bail};
 use glam::{Mat4, Vec3, Vec4};
+use pelage_asset::fur_preset;
 use pelage_core::camera::{Camera, DirectionalLight};
 use pelage_core::creature::{self, CreatureParams};
-use pelage_core::mesh::Aabb;
 use pelage_core::procedural::{cube, ground};
 use pelage_render::{
     FrameScene, GpuContext, GpuFurTextures, GpuMesh, GpuModel, MaterialDesc, OffscreenTarget,
-    Renderer, RendererSettings, SceneObject, posed_bounds,
+    Renderer, RendererSettings, SceneObject, Stage, posed_bounds,
 };
 use std::path::PathBuf;
 
@@ -33,8 +32,8 @@ pub struct DemoArgs {
     /// The creature's clip: walk, trot or idle.
     #[arg(long, default_value = "walk")]
     pub clip: String,
-    /// Fur preset (as `pelage render --fur`).
-    #[arg(long, default_value = "presets/wolf.toml")]
+    /// Fur preset (as `pelage render --fur`; `wolf` is built in).
+    #[arg(long, default_value = "wolf")]
     pub fur: String,
     /// Shells (1..=64), overriding the preset.
     #[arg(long)]
@@ -116,7 +115,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
 
     let ctx = GpuContext::headless()?;
     let mut renderer = Renderer::new(&ctx, RendererSettings::default());
-    let bake = fur_preset::bake(&preset)?;
+    let bake = cli::bake(&preset)?;
     let textures = GpuFurTextures::new(&ctx.device, &ctx.queue, &bake);
     let mut wolf = GpuModel::new(&ctx, &renderer, &model, true);
     let rest = posed_bounds(&model, &model.pose(Some(clip), 0.0));
@@ -144,13 +143,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
     let target = OffscreenTarget::new(&ctx, args.size.width, args.size.height)?;
     let (w, h) = (args.size.width, args.size.height);
 
-    let bar = indicatif::ProgressBar::new(args.frames as u64);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "rendering the demo {bar:30} {pos}/{len} frames, {eta} left",
-        )
-        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
+    let bar = cli::progress(args.frames as u64, "rendering the demo", "frames");
     let mut gif_frames = Vec::new();
     let started = std::time::Instant::now();
     let mut triangles = 0;
@@ -173,17 +166,17 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         camera.far = size * 40.0;
         camera.near = size * 0.05;
         let mut scene = FrameScene::new(camera);
-        scene.light = DirectionalLight {
-            direction: Vec3::new(-0.45, 0.75, 0.35).normalize(),
-            color: Vec3::splat(1.1),
-        };
         scene.clear = Vec3::new(0.16, 0.18, 0.22);
-        scene.fog = scene.clear.extend(0.9 / (size * 10.0));
-        let r = Vec3::new(size, 0.0, size) * 1.5;
-        scene.shadows = Some(Aabb {
-            min: bounds.min - r,
-            max: bounds.max + r + Vec3::Y * size * 0.5,
-        });
+        // The street's props near the creature cast too: a wider margin than a lone subject's.
+        Stage::around(bounds)
+            .size(size)
+            .shadow_margin(1.5)
+            .fog(scene.clear, 0.09)
+            .light(DirectionalLight {
+                direction: Vec3::new(-0.45, 0.75, 0.35).normalize(),
+                color: Vec3::splat(1.1),
+            })
+            .apply(&mut scene);
         let mut g = SceneObject::new(
             &street.ground,
             Mat4::from_translation(Vec3::new(0.0, rest.min.y, 0.0)),

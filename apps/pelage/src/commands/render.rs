@@ -1,9 +1,10 @@
 //! `pelage render`: one still image of a built-in mesh (later: a glTF character, with fur).
 
-use crate::fur_preset;
+use crate::cli::{self, FrameRange, Size, parse_color, parse_direction, parse_frames, parse_size};
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
 use glam::{Mat4, Vec3, Vec4};
+use pelage_asset::fur_preset;
 use pelage_asset::gltf::ImportOptions;
 use pelage_core::camera::{Camera, DirectionalLight};
 use pelage_core::mesh::Aabb;
@@ -11,7 +12,7 @@ use pelage_core::model::Model;
 use pelage_core::procedural::Shape;
 use pelage_render::{
     FrameScene, GpuContext, GpuFur, GpuFurTextures, GpuMesh, GpuModel, MaterialDesc,
-    OffscreenTarget, Renderer, RendererSettings, SceneObject, posed_bounds,
+    OffscreenTarget, Renderer, RendererSettings, SceneObject, Stage, posed_bounds,
 };
 use std::path::PathBuf;
 
@@ -31,106 +32,6 @@ impl From<MeshArg> for Shape {
             MeshArg::Cube => Shape::Cube,
         }
     }
-}
-
-/// An image size written WIDTHxHEIGHT.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Size {
-    pub width: u32,
-    pub height: u32,
-}
-
-/// Largest side `--size` accepts.
-pub const MAX_SIDE: u32 = 16384;
-
-/// Parses "WIDTHxHEIGHT" with both sides in 1..=16384.
-pub fn parse_size(s: &str) -> Result<Size, String> {
-    let (w, h) = s
-        .split_once(['x', 'X'])
-        .ok_or_else(|| format!("'{s}' is not WIDTHxHEIGHT (for example 256x256)"))?;
-    let side = |v: &str, what: &str| -> Result<u32, String> {
-        let n: u64 = v
-            .trim()
-            .parse()
-            .map_err(|_| format!("{what} '{v}' in '{s}' is not a whole number"))?;
-        if n == 0 || n > MAX_SIDE as u64 {
-            return Err(format!(
-                "{what} {n} in '{s}' is out of range 1..={MAX_SIDE}"
-            ));
-        }
-        Ok(n as u32)
-    };
-    Ok(Size {
-        width: side(w, "width")?,
-        height: side(h, "height")?,
-    })
-}
-
-/// Parses "A,B,C" as three finite numbers; `example` shows the form in the error.
-fn parse_triple(s: &str, form: &str, example: &str) -> Result<Vec3, String> {
-    let parts: Vec<&str> = s.split(',').collect();
-    if parts.len() != 3 {
-        return Err(format!("'{s}' is not {form} (for example {example})"));
-    }
-    let mut v = [0f32; 3];
-    for (i, p) in parts.iter().enumerate() {
-        v[i] = p
-            .trim()
-            .parse()
-            .map_err(|_| format!("'{p}' in '{s}' is not a number"))?;
-        if !v[i].is_finite() {
-            return Err(format!("'{p}' in '{s}' is not finite"));
-        }
-    }
-    Ok(Vec3::from(v))
-}
-
-/// Parses "X,Y,Z" as a non-zero direction.
-pub fn parse_direction(s: &str) -> Result<Vec3, String> {
-    parse_triple(s, "X,Y,Z", "-0.4,0.8,0.6")?
-        .try_normalize()
-        .ok_or_else(|| format!("direction '{s}' has zero length"))
-}
-
-/// Parses "R,G,B" as a linear colour, each channel 0..=100 (above 1 is a brighter light).
-pub fn parse_color(s: &str) -> Result<Vec3, String> {
-    let c = parse_triple(s, "R,G,B", "1.0,0.9,0.8")?;
-    if c.cmplt(Vec3::ZERO).any() || c.cmpgt(Vec3::splat(100.0)).any() {
-        return Err(format!("colour '{s}' is out of range 0..=100"));
-    }
-    Ok(c)
-}
-
-/// A frame range "A..B" (B exclusive) of frame numbers.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct FrameRange {
-    pub start: u32,
-    pub end: u32,
-}
-
-/// Most frames one `--frames` run may write.
-pub const MAX_FRAMES: u32 = 100_000;
-
-pub fn parse_frames(s: &str) -> Result<FrameRange, String> {
-    let (a, b) = s
-        .split_once("..")
-        .ok_or_else(|| format!("'{s}' is not A..B (for example 0..30)"))?;
-    let num = |v: &str| {
-        v.trim()
-            .parse::<u32>()
-            .map_err(|_| format!("'{v}' in '{s}' is not a frame number"))
-    };
-    let (start, end) = (num(a)?, num(b)?);
-    if end <= start {
-        return Err(format!("'{s}' is empty: the end must be past the start"));
-    }
-    if end - start > MAX_FRAMES {
-        return Err(format!(
-            "'{s}' has {} frames; at most {MAX_FRAMES}",
-            end - start
-        ));
-    }
-    Ok(FrameRange { start, end })
 }
 
 #[derive(Debug, Args)]
@@ -316,41 +217,22 @@ fn render_frame(
     let bounds = subject_bounds(subject, time);
     let camera = Camera::framing(&bounds, args.view, 40f32.to_radians()).zoomed(args.zoom);
     let mut scene = FrameScene::new(camera);
-    let diag = bounds.diagonal().max(1e-6);
-    if args.fog > 0.0 {
-        scene.fog = args
-            .fog_color
-            .unwrap_or(scene.clear)
-            .extend(args.fog / diag);
-    }
+    let default = DirectionalLight::default();
+    let stage = Stage::around(bounds)
+        .shadows(!args.no_shadows)
+        .fog(args.fog_color.unwrap_or(scene.clear), args.fog)
+        .light(DirectionalLight {
+            direction: args.light.unwrap_or(default.direction),
+            color: args.light_color.unwrap_or(default.color),
+        });
+    stage.apply(&mut scene);
     if let Some(g) = ground {
         // The ground sits under the subject's lowest point at this time.
-        let at = Vec3::new(bounds.center().x, bounds.min.y, bounds.center().z);
-        scene
-            .objects
-            .push(SceneObject::new(&g.mesh, Mat4::from_translation(at)));
-        if let Some(o) = scene.objects.last_mut() {
-            o.material = Some(&g.material);
-        }
-    }
-    if !args.no_shadows {
-        // Shadows cover the subject and the ground around it where its shadow can fall.
-        let r = Vec3::new(diag, 0.0, diag) * 0.6;
-        scene.shadows = Some(bounds.union(Aabb {
-            min: bounds.min - r,
-            max: bounds.max + r,
-        }));
+        let mut o = SceneObject::new(&g.mesh, stage.ground_transform());
+        o.material = Some(&g.material);
+        scene.objects.push(o);
     }
     scene.time = time;
-    if let Some(dir) = args.light {
-        scene.light = DirectionalLight {
-            direction: dir,
-            ..scene.light
-        };
-    }
-    if let Some(color) = args.light_color {
-        scene.light.color = color;
-    }
     scene.fur.fins = !args.no_fins;
     scene.fur.shells = !args.no_shells;
     match subject {
@@ -410,7 +292,7 @@ fn build_subject(
         preset.look.length = l;
     }
     preset.look.validate().context("fur options")?;
-    let bake = fur_preset::bake(&preset)?;
+    let bake = cli::bake(&preset)?;
     let textures = GpuFurTextures::new(&ctx.device, &ctx.queue, &bake);
     let length = preset.look.length * subject_bounds(&subject, args.time).diagonal();
     match &mut subject {
@@ -509,13 +391,7 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
         Some(range) => {
             std::fs::create_dir_all(&args.out)
                 .with_context(|| format!("creating {}", args.out.display()))?;
-            let bar = indicatif::ProgressBar::new((range.end - range.start) as u64);
-            bar.set_style(
-                indicatif::ProgressStyle::with_template(
-                    "rendering {bar:30} {pos}/{len} frames, {eta} left",
-                )
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-            );
+            let bar = cli::progress((range.end - range.start) as u64, "rendering", "frames");
             for f in range.start..range.end {
                 let t = args.time + f as f32 / args.fps;
                 pose_at(&mut subject, t);
@@ -542,70 +418,4 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
         }
     }
     Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn sizes_parse_and_bad_ones_say_why() {
-        assert_eq!(
-            parse_size("256x128"),
-            Ok(Size {
-                width: 256,
-                height: 128
-            })
-        );
-        assert!(parse_size("256").unwrap_err().contains("WIDTHxHEIGHT"));
-        assert!(parse_size("0x5").unwrap_err().contains("out of range"));
-        assert!(
-            parse_size("99999999999x5")
-                .unwrap_err()
-                .contains("out of range")
-        );
-        assert!(
-            parse_size("ax5")
-                .unwrap_err()
-                .contains("not a whole number")
-        );
-    }
-
-    #[test]
-    fn frame_ranges_parse() {
-        assert_eq!(parse_frames("0..30"), Ok(FrameRange { start: 0, end: 30 }));
-        assert!(parse_frames("5..5").unwrap_err().contains("empty"));
-        assert!(
-            parse_frames("0..999999999")
-                .unwrap_err()
-                .contains("at most")
-        );
-        assert!(parse_frames("x").is_err());
-    }
-
-    #[test]
-    fn directions_parse_normalised() {
-        let d = parse_direction("0,2,0").unwrap();
-        assert!((d - Vec3::Y).length() < 1e-6);
-        assert!(
-            parse_direction("0,0,0")
-                .unwrap_err()
-                .contains("zero length")
-        );
-        assert!(parse_direction("1,2").is_err());
-        assert!(parse_direction("1,nan,2").is_err());
-    }
-
-    #[test]
-    fn colours_parse_within_range() {
-        assert_eq!(parse_color("1.5, 0.9,0").unwrap(), Vec3::new(1.5, 0.9, 0.0));
-        assert!(
-            parse_color("1,-0.1,0")
-                .unwrap_err()
-                .contains("out of range")
-        );
-        assert!(parse_color("1,1,1e9").unwrap_err().contains("out of range"));
-        assert!(parse_color("1,1").unwrap_err().contains("R,G,B"));
-        assert!(parse_color("1,x,1").unwrap_err().contains("not a number"));
-    }
 }

@@ -15,15 +15,11 @@ pub mod panel;
 pub mod rebake;
 pub mod script;
 
-use crate::commands::render::{Size, parse_size};
-use crate::fur_preset;
+use crate::cli::{Size, parse_size};
 use anyhow::{Context, bail};
-use std::path::{Path, PathBuf};
+use pelage_asset::fur_preset;
+use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
-
-/// The built-in creature's fur preset (also `presets/wolf.toml`), used when no `--fur` is
-/// given for it.
-const WOLF_PRESET: &str = include_str!("../../../../presets/wolf.toml");
 
 #[derive(Debug, clap::Args)]
 pub struct ViewArgs {
@@ -54,11 +50,8 @@ pub struct ViewArgs {
 
 /// The startup preset: `--fur`, else the wolf preset for the creature, else `guard`.
 fn startup_preset(spec: Option<&str>, builtin: bool) -> anyhow::Result<fur_preset::FurPreset> {
-    match spec {
-        Some(s) => fur_preset::load(s),
-        None if builtin => fur_preset::parse(WOLF_PRESET, "presets/wolf.toml", Path::new(".")),
-        None => fur_preset::load("guard"),
-    }
+    let spec = spec.unwrap_or(if builtin { "wolf" } else { "guard" });
+    Ok(fur_preset::load(spec)?)
 }
 
 /// Adapter choice in eframe's setup: pelage's ranking and `WGPU_ADAPTER_NAME` filter.

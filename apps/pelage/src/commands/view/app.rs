@@ -8,7 +8,7 @@ use super::orbit::OrbitCamera;
 use super::overlay::{self, PreviewPlacement};
 use super::rebake::{Debounce, Rebaker};
 use super::script::{self, Observed, Request, Runner};
-use crate::fur_preset;
+use pelage_asset::fur_preset;
 
 mod controls;
 mod scene;
@@ -325,9 +325,11 @@ impl ViewerApp {
 
     fn save_preset(&mut self) {
         let path = PathBuf::from(self.preset_path.trim());
-        let result = fur_preset::to_toml(&self.params, &self.look).and_then(|text| {
-            pelage_asset::output::write_atomic(&path, text.as_bytes()).map_err(anyhow::Error::from)
-        });
+        let result = (fur_preset::to_toml(&self.params, &self.look).map_err(anyhow::Error::from))
+            .and_then(|text| {
+                pelage_asset::output::write_atomic(&path, text.as_bytes())
+                    .map_err(anyhow::Error::from)
+            });
         match result {
             Ok(()) => self.status = format!("saved fur preset {}", path.display()),
             Err(e) => self.error = Some(format!("saving {}: {e:#}", path.display())),

@@ -5,10 +5,9 @@ use super::{CLEAR, FOV_Y, LIGHT_COLOR, ViewerApp, light_direction};
 use crate::commands::view::gpu::ViewTarget;
 use crate::commands::view::overlay;
 use egui::Color32;
-use glam::{Mat4, Vec3, Vec4};
+use glam::{Vec3, Vec4};
 use pelage_core::camera::DirectionalLight;
-use pelage_core::mesh::Aabb;
-use pelage_render::{FrameScene, RenderError, SceneObject};
+use pelage_render::{FrameScene, RenderError, SceneObject, Stage};
 use std::time::Instant;
 
 impl ViewerApp {
@@ -64,29 +63,21 @@ impl ViewerApp {
             }
         }
         let rest = subject.rest;
-        let diag = rest.diagonal().max(1e-6);
         let mut scene = FrameScene::new(self.orbit.camera(FOV_Y));
-        scene.light = DirectionalLight {
-            direction: light_direction(self.light_azimuth, self.light_elevation),
-            color: Vec3::splat(LIGHT_COLOR),
-        };
         scene.clear = CLEAR;
         scene.time = self.time;
-        if self.show.fog {
-            scene.fog = scene.clear.extend(0.3 / diag);
-        }
-        if self.show.shadows {
-            let r = Vec3::new(diag, 0.0, diag) * 0.6;
-            scene.shadows = Some(Aabb {
-                min: rest.min - r,
-                max: rest.max + r + Vec3::Y * diag * 0.2,
+        let stage = Stage::around(rest)
+            .shadows(self.show.shadows)
+            .fog(CLEAR, if self.show.fog { 0.3 } else { 0.0 })
+            .light(DirectionalLight {
+                direction: light_direction(self.light_azimuth, self.light_elevation),
+                color: Vec3::splat(LIGHT_COLOR),
             });
-        }
+        stage.apply(&mut scene);
         scene.fur.shells = self.show.shells;
         scene.fur.fins = self.show.fins;
         if let Some(g) = self.ground.as_ref().filter(|_| self.show.ground) {
-            let at = Vec3::new(rest.center().x, rest.min.y, rest.center().z);
-            let mut o = SceneObject::new(&g.mesh, Mat4::from_translation(at));
+            let mut o = SceneObject::new(&g.mesh, stage.ground_transform());
             o.material = Some(&g.material);
             scene.objects.push(o);
         }
