@@ -8,4 +8,5 @@ pub mod export_creature;
 pub mod info;
 pub mod pose;
 pub mod render;
+#[cfg(feature = "viewer")]
 pub mod view;

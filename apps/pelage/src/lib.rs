@@ -36,6 +36,7 @@ pub enum Command {
     /// Write the built-in procedural creature (skinned mesh, skeleton, clips) as a .glb file.
     ExportCreature(commands::export_creature::ExportCreatureArgs),
     /// Open the interactive viewer and fur design tool (a window).
+    #[cfg(feature = "viewer")]
     View(commands::view::ViewArgs),
 }
 
@@ -63,6 +64,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Bench(a) => commands::bench::run(a),
         Command::Demo(a) => commands::demo::run(a),
         Command::ExportCreature(a) => commands::export_creature::run(a),
+        #[cfg(feature = "viewer")]
         Command::View(a) => commands::view::run(a),
     }
 }

@@ -145,7 +145,8 @@ fn unknown_builtin_name_lists_the_builtins() {
     assert_eq!(o.status.code(), Some(1));
     let err = stderr(&o);
     assert!(
-        err.contains("wolfmann") && err.contains("built-ins: underfur, guard, curly, wolfman"),
+        err.contains("wolfmann")
+            && err.contains("built-ins: wolf, fox, sphere, underfur, guard, curly, wolfman"),
         "{err}"
     );
 }

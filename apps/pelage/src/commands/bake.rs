@@ -5,7 +5,7 @@
 
 use anyhow::bail;
 use clap::Args;
-use pelage_asset::fur_output;
+use pelage_asset::{fur_output, fur_preset};
 use pelage_core::fur::{self, BakeStep, presets};
 use std::path::PathBuf;
 
@@ -41,6 +41,11 @@ pub fn run(args: BakeArgs) -> anyhow::Result<()> {
         for (name, text) in presets::BUILTIN {
             println!("{name:<10} {}", describe(text));
         }
+        // Fur presets tie a bake to a look (`--fur NAME`); baking one bakes its bake.
+        for name in fur_preset::builtin_names() {
+            let text = fur_preset::builtin(name).unwrap_or_default();
+            println!("{name:<10} (fur preset) {}", describe(text));
+        }
         return Ok(());
     }
     let (Some(preset), Some(out)) = (args.preset.as_deref(), args.out.as_deref()) else {
@@ -48,9 +53,9 @@ pub fn run(args: BakeArgs) -> anyhow::Result<()> {
     };
     // A built-in name, a FurParams file, or a fur preset (`[params]`, `bake`, `[look]`, as
     // `pelage view` saves): its bake is what is baked.
-    let pelage_asset::fur_preset::FurPreset {
+    let fur_preset::FurPreset {
         source, mut params, ..
-    } = pelage_asset::fur_preset::load(preset)?;
+    } = fur_preset::load(preset)?;
     if let Some(seed) = args.seed {
         params.seed = seed;
     }
