@@ -1,15 +1,23 @@
 //! `pelage bench --quick --json`: runs every scene on the adapter and reports the derived
 //! figures (a smoke test of the benchmark itself; it asserts no timing targets).
 
+//! Run by `pelage_test::harness` (`harness = false`): without an adapter the benchmark case is
+//! reported as ignored (with `CI=true`, as failed).
+
 use std::process::Command;
 
-#[test]
+fn main() -> std::process::ExitCode {
+    pelage_test::harness::run(
+        || pelage_test::harness::cli_probe(env!("CARGO_BIN_EXE_pelage")),
+        &[
+            pelage_test::tests!(Adapter: bench_quick_json_reports_every_scene),
+            pelage_test::tests!(Nothing: bench_rejects_a_missing_asset),
+        ],
+    )
+}
+
 fn bench_quick_json_reports_every_scene() {
-    let assets = std::env::var_os("PELAGE_GLTF_ASSETS").map_or_else(
-        || std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/assets/gltf"),
-        Into::into,
-    );
-    let fox = assets.join("Fox/Fox.glb");
+    let fox = pelage_test::gltf_assets().join("Fox/Fox.glb");
     let preset = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../presets/fox.toml");
     let wolf = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../presets/wolf.toml");
     let o = Command::new(env!("CARGO_BIN_EXE_pelage"))
@@ -20,10 +28,6 @@ fn bench_quick_json_reports_every_scene() {
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&o.stderr);
-    let in_ci = std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "0" && v != "false");
-    if o.status.code() == Some(2) && stderr.contains("no usable GPU adapter") && !in_ci {
-        return;
-    }
     assert!(o.status.success(), "{stderr}");
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
     let scenes = v["scenes"].as_array().expect("scenes");
@@ -76,7 +80,6 @@ fn bench_quick_json_reports_every_scene() {
     assert_eq!(v["asset"].as_str(), Some("the built-in creature"));
 }
 
-#[test]
 fn bench_rejects_a_missing_asset() {
     let o = Command::new(env!("CARGO_BIN_EXE_pelage"))
         .args(["bench", "--quick", "--asset", "/no/such.glb"])

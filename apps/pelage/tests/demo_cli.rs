@@ -1,6 +1,18 @@
 //! `pelage demo`: frames and the animated GIF are written; bad options fail clearly.
+//! Run by `pelage_test::harness` (`harness = false`): without an adapter the rendering case is
+//! reported as ignored (with `CI=true`, as failed).
 
 use std::process::Command;
+
+fn main() -> std::process::ExitCode {
+    pelage_test::harness::run(
+        || pelage_test::harness::cli_probe(env!("CARGO_BIN_EXE_pelage")),
+        &[
+            pelage_test::tests!(Adapter: demo_writes_frames_and_a_gif),
+            pelage_test::tests!(Nothing: demo_rejects_bad_options),
+        ],
+    )
+}
 
 fn pelage() -> Command {
     let mut c = Command::new(env!("CARGO_BIN_EXE_pelage"));
@@ -9,11 +21,6 @@ fn pelage() -> Command {
     c
 }
 
-fn in_ci() -> bool {
-    std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "0" && v != "false")
-}
-
-#[test]
 fn demo_writes_frames_and_a_gif() {
     let dir = tempfile::tempdir().unwrap();
     let o = pelage()
@@ -24,9 +31,6 @@ fn demo_writes_frames_and_a_gif() {
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&o.stderr);
-    if o.status.code() == Some(2) && stderr.contains("no usable GPU adapter") && !in_ci() {
-        return;
-    }
     assert!(o.status.success(), "{stderr}");
     for f in 0..3 {
         let img = image::open(dir.path().join(format!("frame_{f:05}.png")))
@@ -44,7 +48,6 @@ fn demo_writes_frames_and_a_gif() {
     assert_ne!(frames[0].buffer().as_raw(), frames[2].buffer().as_raw());
 }
 
-#[test]
 fn demo_rejects_bad_options() {
     let o = pelage().args(["demo", "--frames", "0"]).output().unwrap();
     assert_eq!(o.status.code(), Some(1));

@@ -21,7 +21,7 @@ fn os(s: &str) -> &std::ffi::OsStr {
 }
 
 fn fox() -> std::path::PathBuf {
-    common::assets_dir().join("Fox/Fox.glb")
+    pelage_test::gltf_assets().join("Fox/Fox.glb")
 }
 
 #[test]
@@ -48,7 +48,7 @@ fn info_lists_meshes_skins_clips_and_materials() {
     let out = pelage(&[
         os("info"),
         os("--json"),
-        common::assets_dir()
+        pelage_test::gltf_assets()
             .join("RecursiveSkeletons/RecursiveSkeletons.glb")
             .as_os_str(),
     ]);

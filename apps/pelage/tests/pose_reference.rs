@@ -157,7 +157,7 @@ fn check_asset(asset: &Path) {
 }
 
 fn sample_models() -> Vec<PathBuf> {
-    let dir = common::assets_dir();
+    let dir = pelage_test::gltf_assets();
     let mut out = Vec::new();
     for e in std::fs::read_dir(&dir)
         .unwrap_or_else(|e| panic!("{}: {e} (set PELAGE_GLTF_ASSETS)", dir.display()))

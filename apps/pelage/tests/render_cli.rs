@@ -1,16 +1,30 @@
 //! CLI tier for `pelage render` and the top-level command: exit codes, error text, output files.
+//! Run by `pelage_test::harness` (`harness = false`): without an adapter the rendering cases
+//! are reported as ignored (with `CI=true`, as failed); the others run anywhere.
 
 use std::process::Command;
+
+fn main() -> std::process::ExitCode {
+    pelage_test::harness::run(
+        || pelage_test::harness::cli_probe(env!("CARGO_BIN_EXE_pelage")),
+        &[
+            pelage_test::tests!(Adapter:
+                render_writes_a_png_of_the_lit_mesh,
+                an_unwritable_output_fails_naming_the_file,
+            ),
+            pelage_test::tests!(Nothing:
+                no_adapter_exits_with_a_clear_message,
+                a_bad_size_is_rejected_with_the_reason,
+                help_and_version,
+            ),
+        ],
+    )
+}
 
 fn pelage() -> Command {
     Command::new(env!("CARGO_BIN_EXE_pelage"))
 }
 
-fn in_ci() -> bool {
-    std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "0" && v != "false")
-}
-
-#[test]
 fn render_writes_a_png_of_the_lit_mesh() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("torus.png");
@@ -20,10 +34,6 @@ fn render_writes_a_png_of_the_lit_mesh() {
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&o.stderr);
-    if o.status.code() == Some(2) && stderr.contains("no usable GPU adapter") && !in_ci() {
-        eprintln!("skipping: {stderr}");
-        return;
-    }
     assert!(o.status.success(), "{stderr}");
     let img = image::open(&out).unwrap().to_rgba8();
     assert_eq!(img.dimensions(), (96, 64));
@@ -35,8 +45,7 @@ fn render_writes_a_png_of_the_lit_mesh() {
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
 }
 
-#[test]
-fn no_adapter_exits_2_with_a_clear_message() {
+fn no_adapter_exits_with_a_clear_message() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("x.png");
     // No build of wgpu here has Metal on Linux, so this backend is always absent.
@@ -47,14 +56,18 @@ fn no_adapter_exits_2_with_a_clear_message() {
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "{stderr}");
-    assert!(stderr.contains("no usable GPU adapter"), "{stderr}");
+    // Exit code 3 with the message (2, clap's usage-error code, is still accepted while the
+    // command line moves off it: see `is_no_adapter`).
+    assert!(
+        pelage_test::harness::is_no_adapter(o.status.code(), &stderr),
+        "{:?}: {stderr}",
+        o.status.code()
+    );
     assert!(stderr.contains("mesa-vulkan-drivers"), "{stderr}");
     assert!(!stderr.contains("panicked"), "{stderr}");
     assert!(!out.exists());
 }
 
-#[test]
 fn a_bad_size_is_rejected_with_the_reason() {
     for (size, why) in [
         ("0x10", "out of range"),
@@ -68,7 +81,6 @@ fn a_bad_size_is_rejected_with_the_reason() {
     }
 }
 
-#[test]
 fn an_unwritable_output_fails_naming_the_file() {
     let o = pelage()
         .args([
@@ -81,14 +93,10 @@ fn an_unwritable_output_fails_naming_the_file() {
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&o.stderr);
-    if o.status.code() == Some(2) && !in_ci() {
-        return; // no adapter
-    }
     assert_eq!(o.status.code(), Some(1), "{stderr}");
     assert!(stderr.contains("img.png"), "{stderr}");
 }
 
-#[test]
 fn help_and_version() {
     let o = pelage().arg("--help").output().unwrap();
     assert!(o.status.success());

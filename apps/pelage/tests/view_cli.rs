@@ -1,19 +1,29 @@
 //! CLI tier for `pelage view`: a scripted run under an X display draws the creature and the
 //! fur panel and writes a screenshot of the window; a bad file or setting is an error before
-//! any window opens.
+//! any window opens. Run by `pelage_test::harness` (`harness = false`): without an adapter or
+//! an X display the window cases are reported as ignored (with `CI=true`, as failed).
 
 use std::process::Command;
 
-fn pelage() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_pelage"))
+fn main() -> std::process::ExitCode {
+    pelage_test::harness::run(
+        || pelage_test::harness::cli_probe(env!("CARGO_BIN_EXE_pelage")),
+        &[
+            pelage_test::tests!(Display:
+                a_scripted_session_edits_saves_and_survives_a_bad_drop,
+                scripted_view_shows_the_creature_and_the_panel,
+                scripted_view_runs_on_gl_too,
+            ),
+            pelage_test::tests!(Nothing:
+                a_bad_file_is_an_error_naming_it,
+                a_bad_setting_is_an_error_naming_the_key,
+            ),
+        ],
+    )
 }
 
-/// The Khronos sample models, read from the shared folder beside the workspace.
-fn gltf_dir() -> std::path::PathBuf {
-    std::env::var_os("PELAGE_ASSETS").map_or_else(
-        || std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/assets/gltf"),
-        std::path::PathBuf::from,
-    )
+fn pelage() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_pelage"))
 }
 
 /// Mean absolute difference of two RGBA images over a rectangle, 0-255.
@@ -42,12 +52,8 @@ fn mean_diff(
 /// bake by typing paths and clicking, drop a broken file (an error shows and the viewer goes
 /// on). Then `pelage bake` of the saved preset gives the exported bake byte for byte, and
 /// `pelage render --fur` of it draws the curlier fur.
-#[test]
 fn a_scripted_session_edits_saves_and_survives_a_bad_drop() {
-    if !have_display() {
-        return;
-    }
-    let fox = gltf_dir().join("Fox/Fox.glb");
+    let fox = pelage_test::gltf_assets().join("Fox/Fox.glb");
     assert!(fox.is_file(), "missing test model {}", fox.display());
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
@@ -228,42 +234,17 @@ screenshot = "{resized}"
     assert!(stdout.contains("resized the window to 560x420"), "{stdout}");
 }
 
-fn in_ci() -> bool {
-    std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "0" && v != "false")
-}
-
-/// True when an X display is set; under CI a missing one fails the test rather than skipping.
-fn have_display() -> bool {
-    if std::env::var_os("DISPLAY").is_some_and(|d| !d.is_empty()) {
-        return true;
-    }
-    assert!(
-        !in_ci(),
-        "CI is set but there is no DISPLAY: run the tests through scripts/test (it starts Xvfb)"
-    );
-    eprintln!(
-        "\n*** SKIPPING the viewer window test: no DISPLAY. Run scripts/test, which starts Xvfb, \
-         or set DISPLAY. ***\n"
-    );
-    false
-}
-
-#[test]
 fn scripted_view_shows_the_creature_and_the_panel() {
     scripted_view(None);
 }
 
 /// The same through wgpu's GL backend (llvmpipe through EGL), which cannot view the sRGB frame
 /// as linear for egui: the viewer copies it instead, and no validation error is raised.
-#[test]
 fn scripted_view_runs_on_gl_too() {
     scripted_view(Some("gl"));
 }
 
 fn scripted_view(backend: Option<&str>) {
-    if !have_display() {
-        return;
-    }
     let dir = tempfile::tempdir().unwrap();
     let shot = dir.path().join("view.png");
     let mut cmd = pelage();
@@ -340,7 +321,6 @@ fn scripted_view(backend: Option<&str>) {
     );
 }
 
-#[test]
 fn a_bad_file_is_an_error_naming_it() {
     let dir = tempfile::tempdir().unwrap();
     let bad = dir.path().join("bad.glb");
@@ -358,7 +338,6 @@ fn a_bad_file_is_an_error_naming_it() {
     assert!(!dir.path().join("x.png").exists());
 }
 
-#[test]
 fn a_bad_setting_is_an_error_naming_the_key() {
     let o = pelage()
         .args([

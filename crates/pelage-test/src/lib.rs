@@ -1,25 +1,24 @@
 //! pelage-test: what the GPU tests share.
 //!
+//! - [`harness`]: the runner of the `harness = false` test binaries (the GPU tests here and the
+//!   CLI tests that render): a test that needs an adapter or a display this machine lacks is
+//!   reported as ignored, and with `CI=true` it fails.
 //! - [`with_gpu`]: one headless [`GpuContext`] per test binary, used by one test at a time
-//!   (lavapipe is CPU-bound; running GPU tests side by side only thrashes the two cores). With
-//!   `CI=true` a missing adapter fails the test; otherwise the test is skipped with a message.
+//!   (lavapipe is CPU-bound; running GPU tests side by side only thrashes the two cores).
 //! - [`assert_golden`]: compares an RGBA8 image with a reference PNG under `golden/` using
 //!   NVIDIA FLIP, against a mean and a high-percentile threshold. A missing reference fails;
 //!   references are written only with `PELAGE_BLESS=1`. On failure the actual image and a FLIP
 //!   error map are written beside each other under `target/golden/`.
+//! - [`in_ci`] and [`gltf_assets`]: the CI switch and where the glTF sample models are.
+
+pub mod harness;
+mod test_env;
+
+pub use test_env::{gltf_assets, in_ci};
 
 use pelage_render::{GpuContext, RenderError};
 use std::path::{Path, PathBuf};
 use std::sync::{Mutex, OnceLock};
-
-/// Where the Khronos glTF sample models live: `$PELAGE_GLTF_ASSETS`, else
-/// `../shared/assets/gltf` beside the workspace. They are read from there, never copied.
-pub fn gltf_assets() -> PathBuf {
-    match std::env::var_os("PELAGE_GLTF_ASSETS") {
-        Some(p) => PathBuf::from(p),
-        None => Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/assets/gltf"),
-    }
-}
 
 /// A small, quick fur bake for GPU tests: 8 slices of 64x64, a few thousand hairs.
 pub fn small_fur_bake() -> pelage_core::fur::FurBake {
@@ -50,34 +49,38 @@ pub fn output_dir() -> PathBuf {
     }
 }
 
-fn in_ci() -> bool {
-    std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "0" && v != "false")
+static CONTEXT: OnceLock<Result<Mutex<GpuContext>, String>> = OnceLock::new();
+
+/// The shared headless context, made on first use; `Err` (the first line of the message) when
+/// there is no adapter. Any other failure to make it panics.
+pub(crate) fn shared_context() -> &'static Result<Mutex<GpuContext>, String> {
+    CONTEXT.get_or_init(|| match GpuContext::headless() {
+        Ok(ctx) => Ok(Mutex::new(ctx)),
+        Err(e @ RenderError::NoAdapter { .. }) => Err(e
+            .to_string()
+            .lines()
+            .next()
+            .unwrap_or_default()
+            .trim_end_matches('.')
+            .to_owned()),
+        Err(e) => panic!("no GPU context for the tests: {e}"),
+    })
 }
 
-static CONTEXT: OnceLock<Option<Mutex<GpuContext>>> = OnceLock::new();
-
-/// Runs `f` with the shared headless context. Returns `None` (after printing why) when there is
-/// no adapter and CI is not set; panics when there is none under CI, so a CI machine without a
-/// driver fails instead of passing silently.
-pub fn with_gpu<R>(f: impl FnOnce(&GpuContext) -> R) -> Option<R> {
-    let slot = CONTEXT.get_or_init(|| match GpuContext::headless() {
-        Ok(ctx) => {
-            eprintln!("GPU tests on {}", ctx.choice);
-            Some(Mutex::new(ctx))
-        }
-        Err(e @ RenderError::NoAdapter { .. }) if !in_ci() => {
-            eprintln!("skipping GPU test: {e}");
-            None
-        }
-        Err(e) => panic!("no GPU context for the tests (CI={}): {e}", in_ci()),
-    });
-    let m = slot.as_ref()?;
+/// Runs `f` with the shared headless context, one test at a time. Panics when there is no
+/// adapter: a test calling this is listed as needing one ([`harness::Needs::Adapter`]), so the
+/// harness has already ignored it (or, under CI, failed it) on a machine without.
+pub fn with_gpu<R>(f: impl FnOnce(&GpuContext) -> R) -> R {
+    let m = match shared_context() {
+        Ok(m) => m,
+        Err(why) => panic!("{why} (and this test is not marked as needing an adapter)"),
+    };
     // A test that panicked while holding the lock leaves it poisoned; the context itself is
     // still sound (errors are drained below), so carry on.
     let ctx = m.lock().unwrap_or_else(|p| p.into_inner());
     // Drop any error a previous test left behind so it is not blamed on this one.
     let _ = ctx.check();
-    Some(f(&ctx))
+    f(&ctx)
 }
 
 /// Perceptual thresholds for one golden comparison (FLIP values are 0..1).

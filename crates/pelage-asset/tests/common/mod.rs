@@ -10,20 +10,13 @@ pub const FLOAT: u32 = 5126;
 pub const U8: u32 = 5121;
 pub const U16: u32 = 5123;
 
-/// Where the Khronos sample models live: $PELAGE_GLTF_ASSETS, else ../shared/assets/gltf
-/// beside the workspace.
+#[path = "../../../pelage-test/src/test_env.rs"]
+mod test_env;
+
+/// Where the Khronos sample models live: `pelage_test::gltf_assets`, from the same file (this
+/// crate cannot depend on pelage-test, which depends on it).
 pub fn assets_dir() -> PathBuf {
-    match std::env::var_os("PELAGE_GLTF_ASSETS") {
-        Some(p) => PathBuf::from(p),
-        None => {
-            let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
-            let root = manifest
-                .ancestors()
-                .find(|a| a.join("Cargo.lock").exists())
-                .unwrap_or(manifest);
-            root.join("../shared/assets/gltf")
-        }
-    }
+    test_env::gltf_assets()
 }
 
 pub fn base64(bytes: &[u8]) -> String {

@@ -10,9 +10,19 @@ use pelage_render::{
 };
 use pelage_test::{Tolerance, assert_golden, check_golden, with_gpu};
 
+/// The tests of this file, run by `pelage_test::harness` (each needs an adapter).
+pub(crate) const TESTS: &[pelage_test::harness::Test] = pelage_test::tests!(Adapter:
+    lit_sphere,
+    lit_torus,
+    lit_cube,
+    a_changed_colour_fails_the_golden_check,
+    edges_are_antialiased,
+    output_is_srgb_encoded,
+);
+
 const SIZE: u32 = 128;
 
-fn render_shape(shape: Shape, color: Vec4) -> Option<Vec<u8>> {
+fn render_shape(shape: Shape, color: Vec4) -> Vec<u8> {
     with_gpu(|ctx| {
         let mesh = GpuMesh::new(&ctx.device, &shape.build());
         let mut renderer = Renderer::new(ctx, RendererSettings::default());
@@ -45,34 +55,25 @@ fn render_shape(shape: Shape, color: Vec4) -> Option<Vec<u8>> {
 
 const ORANGE: Vec4 = Vec4::new(0.75, 0.42, 0.22, 1.0);
 
-#[test]
 fn lit_sphere() {
-    if let Some(img) = render_shape(Shape::Sphere, ORANGE) {
-        assert_golden("lit-sphere", SIZE, SIZE, &img, Tolerance::RENDER);
-    }
+    let img = render_shape(Shape::Sphere, ORANGE);
+    assert_golden("lit-sphere", SIZE, SIZE, &img, Tolerance::RENDER);
 }
 
-#[test]
 fn lit_torus() {
-    if let Some(img) = render_shape(Shape::Torus, ORANGE) {
-        assert_golden("lit-torus", SIZE, SIZE, &img, Tolerance::RENDER);
-    }
+    let img = render_shape(Shape::Torus, ORANGE);
+    assert_golden("lit-torus", SIZE, SIZE, &img, Tolerance::RENDER);
 }
 
-#[test]
 fn lit_cube() {
-    if let Some(img) = render_shape(Shape::Cube, ORANGE) {
-        assert_golden("lit-cube", SIZE, SIZE, &img, Tolerance::RENDER);
-    }
+    let img = render_shape(Shape::Cube, ORANGE);
+    assert_golden("lit-cube", SIZE, SIZE, &img, Tolerance::RENDER);
 }
 
 /// The golden check must catch a changed colour: the sphere in blue against the orange
 /// reference fails, with a report naming the FLIP figures and the error map.
-#[test]
 fn a_changed_colour_fails_the_golden_check() {
-    let Some(img) = render_shape(Shape::Sphere, Vec4::new(0.2, 0.4, 0.8, 1.0)) else {
-        return;
-    };
+    let img = render_shape(Shape::Sphere, Vec4::new(0.2, 0.4, 0.8, 1.0));
     let report = check_golden("lit-sphere", SIZE, SIZE, &img, Tolerance::RENDER).unwrap_err();
     assert!(
         report.contains("differs from") && report.contains("FLIP error map"),
@@ -81,11 +82,8 @@ fn a_changed_colour_fails_the_golden_check() {
 }
 
 /// MSAA resolves edges: a sphere's silhouette has intermediate values, not only two colours.
-#[test]
 fn edges_are_antialiased() {
-    let Some(img) = render_shape(Shape::Cube, Vec4::new(1.0, 1.0, 1.0, 1.0)) else {
-        return;
-    };
+    let img = render_shape(Shape::Cube, Vec4::new(1.0, 1.0, 1.0, 1.0));
     let mut levels = std::collections::BTreeSet::new();
     for px in img.chunks_exact(4) {
         levels.insert(px[1]);
@@ -99,9 +97,8 @@ fn edges_are_antialiased() {
 
 /// Colour-correct output: a flat white, fully lit by ambient-free light, reads back as an
 /// sRGB-encoded value (linear 0.5 -> 188), not as 128.
-#[test]
 fn output_is_srgb_encoded() {
-    let Some(img) = with_gpu(|ctx| {
+    let img = with_gpu(|ctx| {
         let mut renderer = Renderer::new(ctx, RendererSettings::default());
         let mut scene = FrameScene::new(Camera::look_at(Vec3::Z, Vec3::ZERO));
         scene.clear = Vec3::splat(0.5);
@@ -109,9 +106,7 @@ fn output_is_srgb_encoded() {
         renderer
             .render_to_rgba8(ctx, &scene, &target)
             .expect("render")
-    }) else {
-        return;
-    };
+    });
     for px in img.chunks_exact(4) {
         assert!((187..=189).contains(&px[0]), "{px:?}");
     }

@@ -9,12 +9,19 @@ use pelage_render::{
 };
 use pelage_test::{Tolerance, assert_golden, gltf_assets, with_gpu};
 
+/// The tests of this file, run by `pelage_test::harness` (each needs an adapter).
+pub(crate) const TESTS: &[pelage_test::harness::Test] = pelage_test::tests!(Adapter:
+    cesium_man_walks,
+    rigged_figure_moves,
+    fox_survey_walk_and_run,
+);
+
 const SIZE: u32 = 128;
 
 fn check(file: &str, name: &str, view: Vec3, times: &[(usize, f32)]) {
     let path = gltf_assets().join(file);
     let model = import(&path, &ImportOptions::default()).unwrap_or_else(|e| panic!("{e}"));
-    let Some(images) = with_gpu(|ctx| {
+    let images = with_gpu(|ctx| {
         let mut renderer = Renderer::new(ctx, RendererSettings::default());
         let mut gpu = GpuModel::new(ctx, &renderer, &model, false);
         let target = OffscreenTarget::new(ctx, SIZE, SIZE).expect("target");
@@ -32,9 +39,7 @@ fn check(file: &str, name: &str, view: Vec3, times: &[(usize, f32)]) {
                     .expect("render")
             })
             .collect::<Vec<_>>()
-    }) else {
-        return;
-    };
+    });
     for (img, (clip, t)) in images.iter().zip(times) {
         assert_golden(
             &format!("{name}-clip{clip}-{t}"),
@@ -46,7 +51,6 @@ fn check(file: &str, name: &str, view: Vec3, times: &[(usize, f32)]) {
     }
 }
 
-#[test]
 fn cesium_man_walks() {
     check(
         "CesiumMan/CesiumMan.glb",
@@ -56,7 +60,6 @@ fn cesium_man_walks() {
     );
 }
 
-#[test]
 fn rigged_figure_moves() {
     check(
         "RiggedFigure/RiggedFigure.glb",
@@ -66,7 +69,6 @@ fn rigged_figure_moves() {
     );
 }
 
-#[test]
 fn fox_survey_walk_and_run() {
     check(
         "Fox/Fox.glb",

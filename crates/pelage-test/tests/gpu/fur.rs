@@ -17,6 +17,20 @@ use pelage_render::{
 use pelage_test::{Tolerance, assert_golden, gltf_assets, small_fur_bake, with_gpu};
 use std::sync::OnceLock;
 
+/// The tests of this file, run by `pelage_test::harness` (each needs an adapter).
+pub(crate) const TESTS: &[pelage_test::harness::Test] = pelage_test::tests!(Adapter:
+    golden_furry_sphere,
+    golden_fins_only,
+    golden_shells_only,
+    golden_grazing_view_fins_fill_the_silhouette,
+    fins_appear_only_at_silhouettes,
+    inner_shells_are_darker,
+    golden_furry_fox_walking,
+    golden_furry_fox_running,
+    fur_colour_follows_the_tint,
+    the_2002_way_draws_the_same_fur,
+);
+
 const SIZE: u32 = 128;
 
 fn bake() -> &'static FurBake {
@@ -101,26 +115,19 @@ const SHELLS_ONLY: FurToggles = FurToggles {
     cast_shadows: true,
 };
 
-#[test]
 fn golden_furry_sphere() {
-    if let Some(img) = with_gpu(|ctx| furry_sphere(ctx, VIEW, FurToggles::default(), &look(), SIZE))
-    {
-        assert_golden("fur-sphere", SIZE, SIZE, &img, Tolerance::RENDER);
-    }
+    let img = with_gpu(|ctx| furry_sphere(ctx, VIEW, FurToggles::default(), &look(), SIZE));
+    assert_golden("fur-sphere", SIZE, SIZE, &img, Tolerance::RENDER);
 }
 
-#[test]
 fn golden_fins_only() {
-    if let Some(img) = with_gpu(|ctx| furry_sphere(ctx, VIEW, FINS_ONLY, &look(), SIZE)) {
-        assert_golden("fur-fins-only", SIZE, SIZE, &img, Tolerance::RENDER);
-    }
+    let img = with_gpu(|ctx| furry_sphere(ctx, VIEW, FINS_ONLY, &look(), SIZE));
+    assert_golden("fur-fins-only", SIZE, SIZE, &img, Tolerance::RENDER);
 }
 
-#[test]
 fn golden_shells_only() {
-    if let Some(img) = with_gpu(|ctx| furry_sphere(ctx, VIEW, SHELLS_ONLY, &look(), SIZE)) {
-        assert_golden("fur-shells-only", SIZE, SIZE, &img, Tolerance::RENDER);
-    }
+    let img = with_gpu(|ctx| furry_sphere(ctx, VIEW, SHELLS_ONLY, &look(), SIZE));
+    assert_golden("fur-shells-only", SIZE, SIZE, &img, Tolerance::RENDER);
 }
 
 fn background_like(p: &[u8]) -> bool {
@@ -133,17 +140,14 @@ fn covered(img: &[u8]) -> usize {
 }
 
 /// A grazing view: the fins visibly fill out the silhouette beyond what the shells cover.
-#[test]
 fn golden_grazing_view_fins_fill_the_silhouette() {
     let grazing = Vec3::new(0.0, 0.05, 1.0);
-    let Some((with_fins, shells_only)) = with_gpu(|ctx| {
+    let (with_fins, shells_only) = with_gpu(|ctx| {
         (
             furry_sphere(ctx, grazing, FurToggles::default(), &look(), SIZE),
             furry_sphere(ctx, grazing, SHELLS_ONLY, &look(), SIZE),
         )
-    }) else {
-        return;
-    };
+    });
     assert_golden("fur-grazing", SIZE, SIZE, &with_fins, Tolerance::RENDER);
     let (a, b) = (covered(&with_fins), covered(&shells_only));
     assert!(
@@ -153,7 +157,6 @@ fn golden_grazing_view_fins_fill_the_silhouette() {
 }
 
 /// Fins are absent where the surface faces the eye and present at the silhouette.
-#[test]
 fn fins_appear_only_at_silhouettes() {
     let toggles = FurToggles {
         shells: false,
@@ -161,9 +164,7 @@ fn fins_appear_only_at_silhouettes() {
         skin: false,
         cast_shadows: true,
     };
-    let Some(img) = with_gpu(|ctx| furry_sphere(ctx, Vec3::Z, toggles, &look(), SIZE)) else {
-        return;
-    };
+    let img = with_gpu(|ctx| furry_sphere(ctx, Vec3::Z, toggles, &look(), SIZE));
     let px = |x: u32, y: u32| &img[((y * SIZE + x) * 4) as usize..][..4];
     // The sphere's centre faces the eye: no fin there, nor anywhere near it.
     let c = SIZE / 2;
@@ -198,7 +199,6 @@ fn fins_appear_only_at_silhouettes() {
 
 /// Inner shells are darker: with the root darkening off (1.0) the fur is brighter than with
 /// the default 0.8, and darker still at 0.4.
-#[test]
 fn inner_shells_are_darker() {
     let mean = |img: &[u8]| {
         let lit: Vec<_> = img
@@ -210,7 +210,7 @@ fn inner_shells_are_darker() {
             .sum::<f64>()
             / lit.len() as f64
     };
-    let Some([none, default, strong]) = with_gpu(|ctx| {
+    let [none, default, strong] = with_gpu(|ctx| {
         [1.0, 0.8, 0.4].map(|d| {
             let l = FurLook {
                 root_darkening: d,
@@ -218,9 +218,7 @@ fn inner_shells_are_darker() {
             };
             mean(&furry_sphere(ctx, VIEW, SHELLS_ONLY, &l, SIZE))
         })
-    }) else {
-        return;
-    };
+    });
     assert!(
         none > default + 2.0 && default > strong + 2.0,
         "{none} {default} {strong}"
@@ -266,26 +264,21 @@ fn furry_fox(ctx: &GpuContext, clip: usize, time: f32) -> Vec<u8> {
         .expect("render")
 }
 
-#[test]
 fn golden_furry_fox_walking() {
     // Clip 1 is "Walk", 0.708 s long.
-    if let Some(img) = with_gpu(|ctx| furry_fox(ctx, 1, 0.25)) {
-        assert_golden("fur-fox-walk-0.25", 160, 160, &img, Tolerance::RENDER);
-    }
+    let img = with_gpu(|ctx| furry_fox(ctx, 1, 0.25));
+    assert_golden("fur-fox-walk-0.25", 160, 160, &img, Tolerance::RENDER);
 }
 
-#[test]
 fn golden_furry_fox_running() {
     // Clip 2 is "Run", 1.158 s long.
-    if let Some(img) = with_gpu(|ctx| furry_fox(ctx, 2, 0.6)) {
-        assert_golden("fur-fox-run-0.6", 160, 160, &img, Tolerance::RENDER);
-    }
+    let img = with_gpu(|ctx| furry_fox(ctx, 2, 0.6));
+    assert_golden("fur-fox-run-0.6", 160, 160, &img, Tolerance::RENDER);
 }
 
-#[test]
 fn fur_colour_follows_the_tint() {
     // A changed fur colour changes the image (the shells carry colour, not only alpha).
-    let Some((a, b)) = with_gpu(|ctx| {
+    let (a, b) = with_gpu(|ctx| {
         let red = FurLook {
             tint: [1.0, 0.2, 0.2],
             ..look()
@@ -294,9 +287,7 @@ fn fur_colour_follows_the_tint() {
             furry_sphere(ctx, VIEW, SHELLS_ONLY, &look(), 64),
             furry_sphere(ctx, VIEW, SHELLS_ONLY, &red, 64),
         )
-    }) else {
-        return;
-    };
+    });
     let g = |img: &[u8]| img.chunks_exact(4).map(|p| p[1] as u64).sum::<u64>();
     assert!(g(&b) < g(&a) * 9 / 10, "{} vs {}", g(&b), g(&a));
     let _ = Vec4::ONE;
@@ -305,9 +296,8 @@ fn fur_colour_follows_the_tint() {
 /// The 2002-style comparison path draws the same fur: re-skinning in the vertex shader with
 /// one draw per shell gives the image that compute skinning plus one instanced draw gives (both
 /// without fins, which the 2002 path does not draw).
-#[test]
 fn the_2002_way_draws_the_same_fur() {
-    let Some((modern, legacy)) = with_gpu(|ctx| {
+    let (modern, legacy) = with_gpu(|ctx| {
         let model = fox();
         let mut renderer = Renderer::new(ctx, RendererSettings::default());
         let mut gpu = GpuModel::new(ctx, &renderer, model, true);
@@ -336,9 +326,7 @@ fn the_2002_way_draws_the_same_fur() {
             (target.read_rgba8(ctx).expect("read"), stats)
         };
         (frame(false), frame(true))
-    }) else {
-        return;
-    };
+    });
     let (stats_m, stats_l) = (modern.1, legacy.1);
     assert_eq!(stats_m.draw_calls, 2, "skin + one instanced shell draw");
     assert_eq!(

@@ -11,6 +11,12 @@ use pelage_render::{
 };
 use pelage_test::{Tolerance, assert_golden, with_gpu};
 
+/// The tests of this file, run by `pelage_test::harness` (each needs an adapter).
+pub(crate) const TESTS: &[pelage_test::harness::Test] = pelage_test::tests!(Adapter:
+    lines_are_depth_tested_against_the_scene,
+    golden_lines_over_sphere,
+);
+
 const SIZE: u32 = 128;
 const RED: Vec4 = Vec4::new(1.0, 0.0, 0.0, 1.0);
 const GREEN: Vec4 = Vec4::new(0.0, 1.0, 0.0, 1.0);
@@ -33,7 +39,7 @@ fn lines() -> Vec<LineVertex> {
     ]
 }
 
-fn render(lines: &[LineVertex]) -> Option<Vec<u8>> {
+fn render(lines: &[LineVertex]) -> Vec<u8> {
     with_gpu(|ctx| {
         let mesh = GpuMesh::new(&ctx.device, &Shape::Sphere.build());
         let mut renderer = Renderer::new(ctx, RendererSettings::default());
@@ -77,10 +83,9 @@ fn best(img: &[u8], x: u32, y: u32, channel: usize) -> i32 {
         .unwrap_or(i32::MIN)
 }
 
-#[test]
 fn lines_are_depth_tested_against_the_scene() {
-    let Some(with) = render(&lines()) else { return };
-    let Some(without) = render(&[]) else { return };
+    let with = render(&lines());
+    let without = render(&[]);
     let centre = SIZE / 2;
     let red_row = row_of(Vec3::new(0.0, 0.4, 1.5));
     let green_row = row_of(Vec3::new(0.0, -0.4, -1.5));
@@ -105,8 +110,7 @@ fn lines_are_depth_tested_against_the_scene() {
     assert!(best(&without, 4, green_row, 1) < 20);
 }
 
-#[test]
 fn golden_lines_over_sphere() {
-    let Some(img) = render(&lines()) else { return };
+    let img = render(&lines());
     assert_golden("lines-over-sphere", SIZE, SIZE, &img, Tolerance::RENDER);
 }

@@ -1,5 +1,7 @@
 //! The GPU test binary: golden images, fur behaviour and GPU skinning, all on one shared
-//! device (`pelage_test::with_gpu`), one test at a time.
+//! device (`pelage_test::with_gpu`), one test at a time. Run by `pelage_test::harness`
+//! (`harness = false`): without an adapter every test here is reported as ignored, and with
+//! `CI=true` as failed.
 
 mod basic;
 mod characters;
@@ -8,3 +10,18 @@ mod lines;
 mod profile;
 mod scene;
 mod skinning;
+
+fn main() -> std::process::ExitCode {
+    pelage_test::harness::run(
+        pelage_test::harness::gpu_probe,
+        &[
+            basic::TESTS,
+            characters::TESTS,
+            fur::TESTS,
+            lines::TESTS,
+            profile::TESTS,
+            scene::TESTS,
+            skinning::TESTS,
+        ],
+    )
+}

@@ -13,6 +13,11 @@ use pelage_render::{
 };
 use pelage_test::{gltf_assets, small_fur_bake, with_gpu};
 
+/// The tests of this file, run by `pelage_test::harness` (each needs an adapter).
+pub(crate) const TESTS: &[pelage_test::harness::Test] = pelage_test::tests!(Adapter:
+    fur_fragment_counts_are_plausible_and_profiling_keeps_the_image,
+);
+
 const SIZE: u32 = 96;
 
 /// The furry Fox walking, drawn with `shells` shells (fur off with `fur` false), profiled or
@@ -73,9 +78,8 @@ fn profiled_fox(
     out
 }
 
-#[test]
 fn fur_fragment_counts_are_plausible_and_profiling_keeps_the_image() {
-    let Some((features, frames)) = with_gpu(|ctx| {
+    let (features, frames) = with_gpu(|ctx| {
         (
             ProfileSupport::of(ctx),
             profiled_fox(
@@ -88,9 +92,7 @@ fn fur_fragment_counts_are_plausible_and_profiling_keeps_the_image() {
                 ],
             ),
         )
-    }) else {
-        return;
-    };
+    });
     let [plain, p16, p32, off] = &frames[..] else {
         unreachable!()
     };

@@ -13,6 +13,17 @@ use pelage_render::{
 };
 use pelage_test::{Tolerance, assert_golden, small_fur_bake, with_gpu};
 
+/// The tests of this file, run by `pelage_test::harness` (each needs an adapter).
+pub(crate) const TESTS: &[pelage_test::harness::Test] = pelage_test::tests!(Adapter:
+    golden_sphere_shadow_on_the_ground,
+    shadows_darken_only_what_the_sphere_hides,
+    golden_fog_fades_distant_objects,
+    fur_self_shadows,
+    objects_outside_the_frustum_are_culled,
+    golden_bump_mapped_ground_under_a_grazing_light,
+    fur_casts_into_the_shadow_map,
+);
+
 const SIZE: u32 = 128;
 const LIGHT: Vec3 = Vec3::new(-0.5, 0.8, 0.3);
 
@@ -70,26 +81,21 @@ fn luminance(img: &[u8], x0: u32, y0: u32, x1: u32, y1: u32) -> f64 {
 
 const EYE: Vec3 = Vec3::new(0.0, 3.0, 6.0);
 
-#[test]
 fn golden_sphere_shadow_on_the_ground() {
-    if let Some(img) = with_gpu(|ctx| sphere_on_ground(ctx, true, 0.0, EYE)) {
-        assert_golden("shadow-sphere-ground", SIZE, SIZE, &img, Tolerance::RENDER);
-    }
+    let img = with_gpu(|ctx| sphere_on_ground(ctx, true, 0.0, EYE));
+    assert_golden("shadow-sphere-ground", SIZE, SIZE, &img, Tolerance::RENDER);
 }
 
 /// The shadow falls where it should (away from the light, on the ground beside the sphere) and
 /// nowhere else: the lit ground far from the sphere is as bright as without shadows (no acne),
 /// and the ground right under the sphere is not lighter than its shadow (no peter-panning gap).
-#[test]
 fn shadows_darken_only_what_the_sphere_hides() {
-    let Some((on, off)) = with_gpu(|ctx| {
+    let (on, off) = with_gpu(|ctx| {
         (
             sphere_on_ground(ctx, true, 0.0, EYE),
             sphere_on_ground(ctx, false, 0.0, EYE),
         )
-    }) else {
-        return;
-    };
+    });
     // The light comes from -x, +y: the shadow lies to the right (+x) of the sphere on screen.
     let shadow_on = luminance(&on, 78, 84, 100, 100);
     let shadow_off = luminance(&off, 78, 84, 100, 100);
@@ -111,17 +117,14 @@ fn assert_lit_ground_unchanged(on: &[u8], off: &[u8], what: &str) {
     );
 }
 
-#[test]
 fn golden_fog_fades_distant_objects() {
     let far = Vec3::new(0.0, 2.0, 14.0);
-    let Some((fogged, clear)) = with_gpu(|ctx| {
+    let (fogged, clear) = with_gpu(|ctx| {
         (
             sphere_on_ground(ctx, false, 0.08, far),
             sphere_on_ground(ctx, false, 0.0, far),
         )
-    }) else {
-        return;
-    };
+    });
     assert_golden("fog-sphere-far", SIZE, SIZE, &fogged, Tolerance::RENDER);
     // The sphere (centre of the image) moves toward the fog colour (the background).
     let bg = [59.0, 63.0, 69.0];
@@ -167,7 +170,6 @@ fn furry_sphere(ctx: &GpuContext, renderer: &Renderer, length: f32) -> (GpuMesh,
 /// than with them off (the shells sample the shadow map at their own height), while the lit side
 /// keeps its brightness when only the body casts; with the fur casting too, the lit side stays
 /// clearly brighter than the far side.
-#[test]
 fn fur_self_shadows() {
     let render = |ctx: &GpuContext, shadows: bool, fur_casts: bool| {
         let mut renderer = Renderer::new(ctx, RendererSettings::default());
@@ -198,15 +200,13 @@ fn fur_self_shadows() {
             .render_to_rgba8(ctx, &scene, &target)
             .expect("render")
     };
-    let Some((on, off, cast)) = with_gpu(|ctx| {
+    let (on, off, cast) = with_gpu(|ctx| {
         (
             render(ctx, true, false),
             render(ctx, false, false),
             render(ctx, true, true),
         )
-    }) else {
-        return;
-    };
+    });
     // The far side's fur (left of centre) and the lit side's (right of centre), inside the disc.
     let far_on = luminance(&on, 30, 56, 46, 72);
     let far_off = luminance(&off, 30, 56, 46, 72);
@@ -236,9 +236,8 @@ fn fur_self_shadows() {
 
 /// Whole objects outside the view frustum are not drawn (the frame's stats say so), and leaving
 /// them out changes nothing in the image.
-#[test]
 fn objects_outside_the_frustum_are_culled() {
-    let Some(((all, all_stats), (one, one_stats))) = with_gpu(|ctx| {
+    let ((all, all_stats), (one, one_stats)) = with_gpu(|ctx| {
         let mut renderer = Renderer::new(ctx, RendererSettings::default());
         let cube = GpuMesh::new(&ctx.device, &Shape::Cube.build());
         let target = OffscreenTarget::new(ctx, 64, 64).expect("target");
@@ -262,9 +261,7 @@ fn objects_outside_the_frustum_are_culled() {
             frame(&[visible, behind, far_left, beyond_far]),
             frame(&[visible]),
         )
-    }) else {
-        return;
-    };
+    });
     assert_eq!(all_stats.culled, 3);
     assert_eq!(all_stats.objects, 1);
     assert_eq!(one_stats.culled, 0);
@@ -331,13 +328,8 @@ fn variance(img: &[u8]) -> f64 {
 /// Bump mapping under a grazing light: the stones' sides facing the light catch it and the
 /// far sides fall dark, so the image has far more contrast than the flat-shaded ground with
 /// the same colour map.
-#[test]
 fn golden_bump_mapped_ground_under_a_grazing_light() {
-    let Some((bumped, flat)) =
-        with_gpu(|ctx| (grazing_ground(ctx, true), grazing_ground(ctx, false)))
-    else {
-        return;
-    };
+    let (bumped, flat) = with_gpu(|ctx| (grazing_ground(ctx, true), grazing_ground(ctx, false)));
     assert_golden(
         "bump-grazing-ground",
         SIZE,
@@ -391,17 +383,14 @@ fn furry_sphere_on_ground(ctx: &GpuContext, fur_casts: bool) -> Vec<u8> {
 /// The fur casts: with the shells in the shadow map the sphere's shadow on the ground grows a
 /// soft fringe (the ground around the bare sphere's shadow darkens), the lit ground far away
 /// stays as it was (no acne from the alpha-tested casters), and the image is deterministic.
-#[test]
 fn fur_casts_into_the_shadow_map() {
-    let Some((on, off, again)) = with_gpu(|ctx| {
+    let (on, off, again) = with_gpu(|ctx| {
         (
             furry_sphere_on_ground(ctx, true),
             furry_sphere_on_ground(ctx, false),
             furry_sphere_on_ground(ctx, true),
         )
-    }) else {
-        return;
-    };
+    });
     assert_eq!(on, again, "fur shadows are not deterministic");
     let fringe_on = luminance(&on, 70, 80, 110, 100);
     let fringe_off = luminance(&off, 70, 80, 110, 100);

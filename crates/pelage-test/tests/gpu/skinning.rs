@@ -12,6 +12,14 @@ use pelage_render::{
 };
 use pelage_test::{gltf_assets, with_gpu};
 
+/// The tests of this file, run by `pelage_test::harness` (each needs an adapter).
+pub(crate) const TESTS: &[pelage_test::harness::Test] = pelage_test::tests!(Adapter:
+    gpu_skinning_matches_cpu_fox,
+    gpu_skinning_matches_cpu_cesium_man,
+    gpu_skinning_matches_cpu_rigged_figure,
+    gpu_skinning_handles_a_thousand_joints,
+);
+
 fn compare(
     name: &str,
     cpu: &SkinnedVertices,
@@ -81,24 +89,20 @@ fn check_model(file: &str, clip: usize, time: f32) {
     });
 }
 
-#[test]
 fn gpu_skinning_matches_cpu_fox() {
     check_model("Fox/Fox.glb", 1, 0.4);
 }
 
-#[test]
 fn gpu_skinning_matches_cpu_cesium_man() {
     check_model("CesiumMan/CesiumMan.glb", 0, 1.3);
 }
 
-#[test]
 fn gpu_skinning_matches_cpu_rigged_figure() {
     check_model("RiggedFigure/RiggedFigure.glb", 0, 0.7);
 }
 
 /// 1,000 joints, each moving its own vertex: far past what a uniform array of matrices holds
 /// (64 KiB / 64 B = 1,024 at best, 256 on many devices), and still right.
-#[test]
 fn gpu_skinning_handles_a_thousand_joints() {
     let n = 1000usize;
     let mut mesh = Mesh::default();

@@ -1,0 +1,33 @@
+//! What the tests read from their environment: whether they run under CI, and where the glTF
+//! sample models are. Only `std`, so that pelage-asset's tests can include this file by
+//! `#[path]` (they cannot depend on pelage-test, which depends on pelage-asset); everything
+//! else reaches it as `pelage_test::in_ci` and `pelage_test::gltf_assets`.
+
+use std::path::{Path, PathBuf};
+
+/// True when `CI` is set to anything but empty, `0` or `false`. Under CI a test that lacks what
+/// it needs (an adapter, a display) fails instead of being ignored.
+pub fn in_ci() -> bool {
+    std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "0" && v != "false")
+}
+
+/// Where the Khronos glTF sample models live: `$PELAGE_GLTF_ASSETS` when set and not empty,
+/// else `../shared/assets/gltf` beside the workspace root (the folder holding `Cargo.lock`).
+/// They are read from there, never copied.
+pub fn gltf_assets() -> PathBuf {
+    match std::env::var_os("PELAGE_GLTF_ASSETS") {
+        Some(p) if !p.is_empty() => PathBuf::from(p),
+        _ => workspace_root().join("../shared/assets/gltf"),
+    }
+}
+
+/// The workspace root: the nearest folder above the including crate's manifest that holds
+/// `Cargo.lock` (the same for every crate of the workspace).
+fn workspace_root() -> PathBuf {
+    let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
+    manifest
+        .ancestors()
+        .find(|a| a.join("Cargo.lock").is_file())
+        .unwrap_or(manifest)
+        .to_path_buf()
+}
