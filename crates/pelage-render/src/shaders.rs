@@ -1,16 +1,29 @@
-//! WGSL sources. Each pass's shader is its own file joined after the common prelude; [`all`]
+//! WGSL sources. Each pass's shader is its own file joined after the common prelude and the
+//! small includes it needs, each declaring what several shaders share exactly once; [`all`]
 //! lists every composed shader so that a test can validate each one with naga, no GPU needed.
 
 /// The prelude: frame uniforms, lighting helpers, fog.
 pub const COMMON: &str = include_str!("shaders/common.wgsl");
 
+/// `ObjectUniforms` (mirrors [`crate::uniforms::ObjectUniforms`]), for every pass that draws
+/// objects; each pass binds it in its own group.
+pub const OBJECT: &str = include_str!("shaders/object.wgsl");
+
+/// `VertexIn` (the vertex buffers of [`crate::gpu_mesh::GpuVertex`] and
+/// [`crate::gpu_mesh::GpuAttributes`]) and `SkinVertex` (a `GpuVertex` as storage).
+pub const VERTEX: &str = include_str!("shaders/vertex.wgsl");
+
+fn join(parts: &[&str]) -> String {
+    parts.join("\n")
+}
+
 fn compose(body: &str) -> String {
-    format!("{COMMON}\n{body}")
+    join(&[COMMON, body])
 }
 
 /// MeshPass: opaque lit surfaces.
 pub fn mesh() -> String {
-    compose(include_str!("shaders/mesh.wgsl"))
+    join(&[COMMON, OBJECT, VERTEX, include_str!("shaders/mesh.wgsl")])
 }
 
 /// What the fur passes share, after the prelude.
@@ -18,18 +31,24 @@ pub const FUR_COMMON: &str = include_str!("shaders/fur_common.wgsl");
 
 /// ShellPass: instanced fur shells.
 pub fn shells() -> String {
-    format!(
-        "{COMMON}\n{FUR_COMMON}\n{}",
-        include_str!("shaders/shells.wgsl")
-    )
+    join(&[
+        COMMON,
+        OBJECT,
+        VERTEX,
+        FUR_COMMON,
+        include_str!("shaders/shells.wgsl"),
+    ])
 }
 
 /// FinPass: silhouette fins.
 pub fn fins() -> String {
-    format!(
-        "{COMMON}\n{FUR_COMMON}\n{}",
-        include_str!("shaders/fins.wgsl")
-    )
+    join(&[
+        COMMON,
+        OBJECT,
+        VERTEX,
+        FUR_COMMON,
+        include_str!("shaders/fins.wgsl"),
+    ])
 }
 
 /// The skinning arithmetic shared by compute skinning and the 2002-style passes.
@@ -38,7 +57,7 @@ const LEGACY: &str = include_str!("shaders/legacy.wgsl");
 
 /// SkinPass: compute skinning (no frame prelude).
 pub fn skin() -> String {
-    format!("{SKIN_COMMON}\n{}", include_str!("shaders/skin.wgsl"))
+    join(&[VERTEX, SKIN_COMMON, include_str!("shaders/skin.wgsl")])
 }
 
 /// MeshPass re-skinning in the vertex shader (entry `vs_legacy`), for comparison benchmarks.
@@ -59,9 +78,9 @@ pub fn legacy_shells() -> String {
     )
 }
 
-/// ShadowPass: depth from the light (standalone).
+/// ShadowPass: depth from the light (no frame prelude).
 pub fn shadow() -> String {
-    include_str!("shaders/shadow.wgsl").to_owned()
+    join(&[OBJECT, include_str!("shaders/shadow.wgsl")])
 }
 
 /// FillProbe: blended full-screen triangles (standalone).

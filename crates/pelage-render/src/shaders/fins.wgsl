@@ -2,13 +2,7 @@
 // skinned vertex buffer read as storage. Opacity: 1 on a true silhouette (the edge's two faces
 // face opposite ways from the eye), else fading from 1 at |N.V| = 0 to 0 at |N.V| = fin fade
 // (0.25), N the edge normal. Fully faded fins collapse outside the clip volume. Needs
-// common.wgsl + fur_common.wgsl.
-
-struct Vertex {
-    position: vec4<f32>,
-    normal: vec4<f32>,
-    tangent: vec4<f32>,
-};
+// common.wgsl, object.wgsl, vertex.wgsl (SkinVertex) + fur_common.wgsl.
 
 struct FinEdge {
     v0: u32,
@@ -17,7 +11,7 @@ struct FinEdge {
     o1: u32,
 };
 
-@group(3) @binding(0) var<storage, read> vertices: array<Vertex>;
+@group(3) @binding(0) var<storage, read> vertices: array<SkinVertex>;
 // uv.xy + colour.rgba, 6 floats a vertex (GpuAttributes).
 @group(3) @binding(1) var<storage, read> attributes: array<f32>;
 @group(3) @binding(2) var<storage, read> edges: array<FinEdge>;

@@ -1,4 +1,4 @@
-// fur_common.wgsl: what the shell and fin shaders share (after common.wgsl). Fur material in
+// fur_common.wgsl: what the shell and fin shaders share (after common.wgsl and object.wgsl). Fur material in
 // group 1, object in group 2. Symbols as in common.wgsl; T unit hair tangent root -> tip.
 
 struct FurUniforms {
@@ -7,11 +7,6 @@ struct FurUniforms {
     comb: vec4<f32>,     // xyz comb direction (world), w strength
     shade: vec4<f32>,    // x root darkening, y spacing exponent, z fin opacity, w fin fade |N.V|
     lighting: vec4<f32>, // ka, kd, ks, exponent
-};
-
-struct ObjectUniforms {
-    model: mat4x4<f32>,
-    normal_matrix: mat4x4<f32>,
 };
 
 @group(1) @binding(0) var<uniform> fur: FurUniforms;

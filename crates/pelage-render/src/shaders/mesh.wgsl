@@ -1,4 +1,4 @@
-// mesh.wgsl: opaque lit surfaces (MeshPass). Needs common.wgsl.
+// mesh.wgsl: opaque lit surfaces (MeshPass). Needs common.wgsl, object.wgsl and vertex.wgsl.
 
 struct MaterialUniforms {
     base_color: vec4<f32>,
@@ -7,25 +7,12 @@ struct MaterialUniforms {
     pbr: vec4<f32>,      // metallic-roughness: x metalness, y roughness
 };
 
-struct ObjectUniforms {
-    model: mat4x4<f32>,
-    normal_matrix: mat4x4<f32>,
-};
-
 @group(1) @binding(0) var<uniform> material: MaterialUniforms;
 @group(1) @binding(1) var base_color_tex: texture_2d<f32>;
 @group(1) @binding(2) var base_color_sampler: sampler;
 @group(1) @binding(3) var normal_tex: texture_2d<f32>;
 @group(1) @binding(4) var specular_tex: texture_2d<f32>;
 @group(2) @binding(0) var<uniform> object: ObjectUniforms;
-
-struct VertexIn {
-    @location(0) position: vec4<f32>,
-    @location(1) normal: vec4<f32>,
-    @location(2) tangent: vec4<f32>,
-    @location(3) uv: vec2<f32>,
-    @location(4) color: vec4<f32>,
-};
 
 struct VertexOut {
     @builtin(position) clip: vec4<f32>,

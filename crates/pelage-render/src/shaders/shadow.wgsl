@@ -1,13 +1,8 @@
 // shadow.wgsl: ShadowPass, depth only, from the directional light. Reads the skinned vertex
-// buffer like every other pass. Standalone.
+// buffer like every other pass. Joined after object.wgsl only.
 
 struct ShadowUniforms {
     light_view_proj: mat4x4<f32>,
-};
-
-struct ObjectUniforms {
-    model: mat4x4<f32>,
-    normal_matrix: mat4x4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> shadow: ShadowUniforms;

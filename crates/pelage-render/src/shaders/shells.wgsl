@@ -1,14 +1,7 @@
 // shells.wgsl: ShellPass. One instanced draw: instance k = shell k, innermost first. Each vertex
 // is pushed out along its (combed) normal by height_k * fur length * local length (vertex colour
-// alpha); shell k samples the volume slice at its height. Needs common.wgsl + fur_common.wgsl.
-
-struct VertexIn {
-    @location(0) position: vec4<f32>,
-    @location(1) normal: vec4<f32>,
-    @location(2) tangent: vec4<f32>,
-    @location(3) uv: vec2<f32>,
-    @location(4) color: vec4<f32>,
-};
+// alpha); shell k samples the volume slice at its height. Needs common.wgsl, object.wgsl,
+// vertex.wgsl + fur_common.wgsl.
 
 struct ShellOut {
     @builtin(position) clip: vec4<f32>,

@@ -3,14 +3,8 @@
 // glTF 2.0 §3.7.3.3: p' = sum_k w_k * J_k * p with J_k = jointWorld_k * inverseBind_k, weights
 // renormalised when they do not sum to 1; normals by the cofactor (the inverse transpose up to a
 // positive factor), tangents by the blended matrix, bitangent sign kept.
-// The including file declares `skin_joints: array<mat4x4<f32>>` and `skin_joint_count: u32`
-// access through `joint_matrix(j)`.
-
-struct SkinVertex {
-    position: vec4<f32>,
-    normal: vec4<f32>,
-    tangent: vec4<f32>,
-};
+// Needs vertex.wgsl (SkinVertex) in front; the including file defines `joint_matrix(j)`, the
+// access to its joint matrices.
 
 struct Influence {
     joints: vec4<u32>,

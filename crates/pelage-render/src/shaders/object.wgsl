@@ -1,0 +1,8 @@
+// object.wgsl: the per-object uniforms, joined in front of every pass that draws objects (see
+// shaders.rs). Bound by each pass (group 2 in the colour passes, group 1 in the shadow pass).
+// Mirrors `uniforms::ObjectUniforms`.
+
+struct ObjectUniforms {
+    model: mat4x4<f32>,
+    normal_matrix: mat4x4<f32>, // inverse transpose of model (upper 3x3 used)
+};
