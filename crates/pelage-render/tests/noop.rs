@@ -8,9 +8,10 @@
 //! naga's backend output (SPIR-V, GLSL) nor override constants (`shadow_layers`) are checked
 //! here; the GPU tests cover those on a real adapter.
 
-use pelage_render::passes::fur::LegacyPasses;
 use pelage_render::passes::probe::FillProbe;
-use pelage_render::{GpuContext, Renderer, RendererSettings};
+use pelage_render::{
+    FurRenderer, GpuContext, LegacyRenderer, Renderer, RendererSettings, TargetFormat,
+};
 
 /// A context on the no-op backend, made the way a window toolkit's device is wrapped.
 fn noop_context() -> GpuContext {
@@ -34,7 +35,10 @@ fn noop_context() -> GpuContext {
         ..Default::default()
     }))
     .expect("no-op device");
-    GpuContext::from_parts(instance, adapter, device, queue)
+    let ctx = GpuContext::from_parts(instance, adapter, device, queue);
+    // Without pelage's handler, check() would see nothing: install it, as pelage's programs do.
+    ctx.install_error_handler();
+    ctx
 }
 
 /// Everything a frame can use, for one colour format: the renderer's passes (skin, shadow,
@@ -43,13 +47,18 @@ fn noop_context() -> GpuContext {
 /// in where a pass lives is one edit here.
 fn make_every_pipeline(ctx: &GpuContext, color_format: wgpu::TextureFormat) {
     let renderer = Renderer::new(ctx, RendererSettings { color_format });
-    let _legacy = LegacyPasses::new(
-        &ctx.device,
-        &renderer.layouts,
-        &renderer.skin_pass().legacy_layout,
-        color_format,
-    );
+    let _legacy = LegacyRenderer::new(&ctx.device, &renderer);
     let _probe = FillProbe::new(&ctx.device, color_format);
+    // The embeddable fur passes for a host's pass of other formats: no MSAA (alpha-to-coverage
+    // falls back to blending), a 24-bit depth buffer.
+    let _host = FurRenderer::new(
+        &ctx.device,
+        TargetFormat {
+            color: color_format,
+            depth: wgpu::TextureFormat::Depth24Plus,
+            samples: 1,
+        },
+    );
 }
 
 #[test]
