@@ -69,6 +69,25 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
     }
 }
 
+/// Keeps headless runs quiet on a machine without a desktop session. Mesa's Vulkan driver
+/// (lavapipe links libwayland-client) tries to connect to a Wayland compositor while wgpu
+/// enumerates adapters; with neither `WAYLAND_DISPLAY` nor `XDG_RUNTIME_DIR` set, libwayland
+/// prints "error: XDG_RUNTIME_DIR is invalid or not set in the environment." for each try. A
+/// `WAYLAND_DISPLAY` that is an absolute path needs no runtime folder (libwayland 1.15+): one
+/// that names nothing makes the connection fail silently. Only for commands that open no
+/// window, and only when the user set neither variable.
+fn quiet_wayland_probe() {
+    let unset = |v| std::env::var_os(v).is_none_or(|s| s.is_empty());
+    if unset("WAYLAND_DISPLAY") && unset("XDG_RUNTIME_DIR") {
+        // SAFETY: called from `main_with_args` before any thread is started (the logger
+        // starts none), so no other thread reads the environment while it changes.
+        #[allow(unsafe_code)]
+        unsafe {
+            std::env::set_var("WAYLAND_DISPLAY", "/nonexistent/pelage-headless-no-wayland");
+        }
+    }
+}
+
 /// Parses `args`, runs the command and reports errors on stderr; the process's entry point.
 pub fn main_with_args(args: impl IntoIterator<Item = OsString>) -> ExitCode {
     let cli = match Cli::try_parse_from(args) {
@@ -83,6 +102,13 @@ pub fn main_with_args(args: impl IntoIterator<Item = OsString>) -> ExitCode {
         env_logger::Env::default().default_filter_or("warn,wgpu_hal::gles::egl=off"),
     )
     .init();
+    #[cfg(feature = "viewer")]
+    let headless = !matches!(cli.command, Command::View(_));
+    #[cfg(not(feature = "viewer"))]
+    let headless = true;
+    if headless {
+        quiet_wayland_probe();
+    }
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

@@ -42,3 +42,17 @@ fn a_usage_error_exits_2_and_a_bad_file_1() {
     assert_eq!(o.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&o.stderr).contains("model.glb"));
 }
+
+#[test]
+fn headless_runs_print_no_wayland_noise() {
+    // What a machine without a desktop session has: neither variable set.
+    let o = pelage()
+        .arg("adapters")
+        .env_remove("XDG_RUNTIME_DIR")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{stderr}");
+    assert!(!stderr.contains("XDG_RUNTIME_DIR"), "{stderr}");
+}

@@ -98,23 +98,32 @@ pub fn ranked_adapters(
     instance: &wgpu::Instance,
     surface: Option<&wgpu::Surface<'_>>,
 ) -> Vec<(wgpu::Adapter, AdapterChoice)> {
+    let all = pollster::block_on(instance.enumerate_adapters(wgpu::Backends::all()));
+    rank_adapters(all, surface)
+}
+
+/// `adapters` that can present to `surface` (when given) and match `WGPU_ADAPTER_NAME`, best
+/// first: what [`GpuContext::headless`] and the viewer's window both choose from.
+pub fn rank_adapters(
+    adapters: impl IntoIterator<Item = wgpu::Adapter>,
+    surface: Option<&wgpu::Surface<'_>>,
+) -> Vec<(wgpu::Adapter, AdapterChoice)> {
     let wanted = std::env::var("WGPU_ADAPTER_NAME")
         .ok()
         .map(|s| s.to_lowercase());
-    let mut adapters: Vec<_> =
-        pollster::block_on(instance.enumerate_adapters(wgpu::Backends::all()))
-            .into_iter()
-            .filter(|a| surface.is_none_or(|s| a.is_surface_supported(s)))
-            .map(|a| {
-                let c = AdapterChoice::of(&a.get_info());
-                (a, c)
-            })
-            .filter(|(_, c)| {
-                wanted
-                    .as_ref()
-                    .is_none_or(|w| c.name.to_lowercase().contains(w))
-            })
-            .collect();
+    let mut adapters: Vec<_> = adapters
+        .into_iter()
+        .filter(|a| surface.is_none_or(|s| a.is_surface_supported(s)))
+        .map(|a| {
+            let c = AdapterChoice::of(&a.get_info());
+            (a, c)
+        })
+        .filter(|(_, c)| {
+            wanted
+                .as_ref()
+                .is_none_or(|w| c.name.to_lowercase().contains(w))
+        })
+        .collect();
     // Stable sort keeps the instance's own order among equals.
     adapters.sort_by_key(|(_, c)| c.rank);
     adapters

@@ -59,20 +59,10 @@ fn select_adapter(
     adapters: &[wgpu::Adapter],
     surface: Option<&wgpu::Surface<'_>>,
 ) -> Result<wgpu::Adapter, String> {
-    let wanted = std::env::var("WGPU_ADAPTER_NAME")
-        .ok()
-        .map(|s| s.to_lowercase());
-    adapters
-        .iter()
-        .filter(|a| surface.is_none_or(|s| a.is_surface_supported(s)))
-        .map(|a| (a, pelage_render::AdapterChoice::of(&a.get_info())))
-        .filter(|(_, c)| {
-            wanted
-                .as_ref()
-                .is_none_or(|w| c.name.to_lowercase().contains(w))
-        })
-        .min_by_key(|(_, c)| c.rank)
-        .map(|(a, _)| a.clone())
+    pelage_render::context::rank_adapters(adapters.iter().cloned(), surface)
+        .into_iter()
+        .next()
+        .map(|(a, _)| a)
         .ok_or_else(|| "no GPU adapter can present to this window".to_owned())
 }
 

@@ -263,7 +263,8 @@ fn objects_outside_the_frustum_are_culled() {
         )
     });
     assert_eq!(all_stats.culled, 3);
-    assert_eq!(all_stats.objects, 1);
+    assert_eq!(all_stats.objects, 4, "every object offered");
+    assert_eq!(all_stats.drawn, 1);
     assert_eq!(one_stats.culled, 0);
     assert_eq!(all, one);
 }
