@@ -14,10 +14,11 @@ fn main() -> std::process::ExitCode {
     )
 }
 
+/// The binary, run from the system's temporary folder: outside the repository, so nothing it
+/// needs may be read relative to the working directory (its presets are built in).
 fn pelage() -> Command {
     let mut c = Command::new(env!("CARGO_BIN_EXE_pelage"));
-    // The demo reads presets/wolf.toml relative to the repository root.
-    c.current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."));
+    c.current_dir(std::env::temp_dir());
     c
 }
 

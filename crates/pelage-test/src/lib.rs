@@ -22,16 +22,12 @@ use std::sync::{Mutex, OnceLock};
 
 /// A small, quick fur bake for GPU tests: 8 slices of 64x64, a few thousand hairs.
 pub fn small_fur_bake() -> pelage_core::fur::FurBake {
+    // The goldens were made with this bake: denser and thicker than the core's small one.
     let params = pelage_core::fur::FurParams {
         density: 3000,
         slices: 8,
-        width: 64,
-        height: 64,
-        fin_width: 64,
-        fin_height: 32,
-        preview_size: 64,
         thickness: 0.012,
-        ..Default::default()
+        ..pelage_core::fur::FurParams::small()
     };
     pelage_core::fur::bake(&params).expect("test fur parameters are valid")
 }
