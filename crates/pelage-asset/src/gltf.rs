@@ -1,31 +1,49 @@
 //! glTF 2.0 import: .gltf (external or data-URI buffers and images) and .glb files become a
 //! format-neutral [`pelage_core::model::Model`].
 //!
-//! This module (with its children) is the only place in pelage that names `gltf::` types.
-//! The `gltf` crate parses and validates the JSON (object references in range); everything
-//! that touches bytes is done here with explicit bounds: buffers are loaded by
-//! [`buffers`] (size-checked, confined to the asset's folder), accessors are read by
-//! [`accessor`] only after their byte ranges are checked against their views and buffers, and
-//! the finished model is checked by [`Model::validate`]. A truncated, malformed or hostile file
-//! gives a [`GltfError`] naming the file and the problem — never a panic and never an
-//! allocation far beyond the data the file actually holds.
+//! This module (with its children) is the only place in pelage that names `gltf::` types, and
+//! it uses only the crate's JSON schema types (`gltf::json`), never its document wrapper (whose
+//! accessors unwrap indices and enums) nor its validation (which refuses valid files and panics
+//! on some invalid ones). The steps:
+//! 1. [`document`]: the GLB container (chunk lengths checked against the bytes) and the JSON,
+//!    read leniently: what glTF allows but `gltf::json` cannot represent (KHR_animation_pointer
+//!    channels without a node, EXT_texture_webp sources) is rewritten first; a file whose
+//!    `extensionsRequired` names an extension pelage cannot apply is refused, naming it.
+//! 2. [`refs`]: every index the file gives is checked against its array, and every enum value,
+//!    before anything is looked up; errors name the JSON path (`meshes[0].primitives[1].indices`).
+//! 3. Buffers are loaded by [`buffers`] (size-checked, confined to the asset's folder), accessors
+//!    are read by [`accessor`] only after their byte ranges are checked, under a decode budget
+//!    proportional to the input, and the converters build the model; [`Model::validate`] checks
+//!    the result.
+//!
+//! What the spec calls invalid but has one sensible reading is repaired and recorded in
+//! [`pelage_core::model::ImportNotes::repairs`]; anything else is a [`GltfError`] naming the file
+//! and the problem. A panic inside a dependency is caught here and reported as an error too
+//! (with the panic hook quiet for that thread meanwhile), so no input crashes the caller.
 //!
 //! Vertex order is kept exactly as in each primitive's POSITION accessor (no welding or
 //! reordering), so posed output can be compared vertex by vertex with other implementations.
 
+use std::cell::{Cell, RefCell};
+use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
+use std::sync::Once;
 
-use pelage_core::model::{Model, ModelError};
+use gltf::json;
+use pelage_core::model::{ImportNotes, Model, ModelError};
 
 pub mod accessor;
 mod animation;
 pub mod buffers;
+mod document;
 mod material;
 mod mesh;
+mod refs;
 mod scene;
 
 pub use accessor::AccessorError;
 pub use buffers::UriError;
+pub use document::{GlbError, SUPPORTED_EXTENSIONS};
 
 /// When to generate missing tangents with MikkTSpace.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -76,8 +94,26 @@ pub enum Problem {
     Read(std::io::Error),
     #[error("file is {size} bytes, more than the {limit}-byte limit")]
     TooLarge { size: u64, limit: u64 },
-    #[error("not a valid glTF 2.0 file: {0}")]
-    Parse(gltf::Error),
+    #[error("not a valid GLB container: {0}")]
+    Glb(#[from] GlbError),
+    #[error("not valid glTF JSON{}: {message}", at(path))]
+    Json { path: String, message: String },
+    #[error(
+        "{path}: refers to {what} {index}, but there {}",
+        if *count == 1 { "is only 1".to_owned() } else { format!("are only {count}") }
+    )]
+    Index {
+        path: String,
+        what: &'static str,
+        index: u64,
+        count: usize,
+    },
+    #[error(
+        "{path}: the file requires extension {extension}, which pelage does not support \
+         (supported: {})",
+        SUPPORTED_EXTENSIONS.join(", ")
+    )]
+    UnsupportedExtension { path: String, extension: String },
     #[error("buffer {buffer}: {source}")]
     Buffer { buffer: usize, source: UriError },
     #[error("buffer {buffer} declares {declared} bytes but only {actual} are present")]
@@ -97,8 +133,27 @@ pub enum Problem {
     Invalid { place: String, reason: String },
     #[error("image {image}: {reason}")]
     Image { image: usize, reason: String },
+    #[error(
+        "{place}: decoding would need {needed} more bytes, beyond the {limit}-byte budget for \
+         this file (the file repeats or inflates its data far beyond its own size)"
+    )]
+    Budget {
+        place: String,
+        needed: u64,
+        limit: u64,
+    },
+    #[error("the importer failed on this file (a defect in pelage, please report it): {message}")]
+    Panicked { message: String },
     #[error(transparent)]
     Model(#[from] ModelError),
+}
+
+fn at(path: &str) -> String {
+    if path.is_empty() || path == "." {
+        String::new()
+    } else {
+        format!(" at {path}")
+    }
 }
 
 /// Imports a .gltf or .glb file.
@@ -129,33 +184,68 @@ pub fn import(path: &Path, options: &ImportOptions) -> Result<Model, GltfError> 
 }
 
 /// Imports glTF or GLB bytes; external buffers and images are looked up under `base`.
+///
+/// Never panics: a panic inside a dependency becomes [`Problem::Panicked`].
 pub fn import_slice(bytes: &[u8], base: &Path, options: &ImportOptions) -> Result<Model, Problem> {
-    let gltf = gltf::Gltf::from_slice(bytes).map_err(Problem::Parse)?;
-    check_unvalidated_indices(gltf.document.as_json())?;
-    let buffers = load_buffers(&gltf, base, options)?;
-    let mut warnings = Vec::new();
-    for ext in gltf.extensions_required() {
-        if ext != "KHR_lights_punctual" {
-            warnings.push(format!(
-                "required extension {ext} is not supported; the result may be wrong"
-            ));
-        }
-    }
+    guarded(|| import_unguarded(bytes, base, options))
+}
+
+thread_local! {
+    /// Set while this thread runs an import: the panic hook then records instead of printing.
+    static QUIET: Cell<bool> = const { Cell::new(false) };
+    static PANIC_MESSAGE: RefCell<Option<String>> = const { RefCell::new(None) };
+}
+
+/// Runs `f`, turning a panic into [`Problem::Panicked`] with the panic's message and location.
+/// The process-wide hook is wrapped once; it stays quiet only on threads inside `guarded`.
+fn guarded<T>(f: impl FnOnce() -> Result<T, Problem>) -> Result<T, Problem> {
+    static HOOK: Once = Once::new();
+    HOOK.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if QUIET.with(Cell::get) {
+                PANIC_MESSAGE.with(|m| *m.borrow_mut() = Some(info.to_string()));
+            } else {
+                previous(info);
+            }
+        }));
+    });
+    let was_quiet = QUIET.with(|q| q.replace(true));
+    let result = catch_unwind(AssertUnwindSafe(f));
+    QUIET.with(|q| q.set(was_quiet));
+    result.unwrap_or_else(|payload| {
+        let message = PANIC_MESSAGE
+            .with(|m| m.borrow_mut().take())
+            .or_else(|| payload.downcast_ref::<&str>().map(|s| (*s).to_owned()))
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown panic".to_owned());
+        Err(Problem::Panicked { message })
+    })
+}
+
+fn import_unguarded(bytes: &[u8], base: &Path, options: &ImportOptions) -> Result<Model, Problem> {
+    let mut log = Log::default();
+    let parsed = document::parse(bytes, &mut log)?;
+    let root = &parsed.root;
+    refs::check_all(root, &mut log)?;
+    let buffers = load_buffers(root, parsed.bin, base, options)?;
     let cx = Context {
-        doc: &gltf.document,
+        root,
         buffers: &buffers,
         base,
         options,
+        budget: Cell::new(decode_budget(bytes.len(), &buffers)),
+        budget_limit: decode_budget(bytes.len(), &buffers),
     };
-    let (images, textures, materials) = material::convert(&cx, &mut warnings)?;
-    let meshes = mesh::convert(&cx, &materials, &mut warnings)?;
-    let scene = scene::convert(&cx, &mut warnings)?;
-    let clips = animation::convert(&cx, &mut warnings)?;
-    let model = Model {
+    let (images, textures, materials, transforms) = material::convert(&cx, &mut log)?;
+    let meshes = mesh::convert(&cx, &materials, &transforms, &mut log)?;
+    let scene = scene::convert(&cx, &mut log)?;
+    let clips = animation::convert(&cx, &mut log)?;
+    let mut model = Model {
         name: None,
         hierarchy: scene.hierarchy,
         scenes: scene.scenes,
-        default_scene: gltf.default_scene().map(|s| s.index()),
+        default_scene: root.scene.map(|s| s.value()),
         meshes,
         skins: scene.skins,
         clips,
@@ -164,64 +254,103 @@ pub fn import_slice(bytes: &[u8], base: &Path, options: &ImportOptions) -> Resul
         images,
         cameras: scene.cameras,
         lights: scene.lights,
-        warnings,
+        warnings: Vec::new(),
+        notes: ImportNotes::default(),
+    };
+    mesh::repair_joints(&mut model, &mut log);
+    model.warnings = log.warnings;
+    model.notes = ImportNotes {
+        extensions_used: parsed.extensions_used,
+        extensions_ignored: parsed.extensions_ignored,
+        repairs: log.repairs,
     };
     model.validate()?;
     Ok(model)
 }
 
+/// What the converters tell the user: things dropped or tolerated, and things repaired.
+#[derive(Debug, Default)]
+struct Log {
+    warnings: Vec<String>,
+    repairs: Vec<String>,
+}
+
+impl Log {
+    fn warn(&mut self, text: String) {
+        self.warnings.push(text);
+    }
+    fn repair(&mut self, text: String) {
+        self.repairs.push(text);
+    }
+}
+
+/// Bytes the converters may allocate for decoded data: 16 times the input (a u8 index becomes a
+/// u32, a quantized position three f32s) plus 256 MiB. Bounds what a small file can make us
+/// allocate by referring to its data many times or by zero-filled accessors.
+fn decode_budget(file_bytes: usize, buffers: &[Vec<u8>]) -> u64 {
+    let input = buffers.iter().map(|b| b.len() as u64).sum::<u64>() + file_bytes as u64;
+    input.saturating_mul(16).saturating_add(256 << 20)
+}
+
 /// What the converters share.
 struct Context<'a> {
-    doc: &'a gltf::Document,
+    root: &'a json::Root,
     buffers: &'a [Vec<u8>],
     base: &'a Path,
     options: &'a ImportOptions,
+    /// Bytes of decoded data still allowed (see [`decode_budget`]).
+    budget: Cell<u64>,
+    budget_limit: u64,
 }
 
 impl Context<'_> {
-    fn accessor_err(place: impl Into<String>) -> impl FnOnce(AccessorError) -> Problem {
-        let place = place.into();
-        move |source| Problem::Accessor { place, source }
+    /// Takes `bytes` from the decode budget, or says why not.
+    fn spend(&self, place: &str, bytes: u64) -> Result<(), Problem> {
+        let left = self.budget.get();
+        if bytes > left {
+            return Err(Problem::Budget {
+                place: place.to_owned(),
+                needed: bytes,
+                limit: self.budget_limit,
+            });
+        }
+        self.budget.set(left - bytes);
+        Ok(())
     }
 }
 
-/// Indices the `gltf` crate's validation leaves unchecked (and would `unwrap` on access):
-/// animation channel target nodes.
-fn check_unvalidated_indices(root: &gltf::json::Root) -> Result<(), Problem> {
-    for (a, anim) in root.animations.iter().enumerate() {
-        for (c, ch) in anim.channels.iter().enumerate() {
-            let node = ch.target.node.value();
-            if node >= root.nodes.len() {
-                return Err(Problem::Invalid {
-                    place: format!("animation {a} channel {c}"),
-                    reason: format!(
-                        "targets node {node}, but there are only {} nodes",
-                        root.nodes.len()
-                    ),
-                });
-            }
-        }
-    }
-    Ok(())
+/// `list[index]`, or [`Problem::Index`] naming `path`. The reference pass ([`refs`]) has
+/// already checked every index, so this only keeps lookups free of panics.
+fn get<'a, T>(
+    list: &'a [T],
+    index: json::Index<T>,
+    path: impl FnOnce() -> String,
+    what: &'static str,
+) -> Result<&'a T, Problem> {
+    list.get(index.value()).ok_or_else(|| Problem::Index {
+        path: path(),
+        what,
+        index: index.value() as u64,
+        count: list.len(),
+    })
 }
 
 fn load_buffers(
-    gltf: &gltf::Gltf,
+    root: &json::Root,
+    mut blob: Option<Vec<u8>>,
     base: &Path,
     options: &ImportOptions,
 ) -> Result<Vec<Vec<u8>>, Problem> {
-    let mut blob = gltf.blob.clone();
-    let mut out = Vec::with_capacity(gltf.buffers().len());
-    for b in gltf.buffers() {
-        let buffer = b.index();
-        let mut data = match b.source() {
-            gltf::buffer::Source::Bin => {
-                blob.take().ok_or(Problem::MissingBinaryChunk { buffer })?
-            }
-            gltf::buffer::Source::Uri(uri) => buffers::load_uri(uri, base, options.max_file_bytes)
+    let mut out = Vec::with_capacity(root.buffers.len());
+    for (buffer, b) in root.buffers.iter().enumerate() {
+        let mut data = match &b.uri {
+            // Only the first buffer may be the GLB's binary chunk (glTF 2.0 §4.4.3.3).
+            None if buffer == 0 => blob.take().ok_or(Problem::MissingBinaryChunk { buffer })?,
+            None => return Err(Problem::MissingBinaryChunk { buffer }),
+            Some(uri) => buffers::load_uri(uri, base, options.max_file_bytes)
                 .map_err(|source| Problem::Buffer { buffer, source })?,
         };
-        let declared = b.length() as u64;
+        let declared = b.byte_length.0;
         if (data.len() as u64) < declared {
             return Err(Problem::BufferLength {
                 buffer,

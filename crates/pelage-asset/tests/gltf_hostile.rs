@@ -115,15 +115,20 @@ fn index_out_of_range() {
 }
 
 #[test]
-fn joint_index_past_the_skin() {
+fn joint_index_past_the_skin_is_dropped_and_reported() {
     let dir = tempfile::tempdir().unwrap();
     let (doc, mut bin) = strip();
     let off = doc["bufferViews"][2]["byteOffset"].as_u64().unwrap() as usize;
     bin[off] = 7; // vertex 0, influence 0 (weight 1)
-    expect(
-        &error_of(dir.path(), "joint.gltf", doc, &bin),
-        &["joint 7", "2 joints"],
+    let path = common::write_embedded(dir.path(), "joint.gltf", doc, &bin);
+    let m = import(&path, &ImportOptions::default()).unwrap();
+    let repairs = m.notes.repairs.join("\n");
+    assert!(
+        repairs.contains("mesh 0 primitive 0 JOINTS: 1 vertices use joints past the 2"),
+        "{repairs}"
     );
+    // Vertex 0's only influence was on joint 7: it keeps no weight (and stays at rest).
+    assert_eq!(m.meshes[0].primitives[0].mesh.weights[0], [0.0; 4]);
 }
 
 #[test]
@@ -269,10 +274,10 @@ fn bufferless_accessor_with_huge_count() {
         .unwrap()
         .push(json!({"componentType": 5126, "type": "VEC3", "count": 2_000_000_000u64}));
     doc["meshes"][0]["primitives"][0]["attributes"]["NORMAL"] = json!(a);
-    // The gltf crate rejects a bufferView-less accessor unless it is sparse; either way an error.
+    // Valid glTF (all zeros), but 24 GB of them: refused before allocating.
     expect(
         &error_of(dir.path(), "zeros.gltf", doc, &bin),
-        &["accessors[11]"],
+        &["mesh 0 primitive 0 NORMAL", "24000000000", "budget"],
     );
 }
 

@@ -55,6 +55,22 @@ pub struct Model {
     pub lights: Vec<Light>,
     /// Things the source did that were tolerated or dropped, for the user to see.
     pub warnings: Vec<String>,
+    /// What the importer knows about the source file: extensions, and what it repaired.
+    pub notes: ImportNotes,
+}
+
+/// What an importer records about the file a [`Model`] came from (empty for procedural models).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ImportNotes {
+    /// Every extension the file uses (declared in `extensionsUsed` or found on an object),
+    /// sorted.
+    pub extensions_used: Vec<String>,
+    /// Those of [`ImportNotes::extensions_used`] that pelage does not apply: the model is what
+    /// the file looks like without them. Never one the file lists as required.
+    pub extensions_ignored: Vec<String>,
+    /// Invalid data the importer changed into something sensible, one line each, naming the
+    /// place (e.g. "mesh 0 primitive 0 WEIGHTS_0: 12 vertices renormalised to sum 1").
+    pub repairs: Vec<String>,
 }
 
 /// A cross-reference in a model that points nowhere.

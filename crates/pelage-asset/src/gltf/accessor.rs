@@ -5,9 +5,16 @@
 //! (count - 1) + element size <= view length); only then is memory allocated, so a hostile count
 //! can never cause an allocation larger than the data actually present. Integer components are
 //! converted to float with the §3.11 normalisation formulas when the accessor is `normalized`.
-//! Sparse accessors (§3.6.2.3) are applied on top of the base values, with the same checks.
+//! Sparse accessors (§3.6.2.3) are applied on top of the base values (the stored elements, or
+//! zeros when the accessor has no buffer view), with the same checks. Reads go byte by byte
+//! (`from_le_bytes` on copies), so an offset or stride that breaks §3.6.2.4's alignment rule is
+//! read correctly rather than refused. What a read allocates is first taken from the import's
+//! decode budget.
 
-use gltf::accessor::{DataType, Dimensions};
+use gltf::json::accessor::{ComponentType as DataType, Type as Dimensions};
+use gltf::json::validation::Checked;
+
+use super::{Context, Problem};
 
 /// What is wrong with an accessor.
 #[derive(Debug, thiserror::Error, PartialEq)]
@@ -47,14 +54,14 @@ pub enum AccessorError {
     },
     #[error("accessor {accessor}: element {element} is not finite (NaN or infinity)")]
     NonFinite { accessor: usize, element: usize },
-    #[error(
-        "accessor {accessor}: {count} elements without a buffer view exceed the {limit}-element limit"
-    )]
-    TooManyZeros {
+    #[error("accessor {accessor}: {what} {value} does not fit this machine's address space")]
+    Size {
         accessor: usize,
-        count: usize,
-        limit: usize,
+        what: &'static str,
+        value: u64,
     },
+    #[error("accessor {accessor}: {what} is not a valid enum value")]
+    Enum { accessor: usize, what: &'static str },
     #[error("accessor {accessor}: sparse index {index} at {at} is out of range (count {count})")]
     SparseIndex {
         accessor: usize,
@@ -121,29 +128,34 @@ fn layout(t: DataType, d: Dimensions) -> Layout {
     }
 }
 
+/// One component as float: §3.11's formulas for normalized integers (KHR_mesh_quantization
+/// uses the same), the plain value otherwise.
 fn read_component(bytes: &[u8], t: DataType, normalized: bool) -> f32 {
     let b = |n: usize| -> [u8; 4] {
         let mut a = [0u8; 4];
-        a[..n].copy_from_slice(&bytes[..n]);
+        for (d, s) in a.iter_mut().zip(bytes.iter().take(n)) {
+            *d = *s;
+        }
         a
     };
+    let [b0, b1, _, _] = b(2);
     match t {
         DataType::F32 => f32::from_le_bytes(b(4)),
         DataType::U32 => u32::from_le_bytes(b(4)) as f32,
         DataType::U8 => {
-            let v = bytes[0] as f32;
+            let v = b0 as f32;
             if normalized { v / 255.0 } else { v }
         }
         DataType::I8 => {
-            let v = bytes[0] as i8 as f32;
+            let v = b0 as i8 as f32;
             if normalized { (v / 127.0).max(-1.0) } else { v }
         }
         DataType::U16 => {
-            let v = u16::from_le_bytes([bytes[0], bytes[1]]) as f32;
+            let v = u16::from_le_bytes([b0, b1]) as f32;
             if normalized { v / 65535.0 } else { v }
         }
         DataType::I16 => {
-            let v = i16::from_le_bytes([bytes[0], bytes[1]]) as f32;
+            let v = i16::from_le_bytes([b0, b1]) as f32;
             if normalized {
                 (v / 32767.0).max(-1.0)
             } else {
@@ -154,272 +166,335 @@ fn read_component(bytes: &[u8], t: DataType, normalized: bool) -> f32 {
 }
 
 fn read_uint(bytes: &[u8], t: DataType) -> Option<u32> {
+    let mut a = [0u8; 4];
+    for (d, s) in a.iter_mut().zip(bytes) {
+        *d = *s;
+    }
     match t {
-        DataType::U8 => Some(bytes[0] as u32),
-        DataType::U16 => Some(u16::from_le_bytes([bytes[0], bytes[1]]) as u32),
-        DataType::U32 => Some(u32::from_le_bytes([bytes[0], bytes[1], bytes[2], bytes[3]])),
+        DataType::U8 => Some(a[0] as u32),
+        DataType::U16 => Some(u16::from_le_bytes([a[0], a[1]]) as u32),
+        DataType::U32 => Some(u32::from_le_bytes(a)),
         _ => None,
     }
 }
 
-/// The checked byte range of a strided run of elements inside a view.
-fn strided<'b>(
-    accessor: usize,
-    buffers: &'b [Vec<u8>],
-    view: &gltf::buffer::View,
-    offset: usize,
+/// An accessor's checked description.
+struct Desc<'r> {
+    index: usize,
+    json: &'r gltf::json::Accessor,
+    t: DataType,
+    d: Dimensions,
     count: usize,
-    element: usize,
-    stride: usize,
-) -> Result<&'b [u8], AccessorError> {
-    let buffer = view.buffer().index();
-    let data = buffers.get(buffer).ok_or(AccessorError::Buffer {
-        accessor,
-        view: view.index(),
-        buffer,
-    })?;
-    let oob = |needed: u64, available: u64| AccessorError::OutOfBounds {
-        accessor,
-        count,
-        element,
-        stride,
-        offset,
-        needed,
-        available,
-    };
-    // The view itself must lie inside the buffer.
-    let view_end = (view.offset() as u64).saturating_add(view.length() as u64);
-    if view_end > data.len() as u64 {
-        return Err(oob(view_end, data.len() as u64));
-    }
-    let view_bytes = &data[view.offset()..view.offset() + view.length()];
-    if count == 0 {
-        return Ok(&view_bytes[0..0]);
-    }
-    let needed = (stride as u64)
-        .checked_mul(count as u64 - 1)
-        .and_then(|x| x.checked_add(element as u64))
-        .and_then(|x| x.checked_add(offset as u64))
-        .unwrap_or(u64::MAX);
-    if needed > view_bytes.len() as u64 {
-        return Err(oob(needed, view_bytes.len() as u64));
-    }
-    Ok(&view_bytes[offset..needed as usize])
+    offset: usize,
 }
 
-/// Raw element bytes of `a` as (bytes, stride), checked; None when it has no buffer view.
-fn elements<'b>(
-    a: &gltf::Accessor,
-    buffers: &'b [Vec<u8>],
-    lay: &Layout,
-) -> Result<Option<(&'b [u8], usize)>, AccessorError> {
-    let Some(view) = a.view() else {
-        return Ok(None);
+fn describe<'r>(cx: &Context<'r>, index: usize) -> Result<Desc<'r>, AccessorError> {
+    let json = cx.root.accessors.get(index).ok_or(AccessorError::Type {
+        accessor: index,
+        expected: "an accessor".into(),
+        actual: format!("index past the {} accessors", cx.root.accessors.len()),
+    })?;
+    let Checked::Valid(t) = json.component_type else {
+        return Err(AccessorError::Enum {
+            accessor: index,
+            what: "componentType",
+        });
     };
-    let stride = view.stride().unwrap_or(lay.element);
+    let Checked::Valid(d) = json.type_ else {
+        return Err(AccessorError::Enum {
+            accessor: index,
+            what: "type",
+        });
+    };
+    let size = |what, value: u64| {
+        usize::try_from(value).map_err(|_| AccessorError::Size {
+            accessor: index,
+            what,
+            value,
+        })
+    };
+    Ok(Desc {
+        index,
+        json,
+        t: t.0,
+        d,
+        count: size("count", json.count.0)?,
+        offset: size("byteOffset", json.byte_offset.map_or(0, |o| o.0))?,
+    })
+}
+
+/// The checked bytes of buffer view `view` inside its buffer.
+fn view_bytes<'b>(
+    cx: &Context<'b>,
+    accessor: usize,
+    view: usize,
+) -> Result<(&'b [u8], Option<usize>), AccessorError> {
+    let v = cx.root.buffer_views.get(view).ok_or(AccessorError::Buffer {
+        accessor,
+        view,
+        buffer: usize::MAX,
+    })?;
+    let buffer = v.buffer.value();
+    let data = cx.buffers.get(buffer).ok_or(AccessorError::Buffer {
+        accessor,
+        view,
+        buffer,
+    })?;
+    let start = v.byte_offset.map_or(0, |o| o.0);
+    let end = start.saturating_add(v.byte_length.0);
+    if end > data.len() as u64 {
+        return Err(AccessorError::OutOfBounds {
+            accessor,
+            count: 0,
+            element: 0,
+            stride: 0,
+            offset: start as usize,
+            needed: end,
+            available: data.len() as u64,
+        });
+    }
+    Ok((&data[start as usize..end as usize], v.byte_stride.map(|s| s.0)))
+}
+
+/// The checked byte range of the accessor's elements inside its view: (bytes, stride).
+fn elements<'b>(
+    cx: &Context<'b>,
+    a: &Desc,
+    lay: &Layout,
+    view: usize,
+) -> Result<(&'b [u8], usize), AccessorError> {
+    let (bytes, stride) = view_bytes(cx, a.index, view)?;
+    let stride = stride.unwrap_or(lay.element);
     if stride < lay.element {
         return Err(AccessorError::Stride {
-            accessor: a.index(),
+            accessor: a.index,
             stride,
             element: lay.element,
         });
     }
-    let bytes = strided(
-        a.index(),
-        buffers,
-        &view,
-        a.offset(),
-        a.count(),
-        lay.element,
-        stride,
-    )?;
-    Ok(Some((bytes, stride)))
+    if a.count == 0 {
+        return Ok((&bytes[0..0], stride));
+    }
+    // §3.6.2.4: offset + stride * (count - 1) + element size <= view length.
+    let needed = (stride as u64)
+        .checked_mul(a.count as u64 - 1)
+        .and_then(|x| x.checked_add(lay.element as u64))
+        .and_then(|x| x.checked_add(a.offset as u64))
+        .unwrap_or(u64::MAX);
+    if needed > bytes.len() as u64 {
+        return Err(AccessorError::OutOfBounds {
+            accessor: a.index,
+            count: a.count,
+            element: lay.element,
+            stride,
+            offset: a.offset,
+            needed,
+            available: bytes.len() as u64,
+        });
+    }
+    Ok((&bytes[a.offset..needed as usize], stride))
 }
 
-/// Limit for accessors with no buffer view (zero-filled, §3.6.2.3), which no data bounds.
-fn zero_limit(buffers: &[Vec<u8>]) -> usize {
-    buffers.iter().map(Vec::len).sum::<usize>().max(1 << 20)
-}
-
-fn check_shape(a: &gltf::Accessor, expected: &[Dimensions]) -> Result<(), AccessorError> {
-    if expected.contains(&a.dimensions()) {
+fn check_shape(a: &Desc, expected: &[Dimensions]) -> Result<(), AccessorError> {
+    if expected.contains(&a.d) {
         Ok(())
     } else {
         Err(AccessorError::Type {
-            accessor: a.index(),
+            accessor: a.index,
             expected: expected
                 .iter()
                 .map(|d| format!("{d:?}"))
                 .collect::<Vec<_>>()
                 .join(" or "),
-            actual: format!("{:?}", a.dimensions()),
+            actual: format!("{:?}", a.d),
         })
     }
 }
 
-/// Reads `a` as floats, `N` per element (N = rows * columns, matrices column-major), padding
-/// VEC3 to N = 4 with `pad` when asked for 4 and the accessor is VEC3. Non-finite values are
-/// an error.
-pub fn read_f32<const N: usize>(
-    a: &gltf::Accessor,
-    buffers: &[Vec<u8>],
+/// Error for a read: the accessor problem placed, or the budget exceeded.
+pub(super) type ReadResult<T> = Result<T, Problem>;
+
+/// Reads accessor `index` element by element with `decode`, applying sparse values, after
+/// taking `count * out_size` bytes from the budget.
+fn read<T: Copy>(
+    cx: &Context,
+    index: usize,
+    place: &str,
     shapes: &[Dimensions],
-    pad: f32,
-) -> Result<Vec<[f32; N]>, AccessorError> {
-    check_shape(a, shapes)?;
-    let lay = layout(a.data_type(), a.dimensions());
-    let count = a.count();
-    let normalized = a.normalized();
-    let t = a.data_type();
-    let decode = |e: &[u8]| -> [f32; N] {
-        let mut out = [pad; N];
-        let mut k = 0;
-        for c in 0..lay.cols {
-            for r in 0..lay.rows {
-                if k < N {
-                    let at = c * lay.col_stride + r * lay.comp;
-                    out[k] = read_component(&e[at..], t, normalized);
-                }
-                k += 1;
-            }
-        }
-        out
+    out_size: usize,
+    zero: T,
+    check_type: impl Fn(&Desc) -> Result<(), AccessorError>,
+    decode: impl Fn(&[u8], &Desc, &Layout) -> T,
+) -> ReadResult<Vec<T>> {
+    let err = |e| Problem::Accessor {
+        place: place.to_owned(),
+        source: e,
     };
-    let mut out: Vec<[f32; N]> = match elements(a, buffers, &lay)? {
-        Some((bytes, stride)) => (0..count).map(|i| decode(&bytes[i * stride..])).collect(),
-        None => {
-            let limit = zero_limit(buffers);
-            if count > limit {
-                return Err(AccessorError::TooManyZeros {
-                    accessor: a.index(),
-                    count,
-                    limit,
-                });
-            }
-            vec![[0.0; N]; count]
-        }
+    let a = describe(cx, index).map_err(err)?;
+    check_shape(&a, shapes).map_err(err)?;
+    check_type(&a).map_err(err)?;
+    let lay = layout(a.t, a.d);
+    // Stored elements are bounded by the data; zero-filled ones only by the budget.
+    let base = match a.json.buffer_view {
+        Some(v) => Some(elements(cx, &a, &lay, v.value()).map_err(err)?),
+        None => None,
     };
-    if let Some(sparse) = a.sparse() {
-        let (indices, values) = sparse_parts(a, &sparse, buffers, &lay)?;
+    cx.spend(place, (a.count as u64).saturating_mul(out_size as u64))?;
+    let mut out: Vec<T> = match base {
+        Some((bytes, stride)) => (0..a.count)
+            .map(|i| decode(bytes.get(i * stride..).unwrap_or(&[]), &a, &lay))
+            .collect(),
+        None => vec![zero; a.count],
+    };
+    if let Some(sparse) = &a.json.sparse {
+        let (indices, values) = sparse_parts(cx, &a, sparse, &lay).map_err(err)?;
         for (i, index) in indices.into_iter().enumerate() {
-            out[index as usize] = decode(&values[i * lay.element..]);
+            let value = decode(values.get(i * lay.element..).unwrap_or(&[]), &a, &lay);
+            if let Some(slot) = out.get_mut(index as usize) {
+                *slot = value;
+            }
         }
     }
+    Ok(out)
+}
+
+/// Reads accessor `index` as floats, `N` per element (N = rows * columns, matrices
+/// column-major), padding to N with `pad` (VEC3 colours read as VEC4). Non-finite values are an
+/// error. `place` names the use ("mesh 0 primitive 1 POSITION") in errors.
+pub(super) fn read_f32<const N: usize>(
+    cx: &Context,
+    index: usize,
+    place: &str,
+    shapes: &[Dimensions],
+    pad: f32,
+) -> ReadResult<Vec<[f32; N]>> {
+    let out = read(
+        cx,
+        index,
+        place,
+        shapes,
+        4 * N,
+        [0.0; N],
+        |_| Ok(()),
+        |e, a, lay| {
+            let mut out = [pad; N];
+            let mut k = 0;
+            for c in 0..lay.cols {
+                for r in 0..lay.rows {
+                    if k < N {
+                        let at = c * lay.col_stride + r * lay.comp;
+                        out[k] = read_component(e.get(at..).unwrap_or(&[]), a.t, a.json.normalized);
+                    }
+                    k += 1;
+                }
+            }
+            out
+        },
+    )?;
     if let Some(element) = out.iter().position(|v| v.iter().any(|x| !x.is_finite())) {
-        return Err(AccessorError::NonFinite {
-            accessor: a.index(),
-            element,
+        return Err(Problem::Accessor {
+            place: place.to_owned(),
+            source: AccessorError::NonFinite {
+                accessor: index,
+                element,
+            },
         });
     }
     Ok(out)
 }
 
 /// Reads an integer accessor (unsigned components only), `N` per element.
-pub fn read_u32<const N: usize>(
-    a: &gltf::Accessor,
-    buffers: &[Vec<u8>],
+pub(super) fn read_u32<const N: usize>(
+    cx: &Context,
+    index: usize,
+    place: &str,
     shapes: &[Dimensions],
-) -> Result<Vec<[u32; N]>, AccessorError> {
-    check_shape(a, shapes)?;
-    let t = a.data_type();
-    if !matches!(t, DataType::U8 | DataType::U16 | DataType::U32) {
-        return Err(AccessorError::Type {
-            accessor: a.index(),
-            expected: "unsigned byte, short or int components".into(),
-            actual: format!("{t:?}"),
-        });
-    }
-    let lay = layout(t, a.dimensions());
-    let decode = |e: &[u8]| -> [u32; N] {
-        let mut out = [0u32; N];
-        for (r, o) in out.iter_mut().enumerate().take(lay.rows) {
-            *o = read_uint(&e[r * lay.comp..], t).unwrap_or(0);
-        }
-        out
-    };
-    let count = a.count();
-    let mut out: Vec<[u32; N]> = match elements(a, buffers, &lay)? {
-        Some((bytes, stride)) => (0..count).map(|i| decode(&bytes[i * stride..])).collect(),
-        None => {
-            let limit = zero_limit(buffers);
-            if count > limit {
-                return Err(AccessorError::TooManyZeros {
-                    accessor: a.index(),
-                    count,
-                    limit,
-                });
+) -> ReadResult<Vec<[u32; N]>> {
+    read(
+        cx,
+        index,
+        place,
+        shapes,
+        4 * N,
+        [0; N],
+        |a| {
+            if matches!(a.t, DataType::U8 | DataType::U16 | DataType::U32) {
+                Ok(())
+            } else {
+                Err(AccessorError::Type {
+                    accessor: a.index,
+                    expected: "unsigned byte, short or int components".into(),
+                    actual: format!("{:?}", a.t),
+                })
             }
-            vec![[0; N]; count]
-        }
-    };
-    if let Some(sparse) = a.sparse() {
-        let (indices, values) = sparse_parts(a, &sparse, buffers, &lay)?;
-        for (i, index) in indices.into_iter().enumerate() {
-            out[index as usize] = decode(&values[i * lay.element..]);
-        }
-    }
-    Ok(out)
+        },
+        |e, a, lay| {
+            let mut out = [0u32; N];
+            for (r, o) in out.iter_mut().enumerate().take(lay.rows) {
+                *o = read_uint(e.get(r * lay.comp..).unwrap_or(&[]), a.t).unwrap_or(0);
+            }
+            out
+        },
+    )
 }
 
 /// Checked sparse indices (all below the accessor's count) and the packed value bytes.
 fn sparse_parts<'b>(
-    a: &gltf::Accessor,
-    sparse: &gltf::accessor::sparse::Sparse,
-    buffers: &'b [Vec<u8>],
+    cx: &Context<'b>,
+    a: &Desc,
+    sparse: &gltf::json::accessor::sparse::Sparse,
     lay: &Layout,
 ) -> Result<(Vec<u32>, &'b [u8]), AccessorError> {
-    use gltf::accessor::sparse::IndexType;
-    let accessor = a.index();
-    let n = sparse.count();
-    let idx = sparse.indices();
-    let isize = match idx.index_type() {
-        IndexType::U8 => 1,
-        IndexType::U16 => 2,
-        IndexType::U32 => 4,
-    };
-    let itype = match idx.index_type() {
-        IndexType::U8 => DataType::U8,
-        IndexType::U16 => DataType::U16,
-        IndexType::U32 => DataType::U32,
-    };
-    let take = |what: &'static str, view: gltf::buffer::View, offset: usize, size: usize| {
-        let buffer = view.buffer().index();
-        let data = buffers.get(buffer).ok_or(AccessorError::Buffer {
+    let accessor = a.index;
+    let n = usize::try_from(sparse.count.0).map_err(|_| AccessorError::Size {
+        accessor,
+        what: "sparse.count",
+        value: sparse.count.0,
+    })?;
+    let Checked::Valid(itype) = sparse.indices.component_type else {
+        return Err(AccessorError::Enum {
             accessor,
-            view: view.index(),
-            buffer,
-        })?;
-        let start = (view.offset() as u64).saturating_add(offset as u64);
+            what: "sparse.indices.componentType",
+        });
+    };
+    let itype = itype.0;
+    let isize = component_size(itype);
+    let take = |what: &'static str, view: usize, offset: u64, size: usize| {
+        let (bytes, _) = view_bytes(cx, accessor, view)?;
         let needed = (n as u64).saturating_mul(size as u64);
-        let view_end = (view.offset() as u64)
-            .saturating_add(view.length() as u64)
-            .min(data.len() as u64);
-        let end = start.saturating_add(needed);
-        if end > view_end || offset as u64 > view.length() as u64 {
-            let available = view.length() as u64;
+        let end = offset.saturating_add(needed);
+        if end > bytes.len() as u64 {
             return Err(AccessorError::SparseBounds {
                 accessor,
                 what,
-                offset,
+                offset: offset as usize,
                 needed,
-                available,
+                available: bytes.len() as u64,
             });
         }
-        Ok(&data[start as usize..end as usize])
+        Ok(&bytes[offset as usize..end as usize])
     };
-    let ibytes = take("sparse indices", idx.view(), idx.offset(), isize)?;
-    let vals = sparse.values();
-    let vbytes = take("sparse values", vals.view(), vals.offset(), lay.element)?;
-    let count = a.count();
+    let ibytes = take(
+        "sparse indices",
+        sparse.indices.buffer_view.value(),
+        sparse.indices.byte_offset.0,
+        isize,
+    )?;
+    let vbytes = take(
+        "sparse values",
+        sparse.values.buffer_view.value(),
+        sparse.values.byte_offset.0,
+        lay.element,
+    )?;
     let mut indices = Vec::with_capacity(n);
     for at in 0..n {
         let index = read_uint(&ibytes[at * isize..], itype).unwrap_or(0);
-        if index as usize >= count {
+        if index as usize >= a.count {
             return Err(AccessorError::SparseIndex {
                 accessor,
                 at,
                 index,
-                count,
+                count: a.count,
             });
         }
         indices.push(index);

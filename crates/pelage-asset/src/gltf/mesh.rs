@@ -2,52 +2,57 @@
 //!
 //! Every primitive keeps its POSITION order. Triangle strips and fans become lists over the
 //! same vertices; points and lines keep their vertices but no triangles (with a warning).
-//! Missing normals are computed (area-weighted); missing tangents are generated with
-//! MikkTSpace as the [`TangentPolicy`] says. All JOINTS_n/WEIGHTS_n sets are merged; a vertex
-//! with more than four influences keeps the four largest, renormalised to sum 1.
+//! Attributes may be float, or integer / normalized integer (KHR_mesh_quantization), decoded
+//! with §3.11's formulas. Missing normals are computed (area-weighted); missing tangents are
+//! generated with MikkTSpace as the [`TangentPolicy`] says; a KHR_texture_transform is baked
+//! into TEXCOORD_0. All JOINTS_n/WEIGHTS_n sets are merged; a vertex with more than four
+//! influences keeps the four largest, renormalised to sum 1. Repairs (weights renormalised,
+//! normals computed, joints past the skin dropped) are logged.
 
 use glam::{Vec2, Vec3, Vec4};
-use gltf::accessor::Dimensions;
-use gltf::mesh::{Mode, Semantic};
+use gltf::json::accessor::Type as Dimensions;
+use gltf::json::mesh::{Mode, Semantic};
+use gltf::json::validation::Checked;
 use pelage_core::material::Material;
 use pelage_core::mesh::Mesh;
-use pelage_core::model::{ModelMesh, Primitive};
+use pelage_core::model::{Model, ModelMesh, Primitive};
 
 use super::accessor::{read_f32, read_u32};
-use super::{Context, Problem, TangentPolicy};
+use super::material::UvTransform;
+use super::{Context, Log, Problem, TangentPolicy};
 
 pub(super) fn convert(
     cx: &Context,
     materials: &[Material],
-    warnings: &mut Vec<String>,
+    transforms: &[Option<UvTransform>],
+    log: &mut Log,
 ) -> Result<Vec<ModelMesh>, Problem> {
-    cx.doc
-        .meshes()
-        .map(|m| {
-            let primitives = m
-                .primitives()
-                .map(|p| primitive(cx, &m, &p, materials, warnings))
-                .collect::<Result<Vec<_>, _>>()?;
-            Ok(ModelMesh {
-                name: m.name().map(str::to_owned),
-                primitives,
-            })
-        })
-        .collect()
+    let mut out = Vec::with_capacity(cx.root.meshes.len());
+    for (mi, m) in cx.root.meshes.iter().enumerate() {
+        let mut primitives = Vec::with_capacity(m.primitives.len());
+        for (pi, p) in m.primitives.iter().enumerate() {
+            primitives.push(primitive(cx, mi, pi, p, materials, transforms, log)?);
+        }
+        out.push(ModelMesh {
+            name: m.name.clone(),
+            primitives,
+        });
+    }
+    Ok(out)
 }
 
 fn primitive(
     cx: &Context,
-    m: &gltf::Mesh,
-    p: &gltf::Primitive,
+    mi: usize,
+    pi: usize,
+    p: &gltf::json::mesh::Primitive,
     materials: &[Material],
-    warnings: &mut Vec<String>,
+    transforms: &[Option<UvTransform>],
+    log: &mut Log,
 ) -> Result<Primitive, Problem> {
     let place = |what: &str| {
         format!(
-            "mesh {} primitive {}{}{what}",
-            m.index(),
-            p.index(),
+            "mesh {mi} primitive {pi}{}{what}",
             if what.is_empty() { "" } else { " " }
         )
     };
@@ -55,61 +60,74 @@ fn primitive(
         place: place(""),
         reason,
     };
-    let b = cx.buffers;
     let mut mesh = Mesh::default();
     let mut joint_sets: Vec<(u32, Vec<[u32; 4]>)> = Vec::new();
     let mut weight_sets: Vec<(u32, Vec<[f32; 4]>)> = Vec::new();
-    let f3 = |a: &gltf::Accessor, what: &str| {
-        read_f32::<3>(a, b, &[Dimensions::Vec3], 0.0).map_err(Context::accessor_err(place(what)))
-    };
-    for (semantic, a) in p.attributes() {
+    let mut has_position = false;
+    for (semantic, a) in &p.attributes {
+        let a = a.value();
+        let Checked::Valid(semantic) = semantic else {
+            log.warn(format!("{}: an attribute with an unknown name is ignored", place("")));
+            continue;
+        };
         match semantic {
             Semantic::Positions => {
-                mesh.positions = f3(&a, "POSITION")?.into_iter().map(Vec3::from).collect()
+                has_position = true;
+                mesh.positions = read_f32::<3>(cx, a, &place("POSITION"), &[Dimensions::Vec3], 0.0)?
+                    .into_iter()
+                    .map(Vec3::from)
+                    .collect()
             }
             Semantic::Normals => {
-                mesh.normals = f3(&a, "NORMAL")?.into_iter().map(Vec3::from).collect()
+                mesh.normals = read_f32::<3>(cx, a, &place("NORMAL"), &[Dimensions::Vec3], 0.0)?
+                    .into_iter()
+                    .map(Vec3::from)
+                    .collect()
             }
             Semantic::Tangents => {
-                mesh.tangents = read_f32::<4>(&a, b, &[Dimensions::Vec4], 1.0)
-                    .map_err(Context::accessor_err(place("TANGENT")))?
+                mesh.tangents = read_f32::<4>(cx, a, &place("TANGENT"), &[Dimensions::Vec4], 1.0)?
                     .into_iter()
                     .map(Vec4::from)
                     .collect()
             }
             Semantic::TexCoords(0) => {
-                mesh.uvs = read_f32::<2>(&a, b, &[Dimensions::Vec2], 0.0)
-                    .map_err(Context::accessor_err(place("TEXCOORD_0")))?
+                mesh.uvs = read_f32::<2>(cx, a, &place("TEXCOORD_0"), &[Dimensions::Vec2], 0.0)?
                     .into_iter()
                     .map(Vec2::from)
                     .collect()
             }
             Semantic::Colors(0) => {
-                mesh.colors = read_f32::<4>(&a, b, &[Dimensions::Vec3, Dimensions::Vec4], 1.0)
-                    .map_err(Context::accessor_err(place("COLOR_0")))?
-                    .into_iter()
-                    .map(Vec4::from)
-                    .collect()
+                mesh.colors = read_f32::<4>(
+                    cx,
+                    a,
+                    &place("COLOR_0"),
+                    &[Dimensions::Vec3, Dimensions::Vec4],
+                    1.0,
+                )?
+                .into_iter()
+                .map(Vec4::from)
+                .collect()
             }
             Semantic::Joints(set) => {
-                let j = read_u32::<4>(&a, b, &[Dimensions::Vec4])
-                    .map_err(Context::accessor_err(place(&format!("JOINTS_{set}"))))?;
-                joint_sets.push((set, j));
+                let j = read_u32::<4>(cx, a, &place(&format!("JOINTS_{set}")), &[Dimensions::Vec4])?;
+                joint_sets.push((*set, j));
             }
             Semantic::Weights(set) => {
-                let w = read_f32::<4>(&a, b, &[Dimensions::Vec4], 0.0)
-                    .map_err(Context::accessor_err(place(&format!("WEIGHTS_{set}"))))?;
-                weight_sets.push((set, w));
+                let w = read_f32::<4>(
+                    cx,
+                    a,
+                    &place(&format!("WEIGHTS_{set}")),
+                    &[Dimensions::Vec4],
+                    0.0,
+                )?;
+                weight_sets.push((*set, w));
             }
             _ => {}
         }
     }
     let n = mesh.positions.len();
-    if n == 0 && p.get(&Semantic::Positions).is_none() {
-        warnings.push(format!(
-            "{}: no POSITION attribute; nothing to draw",
-            place("")
-        ));
+    if !has_position {
+        log.warn(format!("{}: no POSITION attribute; nothing to draw", place("")));
     }
     for (name, len) in [
         ("NORMAL", mesh.normals.len()),
@@ -127,12 +145,23 @@ fn primitive(
             )));
         }
     }
-    merge_influences(&mut mesh, joint_sets, weight_sets).map_err(invalid)?;
+    let renormalised = merge_influences(&mut mesh, joint_sets, weight_sets).map_err(invalid)?;
+    if renormalised > 0 {
+        log.repair(format!(
+            "{}: {renormalised} vertices' weights were negative or did not sum to 1; negative ones set to 0, renormalised",
+            place("WEIGHTS")
+        ));
+    }
+    if p.targets.as_ref().is_some_and(|t| !t.is_empty()) {
+        log.warn(format!(
+            "{}: morph targets are not supported; the base shape is used",
+            place("")
+        ));
+    }
 
     // Indices, then triangles from the primitive's topology (glTF 2.0 §3.7.2.1).
-    let order: Vec<u32> = match p.indices() {
-        Some(a) => read_u32::<1>(&a, b, &[Dimensions::Scalar])
-            .map_err(Context::accessor_err(place("indices")))?
+    let order: Vec<u32> = match p.indices {
+        Some(a) => read_u32::<1>(cx, a.value(), &place("indices"), &[Dimensions::Scalar])?
             .into_iter()
             .map(|[i]| i)
             .collect(),
@@ -143,10 +172,19 @@ fn primitive(
             "index {index} at position {at} is out of range (vertex count {n})"
         )));
     }
-    mesh.indices = match p.mode() {
+    let mode = match p.mode {
+        Checked::Valid(m) => m,
+        Checked::Invalid => return Err(invalid("mode is not a glTF primitive mode".into())),
+    };
+    let triangles = match mode {
+        Mode::TriangleStrip | Mode::TriangleFan => order.len().saturating_sub(2) * 3,
+        _ => order.len(),
+    };
+    cx.spend(&place("indices"), triangles as u64 * 4)?;
+    mesh.indices = match mode {
         Mode::Triangles => {
             if !order.len().is_multiple_of(3) {
-                warnings.push(format!(
+                log.warn(format!(
                     "{}: {} indices is not a multiple of 3; the rest is dropped",
                     place(""),
                     order.len()
@@ -169,17 +207,37 @@ fn primitive(
             .flat_map(|i| [order[0], order[i - 1], order[i]])
             .collect(),
         other => {
-            warnings.push(format!(
+            log.warn(format!(
                 "{}: mode {other:?} is kept as vertices only (no triangles)",
                 place("")
             ));
             Vec::new()
         }
     };
+    let normals_are_unit = mesh.normals.iter().all(|v| (v.length() - 1.0).abs() < 0.05);
+    if !mesh.normals.is_empty() && !normals_are_unit {
+        let mut fixed = 0;
+        for v in &mut mesh.normals {
+            if (v.length() - 1.0).abs() >= 0.05 {
+                *v = v.try_normalize().unwrap_or(Vec3::Z);
+                fixed += 1;
+            }
+        }
+        log.repair(format!(
+            "{}: {fixed} normals were not unit length; normalised",
+            place("NORMAL")
+        ));
+    }
     if mesh.normals.is_empty() && n > 0 {
         mesh.compute_normals();
+        log.repair(format!("{}: no NORMAL; computed from the faces", place("")));
     }
-    let material = p.material().index();
+    let material = p.material.map(|m| m.value());
+    if let Some(t) = material.and_then(|m| transforms.get(m)).copied().flatten() {
+        for uv in &mut mesh.uvs {
+            *uv = t.transform_point2(*uv);
+        }
+    }
     let normal_mapped = material
         .and_then(|i| materials.get(i))
         .is_some_and(|m| m.normal_texture.is_some());
@@ -190,15 +248,54 @@ fn primitive(
     };
     if want && mesh.tangents.is_empty() && n > 0 {
         if mesh.uvs.is_empty() {
-            warnings.push(format!(
+            log.warn(format!(
                 "{}: no TEXCOORD_0, so no tangents could be generated",
                 place("")
             ));
         } else if let Err(e) = pelage_core::tangents::generate_tangents(&mut mesh) {
-            warnings.push(format!("{}: tangent generation failed: {e}", place("")));
+            log.warn(format!("{}: tangent generation failed: {e}", place("")));
         }
     }
     Ok(Primitive { mesh, material })
+}
+
+/// Drops influences on joints past the skin of a node that skins the mesh (their weight set to
+/// 0, the rest renormalised), as Blender's importer does, and logs how many.
+pub(super) fn repair_joints(model: &mut Model, log: &mut Log) {
+    let mut limits: Vec<Option<usize>> = vec![None; model.meshes.len()];
+    for n in model.hierarchy.nodes() {
+        if let (Some(mesh), Some(skin)) = (n.mesh, n.skin)
+            && let (Some(limit), Some(skin)) = (limits.get_mut(mesh), model.skins.get(skin))
+        {
+            let count = skin.joint_count();
+            *limit = Some(limit.map_or(count, |l| l.min(count)));
+        }
+    }
+    for (m, limit) in limits.into_iter().enumerate() {
+        let Some(limit) = limit else { continue };
+        for (p, prim) in model.meshes[m].primitives.iter_mut().enumerate() {
+            let mesh = &mut prim.mesh;
+            let mut fixed = 0;
+            for (j, w) in mesh.joints.iter().zip(mesh.weights.iter_mut()) {
+                let bad = (0..4).filter(|&i| w[i] != 0.0 && j[i] as usize >= limit);
+                let bad: Vec<usize> = bad.collect();
+                if bad.is_empty() {
+                    continue;
+                }
+                fixed += 1;
+                bad.into_iter().for_each(|i| w[i] = 0.0);
+                let sum: f32 = w.iter().sum();
+                if sum > 0.0 {
+                    w.iter_mut().for_each(|x| *x /= sum);
+                }
+            }
+            if fixed > 0 {
+                log.repair(format!(
+                    "mesh {m} primitive {p} JOINTS: {fixed} vertices use joints past the                      {limit} of their skin; those influences dropped"
+                ));
+            }
+        }
+    }
 }
 
 /// Merges all JOINTS_n/WEIGHTS_n sets into four influences per vertex: the largest weights
@@ -207,9 +304,9 @@ fn merge_influences(
     mesh: &mut Mesh,
     mut joints: Vec<(u32, Vec<[u32; 4]>)>,
     mut weights: Vec<(u32, Vec<[f32; 4]>)>,
-) -> Result<(), String> {
+) -> Result<usize, String> {
     if joints.is_empty() && weights.is_empty() {
-        return Ok(());
+        return Ok(0);
     }
     joints.sort_by_key(|(s, _)| *s);
     weights.sort_by_key(|(s, _)| *s);
@@ -224,10 +321,18 @@ fn merge_influences(
     mesh.joints = Vec::with_capacity(n);
     mesh.weights = Vec::with_capacity(n);
     let mut influences: Vec<(u32, f32)> = Vec::with_capacity(4 * sets.len());
+    let mut renormalised = 0;
     for v in 0..n {
         influences.clear();
+        let mut negative = false;
         for ((_, j), (_, w)) in joints.iter().zip(&weights) {
-            influences.extend(j[v].iter().copied().zip(w[v].iter().copied()));
+            if let (Some(j), Some(w)) = (j.get(v), w.get(v)) {
+                negative |= w.iter().any(|&x| x < 0.0);
+                influences.extend(j.iter().copied().zip(w.iter().map(|&x| x.max(0.0))));
+            }
+        }
+        if negative {
+            renormalised += 1;
         }
         if influences.len() > 4 {
             influences.sort_by(|a, b| b.1.total_cmp(&a.1));
@@ -243,10 +348,14 @@ fn merge_influences(
         }
         let sum: f32 = wv.iter().sum();
         if sum > 0.0 && (sum - 1.0).abs() > 1e-7 {
+            // §3.7.3.2 allows a deviation of about 2e-3 from quantization; more is a repair.
+            if (sum - 1.0).abs() > 2e-3 && !negative {
+                renormalised += 1;
+            }
             wv.iter_mut().for_each(|w| *w /= sum);
         }
         mesh.joints.push(jv);
         mesh.weights.push(wv);
     }
-    Ok(())
+    Ok(renormalised)
 }

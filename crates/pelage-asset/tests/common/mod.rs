@@ -7,8 +7,11 @@ use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
 
 pub const FLOAT: u32 = 5126;
+pub const I8: u32 = 5120;
 pub const U8: u32 = 5121;
+pub const I16: u32 = 5122;
 pub const U16: u32 = 5123;
+pub const U32: u32 = 5125;
 
 /// Where the Khronos sample models live: $PELAGE_GLTF_ASSETS, else ../shared/assets/gltf
 /// beside the workspace.
@@ -53,7 +56,8 @@ pub struct Builder {
 }
 
 impl Builder {
-    fn push_view(&mut self, bytes: &[u8]) -> usize {
+    /// A buffer view over `bytes` (4-byte aligned); returns its index.
+    pub fn push_view(&mut self, bytes: &[u8]) -> usize {
         while !self.bin.len().is_multiple_of(4) {
             self.bin.push(0);
         }
@@ -64,7 +68,8 @@ impl Builder {
         self.views.len() - 1
     }
 
-    fn accessor(&mut self, bytes: &[u8], component: u32, ty: &str, count: usize) -> usize {
+    /// An accessor of `count` elements over `bytes` (already encoded); returns its index.
+    pub fn accessor(&mut self, bytes: &[u8], component: u32, ty: &str, count: usize) -> usize {
         let view = self.push_view(bytes);
         self.accessors.push(
             json!({"bufferView": view, "componentType": component, "type": ty, "count": count}),
