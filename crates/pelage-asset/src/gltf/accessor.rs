@@ -229,11 +229,15 @@ fn view_bytes<'b>(
     accessor: usize,
     view: usize,
 ) -> Result<(&'b [u8], Option<usize>), AccessorError> {
-    let v = cx.root.buffer_views.get(view).ok_or(AccessorError::Buffer {
-        accessor,
-        view,
-        buffer: usize::MAX,
-    })?;
+    let v = cx
+        .root
+        .buffer_views
+        .get(view)
+        .ok_or(AccessorError::Buffer {
+            accessor,
+            view,
+            buffer: usize::MAX,
+        })?;
     let buffer = v.buffer.value();
     let data = cx.buffers.get(buffer).ok_or(AccessorError::Buffer {
         accessor,
@@ -253,7 +257,10 @@ fn view_bytes<'b>(
             available: data.len() as u64,
         });
     }
-    Ok((&data[start as usize..end as usize], v.byte_stride.map(|s| s.0)))
+    Ok((
+        &data[start as usize..end as usize],
+        v.byte_stride.map(|s| s.0),
+    ))
 }
 
 /// The checked byte range of the accessor's elements inside its view: (bytes, stride).
@@ -322,7 +329,6 @@ fn read<T: Copy>(
     place: &str,
     shapes: &[Dimensions],
     out_size: usize,
-    zero: T,
     check_type: impl Fn(&Desc) -> Result<(), AccessorError>,
     decode: impl Fn(&[u8], &Desc, &Layout) -> T,
 ) -> ReadResult<Vec<T>> {
@@ -344,7 +350,8 @@ fn read<T: Copy>(
         Some((bytes, stride)) => (0..a.count)
             .map(|i| decode(bytes.get(i * stride..).unwrap_or(&[]), &a, &lay))
             .collect(),
-        None => vec![zero; a.count],
+        // Zeros, as decoded: a VEC3 read as four floats gets its padding.
+        None => vec![decode(&[0; 64], &a, &lay); a.count],
     };
     if let Some(sparse) = &a.json.sparse {
         let (indices, values) = sparse_parts(cx, &a, sparse, &lay).map_err(err)?;
@@ -374,7 +381,6 @@ pub(super) fn read_f32<const N: usize>(
         place,
         shapes,
         4 * N,
-        [0.0; N],
         |_| Ok(()),
         |e, a, lay| {
             let mut out = [pad; N];
@@ -416,7 +422,6 @@ pub(super) fn read_u32<const N: usize>(
         place,
         shapes,
         4 * N,
-        [0; N],
         |a| {
             if matches!(a.t, DataType::U8 | DataType::U16 | DataType::U32) {
                 Ok(())

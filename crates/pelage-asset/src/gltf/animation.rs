@@ -51,11 +51,16 @@ pub(super) fn convert(cx: &Context, log: &mut Log) -> Result<Vec<Clip>, Problem>
                 ));
                 continue;
             }
-            let times: Vec<f32> =
-                read_f32::<1>(cx, s.input.value(), &place("input"), &[Dimensions::Scalar], 0.0)?
-                    .into_iter()
-                    .map(|[t]| t)
-                    .collect();
+            let times: Vec<f32> = read_f32::<1>(
+                cx,
+                s.input.value(),
+                &place("input"),
+                &[Dimensions::Scalar],
+                0.0,
+            )?
+            .into_iter()
+            .map(|[t]| t)
+            .collect();
             let out = s.output.value();
             let output = place("output");
             let v3 = || -> Result<Vec<Vec3>, Problem> {

@@ -38,7 +38,9 @@ pub enum GlbError {
     Version(u32),
     #[error("header says the file is {declared} bytes, but it is {actual}")]
     Length { declared: u64, actual: usize },
-    #[error("chunk {chunk} at byte {offset}: {needed} bytes needed for its {what}, {available} left")]
+    #[error(
+        "chunk {chunk} at byte {offset}: {needed} bytes needed for its {what}, {available} left"
+    )]
     Truncated {
         chunk: usize,
         offset: usize,
@@ -72,9 +74,11 @@ fn u32_at(bytes: &[u8], at: usize) -> Option<u32> {
 /// Splits a GLB into its JSON chunk and (first) BIN chunk; other chunk types are skipped
 /// (§4.4.3: clients must ignore unknown chunks).
 pub fn split_glb(bytes: &[u8]) -> Result<(&[u8], Option<&[u8]>), GlbError> {
-    let header = |at| u32_at(bytes, at).ok_or(GlbError::Header {
-        actual: bytes.len(),
-    });
+    let header = |at| {
+        u32_at(bytes, at).ok_or(GlbError::Header {
+            actual: bytes.len(),
+        })
+    };
     let version = header(4)?;
     if version != 2 {
         return Err(GlbError::Version(version));
@@ -145,7 +149,9 @@ pub(super) fn parse(bytes: &[u8], log: &mut Log) -> Result<Parsed, Problem> {
     };
     let text = match text.strip_prefix(b"\xEF\xBB\xBF") {
         Some(rest) => {
-            log.repair("the JSON starts with a byte order mark, which glTF forbids; skipped".into());
+            log.repair(
+                "the JSON starts with a byte order mark, which glTF forbids; skipped".into(),
+            );
             rest
         }
         None => text,

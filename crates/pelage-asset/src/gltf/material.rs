@@ -13,8 +13,8 @@
 //! normal or occlusion texture is not, and is warned about.
 
 use glam::{Affine2, Vec2, Vec3, Vec4};
-use gltf::json::{self, validation::Checked};
 use gltf::json::texture::{MagFilter, MinFilter, WrappingMode};
+use gltf::json::{self, validation::Checked};
 use pelage_core::material::{
     AlphaMode, Filter, Image, Material, Texture, TextureRef, TextureSampler, Wrap,
 };
@@ -24,7 +24,12 @@ use super::{Context, Log, Problem, buffers, refs};
 /// The affine map applied to a material's TEXCOORD_0 (KHR_texture_transform: uv' = T R S uv).
 pub(super) type UvTransform = Affine2;
 
-type Converted = (Vec<Image>, Vec<Texture>, Vec<Material>, Vec<Option<UvTransform>>);
+type Converted = (
+    Vec<Image>,
+    Vec<Texture>,
+    Vec<Material>,
+    Vec<Option<UvTransform>>,
+);
 
 pub(super) fn convert(cx: &Context, log: &mut Log) -> Result<Converted, Problem> {
     let root = cx.root;
@@ -40,7 +45,12 @@ pub(super) fn convert(cx: &Context, log: &mut Log) -> Result<Converted, Problem>
     for (t, tex) in root.textures.iter().enumerate() {
         let default = json::texture::Sampler::default();
         let s = match tex.sampler {
-            Some(i) => super::get(&root.samplers, i, || format!("textures[{t}].sampler"), "sampler")?,
+            Some(i) => super::get(
+                &root.samplers,
+                i,
+                || format!("textures[{t}].sampler"),
+                "sampler",
+            )?,
             None => &default,
         };
         let place = format!("samplers[{}]", tex.sampler.map_or(0, |s| s.value()));
@@ -133,7 +143,10 @@ fn material(i: usize, m: &json::Material, log: &mut Log) -> (Material, Option<Uv
     // (name, info) of every textureInfo, for the transform.
     let infos = [
         ("baseColorTexture", pbr.base_color_texture.as_ref()),
-        ("metallicRoughnessTexture", pbr.metallic_roughness_texture.as_ref()),
+        (
+            "metallicRoughnessTexture",
+            pbr.metallic_roughness_texture.as_ref(),
+        ),
         ("emissiveTexture", m.emissive_texture.as_ref()),
     ];
     let mut chosen: Option<(&str, Option<UvTransform>)> = None;
@@ -212,7 +225,9 @@ fn finite4(v: Vec4, default: Vec4, place: &str, log: &mut Log) -> Vec4 {
     if v.is_finite() {
         v
     } else {
-        log.repair(format!("{place}: a colour factor is not finite; {default} used"));
+        log.repair(format!(
+            "{place}: a colour factor is not finite; {default} used"
+        ));
         default
     }
 }

@@ -67,7 +67,10 @@ fn primitive(
     for (semantic, a) in &p.attributes {
         let a = a.value();
         let Checked::Valid(semantic) = semantic else {
-            log.warn(format!("{}: an attribute with an unknown name is ignored", place("")));
+            log.warn(format!(
+                "{}: an attribute with an unknown name is ignored",
+                place("")
+            ));
             continue;
         };
         match semantic {
@@ -109,7 +112,8 @@ fn primitive(
                 .collect()
             }
             Semantic::Joints(set) => {
-                let j = read_u32::<4>(cx, a, &place(&format!("JOINTS_{set}")), &[Dimensions::Vec4])?;
+                let j =
+                    read_u32::<4>(cx, a, &place(&format!("JOINTS_{set}")), &[Dimensions::Vec4])?;
                 joint_sets.push((*set, j));
             }
             Semantic::Weights(set) => {
@@ -127,7 +131,10 @@ fn primitive(
     }
     let n = mesh.positions.len();
     if !has_position {
-        log.warn(format!("{}: no POSITION attribute; nothing to draw", place("")));
+        log.warn(format!(
+            "{}: no POSITION attribute; nothing to draw",
+            place("")
+        ));
     }
     for (name, len) in [
         ("NORMAL", mesh.normals.len()),
@@ -260,7 +267,7 @@ fn primitive(
 }
 
 /// Drops influences on joints past the skin of a node that skins the mesh (their weight set to
-/// 0, the rest renormalised), as Blender's importer does, and logs how many.
+/// 0, the rest renormalised) rather than refusing the file, and logs how many.
 pub(super) fn repair_joints(model: &mut Model, log: &mut Log) {
     let mut limits: Vec<Option<usize>> = vec![None; model.meshes.len()];
     for n in model.hierarchy.nodes() {
@@ -291,7 +298,8 @@ pub(super) fn repair_joints(model: &mut Model, log: &mut Log) {
             }
             if fixed > 0 {
                 log.repair(format!(
-                    "mesh {m} primitive {p} JOINTS: {fixed} vertices use joints past the                      {limit} of their skin; those influences dropped"
+                    "mesh {m} primitive {p} JOINTS: {fixed} vertices use joints past the \
+                     {limit} of their skin; those influences dropped"
                 ));
             }
         }

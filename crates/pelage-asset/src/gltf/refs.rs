@@ -88,7 +88,9 @@ pub(super) fn check_all(root: &json::Root, log: &mut Log) -> Result<(), Problem>
                     Checked::Valid(s) => s.to_string(),
                     Checked::Invalid => "(unknown semantic)".into(),
                 };
-                check(&r.accessors, a, "accessor", || p(&format!("attributes.{name}")))?;
+                check(&r.accessors, a, "accessor", || {
+                    p(&format!("attributes.{name}"))
+                })?;
             }
             if let Some(a) = prim.indices {
                 check(&r.accessors, a, "accessor", || p("indices"))?;
@@ -145,9 +147,12 @@ pub(super) fn check_all(root: &json::Root, log: &mut Log) -> Result<(), Problem>
         valid(&a.component_type, || p("componentType"), "component type")?;
         valid(&a.type_, || p("type"), "accessor type")?;
         if let Some(s) = &a.sparse {
-            check(&r.buffer_views, s.indices.buffer_view, "buffer view", || {
-                p("sparse.indices.bufferView")
-            })?;
+            check(
+                &r.buffer_views,
+                s.indices.buffer_view,
+                "buffer view",
+                || p("sparse.indices.bufferView"),
+            )?;
             check(&r.buffer_views, s.values.buffer_view, "buffer view", || {
                 p("sparse.values.bufferView")
             })?;
@@ -159,7 +164,9 @@ pub(super) fn check_all(root: &json::Root, log: &mut Log) -> Result<(), Problem>
         }
     }
     for (i, v) in r.buffer_views.iter().enumerate() {
-        check(&r.buffers, v.buffer, "buffer", || format!("bufferViews[{i}].buffer"))?;
+        check(&r.buffers, v.buffer, "buffer", || {
+            format!("bufferViews[{i}].buffer")
+        })?;
     }
     for (i, img) in r.images.iter().enumerate() {
         let p = |f: &str| format!("images[{i}].{f}");
@@ -192,7 +199,10 @@ pub(super) fn check_all(root: &json::Root, log: &mut Log) -> Result<(), Problem>
         let p = |f: &str| format!("materials[{i}].{f}");
         let pbr = &m.pbr_metallic_roughness;
         for (name, info) in [
-            ("pbrMetallicRoughness.baseColorTexture", &pbr.base_color_texture),
+            (
+                "pbrMetallicRoughness.baseColorTexture",
+                &pbr.base_color_texture,
+            ),
             (
                 "pbrMetallicRoughness.metallicRoughnessTexture",
                 &pbr.metallic_roughness_texture,
@@ -200,14 +210,18 @@ pub(super) fn check_all(root: &json::Root, log: &mut Log) -> Result<(), Problem>
             ("emissiveTexture", &m.emissive_texture),
         ] {
             if let Some(info) = info {
-                check(&r.textures, info.index, "texture", || p(&format!("{name}.index")))?;
+                check(&r.textures, info.index, "texture", || {
+                    p(&format!("{name}.index"))
+                })?;
             }
         }
         if let Some(n) = &m.normal_texture {
             check(&r.textures, n.index, "texture", || p("normalTexture.index"))?;
         }
         if let Some(o) = &m.occlusion_texture {
-            check(&r.textures, o.index, "texture", || p("occlusionTexture.index"))?;
+            check(&r.textures, o.index, "texture", || {
+                p("occlusionTexture.index")
+            })?;
         }
         valid(&m.alpha_mode, || p("alphaMode"), "alpha mode")?;
     }
@@ -222,5 +236,3 @@ pub(super) fn check_all(root: &json::Root, log: &mut Log) -> Result<(), Problem>
 pub(super) fn no_source(t: &json::Texture) -> bool {
     t.source.value() == u32::MAX as usize
 }
-
-

@@ -28,7 +28,8 @@ fn transform(i: usize, n: &json::Node, log: &mut Log) -> Result<LocalTransform, 
     if let Some(matrix) = n.matrix {
         if trs {
             log.repair(format!(
-                "node {i}: has both matrix and translation/rotation/scale (glTF allows one);                  matrix used"
+                "node {i}: has both matrix and translation/rotation/scale (glTF allows one); \
+                 matrix used"
             ));
         }
         let m = Mat4::from_cols_array(&matrix);
@@ -49,7 +50,9 @@ fn transform(i: usize, n: &json::Node, log: &mut Log) -> Result<LocalTransform, 
     let len = t.rotation.length();
     if (len - 1.0).abs() > 1e-3 {
         if len < 1e-6 {
-            log.repair(format!("node {i}: rotation is the zero quaternion; identity used"));
+            log.repair(format!(
+                "node {i}: rotation is the zero quaternion; identity used"
+            ));
             t.rotation = Quat::IDENTITY;
         } else {
             log.repair(format!(
@@ -189,7 +192,10 @@ pub(super) fn convert(cx: &Context, log: &mut Log) -> Result<Converted, Problem>
         };
         let projection = match c.type_ {
             Checked::Valid(json::camera::Type::Perspective) => {
-                let p = c.perspective.as_ref().ok_or_else(|| missing("perspective"))?;
+                let p = c
+                    .perspective
+                    .as_ref()
+                    .ok_or_else(|| missing("perspective"))?;
                 Projection::Perspective {
                     yfov: p.yfov,
                     aspect_ratio: p.aspect_ratio,
