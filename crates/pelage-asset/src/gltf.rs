@@ -364,3 +364,26 @@ fn load_buffers(
     }
     Ok(out)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_panic_inside_the_boundary_becomes_an_error_with_its_location() {
+        let r: Result<(), Problem> = guarded(|| {
+            let v: Vec<u8> = Vec::new();
+            let i = v.len() + 3;
+            Ok(assert!(v.get(i).is_some(), "index {i} past the end"))
+        });
+        match r {
+            Err(Problem::Panicked { message }) => {
+                assert!(message.contains("index 3 past the end"), "{message}");
+                assert!(message.contains("gltf.rs"), "{message}");
+            }
+            other => panic!("{other:?}"),
+        }
+        // The hook is quiet only inside: outside, the thread is back to normal.
+        assert!(!QUIET.with(Cell::get));
+    }
+}

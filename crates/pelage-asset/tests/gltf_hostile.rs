@@ -289,3 +289,295 @@ fn corrupt_embedded_image() {
     doc["textures"] = json!([{"source": 0}]);
     expect(&error_of(dir.path(), "image.gltf", doc, &bin), &["image 0"]);
 }
+
+#[test]
+fn required_extension_pelage_cannot_apply() {
+    let dir = tempfile::tempdir().unwrap();
+    let (mut doc, bin) = strip();
+    doc["extensionsUsed"] = json!(["KHR_draco_mesh_compression", "KHR_mesh_quantization"]);
+    doc["extensionsRequired"] = json!(["KHR_mesh_quantization", "KHR_draco_mesh_compression"]);
+    expect(
+        &error_of(dir.path(), "draco.gltf", doc, &bin),
+        &[
+            "extensionsRequired[1]",
+            "requires extension KHR_draco_mesh_compression",
+            "supported: EXT_texture_webp",
+        ],
+    );
+}
+
+#[test]
+fn image_with_neither_uri_nor_buffer_view() {
+    // Formerly a panic inside the gltf crate (image.rs unwrapping the uri).
+    let dir = tempfile::tempdir().unwrap();
+    let (mut doc, bin) = strip();
+    doc["images"] = json!([{"mimeType": "image/png"}]);
+    doc["textures"] = json!([{"source": 0}]);
+    expect(
+        &error_of(dir.path(), "noimage.gltf", doc, &bin),
+        &["images[0]", "neither uri nor bufferView"],
+    );
+}
+
+#[test]
+fn attribute_accessor_past_the_array() {
+    // Formerly a panic inside the gltf crate (mesh.rs indexing the POSITION accessor).
+    let dir = tempfile::tempdir().unwrap();
+    let (mut doc, bin) = strip();
+    doc["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = json!(99);
+    expect(
+        &error_of(dir.path(), "attr.gltf", doc, &bin),
+        &[
+            "meshes[0].primitives[0].attributes.POSITION",
+            "accessor 99",
+            "only 11",
+        ],
+    );
+}
+
+#[test]
+fn every_kind_of_index_out_of_range_names_its_json_path() {
+    let dir = tempfile::tempdir().unwrap();
+    type Edit = fn(&mut Value);
+    let cases: &[(&str, Edit)] = &[
+        ("scene", |d| d["scene"] = json!(3)),
+        ("scenes[0].nodes[0]", |d| {
+            d["scenes"][0]["nodes"] = json!([42])
+        }),
+        ("nodes[0].children[1]", |d| {
+            d["nodes"][0]["children"] = json!([1, 40])
+        }),
+        ("nodes[3].mesh", |d| d["nodes"][3]["mesh"] = json!(9)),
+        ("nodes[3].skin", |d| d["nodes"][3]["skin"] = json!(2)),
+        ("nodes[3].camera", |d| d["nodes"][3]["camera"] = json!(0)),
+        ("nodes[1].extensions.KHR_lights_punctual.light", |d| {
+            d["nodes"][1]["extensions"] = json!({"KHR_lights_punctual": {"light": 0}})
+        }),
+        ("meshes[0].primitives[0].indices", |d| {
+            d["meshes"][0]["primitives"][0]["indices"] = json!(77)
+        }),
+        ("meshes[0].primitives[0].material", |d| {
+            d["meshes"][0]["primitives"][0]["material"] = json!(0)
+        }),
+        ("meshes[0].primitives[0].targets[0].POSITION", |d| {
+            d["meshes"][0]["primitives"][0]["targets"] = json!([{"POSITION": 50}])
+        }),
+        ("skins[0].joints[1]", |d| {
+            d["skins"][0]["joints"] = json!([1, 99])
+        }),
+        ("skins[0].skeleton", |d| {
+            d["skins"][0]["skeleton"] = json!(99)
+        }),
+        ("skins[0].inverseBindMatrices", |d| {
+            d["skins"][0]["inverseBindMatrices"] = json!(99)
+        }),
+        ("animations[0].channels[0].target.node", |d| {
+            d["animations"][0]["channels"][0]["target"]["node"] = json!(50)
+        }),
+        ("animations[0].channels[0].sampler", |d| {
+            d["animations"][0]["channels"][0]["sampler"] = json!(5)
+        }),
+        ("animations[0].samplers[0].input", |d| {
+            d["animations"][0]["samplers"][0]["input"] = json!(500)
+        }),
+        ("animations[0].samplers[0].output", |d| {
+            d["animations"][0]["samplers"][0]["output"] = json!(500)
+        }),
+        ("accessors[0].bufferView", |d| {
+            d["accessors"][0]["bufferView"] = json!(60)
+        }),
+        ("accessors[0].sparse.indices.bufferView", |d| {
+            d["accessors"][0]["sparse"] = json!({"count": 1,
+                "indices": {"bufferView": 60, "componentType": 5121}, "values": {"bufferView": 0}})
+        }),
+        ("accessors[0].sparse.values.bufferView", |d| {
+            d["accessors"][0]["sparse"] = json!({"count": 1,
+                "indices": {"bufferView": 0, "componentType": 5121}, "values": {"bufferView": 60}})
+        }),
+        ("bufferViews[0].buffer", |d| {
+            d["bufferViews"][0]["buffer"] = json!(1)
+        }),
+        ("images[0].bufferView", |d| {
+            d["images"] = json!([{"bufferView": 70, "mimeType": "image/png"}])
+        }),
+        ("textures[0].source", |d| {
+            d["textures"] = json!([{"source": 3}])
+        }),
+        ("textures[0].sampler", |d| {
+            d["textures"] = json!([{"sampler": 3}])
+        }),
+        (
+            "materials[0].pbrMetallicRoughness.baseColorTexture.index",
+            |d| {
+                d["materials"] =
+                    json!([{"pbrMetallicRoughness": {"baseColorTexture": {"index": 4}}}])
+            },
+        ),
+        ("materials[0].normalTexture.index", |d| {
+            d["materials"] = json!([{"normalTexture": {"index": 4}}])
+        }),
+        ("materials[0].occlusionTexture.index", |d| {
+            d["materials"] = json!([{"occlusionTexture": {"index": 4}}])
+        }),
+        ("materials[0].emissiveTexture.index", |d| {
+            d["materials"] = json!([{"emissiveTexture": {"index": 4}}])
+        }),
+    ];
+    for (i, (path, edit)) in cases.iter().enumerate() {
+        let (mut doc, bin) = strip();
+        edit(&mut doc);
+        let e = error_of(dir.path(), &format!("ref{i}.gltf"), doc, &bin);
+        expect(&e, &[path, "refers to"]);
+    }
+}
+
+#[test]
+fn invalid_enum_values_name_their_json_path() {
+    let dir = tempfile::tempdir().unwrap();
+    type Edit = fn(&mut Value);
+    let cases: &[(&str, Edit)] = &[
+        ("accessors[0].componentType", |d| {
+            d["accessors"][0]["componentType"] = json!(1)
+        }),
+        ("accessors[0].type", |d| {
+            d["accessors"][0]["type"] = json!("VEC7")
+        }),
+        ("meshes[0].primitives[0].mode", |d| {
+            d["meshes"][0]["primitives"][0]["mode"] = json!(9)
+        }),
+        ("animations[0].samplers[0].interpolation", |d| {
+            d["animations"][0]["samplers"][0]["interpolation"] = json!("BOUNCY")
+        }),
+        ("materials[0].alphaMode", |d| {
+            d["materials"] = json!([{"alphaMode": "SOMETIMES"}])
+        }),
+        ("cameras[0].type", |d| {
+            d["cameras"] = json!([{"type": "fisheye"}])
+        }),
+    ];
+    for (i, (path, edit)) in cases.iter().enumerate() {
+        let (mut doc, bin) = strip();
+        edit(&mut doc);
+        let e = error_of(dir.path(), &format!("enum{i}.gltf"), doc, &bin);
+        expect(&e, &[path, "not a valid"]);
+    }
+    // A wrong JSON type is a parse error with its path.
+    let (mut doc, bin) = strip();
+    doc["accessors"][2]["count"] = json!("six");
+    expect(
+        &error_of(dir.path(), "type.gltf", doc, &bin),
+        &["not valid glTF JSON at accessors[2].count", "invalid type"],
+    );
+}
+
+#[test]
+fn self_cycles_and_nan_transforms() {
+    let dir = tempfile::tempdir().unwrap();
+    let (mut doc, bin) = strip();
+    doc["nodes"][2]["children"] = json!([2]);
+    expect(
+        &error_of(dir.path(), "selfcycle.gltf", doc, &bin),
+        &["node hierarchy", "node 2"],
+    );
+    // JSON has no NaN; 1e39 overflows f32 to infinity, and 0 * inf would be NaN.
+    let (mut doc, bin) = strip();
+    doc["nodes"][1]["translation"] = json!([1e39, 0.0, 0.0]);
+    expect(
+        &error_of(dir.path(), "inf.gltf", doc, &bin),
+        &["node 1", "not finite"],
+    );
+    let (mut doc, bin) = strip();
+    let mut m = vec![json!(1.0); 16];
+    m[5] = json!(-1e39);
+    doc["nodes"][2]["matrix"] = json!(m);
+    expect(
+        &error_of(dir.path(), "infmatrix.gltf", doc, &bin),
+        &["node 2", "matrix is not finite"],
+    );
+}
+
+#[test]
+fn glb_chunk_errors_say_what_is_missing() {
+    let dir = tempfile::tempdir().unwrap();
+    let (mut doc, bin) = strip();
+    doc["buffers"][0] = json!({"byteLength": bin.len()});
+    let glb = common::glb(&doc, &bin);
+    let json_len = u32::from_le_bytes(glb[12..16].try_into().unwrap()) as usize;
+    // Cut inside the BIN chunk, with the header's length fixed up to match.
+    let mut cut = glb[..glb.len() - 8].to_vec();
+    let total = cut.len() as u32;
+    cut[8..12].copy_from_slice(&total.to_le_bytes());
+    let p = dir.path().join("cutbin.glb");
+    std::fs::write(&p, &cut).unwrap();
+    expect(&error_of_path(&p), &["GLB", "chunk 1", "data"]);
+    // The header claims more than the file holds.
+    let p = dir.path().join("short.glb");
+    std::fs::write(&p, &glb[..20 + json_len]).unwrap();
+    expect(&error_of_path(&p), &["GLB", "header says"]);
+    // A BIN chunk shorter than the buffer.
+    let (mut doc, bin) = strip();
+    doc["buffers"][0] = json!({"byteLength": bin.len() + 64});
+    let p = dir.path().join("shortbin.glb");
+    std::fs::write(&p, common::glb(&doc, &bin)).unwrap();
+    expect(&error_of_path(&p), &["buffer 0 declares"]);
+    // First chunk not JSON.
+    let mut bad = glb.clone();
+    bad[16..20].copy_from_slice(b"BIN\0");
+    let p = dir.path().join("order.glb");
+    std::fs::write(&p, &bad).unwrap();
+    expect(&error_of_path(&p), &["first chunk"]);
+}
+
+#[test]
+fn huge_counts_are_refused_before_allocating() {
+    let dir = tempfile::tempdir().unwrap();
+    // A sparse accessor claiming 4 billion replacements over a 12-byte view.
+    let (mut doc, bin) = strip();
+    doc["accessors"][0]["sparse"] = json!({"count": 4_000_000_000u64,
+        "indices": {"bufferView": 1, "componentType": 5125}, "values": {"bufferView": 0}});
+    expect(
+        &error_of(dir.path(), "sparse.gltf", doc, &bin),
+        &["accessor 0", "sparse indices"],
+    );
+    // Count past u64 in JSON.
+    let (mut doc, bin) = strip();
+    doc["accessors"][0]["count"] = json!(1e30);
+    expect(
+        &error_of(dir.path(), "count.gltf", doc, &bin),
+        &["accessors[0].count"],
+    );
+    // The same large accessor read by 200 primitives: past the decode budget.
+    let (mut doc, bin) = strip();
+    let a = doc["accessors"].as_array().unwrap().len();
+    doc["accessors"].as_array_mut().unwrap().push(
+        json!({"componentType": 5126, "type": "VEC3", "count": 6,
+            "sparse": {"count": 0, "indices": {"bufferView": 1, "componentType": 5121},
+                       "values": {"bufferView": 0}}}),
+    );
+    doc["accessors"][a]["count"] = json!(2_000_000);
+    let prim = json!({"attributes": {"POSITION": a}});
+    doc["meshes"][0]["primitives"] = json!(vec![prim; 200]);
+    expect(
+        &error_of(dir.path(), "amplified.gltf", doc, &bin),
+        &["POSITION", "budget"],
+    );
+}
+
+#[test]
+fn weights_not_summing_to_one_are_renormalised_and_reported() {
+    let dir = tempfile::tempdir().unwrap();
+    let (doc, bin) = strip();
+    let path = common::write_embedded(dir.path(), "weights.gltf", doc, &bin);
+    let m = import(&path, &ImportOptions::default()).unwrap();
+    assert!(
+        m.notes
+            .repairs
+            .iter()
+            .any(|r| r.contains("WEIGHTS: 2 vertices") && r.contains("renormalised")),
+        "{:?}",
+        m.notes.repairs
+    );
+    let w = &m.meshes[0].primitives[0].mesh.weights;
+    assert_eq!(w[4], [1.0, 0.0, 0.0, 0.0]);
+    assert_eq!(w[5], [0.5, 0.5, 0.0, 0.0]);
+}
