@@ -180,3 +180,44 @@ fn bad_files_fail_with_the_file_name_and_exit_1() {
         fails_naming(p, "info");
     }
 }
+
+#[test]
+fn info_lists_extensions_ignored_and_repairs() {
+    let dir = tempfile::tempdir().unwrap();
+    let (mut doc, bin) = common::skinned_strip();
+    doc["extensionsUsed"] = json!(["KHR_materials_sheen", "KHR_mesh_quantization"]);
+    doc["materials"] =
+        json!([{"extensions": {"KHR_materials_sheen": {"sheenRoughnessFactor": 0.5}}}]);
+    doc["meshes"][0]["primitives"][0]["material"] = json!(0);
+    let path = common::write_embedded(dir.path(), "ext.gltf", doc, &bin);
+    let out = pelage(&[os("info"), path.as_os_str()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    for needle in [
+        "extensions 2 used: KHR_materials_sheen, KHR_mesh_quantization; ignored: KHR_materials_sheen",
+        "repairs    2",
+        "WEIGHTS: 2 vertices",
+        "no NORMAL; computed",
+    ] {
+        assert!(text.contains(needle), "{needle:?} missing from:\n{text}");
+    }
+    let out = pelage(&[os("info"), os("--json"), path.as_os_str()]);
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["extensions_ignored"], json!(["KHR_materials_sheen"]));
+    assert_eq!(v["repairs"].as_array().unwrap().len(), 2);
+}
+
+#[test]
+fn info_refuses_a_required_extension_naming_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let (mut doc, bin) = common::skinned_strip();
+    doc["extensionsRequired"] = json!(["KHR_draco_mesh_compression"]);
+    let path = common::write_embedded(dir.path(), "draco.gltf", doc, &bin);
+    fails_naming(&path, "info");
+    let out = pelage(&[os("info"), path.as_os_str()]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("KHR_draco_mesh_compression"));
+}

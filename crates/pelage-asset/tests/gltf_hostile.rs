@@ -581,3 +581,25 @@ fn weights_not_summing_to_one_are_renormalised_and_reported() {
     assert_eq!(w[4], [1.0, 0.0, 0.0, 0.0]);
     assert_eq!(w[5], [0.5, 0.5, 0.0, 0.0]);
 }
+
+#[test]
+fn scene_roots_repeated_or_not_roots_are_dropped_and_reported() {
+    // 100 000 entries naming the same subtree would make every traversal 100 000 times longer.
+    let dir = tempfile::tempdir().unwrap();
+    let (mut doc, bin) = strip();
+    let mut roots = vec![json!(0); 100_000];
+    roots.push(json!(2)); // a child of node 1, not a root
+    doc["scenes"][0]["nodes"] = json!(roots);
+    let path = common::write_embedded(dir.path(), "roots.gltf", doc, &bin);
+    let m = import(&path, &ImportOptions::default()).unwrap();
+    assert_eq!(m.scenes[0].roots, vec![0]);
+    assert_eq!(m.drawn_nodes(), vec![3, 4]);
+    assert!(
+        m.notes
+            .repairs
+            .iter()
+            .any(|r| r.contains("scenes[0]: 100000 of its nodes repeat or are not root nodes")),
+        "{:?}",
+        m.notes.repairs
+    );
+}

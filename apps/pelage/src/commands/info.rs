@@ -1,6 +1,7 @@
 //! `pelage info`: what a glTF asset holds — meshes, primitives, triangles, vertices, skins,
-//! joints, clips with durations, materials, textures, cameras, lights — and the importer's
-//! warnings, as text or (with --json) as a JSON object.
+//! joints, clips with durations, materials, textures, cameras, lights — the extensions the file
+//! uses and those pelage ignores, and the importer's repairs and warnings, as text or (with
+//! --json) as a JSON object.
 
 use std::path::PathBuf;
 
@@ -38,6 +39,12 @@ pub struct Info {
     pub images: Vec<[u32; 2]>,
     pub cameras: usize,
     pub lights: usize,
+    /// Every extension the file uses.
+    pub extensions_used: Vec<String>,
+    /// Those the model was imported without.
+    pub extensions_ignored: Vec<String>,
+    /// Invalid data the importer repaired.
+    pub repairs: Vec<String>,
     pub warnings: Vec<String>,
 }
 
@@ -136,6 +143,9 @@ pub fn describe(model: &Model, name: String) -> Info {
         images: model.images.iter().map(|i| [i.width, i.height]).collect(),
         cameras: model.cameras.len(),
         lights: model.lights.len(),
+        extensions_used: model.notes.extensions_used.clone(),
+        extensions_ignored: model.notes.extensions_ignored.clone(),
+        repairs: model.notes.repairs.clone(),
         warnings: model.warnings.clone(),
     }
 }
@@ -205,6 +215,24 @@ fn text(i: &Info) -> String {
     let _ = writeln!(s, "textures   {} ({} images)", i.textures, i.images.len());
     let _ = writeln!(s, "cameras    {}", i.cameras);
     let _ = writeln!(s, "lights     {}", i.lights);
+    let list = |v: &[String]| {
+        if v.is_empty() {
+            "none".to_owned()
+        } else {
+            v.join(", ")
+        }
+    };
+    let _ = writeln!(
+        s,
+        "extensions {} used: {}; ignored: {}",
+        i.extensions_used.len(),
+        list(&i.extensions_used),
+        list(&i.extensions_ignored)
+    );
+    let _ = writeln!(s, "repairs    {}", i.repairs.len());
+    for r in &i.repairs {
+        let _ = writeln!(s, "  {r}");
+    }
     let _ = writeln!(s, "warnings   {}", i.warnings.len());
     for w in &i.warnings {
         let _ = writeln!(s, "  {w}");

@@ -138,14 +138,30 @@ pub(super) fn convert(cx: &Context, log: &mut Log) -> Result<Converted, Problem>
         place: "node hierarchy".into(),
         reason: e.to_string(),
     })?;
-    let scenes = root
-        .scenes
-        .iter()
-        .map(|s| Scene {
+    // §3.5.2: a scene lists root nodes, each once. Repeats and non-roots would draw a subtree
+    // twice (and let a small file expand a traversal without bound): they are dropped.
+    let mut scenes = Vec::with_capacity(root.scenes.len());
+    for (si, s) in root.scenes.iter().enumerate() {
+        let mut seen = vec![false; hierarchy.len()];
+        let mut roots = Vec::with_capacity(s.nodes.len().min(hierarchy.len()));
+        for n in s.nodes.iter().map(|n| n.value()) {
+            let fresh = seen.get(n).is_some_and(|s| !s);
+            if fresh && hierarchy.parent(n).is_none() {
+                seen[n] = true;
+                roots.push(n);
+            }
+        }
+        if roots.len() != s.nodes.len() {
+            log.repair(format!(
+                "scenes[{si}]: {} of its nodes repeat or are not root nodes; dropped",
+                s.nodes.len() - roots.len()
+            ));
+        }
+        scenes.push(Scene {
             name: s.name.clone(),
-            roots: s.nodes.iter().map(|n| n.value()).collect(),
-        })
-        .collect();
+            roots,
+        });
+    }
     let mut skins = Vec::with_capacity(root.skins.len());
     for (si, s) in root.skins.iter().enumerate() {
         let joints: Vec<usize> = s.joints.iter().map(|j| j.value()).collect();
