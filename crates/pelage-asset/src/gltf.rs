@@ -5,11 +5,11 @@
 //! it uses only the crate's JSON schema types (`gltf::json`), never its document wrapper (whose
 //! accessors unwrap indices and enums) nor its validation (which refuses valid files and panics
 //! on some invalid ones). The steps:
-//! 1. [`document`]: the GLB container (chunk lengths checked against the bytes) and the JSON,
+//! 1. `document`: the GLB container (chunk lengths checked against the bytes) and the JSON,
 //!    read leniently: what glTF allows but `gltf::json` cannot represent (KHR_animation_pointer
 //!    channels without a node, EXT_texture_webp sources) is rewritten first; a file whose
 //!    `extensionsRequired` names an extension pelage cannot apply is refused, naming it.
-//! 2. [`refs`]: every index the file gives is checked against its array, and every enum value,
+//! 2. `refs`: every index the file gives is checked against its array, and every enum value,
 //!    before anything is looked up; errors name the JSON path (`meshes[0].primitives[1].indices`).
 //! 3. Buffers are loaded by [`buffers`] (size-checked, confined to the asset's folder), accessors
 //!    are read by [`accessor`] only after their byte ranges are checked, under a decode budget
@@ -374,7 +374,8 @@ mod tests {
         let r: Result<(), Problem> = guarded(|| {
             let v: Vec<u8> = Vec::new();
             let i = v.len() + 3;
-            Ok(assert!(v.get(i).is_some(), "index {i} past the end"))
+            assert!(v.get(i).is_some(), "index {i} past the end");
+            Ok(())
         });
         match r {
             Err(Problem::Panicked { message }) => {
