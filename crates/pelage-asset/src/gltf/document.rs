@@ -19,12 +19,10 @@ use super::{Log, Problem};
 /// - `KHR_mesh_quantization`: integer and normalized-integer vertex attributes;
 /// - `EXT_texture_webp`: WebP images (the `source` in the texture's extension);
 /// - `KHR_texture_transform`: baked into TEXCOORD_0 per primitive (see the material module);
-/// - `KHR_lights_punctual`: directional, point and spot lights;
-/// - `KHR_materials_emissive_strength`: multiplied into the emissive factor.
+/// - `KHR_lights_punctual`: directional, point and spot lights.
 pub const SUPPORTED_EXTENSIONS: &[&str] = &[
     "EXT_texture_webp",
     "KHR_lights_punctual",
-    "KHR_materials_emissive_strength",
     "KHR_mesh_quantization",
     "KHR_texture_transform",
 ];
