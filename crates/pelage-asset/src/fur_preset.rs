@@ -79,7 +79,7 @@ pub enum FurPresetError {
         what: &'static str,
         /// Line, column and field.
         #[source]
-        source: toml::de::Error,
+        source: Box<toml::de::Error>,
     },
     /// The bake parameters are wrong.
     #[error("{source_name}: invalid fur parameters")]
@@ -88,7 +88,7 @@ pub enum FurPresetError {
         source_name: String,
         /// Which field and why.
         #[source]
-        source: pelage_core::fur::PresetError,
+        source: Box<pelage_core::fur::PresetError>,
     },
     /// A `[look]` field is out of range.
     #[error("{source_name}: [look]")]
@@ -110,7 +110,7 @@ pub enum FurPresetError {
     },
     /// The preset could not be written as TOML.
     #[error("writing the fur preset")]
-    Write(#[source] toml::ser::Error),
+    Write(#[source] Box<toml::ser::Error>),
 }
 
 #[derive(Debug, serde::Deserialize)]
@@ -125,7 +125,7 @@ struct PresetFile {
 fn parse_params(text: &str, source: &str) -> Result<FurParams, FurPresetError> {
     FurParams::from_toml_str(text).map_err(|e| FurPresetError::Params {
         source_name: source.to_owned(),
-        source: e,
+        source: Box::new(e),
     })
 }
 
@@ -134,7 +134,7 @@ fn toml_error(source: &str, what: &'static str) -> impl FnOnce(toml::de::Error) 
     move |e| FurPresetError::Toml {
         source_name,
         what,
-        source: e,
+        source: Box::new(e),
     }
 }
 
@@ -214,7 +214,7 @@ pub fn parse(text: &str, source: &str, base: Option<&Path>) -> Result<FurPreset,
     if let Some(over) = file.params {
         params_table.extend(over);
     }
-    let merged = toml::to_string(&params_table).map_err(FurPresetError::Write)?;
+    let merged = toml::to_string(&params_table).map_err(|e| FurPresetError::Write(Box::new(e)))?;
     let params = parse_params(&merged, source)?;
     file.look.validate().map_err(|e| FurPresetError::Look {
         source_name: source.to_owned(),
@@ -235,7 +235,8 @@ pub fn to_toml(params: &FurParams, look: &FurLook) -> Result<String, FurPresetEr
         params: &'a FurParams,
         look: &'a FurLook,
     }
-    let body = toml::to_string(&Out { params, look }).map_err(FurPresetError::Write)?;
+    let body =
+        toml::to_string(&Out { params, look }).map_err(|e| FurPresetError::Write(Box::new(e)))?;
     Ok(format!(
         "# Fur preset: [params] are the bake, [look] how it is drawn.\n{body}"
     ))
