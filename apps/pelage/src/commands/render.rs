@@ -365,20 +365,25 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
             gpu.update(&ctx, model, &model.pose(*clip, t));
         }
     };
+    // Poses the subject at `t`, draws it and writes the PNG to `path`.
+    let mut frame_to = |t: f32, path: &std::path::Path| -> anyhow::Result<_> {
+        pose_at(&mut subject, t);
+        let (rgba, stats) = render_frame(
+            &ctx,
+            &mut renderer,
+            &subject,
+            ground.as_ref(),
+            &args,
+            &target,
+            t,
+        )?;
+        pelage_asset::output::write_png_rgba8(path, w, h, &rgba)
+            .with_context(|| format!("writing {}", path.display()))?;
+        Ok(stats)
+    };
     match args.frames {
         None => {
-            pose_at(&mut subject, args.time);
-            let (rgba, stats) = render_frame(
-                &ctx,
-                &mut renderer,
-                &subject,
-                ground.as_ref(),
-                &args,
-                &target,
-                args.time,
-            )?;
-            pelage_asset::output::write_png_rgba8(&args.out, w, h, &rgba)
-                .with_context(|| format!("writing {}", args.out.display()))?;
+            let stats = frame_to(args.time, &args.out)?;
             println!(
                 "wrote {} ({w}x{h}, {} triangles, {} shells, {} fins; {})",
                 args.out.display(),
@@ -394,19 +399,7 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
             let bar = cli::progress((range.end - range.start) as u64, "rendering", "frames");
             for f in range.start..range.end {
                 let t = args.time + f as f32 / args.fps;
-                pose_at(&mut subject, t);
-                let (rgba, _) = render_frame(
-                    &ctx,
-                    &mut renderer,
-                    &subject,
-                    ground.as_ref(),
-                    &args,
-                    &target,
-                    t,
-                )?;
-                let path = args.out.join(format!("frame_{f:05}.png"));
-                pelage_asset::output::write_png_rgba8(&path, w, h, &rgba)
-                    .with_context(|| format!("writing {}", path.display()))?;
+                frame_to(t, &args.out.join(format!("frame_{f:05}.png")))?;
                 bar.inc(1);
             }
             bar.finish_and_clear();
