@@ -38,6 +38,9 @@ pub enum GlbError {
     TooLarge { bytes: usize },
     #[error("JSON serialisation failed: {0}")]
     Json(#[from] json::Error),
+    /// The container could not be assembled.
+    #[error("writing the GLB container failed: {0}")]
+    Container(String),
     #[error(transparent)]
     Output(#[from] OutputError),
 }
@@ -68,27 +71,24 @@ pub fn write_glb(path: &Path, model: &Model) -> Result<(), GlbError> {
     Ok(())
 }
 
+/// The GLB container (`gltf::Glb`: header, JSON chunk padded with spaces, BIN chunk padded
+/// with zeros), refused when it would not fit the header's 32-bit length.
 fn glb(json_bytes: &[u8], bin: &[u8]) -> Result<Vec<u8>, GlbError> {
     let pad = |n: usize| n.div_ceil(4) * 4;
-    let (jl, bl) = (pad(json_bytes.len()), pad(bin.len()));
-    let total = 12 + 8 + jl + if bin.is_empty() { 0 } else { 8 + bl };
-    let total32 = u32::try_from(total).map_err(|_| GlbError::TooLarge { bytes: total })?;
-    let mut out = Vec::with_capacity(total);
-    out.extend_from_slice(b"glTF");
-    out.extend_from_slice(&2u32.to_le_bytes());
-    out.extend_from_slice(&total32.to_le_bytes());
-    // Lengths fit: both are below `total`, which fits in u32.
-    out.extend_from_slice(&(jl as u32).to_le_bytes());
-    out.extend_from_slice(b"JSON");
-    out.extend_from_slice(json_bytes);
-    out.resize(20 + jl, b' ');
-    if !bin.is_empty() {
-        out.extend_from_slice(&(bl as u32).to_le_bytes());
-        out.extend_from_slice(b"BIN\0");
-        out.extend_from_slice(bin);
-        out.resize(total, 0);
-    }
-    Ok(out)
+    let total = 12 + 8 + pad(json_bytes.len()) + if bin.is_empty() { 0 } else { 8 + pad(bin.len()) };
+    u32::try_from(total).map_err(|_| GlbError::TooLarge { bytes: total })?;
+    let container = gltf::Glb {
+        header: gltf::binary::Header {
+            magic: *b"glTF",
+            version: 2,
+            length: total as u32,
+        },
+        json: std::borrow::Cow::Borrowed(json_bytes),
+        bin: (!bin.is_empty()).then_some(std::borrow::Cow::Borrowed(bin)),
+    };
+    container
+        .to_vec()
+        .map_err(|e| GlbError::Container(e.to_string()))
 }
 
 #[derive(Default)]
