@@ -53,6 +53,7 @@ pub enum TangentPolicy {
     WhenNormalMapped,
     /// For every primitive with normals and texture coordinates.
     Always,
+    /// Never: primitives keep only the tangents the file gives.
     Never,
 }
 
@@ -61,6 +62,7 @@ pub enum TangentPolicy {
 pub struct ImportOptions {
     /// Decode images to RGBA8 (off for tools that need only geometry, e.g. `pelage pose`).
     pub load_images: bool,
+    /// Which primitives without a TANGENT attribute get generated tangents.
     pub tangents: TangentPolicy,
     /// Largest asset or external buffer/image file read, in bytes.
     pub max_file_bytes: u64,
@@ -83,67 +85,136 @@ impl Default for ImportOptions {
 #[derive(Debug, thiserror::Error)]
 #[error("{}: {problem}", file.display())]
 pub struct GltfError {
+    /// The path given to [`import`].
     pub file: PathBuf,
+    /// What is wrong with it.
     pub problem: Problem,
 }
 
 /// What is wrong with an asset.
 #[derive(Debug, thiserror::Error)]
 pub enum Problem {
+    /// The asset file could not be read (missing, unreadable, no permission).
     #[error("cannot read the file: {0}")]
     Read(std::io::Error),
+    /// The asset file is larger than [`ImportOptions::max_file_bytes`].
     #[error("file is {size} bytes, more than the {limit}-byte limit")]
-    TooLarge { size: u64, limit: u64 },
+    TooLarge {
+        /// The file's size, in bytes.
+        size: u64,
+        /// The limit, in bytes.
+        limit: u64,
+    },
+    /// The file starts with `glTF` but its GLB container is broken.
     #[error("not a valid GLB container: {0}")]
     Glb(#[from] GlbError),
+    /// The JSON (the .gltf file or the GLB JSON chunk) is not text, not JSON, not an object, or
+    /// does not match the glTF schema.
     #[error("not valid glTF JSON{}: {message}", at(path))]
-    Json { path: String, message: String },
+    Json {
+        /// Where in the document, as a JSON path (`meshes[0].primitives`); empty or `.` for the
+        /// document as a whole.
+        path: String,
+        /// What the JSON reader says.
+        message: String,
+    },
+    /// An index in the JSON points past the end of the array it refers to.
     #[error(
         "{path}: refers to {what} {index}, but there {}",
         if *count == 1 { "is only 1".to_owned() } else { format!("are only {count}") }
     )]
     Index {
+        /// The JSON path of the index (`meshes[0].primitives[1].indices`).
         path: String,
+        /// What it refers to, in words (`"accessor"`, `"buffer view"`).
         what: &'static str,
+        /// The index given.
         index: u64,
+        /// How many elements the array has.
         count: usize,
     },
+    /// `extensionsRequired` names an extension not in [`SUPPORTED_EXTENSIONS`].
     #[error(
         "{path}: the file requires extension {extension}, which pelage does not support \
          (supported: {})",
         SUPPORTED_EXTENSIONS.join(", ")
     )]
-    UnsupportedExtension { path: String, extension: String },
+    UnsupportedExtension {
+        /// The JSON path of the name (`extensionsRequired[0]`).
+        path: String,
+        /// The extension's name.
+        extension: String,
+    },
+    /// The `uri` of an entry of `buffers` could not be loaded.
     #[error("buffer {buffer}: {source}")]
-    Buffer { buffer: usize, source: UriError },
+    Buffer {
+        /// The index in `buffers`.
+        buffer: usize,
+        /// Why it could not be loaded.
+        source: UriError,
+    },
+    /// A buffer's data is shorter than its `byteLength`.
     #[error("buffer {buffer} declares {declared} bytes but only {actual} are present")]
     BufferLength {
+        /// The index in `buffers`.
         buffer: usize,
+        /// Its `byteLength`.
         declared: u64,
+        /// The bytes actually loaded.
         actual: u64,
     },
+    /// A buffer without `uri` that is not the first one, or a first one in a file without a GLB
+    /// BIN chunk (glTF 2.0 §4.4.3.3).
     #[error("buffer {buffer} has no uri and the file has no GLB binary chunk")]
-    MissingBinaryChunk { buffer: usize },
+    MissingBinaryChunk {
+        /// The index in `buffers`.
+        buffer: usize,
+    },
+    /// An accessor could not be read for the use named.
     #[error("{place}: {source}")]
     Accessor {
+        /// The use, in words (`mesh 0 primitive 1 POSITION`).
         place: String,
+        /// What is wrong with the accessor.
         source: AccessorError,
     },
+    /// A value the spec does not allow and that has no one sensible reading: an enum value out
+    /// of range, a skin or camera that does not hold together, a node hierarchy with cycles.
     #[error("{place}: {reason}")]
-    Invalid { place: String, reason: String },
+    Invalid {
+        /// Where, as a JSON path (`cameras[0].type`) or in words (`node 3`, `skin 0`).
+        place: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// An entry of `images` could not be loaded or decoded.
     #[error("image {image}: {reason}")]
-    Image { image: usize, reason: String },
+    Image {
+        /// The index in `images`.
+        image: usize,
+        /// What went wrong.
+        reason: String,
+    },
+    /// Decoded data would exceed the decode budget: 16 times the input's bytes plus 256 MiB.
     #[error(
         "{place}: decoding would need {needed} more bytes, beyond the {limit}-byte budget for \
          this file (the file repeats or inflates its data far beyond its own size)"
     )]
     Budget {
+        /// The use being decoded, in words (as in [`Problem::Accessor`]).
         place: String,
+        /// Bytes the read would have taken.
         needed: u64,
+        /// The whole budget for this file, in bytes.
         limit: u64,
     },
+    /// The importer or a dependency panicked on this file; caught at the import boundary.
     #[error("the importer failed on this file (a defect in pelage, please report it): {message}")]
-    Panicked { message: String },
+    Panicked {
+        /// The panic's message and location.
+        message: String,
+    },
+    /// The imported model failed [`Model::validate`].
     #[error(transparent)]
     Model(#[from] ModelError),
 }

@@ -3,6 +3,8 @@
 //! the GPU. Fur presets ([`fur_preset`]) are resolved here too: they are files, or built-ins
 //! embedded in the binary.
 
+#![warn(missing_docs)]
+
 pub mod fur_output;
 pub mod fur_preset;
 pub mod gif;

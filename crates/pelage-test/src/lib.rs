@@ -11,6 +11,8 @@
 //!   error map are written beside each other under `target/golden/`.
 //! - [`in_ci`] and [`gltf_assets`]: the CI switch and where the glTF sample models are.
 
+#![warn(missing_docs)]
+
 pub mod harness;
 mod test_env;
 

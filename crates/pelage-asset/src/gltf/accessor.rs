@@ -19,64 +19,113 @@ use super::{Context, Problem};
 /// What is wrong with an accessor.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum AccessorError {
+    /// The accessor's `type` or `componentType` does not suit the use, or the index is past
+    /// the end of `accessors`.
     #[error("accessor {accessor}: expected {expected}, found {actual}")]
     Type {
+        /// The index in `accessors`.
         accessor: usize,
+        /// What the use accepts, in words.
         expected: String,
+        /// What the accessor has.
         actual: String,
     },
+    /// The elements end past their buffer view, or the view past its buffer (then `count`,
+    /// `element` and `stride` are 0 and `offset` is the view's).
     #[error(
         "accessor {accessor}: {count} elements of {element} bytes (stride {stride}) from offset {offset} need \
          {needed} bytes, but its buffer view/buffer has {available}"
     )]
     OutOfBounds {
+        /// The index in `accessors`.
         accessor: usize,
+        /// The accessor's `count`.
         count: usize,
+        /// Bytes in one element.
         element: usize,
+        /// Bytes from one element to the next.
         stride: usize,
+        /// The accessor's `byteOffset` into its view.
         offset: usize,
+        /// Bytes the elements need, from the start of the view (or buffer).
         needed: u64,
+        /// Bytes the view (or buffer) has.
         available: u64,
     },
+    /// The buffer view's `byteStride` is smaller than one element, so elements would overlap.
     #[error("accessor {accessor}: byte stride {stride} is smaller than the element size {element}")]
     Stride {
+        /// The index in `accessors`.
         accessor: usize,
+        /// The view's `byteStride`.
         stride: usize,
+        /// Bytes in one element.
         element: usize,
     },
+    /// The buffer view, or the buffer it names, is not among those loaded.
     #[error(
         "accessor {accessor}: buffer view {view} refers to buffer {buffer}, which was not loaded"
     )]
     Buffer {
+        /// The index in `accessors`.
         accessor: usize,
+        /// The index in `bufferViews`.
         view: usize,
+        /// The index in `buffers`; `usize::MAX` when the view itself is missing.
         buffer: usize,
     },
+    /// A float element read is NaN or infinite.
     #[error("accessor {accessor}: element {element} is not finite (NaN or infinity)")]
-    NonFinite { accessor: usize, element: usize },
+    NonFinite {
+        /// The index in `accessors`.
+        accessor: usize,
+        /// The element's index.
+        element: usize,
+    },
+    /// A count or offset too large for `usize`.
     #[error("accessor {accessor}: {what} {value} does not fit this machine's address space")]
     Size {
+        /// The index in `accessors`.
         accessor: usize,
+        /// The JSON property (`count`, `byteOffset`, `sparse.count`).
         what: &'static str,
+        /// Its value.
         value: u64,
     },
+    /// An enum property holds a value glTF does not define.
     #[error("accessor {accessor}: {what} is not a valid enum value")]
-    Enum { accessor: usize, what: &'static str },
+    Enum {
+        /// The index in `accessors`.
+        accessor: usize,
+        /// The JSON property (`componentType`, `type`, `sparse.indices.componentType`).
+        what: &'static str,
+    },
+    /// A sparse index names an element past the accessor's `count`.
     #[error("accessor {accessor}: sparse index {index} at {at} is out of range (count {count})")]
     SparseIndex {
+        /// The index in `accessors`.
         accessor: usize,
+        /// The position in `sparse.indices`.
         at: usize,
+        /// The element index found there.
         index: u32,
+        /// The accessor's `count`.
         count: usize,
     },
+    /// The sparse indices or values end past their buffer view.
     #[error(
         "accessor {accessor}: {what}: {needed} bytes needed from offset {offset}, buffer view has {available}"
     )]
     SparseBounds {
+        /// The index in `accessors`.
         accessor: usize,
+        /// Which part: `sparse indices` or `sparse values`.
         what: &'static str,
+        /// The part's `byteOffset` into its view.
         offset: usize,
+        /// Bytes the part needs, from that offset.
         needed: u64,
+        /// Bytes the view has.
         available: u64,
     },
 }

@@ -7,23 +7,44 @@ use std::path::{Component, Path, PathBuf};
 /// A buffer or image reference that cannot be resolved.
 #[derive(Debug, thiserror::Error)]
 pub enum UriError {
+    /// A relative path that leaves the asset's folder: an absolute path, a `..` component, or a
+    /// symbolic link leading out.
     #[error("uri {uri:?} points outside the asset's folder")]
-    Outside { uri: String },
+    Outside {
+        /// The URI as given.
+        uri: String,
+    },
+    /// A URI with a scheme other than `data:` (`http:`, `file:`, a Windows drive letter).
     #[error("uri {uri:?} uses an unsupported scheme (only data: URIs and relative paths are read)")]
-    Scheme { uri: String },
+    Scheme {
+        /// The URI as given.
+        uri: String,
+    },
+    /// A base64 `data:` URI whose payload does not decode.
     #[error("data uri is not valid base64 ({reason})")]
-    Base64 { reason: &'static str },
+    Base64 {
+        /// Why: a character outside the alphabet, data after padding, or truncated.
+        reason: &'static str,
+    },
+    /// A `data:` URI without `;base64` before its comma (or without a comma).
     #[error("data uri is not base64-encoded")]
     NotBase64,
+    /// An external file (or the asset's folder) that cannot be opened or read.
     #[error("external file {path}: {source}")]
     File {
+        /// The file, joined to the asset's folder.
         path: PathBuf,
+        /// Why it cannot be read.
         source: std::io::Error,
     },
+    /// An external file larger than [`ImportOptions::max_file_bytes`](super::ImportOptions).
     #[error("external file {path} is {size} bytes, larger than the {limit}-byte limit")]
     FileTooLarge {
+        /// The file, joined to the asset's folder.
         path: PathBuf,
+        /// Its size, in bytes.
         size: u64,
+        /// The limit, in bytes.
         limit: u64,
     },
 }

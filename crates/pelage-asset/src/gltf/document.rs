@@ -30,24 +30,47 @@ pub const SUPPORTED_EXTENSIONS: &[&str] = &[
 /// A GLB container that does not hold together.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum GlbError {
+    /// Fewer than 12 bytes: no room for the GLB header (magic, version, length).
     #[error("{actual} bytes is shorter than the 12-byte GLB header")]
-    Header { actual: usize },
+    Header {
+        /// The file's size, in bytes.
+        actual: usize,
+    },
+    /// The header's version is not 2.
     #[error("GLB version {0}; only version 2 is glTF 2.0")]
     Version(u32),
+    /// The header's total length is under 12 or more than the bytes present.
     #[error("header says the file is {declared} bytes, but it is {actual}")]
-    Length { declared: u64, actual: usize },
+    Length {
+        /// The length in the header, in bytes.
+        declared: u64,
+        /// The file's size, in bytes.
+        actual: usize,
+    },
+    /// A chunk's 8-byte header or its data runs past the container's end; also a container with
+    /// no chunk at all (chunk 0, offset 12).
     #[error(
         "chunk {chunk} at byte {offset}: {needed} bytes needed for its {what}, {available} left"
     )]
     Truncated {
+        /// The chunk's position, from 0.
         chunk: usize,
+        /// The byte where the chunk starts.
         offset: usize,
+        /// What does not fit: `header` or `data`.
         what: &'static str,
+        /// Bytes it needs.
         needed: u64,
+        /// Bytes left from `offset` to the container's end.
         available: usize,
     },
+    /// The first chunk's type is not `JSON`.
     #[error("the first chunk is {found:?}, not JSON")]
-    FirstChunk { found: String },
+    FirstChunk {
+        /// Its type, as four characters.
+        found: String,
+    },
+    /// The JSON chunk is not valid UTF-8.
     #[error("the JSON chunk is not UTF-8 text")]
     Utf8,
 }
