@@ -20,17 +20,35 @@ use std::path::{Path, PathBuf};
 /// Why a bake's folder could not be written.
 #[derive(Debug, thiserror::Error)]
 pub enum FurOutputError {
+    /// The folder exists and holds something, and `force` is not set.
     #[error("{dir}: output folder already exists and is not empty (use --force to overwrite)")]
-    NotEmpty { dir: PathBuf },
+    NotEmpty {
+        /// The output folder.
+        dir: PathBuf,
+    },
+    /// The path exists but is a file (or something else that is not a folder).
     #[error("{dir}: exists and is not a folder")]
-    NotAFolder { dir: PathBuf },
+    NotAFolder {
+        /// The output path.
+        dir: PathBuf,
+    },
+    /// The folder could not be inspected or created, or a stale slice PNG could not be removed.
     #[error("{path}: {source}")]
     Io {
+        /// The folder or the slice file.
         path: PathBuf,
+        /// The operating system's error.
         source: std::io::Error,
     },
+    /// The volume could not be encoded as KTX2.
     #[error("{path}: {source}")]
-    Ktx2 { path: PathBuf, source: Ktx2Error },
+    Ktx2 {
+        /// The `fur.ktx2` path.
+        path: PathBuf,
+        /// Why the encoder refused it.
+        source: Ktx2Error,
+    },
+    /// One of the files could not be encoded or written.
     #[error(transparent)]
     Output(#[from] OutputError),
 }

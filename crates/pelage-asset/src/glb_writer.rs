@@ -30,14 +30,27 @@ use crate::output::{OutputError, write_atomic};
 /// Why a model could not be written as GLB.
 #[derive(Debug, thiserror::Error)]
 pub enum GlbError {
+    /// The model failed [`Model::validate`].
     #[error("the model is inconsistent: {0}")]
     Model(#[from] ModelError),
+    /// The model has parts this writer does not write yet.
     #[error("the GLB writer does not write {what} yet (the model has {count})")]
-    Unsupported { what: &'static str, count: usize },
+    Unsupported {
+        /// Which: `textures`, `images`, `cameras` or `lights`.
+        what: &'static str,
+        /// How many the model has.
+        count: usize,
+    },
+    /// The file would exceed the 4 GiB that the GLB header's 32-bit length can state.
     #[error("the binary chunk would be {bytes} bytes, more than GLB's 4 GiB limit")]
-    TooLarge { bytes: usize },
+    TooLarge {
+        /// The whole file's size, header and chunks with padding, in bytes.
+        bytes: usize,
+    },
+    /// The JSON chunk could not be serialised.
     #[error("JSON serialisation failed: {0}")]
     Json(#[from] json::Error),
+    /// The file could not be written.
     #[error(transparent)]
     Output(#[from] OutputError),
 }

@@ -32,32 +32,49 @@ const LEVEL_INDEX_ENTRY_LEN: usize = 24;
 /// A texture that cannot be written as described.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum Ktx2Error {
+    /// The width, height or layer count is 0.
     #[error(
         "texture size {width}x{height} with {layers} layers: every dimension must be at least 1"
     )]
     Empty {
+        /// Level 0's width, in texels.
         width: u32,
+        /// Level 0's height, in texels.
         height: u32,
+        /// Array layers.
         layers: u32,
     },
+    /// No mip levels, or more than the full chain down to 1x1.
     #[error("{levels} mip levels given; a {width}x{height} texture has between 1 and {max}")]
     LevelCount {
+        /// Levels given.
         levels: usize,
+        /// Level 0's width, in texels.
         width: u32,
+        /// Level 0's height, in texels.
         height: u32,
+        /// Levels in the full chain: 1 + floor(log2(max(width, height))).
         max: u32,
     },
+    /// A level's data is not width x height x layers x 4 bytes.
     #[error(
         "mip level {level} ({width}x{height}, {layers} layers) needs {expected} bytes but has {actual}"
     )]
     LevelSize {
+        /// The mip level, 0 the largest.
         level: usize,
+        /// That level's width, in texels.
         width: u32,
+        /// That level's height, in texels.
         height: u32,
+        /// Array layers.
         layers: u32,
+        /// Bytes the level should have.
         expected: usize,
+        /// Bytes given.
         actual: usize,
     },
+    /// An offset in the file would not fit the 32 bits the KTX2 header gives it.
     #[error("texture too large for a KTX2 file's 32-bit section offsets")]
     TooLarge,
 }

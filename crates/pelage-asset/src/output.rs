@@ -8,21 +8,36 @@ use std::path::{Path, PathBuf};
 /// An output that could not be written.
 #[derive(Debug, thiserror::Error)]
 pub enum OutputError {
+    /// Creating, writing, syncing or renaming the temporary file failed.
     #[error("{path}: {source}")]
     Io {
+        /// The final path.
         path: PathBuf,
+        /// The operating system's error.
         source: std::io::Error,
     },
+    /// The PNG encoder refused the image.
     #[error("{path}: PNG encoding failed: {message}")]
-    Encode { path: PathBuf, message: String },
+    Encode {
+        /// The path the PNG was meant for.
+        path: PathBuf,
+        /// The encoder's message.
+        message: String,
+    },
+    /// The pixel data is not width x height x 4 bytes.
     #[error(
         "{path}: image is {width}x{height} but {actual} bytes were given (expected {expected})"
     )]
     Size {
+        /// The path the PNG was meant for.
         path: PathBuf,
+        /// The image's width, in pixels.
         width: u32,
+        /// The image's height, in pixels.
         height: u32,
+        /// Bytes expected: width x height x 4.
         expected: usize,
+        /// Bytes given.
         actual: usize,
     },
 }

@@ -28,8 +28,11 @@ pub enum Needs {
 /// The body fails by panicking, as a `#[test]` does.
 #[derive(Debug, Clone, Copy)]
 pub struct Test {
+    /// The function's full path (`module_path!()` and its name); reported without the crate.
     pub name: &'static str,
+    /// What the machine must have for the test to run rather than be ignored.
     pub needs: Needs,
+    /// The body; it fails by panicking.
     pub run: fn(),
 }
 

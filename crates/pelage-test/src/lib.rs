@@ -105,8 +105,11 @@ impl Tolerance {
 /// FLIP statistics of one comparison.
 #[derive(Debug, Clone, Copy)]
 pub struct FlipStats {
+    /// Mean FLIP error over the image (0..1).
     pub mean: f32,
+    /// FLIP error at the percentile asked for (0..1).
     pub percentile_value: f32,
+    /// Largest FLIP error of any pixel (0..1).
     pub max: f32,
 }
 
