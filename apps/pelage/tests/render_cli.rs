@@ -11,6 +11,7 @@ fn main() -> std::process::ExitCode {
             pelage_test::tests!(Adapter:
                 render_writes_a_png_of_the_lit_mesh,
                 an_unwritable_output_fails_naming_the_file,
+                an_absurd_size_is_refused_before_allocating,
             ),
             pelage_test::tests!(Nothing:
                 no_adapter_exits_with_a_clear_message,
@@ -79,6 +80,27 @@ fn a_bad_size_is_rejected_with_the_reason() {
         assert_eq!(o.status.code(), Some(2), "{size}: {stderr}");
         assert!(stderr.contains(why), "{size}: {stderr}");
     }
+}
+
+/// 16384x16384 is within every side limit but its 4x MSAA attachments would take 9 GiB: refused
+/// up front with the figures, one clear error, no flood of wgpu out-of-memory messages.
+fn an_absurd_size_is_refused_before_allocating() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("huge.png");
+    let o = pelage()
+        .args(["render", "--mesh", "sphere", "--size", "16384x16384", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("16384x16384") && stderr.contains("MiB limit"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("Out of Memory") && !stderr.contains("wgpu"), "{stderr}");
+    assert_eq!(stderr.lines().count(), 1, "one line: {stderr}");
+    assert!(!out.exists());
 }
 
 fn an_unwritable_output_fails_naming_the_file() {

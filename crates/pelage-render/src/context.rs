@@ -206,8 +206,12 @@ impl GpuContext {
         let s = self.sink.clone();
         self.device
             .on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
-                log::error!("wgpu: {e}");
                 if let Ok(mut s) = s.lock() {
+                    // Logged once: a failure repeats every frame and would flood the log; the
+                    // rest are counted and reported together by `check`.
+                    if s.errors.is_empty() {
+                        log::error!("wgpu: {e}");
+                    }
                     s.errors.push(e.to_string());
                 }
             }));
@@ -235,7 +239,11 @@ impl GpuContext {
         }
         if !s.errors.is_empty() {
             let all = std::mem::take(&mut s.errors);
-            return Err(RenderError::Gpu(all.join("\n")));
+            let more = match all.len() - 1 {
+                0 => String::new(),
+                n => format!("\n(and {n} more wgpu errors after it)"),
+            };
+            return Err(RenderError::Gpu(format!("{}{more}", all[0])));
         }
         Ok(())
     }

@@ -22,8 +22,24 @@ pub enum RenderError {
     DeviceLost(String),
     #[error("reading the rendered image back failed: {0}")]
     Readback(String),
-    #[error("invalid target size {width}x{height}: each side must be 1..={max}")]
+    #[error("invalid target size {width}x{height}: each side must be 1..={max} (the adapter's largest texture)")]
     TargetSize { width: u32, height: u32, max: u32 },
+    /// A target whose attachments would take more memory than pelage allows one frame.
+    #[error(
+        "target size {width}x{height} needs {} MiB of attachments (4x MSAA colour and depth), more than the {} MiB limit",
+        bytes >> 20,
+        limit >> 20
+    )]
+    TargetMemory {
+        /// Requested width in pixels.
+        width: u32,
+        /// Requested height in pixels.
+        height: u32,
+        /// What the attachments would take.
+        bytes: u64,
+        /// The most allowed ([`crate::target::MAX_TARGET_BYTES`]).
+        limit: u64,
+    },
     /// A window surface could not be configured or acquired.
     #[error("window surface: {0}")]
     Surface(String),

@@ -82,7 +82,27 @@ pub fn check_size(ctx: &GpuContext, width: u32, height: u32) -> Result<(), Rende
     if width == 0 || height == 0 || width > max || height > max {
         return Err(RenderError::TargetSize { width, height, max });
     }
+    let bytes = target_bytes(width, height);
+    if bytes > MAX_TARGET_BYTES {
+        return Err(RenderError::TargetMemory {
+            width,
+            height,
+            bytes,
+            limit: MAX_TARGET_BYTES,
+        });
+    }
     Ok(())
+}
+
+/// Most GPU memory one frame's attachments may take: 1 GiB (a 4x MSAA 8K frame is 0.9 GiB).
+/// Past it a size is refused before anything is allocated, instead of failing inside the driver.
+pub const MAX_TARGET_BYTES: u64 = 1 << 30;
+
+/// Bytes of a target's attachments: 4x multisampled RGBA8 colour and 32-bit depth, and the
+/// single-sample resolve.
+pub fn target_bytes(width: u32, height: u32) -> u64 {
+    let pixels = width as u64 * height as u64;
+    pixels * (SAMPLE_COUNT as u64 * (4 + 4) + 4)
 }
 
 /// A 2D texture of one mip level: what every target here is made of.

@@ -323,6 +323,8 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         None => Some(0),
     };
     let ctx = GpuContext::headless()?;
+    // Refuse a size the adapter cannot take before any work is done.
+    pelage_render::target::check_size(&ctx, args.size.width, args.size.height)?;
     let mut renderer = Renderer::new(&ctx, RendererSettings::default());
     let support = pelage_render::ProfileSupport::of(&ctx);
     let (gpu_clock, counted) = if args.no_queries {

@@ -114,6 +114,8 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         .with_context(|| format!("creating {}", args.out.display()))?;
 
     let ctx = GpuContext::headless()?;
+    // Refuse a size the adapter cannot take before any work is done.
+    pelage_render::target::check_size(&ctx, args.size.width, args.size.height)?;
     let mut renderer = Renderer::new(&ctx, RendererSettings::default());
     let bake = cli::bake(&preset)?;
     let textures = GpuFurTextures::new(&ctx.device, &ctx.queue, &bake);
