@@ -5,6 +5,8 @@
 //! the fur particle system and its voxel bake). It must not depend on wgpu, gltf, image or
 //! winit: the renderer and the asset loaders depend on it, never the other way round.
 
+#![warn(missing_docs)]
+
 pub mod animation;
 pub mod camera;
 pub mod creature;

@@ -25,6 +25,7 @@ use crate::skinning::{self, SkinnedVertices};
 /// One drawable part of a mesh with its material.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Primitive {
+    /// The vertices and indices drawn.
     pub mesh: Mesh,
     /// Index into [`Model::materials`]; None = the default material.
     pub material: Option<usize>,
@@ -33,25 +34,38 @@ pub struct Primitive {
 /// A mesh as a list of primitives (glTF 2.0 §3.7.2).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct ModelMesh {
+    /// Name from the source file, if any.
     pub name: Option<String>,
+    /// The parts drawn, each with its own material.
     pub primitives: Vec<Primitive>,
 }
 
 /// A complete model.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Model {
+    /// Name from the source file, if any.
     pub name: Option<String>,
+    /// Every node with its local transform and children; all `node` indices point here.
     pub hierarchy: Hierarchy,
+    /// Scenes: sets of root nodes (glTF 2.0 §3.5).
     pub scenes: Vec<Scene>,
     /// The scene to show; [`Model::scene`] falls back to scene 0.
     pub default_scene: Option<usize>,
+    /// Meshes, referred to by [`Node::mesh`](crate::scene::Node::mesh).
     pub meshes: Vec<ModelMesh>,
+    /// Skins, referred to by [`Node::skin`](crate::scene::Node::skin).
     pub skins: Vec<Skin>,
+    /// Animation clips; [`Model::pose`] and [`Model::find_clip`] index them.
     pub clips: Vec<Clip>,
+    /// Materials, referred to by [`Primitive::material`].
     pub materials: Vec<Material>,
+    /// Textures, referred to by [`TextureRef::texture`](crate::material::TextureRef::texture).
     pub textures: Vec<Texture>,
+    /// Decoded images, referred to by [`Texture::image`](crate::material::Texture::image).
     pub images: Vec<Image>,
+    /// Cameras, referred to by [`Node::camera`](crate::scene::Node::camera).
     pub cameras: Vec<SceneCamera>,
+    /// Punctual lights, referred to by [`Node::light`](crate::scene::Node::light).
     pub lights: Vec<Light>,
     /// Things the source did that were tolerated or dropped, for the user to see.
     pub warnings: Vec<String>,
@@ -76,40 +90,76 @@ pub struct ImportNotes {
 /// A cross-reference in a model that points nowhere.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum ModelError {
+    /// The node hierarchy or a scene is malformed.
     #[error(transparent)]
     Hierarchy(#[from] HierarchyError),
+    /// A skin is invalid.
     #[error("skin {skin}: {source}")]
-    Skin { skin: usize, source: SkinError },
+    Skin {
+        /// Index of the skin in [`Model::skins`].
+        skin: usize,
+        /// What is wrong with it.
+        source: SkinError,
+    },
+    /// A clip is invalid.
     #[error("clip {clip}: {source}")]
-    Clip { clip: usize, source: ClipError },
+    Clip {
+        /// Index of the clip in [`Model::clips`].
+        clip: usize,
+        /// What is wrong with it.
+        source: ClipError,
+    },
+    /// A primitive's mesh is invalid.
     #[error("mesh {mesh} primitive {primitive}: {source}")]
     Mesh {
+        /// Index of the mesh in [`Model::meshes`].
         mesh: usize,
+        /// Index of the primitive in that mesh.
         primitive: usize,
+        /// What is wrong with it.
         source: MeshError,
     },
+    /// A node's mesh, skin, camera or light index is out of range.
     #[error("node {node} refers to {what} {index}, but there are only {count}")]
     Reference {
+        /// The node holding the reference.
         node: usize,
+        /// What it refers to: "mesh", "skin", "camera" or "light".
         what: &'static str,
+        /// The index it holds.
         index: usize,
+        /// How many of that kind the model has.
         count: usize,
     },
     #[error(
         "node {node} skins mesh {mesh} with skin {skin} ({joint_count} joints), but primitive {primitive} \
          vertex {vertex} uses joint {joint}"
     )]
+    /// A skinned vertex has non-zero weight on a joint the node's skin does not have.
     Joint {
+        /// The node that draws the mesh with the skin.
         node: usize,
+        /// Index of the mesh in [`Model::meshes`].
         mesh: usize,
+        /// Index of the skin in [`Model::skins`].
         skin: usize,
+        /// How many joints the skin has.
         joint_count: usize,
+        /// Index of the primitive in the mesh.
         primitive: usize,
+        /// Index of the vertex in the primitive.
         vertex: usize,
+        /// The joint index it uses (`>= joint_count`).
         joint: u16,
     },
+    /// [`Model::default_scene`] is past the end of [`Model::scenes`].
     #[error("default scene {index} does not exist (there are {count})")]
-    DefaultScene { index: usize, count: usize },
+    DefaultScene {
+        /// The default scene index.
+        index: usize,
+        /// How many scenes there are.
+        count: usize,
+    },
 }
 
 /// A clip asked for by a name or index the model does not have.
@@ -303,6 +353,7 @@ impl Model {
             .collect()
     }
 
+    /// Triangles over every primitive of every mesh (each mesh counted once, not per node).
     pub fn triangle_count(&self) -> usize {
         self.meshes
             .iter()
@@ -311,6 +362,7 @@ impl Model {
             .sum()
     }
 
+    /// Vertices over every primitive of every mesh (each mesh counted once, not per node).
     pub fn vertex_count(&self) -> usize {
         self.meshes
             .iter()
