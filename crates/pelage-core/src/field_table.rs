@@ -50,9 +50,13 @@ pub(crate) use field;
 /// What kind of value a field holds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Kind {
+    /// A `u32` or `u64`.
     Int,
+    /// An `f32`.
     Float,
+    /// An `[f32; 3]`.
     Vec3,
+    /// A `bool`.
     Bool,
 }
 
@@ -60,20 +64,35 @@ pub enum Kind {
 /// component; a bool field has [`Range::Any`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Range {
-    Int { min: u64, max: u64 },
-    Float { min: f32, max: f32 },
+    /// For [`Kind::Int`] fields.
+    Int {
+        /// Smallest valid value.
+        min: u64,
+        /// Largest valid value.
+        max: u64,
+    },
+    /// For [`Kind::Float`] and [`Kind::Vec3`] fields.
+    Float {
+        /// Smallest valid value.
+        min: f32,
+        /// Largest valid value.
+        max: f32,
+    },
+    /// Every value is valid (bool fields).
     Any,
 }
 
 /// A further rule on a field's value besides its range.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Rule {
+    /// No further rule.
     None,
     /// The value must be a power of two (texture sizes).
     PowerOfTwo,
     /// 0 means "automatic" and is always valid; any other value must lie in the range. An
     /// editor turning automatic off starts from `manual`.
     ZeroIsAuto {
+        /// The value an editor starts from when automatic is turned off.
         manual: f32,
     },
 }
@@ -103,9 +122,13 @@ pub enum Notation {
 /// A field's value, copied out for checks and messages.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Value {
+    /// An integer field's value.
     Int(u64),
+    /// A float field's value.
     Float(f32),
+    /// An `[f32; 3]` field's value.
     Vec3([f32; 3]),
+    /// A bool field's value.
     Bool(bool),
 }
 
@@ -128,15 +151,18 @@ pub struct FieldSpec<T> {
     pub label: &'static str,
     /// The editor's section heading this field starts, if any.
     pub section: Option<&'static str>,
+    /// Reads and writes the field; its variant is the field's [`Kind`].
     pub access: Access<T>,
     /// Every valid value.
     pub range: Range,
     /// A narrower default track for a slider (a common working range). The editor must still
     /// show and accept any value in [`FieldSpec::range`] outside it.
     pub track: Option<(f32, f32)>,
+    /// How an editor presents the field.
     pub hint: Hint,
     /// Slider step or drag speed; 0 = the editor's default.
     pub step: f64,
+    /// A further rule on valid values.
     pub rule: Rule,
 }
 
@@ -199,6 +225,7 @@ impl<T> FieldSpec<T> {
         self
     }
 
+    /// Presents the field with `hint` (default [`Hint::Linear`]).
     pub const fn hint(mut self, hint: Hint) -> Self {
         self.hint = hint;
         self
@@ -209,16 +236,19 @@ impl<T> FieldSpec<T> {
         self.hint(Hint::Log)
     }
 
+    /// Slider step or drag speed; 0 = the editor's default.
     pub const fn step(mut self, step: f64) -> Self {
         self.step = step;
         self
     }
 
+    /// Adds a further rule on valid values (default [`Rule::None`]).
     pub const fn rule(mut self, rule: Rule) -> Self {
         self.rule = rule;
         self
     }
 
+    /// The kind of value the field holds, from its [`Access`].
     pub fn kind(&self) -> Kind {
         match self.access {
             Access::U32(..) | Access::U64(..) => Kind::Int,

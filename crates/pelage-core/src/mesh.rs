@@ -9,7 +9,9 @@ use glam::{Vec2, Vec3, Vec4};
 /// Axis-aligned bounding box.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Aabb {
+    /// Smallest corner.
     pub min: Vec3,
+    /// Largest corner.
     pub max: Vec3,
 }
 
@@ -41,6 +43,7 @@ impl Aabb {
         }
     }
 
+    /// True when the box contains no point (`min` exceeds `max` on some axis), as [`Aabb::EMPTY`].
     pub fn is_empty(&self) -> bool {
         self.min.cmpgt(self.max).any()
     }
@@ -50,6 +53,7 @@ impl Aabb {
         p.cmpge(self.min).all() && p.cmple(self.max).all()
     }
 
+    /// The middle of the box.
     pub fn center(&self) -> Vec3 {
         (self.min + self.max) * 0.5
     }
@@ -72,48 +76,70 @@ impl Aabb {
 /// (B = w * N x T).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Mesh {
+    /// Vertex positions in the mesh's local space; their count is the vertex count.
     pub positions: Vec<Vec3>,
+    /// Unit vertex normals (empty when absent; see [`Mesh::compute_normals`]).
     pub normals: Vec<Vec3>,
+    /// Vertex tangents, xyz and handedness w (empty when absent).
     pub tangents: Vec<Vec4>,
+    /// Texture coordinates, set 0 (empty when absent).
     pub uvs: Vec<Vec2>,
+    /// Linear RGBA vertex colours (empty when absent).
     pub colors: Vec<Vec4>,
     /// Joint indices into the skin's joint list, four per vertex (empty when unskinned).
     pub joints: Vec<[u16; 4]>,
     /// Weights matching `joints`, summing to 1 per vertex.
     pub weights: Vec<[f32; 4]>,
+    /// Triangle list: three vertex indices per triangle.
     pub indices: Vec<u32>,
 }
 
 /// What is wrong with a mesh that breaks its invariants.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum MeshError {
+    /// A non-empty attribute has a different count from the positions.
     #[error("attribute {attribute} has {actual} entries, expected {expected} (one per position)")]
     AttributeCount {
+        /// The attribute's name ("normals", "uvs", ...).
         attribute: &'static str,
+        /// The vertex count.
         expected: usize,
+        /// The attribute's count.
         actual: usize,
     },
+    /// The index count (carried) is not a multiple of 3.
     #[error("index count {0} is not a multiple of 3")]
     IndexCount(usize),
+    /// An index is not below the vertex count.
     #[error("index {index} at position {at} is out of range (vertex count {vertex_count})")]
     IndexOutOfRange {
+        /// Its position in [`Mesh::indices`].
         at: usize,
+        /// The index.
         index: u32,
+        /// The vertex count.
         vertex_count: usize,
     },
+    /// A position has a NaN or infinite component.
     #[error("vertex {vertex} has a non-finite position")]
-    NonFinite { vertex: usize },
+    NonFinite {
+        /// The first such vertex.
+        vertex: usize,
+    },
 }
 
 impl Mesh {
+    /// Number of vertices (positions).
     pub fn vertex_count(&self) -> usize {
         self.positions.len()
     }
 
+    /// Number of triangles (`indices.len() / 3`).
     pub fn triangle_count(&self) -> usize {
         self.indices.len() / 3
     }
 
+    /// Box around the positions, in the mesh's local space.
     pub fn bounds(&self) -> Aabb {
         Aabb::from_points(&self.positions)
     }
