@@ -18,44 +18,68 @@ pub use light::{Light, LightKind, Projection, SceneCamera};
 /// One node of the hierarchy.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Node {
+    /// Name from the source file, if any.
     pub name: Option<String>,
     /// The rest (file) transform; animation overrides it through a [`Pose`](crate::animation::Pose).
     pub transform: LocalTransform,
+    /// Indices of the child nodes, in order.
     pub children: Vec<usize>,
     /// Index into [`Model::meshes`](crate::model::Model::meshes).
     pub mesh: Option<usize>,
     /// Index into [`Model::skins`](crate::model::Model::skins); only meaningful with `mesh`.
     pub skin: Option<usize>,
+    /// Index into [`Model::cameras`](crate::model::Model::cameras).
     pub camera: Option<usize>,
+    /// Index into [`Model::lights`](crate::model::Model::lights).
     pub light: Option<usize>,
 }
 
 /// A scene: the roots of the trees it draws.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Scene {
+    /// Name from the source file, if any.
     pub name: Option<String>,
+    /// Indices of the root nodes, in order.
     pub roots: Vec<usize>,
 }
 
 /// Why a set of nodes is not a forest.
 #[derive(Debug, Clone, thiserror::Error, PartialEq)]
 pub enum HierarchyError {
+    /// A node lists a child index past the last node.
     #[error("node {node} lists child {child}, but there are only {count} nodes")]
     ChildOutOfRange {
+        /// The parent listing the child.
         node: usize,
+        /// The child index.
         child: usize,
+        /// How many nodes there are.
         count: usize,
     },
+    /// Two nodes list the same child.
     #[error("node {child} has more than one parent (nodes {first} and {second})")]
     TwoParents {
+        /// The child.
         child: usize,
+        /// The first parent found.
         first: usize,
+        /// The second parent found.
         second: usize,
     },
+    /// The child links form a cycle.
     #[error("node {node} is its own ancestor (the hierarchy has a cycle)")]
-    Cycle { node: usize },
+    Cycle {
+        /// A node on (or below) the cycle.
+        node: usize,
+    },
+    /// A scene root index is past the last node.
     #[error("scene root {root} is not a node (there are {count})")]
-    RootOutOfRange { root: usize, count: usize },
+    RootOutOfRange {
+        /// The root index.
+        root: usize,
+        /// How many nodes there are.
+        count: usize,
+    },
 }
 
 /// Nodes plus the derived parent links and a parent-before-child order.
@@ -108,18 +132,22 @@ impl Hierarchy {
         })
     }
 
+    /// Every node, indexed by node index.
     pub fn nodes(&self) -> &[Node] {
         &self.nodes
     }
 
+    /// Number of nodes.
     pub fn len(&self) -> usize {
         self.nodes.len()
     }
 
+    /// True when there are no nodes.
     pub fn is_empty(&self) -> bool {
         self.nodes.is_empty()
     }
 
+    /// The parent of `node`; None for a root or an index out of range.
     pub fn parent(&self, node: usize) -> Option<usize> {
         self.parents.get(node).copied().flatten()
     }

@@ -19,8 +19,11 @@ use crate::transform::normalize_quat;
 /// How values between keys are found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Interpolation {
+    /// The value of the last key at or before the time.
     Step,
+    /// Linear interpolation between neighbouring keys (slerp for rotations).
     Linear,
+    /// Cubic Hermite spline with per-key in- and out-tangents.
     CubicSpline,
 }
 
@@ -28,12 +31,16 @@ pub enum Interpolation {
 /// in-tangent, value, out-tangent.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Values {
+    /// Translations.
     Translation(Vec<Vec3>),
+    /// Rotations as quaternions.
     Rotation(Vec<Quat>),
+    /// Scales.
     Scale(Vec<Vec3>),
 }
 
 impl Values {
+    /// Number of stored values (three per key for cubic splines).
     pub fn len(&self) -> usize {
         match self {
             Values::Translation(v) | Values::Scale(v) => v.len(),
@@ -41,10 +48,12 @@ impl Values {
         }
     }
 
+    /// True when there are no values.
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
 
+    /// The TRS property these values animate.
     pub fn property(&self) -> Property {
         match self {
             Values::Translation(_) => Property::Translation,
@@ -57,18 +66,33 @@ impl Values {
 /// Why keys cannot form a sampler.
 #[derive(Debug, Clone, thiserror::Error, PartialEq)]
 pub enum SamplerError {
+    /// No key times.
     #[error("a sampler needs at least one key")]
     NoKeys,
+    /// The value count does not match the key count.
     #[error("{values} key values for {times} key times (expected {expected})")]
     ValueCount {
+        /// Number of key times.
         times: usize,
+        /// Number of key values.
         values: usize,
+        /// Values needed: one per key, three for cubic splines.
         expected: usize,
     },
+    /// A key time is not finite or not after the previous one.
     #[error("key time {index} ({time}) is not finite or not greater than the previous one")]
-    Times { index: usize, time: f32 },
+    Times {
+        /// The key.
+        index: usize,
+        /// Its time, seconds.
+        time: f32,
+    },
+    /// A key value has a NaN or infinite component.
     #[error("key value {index} is not finite")]
-    NonFinite { index: usize },
+    NonFinite {
+        /// The value's index.
+        index: usize,
+    },
 }
 
 /// Keys of one animated property.
@@ -76,7 +100,9 @@ pub enum SamplerError {
 pub struct Sampler {
     /// Strictly increasing, finite, in seconds.
     pub times: Vec<f32>,
+    /// Key values, one per time (three for [`Interpolation::CubicSpline`]).
     pub values: Values,
+    /// How values between keys are found.
     pub interpolation: Interpolation,
 }
 
