@@ -49,6 +49,7 @@ pub struct Drawable {
     pub id: u32,
     /// Bounds in the node's local space (for a furry object, including the fur's length).
     pub bounds: Aabb,
+    /// Which lists it goes into and how it is sorted there.
     pub blend: Blend,
 }
 
@@ -78,14 +79,17 @@ pub struct SceneGraph {
 }
 
 impl SceneGraph {
+    /// An empty graph.
     pub fn new() -> SceneGraph {
         SceneGraph::default()
     }
 
+    /// Number of nodes.
     pub fn len(&self) -> usize {
         self.nodes.len()
     }
 
+    /// True when the graph has no nodes.
     pub fn is_empty(&self) -> bool {
         self.nodes.is_empty()
     }
@@ -109,16 +113,19 @@ impl SceneGraph {
         id
     }
 
+    /// Sets `node`'s transform relative to its parent.
     pub fn set_local(&mut self, node: NodeId, local: Mat4) {
         self.nodes[node.index()].local = local;
         self.dirty = true;
     }
 
+    /// Makes `node` draw `drawable` (replacing any it had).
     pub fn set_drawable(&mut self, node: NodeId, drawable: Drawable) {
         self.nodes[node.index()].drawable = Some(drawable);
         self.dirty = true;
     }
 
+    /// Makes `node` draw nothing.
     pub fn clear_drawable(&mut self, node: NodeId) {
         self.nodes[node.index()].drawable = None;
         self.dirty = true;
@@ -132,14 +139,17 @@ impl SceneGraph {
         self.dirty = true;
     }
 
+    /// The parent of `node`; None for a root.
     pub fn parent(&self, node: NodeId) -> Option<NodeId> {
         self.nodes[node.index()].parent
     }
 
+    /// The children of `node`, in the order they were added.
     pub fn children(&self, node: NodeId) -> &[NodeId] {
         &self.nodes[node.index()].children
     }
 
+    /// `node`'s transform relative to its parent.
     pub fn local(&self, node: NodeId) -> Mat4 {
         self.nodes[node.index()].local
     }
@@ -149,6 +159,7 @@ impl SceneGraph {
         self.nodes[node.index()].world
     }
 
+    /// What `node` draws, if anything.
     pub fn drawable(&self, node: NodeId) -> Option<&Drawable> {
         self.nodes[node.index()].drawable.as_ref()
     }
@@ -213,6 +224,7 @@ pub struct Candidate {
     pub bounds: Aabb,
     /// Where to measure the distance from when the bounds are unknown (the object's origin).
     pub origin: Vec3,
+    /// Which lists it goes into and how it is sorted there.
     pub blend: Blend,
 }
 
@@ -293,6 +305,7 @@ pub fn transform_aabb(m: &Mat4, b: &Aabb) -> Aabb {
 pub struct Item {
     /// [`Drawable::id`].
     pub id: u32,
+    /// [`Candidate::node`]: the node it belongs to.
     pub node: NodeId,
     /// World-space bounds used for the test.
     pub bounds: Aabb,
@@ -325,8 +338,11 @@ pub struct FrameStats {
 /// What to draw this frame: opaque front to back, blended back to front.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct DrawList {
+    /// Opaque objects, front to back.
     pub opaque: Vec<Item>,
+    /// Blended objects, back to front.
     pub blended: Vec<Item>,
+    /// Object counts of this list; the renderer fills the rest.
     pub stats: FrameStats,
 }
 
