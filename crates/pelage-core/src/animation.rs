@@ -17,19 +17,25 @@ pub use sampler::{Interpolation, Sampler, SamplerError, Values, slerp};
 /// Which TRS component a channel drives; the [`Values`] variant must match.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Property {
+    /// The node's translation.
     Translation,
+    /// The node's rotation.
     Rotation,
+    /// The node's scale.
     Scale,
 }
 
 /// One animated property of one node.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Channel {
+    /// Index of the animated node in the hierarchy.
     pub node: usize,
+    /// The keys of the animated property.
     pub sampler: Sampler,
 }
 
 impl Channel {
+    /// The TRS property this channel drives.
     pub fn property(&self) -> Property {
         self.sampler.values.property()
     }
@@ -38,17 +44,23 @@ impl Channel {
 /// A named set of channels played together.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Clip {
+    /// Name from the source file, if any.
     pub name: Option<String>,
+    /// The animated properties.
     pub channels: Vec<Channel>,
 }
 
 /// A clip that does not fit its node hierarchy.
 #[derive(Debug, Clone, thiserror::Error, PartialEq)]
 pub enum ClipError {
+    /// A channel targets a node past the last one.
     #[error("channel {channel} targets node {node}, but there are only {count} nodes")]
     NodeOutOfRange {
+        /// Index of the channel in [`Clip::channels`].
         channel: usize,
+        /// The node index it targets.
         node: usize,
+        /// How many nodes there are.
         count: usize,
     },
 }

@@ -7,12 +7,17 @@ use glam::{Mat4, Vec3};
 /// A perspective camera given by eye, target and up.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Camera {
+    /// Eye position, world space.
     pub eye: Vec3,
+    /// The point looked at, world space.
     pub target: Vec3,
+    /// Up direction, world space.
     pub up: Vec3,
     /// Vertical field of view in radians.
     pub fov_y: f32,
+    /// Distance to the near plane, > 0.
     pub near: f32,
+    /// Distance to the far plane, > `near`.
     pub far: f32,
 }
 
@@ -63,6 +68,7 @@ impl Camera {
         }
     }
 
+    /// World to view matrix (right-handed, looking down -Z).
     pub fn view(&self) -> Mat4 {
         glam::camera::rh::view::look_at_mat4(self.eye, self.target, self.up)
     }
@@ -77,6 +83,7 @@ impl Camera {
         )
     }
 
+    /// World to clip matrix for a viewport of width / height `aspect`: projection times view.
     pub fn view_projection(&self, aspect: f32) -> Mat4 {
         self.projection(aspect) * self.view()
     }
@@ -85,6 +92,7 @@ impl Camera {
 /// A directional light: `direction` points from the scene toward the light.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DirectionalLight {
+    /// Direction from the scene toward the light, world space.
     pub direction: Vec3,
     /// Linear RGB colour times intensity.
     pub color: Vec3,

@@ -43,18 +43,27 @@ pub use params::{CreatureParams, ParamError};
 /// Why no creature could be built.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum CreatureError {
+    /// A parameter is out of range.
     #[error(transparent)]
     Param(#[from] ParamError),
+    /// The generated mesh is invalid.
     #[error("creature mesh: {0}")]
     Mesh(#[from] MeshError),
+    /// Tangents could not be generated.
     #[error("creature tangents: {0}")]
     Tangents(#[from] TangentError),
+    /// The generated skeleton is not a valid hierarchy.
     #[error("creature skeleton: {0}")]
     Hierarchy(#[from] HierarchyError),
+    /// The assembled model is invalid.
     #[error("creature model: {0}")]
     Model(#[from] ModelError),
+    /// Polygonising the body gave no triangles.
     #[error("creature surface came out empty (grid spacing {step})")]
-    Empty { step: f32 },
+    Empty {
+        /// The grid spacing used.
+        step: f32,
+    },
 }
 
 /// Name of the node that holds the skinned mesh (the last node).

@@ -14,7 +14,9 @@ use std::collections::HashMap;
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct FinEdge {
+    /// First vertex of the edge.
     pub v0: u32,
+    /// Second vertex of the edge.
     pub v1: u32,
     /// Third vertex of the first face: (v0, v1, o0) winds like that face.
     pub o0: u32,
@@ -23,8 +25,10 @@ pub struct FinEdge {
 }
 
 impl FinEdge {
+    /// Marks a missing opposite vertex (`o1` of a boundary edge).
     pub const NONE: u32 = u32::MAX;
 
+    /// True when the edge has only one adjacent face.
     pub fn is_boundary(&self) -> bool {
         self.o1 == Self::NONE
     }

@@ -31,19 +31,26 @@ pub use volume::FurVolume;
 /// A tightly packed RGBA8 image, rows top to bottom.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RgbaImage {
+    /// Width in pixels.
     pub width: u32,
+    /// Height in pixels.
     pub height: u32,
+    /// RGBA8 pixels, `width * height * 4` bytes.
     pub pixels: Vec<u8>,
 }
 
 /// A unit of bake progress, reported as it completes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum BakeStep {
+    /// The hairs have been generated.
     Hairs,
     /// One slice of the volume (reported once per slice, from any thread).
     Slice,
+    /// The mip levels have been built.
     Mips,
+    /// The fin texture has been baked.
     Fin,
+    /// The preview image has been rendered.
     Preview,
 }
 
@@ -53,8 +60,11 @@ pub struct FurBake {
     /// The parameters baked, as resolved (defaults filled in, an automatic `fin_depth` replaced
     /// by the depth used).
     pub params: FurParams,
+    /// The baked volume texture.
     pub volume: FurVolume,
+    /// The fin texture.
     pub fin: RgbaImage,
+    /// A preview image of the fur.
     pub preview: RgbaImage,
 }
 

@@ -18,6 +18,7 @@ pub struct FurLook {
     pub tiling: f32,
     /// Comb direction in model space; bends the shell offset: normalize(N + strength * comb).
     pub comb: [f32; 3],
+    /// How strongly `comb` bends the shells; 0 = straight along the normal.
     pub comb_strength: f32,
     /// Shell spacing exponent: shell k of N sits at height ((k+1)/N)^spacing; 1 = even,
     /// below 1 packs shells toward the tips.
@@ -30,8 +31,11 @@ pub struct FurLook {
     pub tint: [f32; 3],
     /// Kajiya-Kay coefficients: ambient, diffuse, specular, exponent.
     pub ka: f32,
+    /// Kajiya-Kay diffuse coefficient.
     pub kd: f32,
+    /// Kajiya-Kay specular coefficient.
     pub ks: f32,
+    /// Kajiya-Kay specular exponent.
     pub exponent: f32,
     /// Draw silhouette fins.
     pub fins: bool,
@@ -71,6 +75,7 @@ impl Default for FurLook {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("fur look: {field} = {value} is out of range {range}")]
 pub struct LookError {
+    /// The field's name.
     pub field: &'static str,
     /// The value as given, formatted.
     pub value: String,
@@ -79,6 +84,7 @@ pub struct LookError {
 }
 
 impl FurLook {
+    /// Most shells a look may ask for.
     pub const MAX_SHELLS: u32 = 64;
 
     /// Every field with its label, range and editing hints, in the viewer's order: the one

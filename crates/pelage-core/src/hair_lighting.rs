@@ -25,8 +25,11 @@ pub fn kajiya_kay(t: Vec3, l: Vec3, v: Vec3, exponent: f32) -> (f32, f32) {
 
 /// Default coefficients, from NVIDIA's 2007 DirectX 10 fur sample.
 pub const KA: f32 = 0.3;
+/// Default diffuse coefficient.
 pub const KD: f32 = 0.7;
+/// Default specular coefficient.
 pub const KS: f32 = 0.2;
+/// Default specular exponent.
 pub const EXPONENT: f32 = 20.0;
 
 #[cfg(test)]

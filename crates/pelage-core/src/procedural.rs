@@ -10,14 +10,19 @@ use std::f32::consts::{PI, TAU};
 /// The built-in shapes, as named on the command line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Shape {
+    /// A UV sphere.
     Sphere,
+    /// A torus.
     Torus,
+    /// A cube.
     Cube,
 }
 
 impl Shape {
+    /// Every shape.
     pub const ALL: [Shape; 3] = [Shape::Sphere, Shape::Torus, Shape::Cube];
 
+    /// The shape's command-line name ("sphere", "torus", "cube").
     pub fn name(self) -> &'static str {
         match self {
             Shape::Sphere => "sphere",
@@ -26,6 +31,7 @@ impl Shape {
         }
     }
 
+    /// The shape with command-line name `name`, if any.
     pub fn from_name(name: &str) -> Option<Shape> {
         Shape::ALL.into_iter().find(|s| s.name() == name)
     }

@@ -11,6 +11,7 @@ use glam::Mat4;
 /// A skin: joint nodes and their inverse bind matrices.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Skin {
+    /// Name from the source file, if any.
     pub name: Option<String>,
     /// Node indices of the joints; `Mesh::joints` index into this list.
     pub joints: Vec<usize>,
@@ -23,17 +24,28 @@ pub struct Skin {
 /// Why a skin does not fit its node hierarchy.
 #[derive(Debug, Clone, thiserror::Error, PartialEq)]
 pub enum SkinError {
+    /// The inverse bind matrix count differs from the joint count.
     #[error("skin has {joints} joints but {matrices} inverse bind matrices")]
-    MatrixCount { joints: usize, matrices: usize },
+    MatrixCount {
+        /// Number of joints.
+        joints: usize,
+        /// Number of inverse bind matrices.
+        matrices: usize,
+    },
+    /// A joint refers to a node past the last one.
     #[error("joint {joint} is node {node}, but there are only {count} nodes")]
     JointOutOfRange {
+        /// Index of the joint in [`Skin::joints`].
         joint: usize,
+        /// The node index it holds.
         node: usize,
+        /// How many nodes there are.
         count: usize,
     },
 }
 
 impl Skin {
+    /// Number of joints.
     pub fn joint_count(&self) -> usize {
         self.joints.len()
     }

@@ -26,8 +26,11 @@ const CHUNK: usize = 4096;
 /// tangents are empty where the mesh has none).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct SkinnedVertices {
+    /// Vertex positions, world space.
     pub positions: Vec<Vec3>,
+    /// Unit vertex normals, world space.
     pub normals: Vec<Vec3>,
+    /// Vertex tangents, world space, with the mesh's handedness in w.
     pub tangents: Vec<Vec4>,
 }
 

@@ -12,8 +12,10 @@ use crate::mesh::Mesh;
 /// Why tangents could not be generated.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum TangentError {
+    /// The mesh lacks the named attribute.
     #[error("tangent generation needs {0}")]
     Missing(&'static str),
+    /// The mesh is invalid.
     #[error(transparent)]
     Mesh(#[from] crate::mesh::MeshError),
 }

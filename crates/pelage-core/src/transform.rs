@@ -11,9 +11,11 @@ use glam::{Mat4, Quat, Vec3};
 /// A TRS transform; as a matrix it is `T * R * S` (scale first, then rotate, then translate).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Transform {
+    /// Translation.
     pub translation: Vec3,
     /// Unit quaternion (normalised by [`Transform::to_matrix`] before use).
     pub rotation: Quat,
+    /// Scale along each local axis.
     pub scale: Vec3,
 }
 
@@ -24,12 +26,14 @@ impl Default for Transform {
 }
 
 impl Transform {
+    /// No translation, no rotation, unit scale.
     pub const IDENTITY: Transform = Transform {
         translation: Vec3::ZERO,
         rotation: Quat::IDENTITY,
         scale: Vec3::ONE,
     };
 
+    /// A pure translation.
     pub fn from_translation(translation: Vec3) -> Transform {
         Transform {
             translation,
@@ -80,6 +84,7 @@ pub fn normalize_quat(q: Quat) -> Quat {
 /// A node's local transform as the source describes it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum LocalTransform {
+    /// Translation, rotation and scale.
     Trs(Transform),
     /// A column-major matrix used as given (it may contain shear).
     Matrix(Mat4),
@@ -92,6 +97,7 @@ impl Default for LocalTransform {
 }
 
 impl LocalTransform {
+    /// The local matrix (`T * R * S` for TRS).
     pub fn matrix(&self) -> Mat4 {
         match self {
             LocalTransform::Trs(t) => t.to_matrix(),

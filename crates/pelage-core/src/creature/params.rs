@@ -17,11 +17,17 @@ pub struct CreatureParams {
     pub detail: f32,
     /// Overall scale.
     pub size: f32,
+    /// Body (torso) length multiplier.
     pub body_length: f32,
+    /// Leg length multiplier.
     pub leg_length: f32,
+    /// Neck length multiplier.
     pub neck_length: f32,
+    /// Snout length multiplier.
     pub snout_length: f32,
+    /// Tail length multiplier.
     pub tail_length: f32,
+    /// Ear size multiplier.
     pub ear_size: f32,
     /// Thickness of torso, neck and limbs.
     pub girth: f32,
@@ -55,8 +61,11 @@ impl Default for CreatureParams {
 #[derive(Debug, Clone, thiserror::Error, PartialEq)]
 #[error("creature parameter `{field}` = {value} is outside its range {range}")]
 pub struct ParamError {
+    /// The field's name.
     pub field: &'static str,
+    /// The value as given, formatted.
     pub value: String,
+    /// The allowed range, in words.
     pub range: &'static str,
 }
 

@@ -41,6 +41,7 @@ impl Hairs {
         self.points.len() / self.points_per_hair.max(1)
     }
 
+    /// True when there are no hairs.
     pub fn is_empty(&self) -> bool {
         self.points.is_empty()
     }

@@ -122,6 +122,7 @@ pub const MAX_VOXELS: u64 = 1 << 25;
 /// One field outside its allowed range.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FieldError {
+    /// The field's name.
     pub field: &'static str,
     /// The value as given, formatted.
     pub value: String,
@@ -143,6 +144,7 @@ impl fmt::Display for FieldError {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("invalid fur parameters: {}", .fields.iter().map(|e| e.to_string()).collect::<Vec<_>>().join("; "))]
 pub struct InvalidParams {
+    /// Every field outside its range.
     pub fields: Vec<FieldError>,
 }
 
@@ -153,6 +155,7 @@ pub enum PresetError {
     /// message). Transparent: the chain of causes must not print it twice.
     #[error(transparent)]
     Toml(#[from] toml::de::Error),
+    /// The parameters were read but some are out of range.
     #[error(transparent)]
     Invalid(#[from] InvalidParams),
 }

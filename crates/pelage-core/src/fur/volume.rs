@@ -20,8 +20,11 @@ use rayon::prelude::*;
 /// The baked volume: `levels[0]` is the full-size mip, every level holds all slices in order.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FurVolume {
+    /// Number of slices (depth layers), root to tip.
     pub slices: u32,
+    /// Width of a slice in texels, at level 0.
     pub width: u32,
+    /// Height of a slice in texels, at level 0.
     pub height: u32,
     /// Mip levels, largest first; each is `slices` layers of tightly packed RGBA8 rows.
     pub levels: Vec<Vec<u8>>,
@@ -38,8 +41,11 @@ impl FurVolume {
 /// Grid description shared by the slice rasteriser.
 #[derive(Debug, Clone, Copy)]
 pub struct VolumeSize {
+    /// Number of slices (depth layers).
     pub slices: u32,
+    /// Width of a slice in texels.
     pub width: u32,
+    /// Height of a slice in texels.
     pub height: u32,
 }
 
