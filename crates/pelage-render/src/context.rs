@@ -12,9 +12,13 @@ use std::sync::{Arc, Mutex};
 /// How an adapter ranked, for `pelage adapters` and logs.
 #[derive(Debug, Clone)]
 pub struct AdapterChoice {
+    /// The adapter's name as the driver reports it.
     pub name: String,
+    /// The backend it runs on (Vulkan, Metal, DX12, GL).
     pub backend: wgpu::Backend,
+    /// Discrete, integrated, virtual, CPU (software) or other.
     pub device_type: wgpu::DeviceType,
+    /// Driver name and version, trimmed; may be empty.
     pub driver: String,
     /// Lower is preferred.
     pub rank: u32,
@@ -71,10 +75,15 @@ struct ErrorSink {
 
 /// Instance, adapter, device and queue, shared by every target and pass.
 pub struct GpuContext {
+    /// The instance the adapter came from (and window surfaces are made with).
     pub instance: wgpu::Instance,
+    /// The chosen adapter.
     pub adapter: wgpu::Adapter,
+    /// The device every resource is created on.
     pub device: wgpu::Device,
+    /// The device's queue: uploads and command submission.
     pub queue: wgpu::Queue,
+    /// How the adapter ranked, for reports and logs.
     pub choice: AdapterChoice,
     sink: Arc<Mutex<ErrorSink>>,
 }

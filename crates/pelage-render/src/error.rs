@@ -12,18 +12,39 @@ pub enum RenderError {
          Vulkan) or `libegl-mesa0 libgl1-mesa-dri` (llvmpipe, GL). WGPU_BACKEND and \
          WGPU_ADAPTER_NAME select among adapters; `pelage adapters` lists them."
     )]
-    NoAdapter { tried: String },
+    NoAdapter {
+        /// The backends asked for and the adapters seen, in words.
+        tried: String,
+    },
+    /// An adapter was chosen but opening a device on it failed.
     #[error("could not open a device on adapter '{adapter}': {message}")]
-    RequestDevice { adapter: String, message: String },
+    RequestDevice {
+        /// Name of the adapter.
+        adapter: String,
+        /// The error wgpu gave.
+        message: String,
+    },
     /// wgpu reported validation or out-of-memory errors outside any error scope.
     #[error("wgpu error: {0}")]
     Gpu(String),
+    /// The device was lost (driver reset, removal) or waiting on it failed; the context is no
+    /// longer usable.
     #[error("the GPU device was lost: {0}")]
     DeviceLost(String),
+    /// Mapping a buffer for reading back to the CPU failed.
     #[error("reading the rendered image back failed: {0}")]
     Readback(String),
+    /// A render target was asked for with a zero or too large side.
     #[error("invalid target size {width}x{height}: each side must be 1..={max}")]
-    TargetSize { width: u32, height: u32, max: u32 },
+    TargetSize {
+        /// Requested width in pixels.
+        width: u32,
+        /// Requested height in pixels.
+        height: u32,
+        /// Largest side accepted: [`MAX_TARGET_SIDE`](crate::target::MAX_TARGET_SIDE) or the
+        /// device's 2D texture limit, whichever is smaller.
+        max: u32,
+    },
     /// A window surface could not be configured or acquired.
     #[error("window surface: {0}")]
     Surface(String),

@@ -40,7 +40,9 @@ impl<'a> SceneObject<'a> {
 /// Which fur parts a frame draws (for inspection and tests; both on by default).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct FurToggles {
+    /// The shell layers (the fur's body).
     pub shells: bool,
+    /// The fins along silhouette edges.
     pub fins: bool,
     /// The opaque surface under the fur.
     pub skin: bool,
@@ -63,16 +65,22 @@ impl Default for FurToggles {
 /// Everything one frame needs besides GPU resources.
 #[derive(Debug, Clone)]
 pub struct FrameScene<'a> {
+    /// The view: eye, target, up, vertical field of view and near/far planes; projected to
+    /// WebGPU depth 0..1.
     pub camera: Camera,
+    /// The one directional light, which casts the shadows.
     pub light: DirectionalLight,
     /// Ambient light from above and below (hemisphere), linear RGB.
     pub sky: Vec3,
+    /// Ambient light from below (hemisphere), linear RGB.
     pub ground: Vec3,
     /// Background, linear RGB.
     pub clear: Vec3,
+    /// Scene time in seconds, passed to the shaders (`FrameUniforms::camera_pos.w`).
     pub time: f32,
     /// Fog colour (linear RGB) and density per unit distance; density 0 = no fog.
     pub fog: glam::Vec4,
+    /// Which fur parts are drawn.
     pub fur: FurToggles,
     /// Shadow-map the directional light over these bounds (world space); None = no shadows.
     /// The map is fitted to the part of them the camera sees (see `passes::shadow::fit_shadow`).
@@ -83,6 +91,7 @@ pub struct FrameScene<'a> {
     pub shadow_distance: f32,
     /// Skinning to run (compute, once) before anything is drawn.
     pub skins: Vec<&'a GpuSkin>,
+    /// The meshes to draw; the renderer culls and orders them.
     pub objects: Vec<SceneObject<'a>>,
     /// World-space line list drawn last, depth-tested, unlit (inspection overlays).
     pub lines: &'a [crate::passes::lines::LineVertex],

@@ -16,13 +16,19 @@ use wgpu::util::DeviceExt;
 /// The fur volume (2D array, one layer per slice, full mip chain) and the fin texture.
 #[derive(Debug)]
 pub struct GpuFurTextures {
+    /// The volume as a `D2Array` view (linear `Rgba8Unorm`: density and tangents), bound at
+    /// fur group 1 binding 1.
     pub volume_view: wgpu::TextureView,
+    /// The fin texture (linear `Rgba8Unorm`), bound at fur group 1 binding 2.
     pub fin_view: wgpu::TextureView,
+    /// Trilinear sampler, repeating in u and v, clamped across layers; fur group 1 binding 4.
     pub sampler: wgpu::Sampler,
+    /// Number of volume layers (slices from root to tip).
     pub slices: u32,
 }
 
 impl GpuFurTextures {
+    /// Uploads a bake: the volume with every mip level it holds, and the fin texture.
     pub fn new(device: &wgpu::Device, queue: &wgpu::Queue, bake: &FurBake) -> GpuFurTextures {
         let v = &bake.volume;
         // Texel data: density and tangents, not colours, so a linear (non-sRGB) format.

@@ -25,11 +25,15 @@ pub struct GpuVertex {
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
 pub struct GpuAttributes {
+    /// Texture coordinates: (0, 0) is the top-left corner of a map's image (its first row).
     pub uv: [f32; 2],
+    /// Linear RGBA vertex colour: rgb multiplies the base colour, alpha is the local fur length
+    /// of furry meshes.
     pub color: [f32; 4],
 }
 
 impl GpuVertex {
+    /// Vertex buffer layout: position, normal, tangent at shader locations 0, 1, 2.
     pub const LAYOUT: wgpu::VertexBufferLayout<'static> = wgpu::VertexBufferLayout {
         array_stride: size_of::<GpuVertex>() as u64,
         step_mode: wgpu::VertexStepMode::Vertex,
@@ -38,6 +42,7 @@ impl GpuVertex {
 }
 
 impl GpuAttributes {
+    /// Vertex buffer layout: UV at shader location 3, colour at 4.
     pub const LAYOUT: wgpu::VertexBufferLayout<'static> = wgpu::VertexBufferLayout {
         array_stride: size_of::<GpuAttributes>() as u64,
         step_mode: wgpu::VertexStepMode::Vertex,
@@ -84,16 +89,23 @@ pub fn pack_attributes(mesh: &Mesh) -> Vec<GpuAttributes> {
 /// A mesh uploaded for drawing.
 #[derive(Debug)]
 pub struct GpuMesh {
+    /// [`GpuVertex`]es in model space, or world space once a skin has written them (`VERTEX`,
+    /// `STORAGE`, `COPY_DST`, `COPY_SRC`).
     pub vertices: wgpu::Buffer,
+    /// [`GpuAttributes`] (`VERTEX`, and `STORAGE` for the fin pass).
     pub attributes: wgpu::Buffer,
+    /// Triangle list of `u32` indices.
     pub indices: wgpu::Buffer,
+    /// Number of indices (three per triangle).
     pub index_count: u32,
+    /// Number of vertices in `vertices` and `attributes`.
     pub vertex_count: u32,
     /// Bounds of the rest-pose positions in model space.
     pub bounds: Aabb,
 }
 
 impl GpuMesh {
+    /// Uploads `mesh` as packed by [`pack_vertices`] and [`pack_attributes`].
     pub fn new(device: &wgpu::Device, mesh: &Mesh) -> GpuMesh {
         let vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("GpuMesh::vertices"),
@@ -124,6 +136,7 @@ impl GpuMesh {
         }
     }
 
+    /// Number of triangles drawn.
     pub fn triangle_count(&self) -> u32 {
         self.index_count / 3
     }

@@ -7,6 +7,8 @@
 //! [`FurRenderer`]. GPU-free data (meshes, cameras, fur parameters) comes from pelage-core;
 //! nothing here reads files.
 
+#![warn(missing_docs)]
+
 pub mod context;
 pub mod error;
 pub mod frame;

@@ -19,20 +19,29 @@ pub enum SpecularModel {
     /// metallic); exponent 2 / a^2 - 2 with a = roughness^2 (the Blinn-Phong lobe of the same
     /// width as a GGX lobe of that roughness); the diffuse part is dimmed by metalness, not
     /// removed, since no environment reflection stands in for it.
-    MetallicRoughness { metallic: f32, roughness: f32 },
+    MetallicRoughness {
+        /// Metalness factor, 0..1 (glTF `metallicFactor`); clamped when uploaded.
+        metallic: f32,
+        /// Perceptual roughness factor, 0..1 (glTF `roughnessFactor`); clamped when uploaded.
+        roughness: f32,
+    },
 }
 
 /// CPU description of a surface material for the renderer.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MaterialDesc {
+    /// Linear RGBA factor, multiplied with the base colour map and the vertex colour.
     pub base_color: Vec4,
+    /// Linear specular colour of [`SpecularModel::Phong`], multiplied with the specular map.
     pub specular: Vec3,
+    /// Blinn-Phong exponent of [`SpecularModel::Phong`].
     pub shininess: f32,
     /// Strength of the normal map's tilt (glTF `normalTexture.scale`); 0 ignores the map.
     pub normal_scale: f32,
     /// The base colour texture's alpha is gloss (0..1): it scales the specular term, as in
     /// colour maps whose alpha holds shininess. Off for glTF materials, whose alpha is opacity.
     pub gloss_in_alpha: bool,
+    /// How the specular map and factors are read.
     pub model: SpecularModel,
 }
 
@@ -100,8 +109,11 @@ pub struct MaterialMaps<'a> {
 /// An RGBA8 image in sRGB encoding, tightly packed, top row first.
 #[derive(Debug, Clone, Copy)]
 pub struct ImageRef<'a> {
+    /// Width in pixels.
     pub width: u32,
+    /// Height in pixels.
     pub height: u32,
+    /// `width * height * 4` bytes, R, G, B, A per pixel.
     pub rgba: &'a [u8],
 }
 
@@ -172,13 +184,20 @@ pub fn upload_image(
     )
 }
 
+/// A material on the GPU: its uniform buffer and the bind group the opaque pass sets as group 1.
 #[derive(Debug)]
 pub struct GpuMaterial {
+    /// Group 1 ([`Layouts::material`]): binding 0 uniforms, 1 base colour map, 2 sampler
+    /// (linear, repeat), 3 normal map, 4 specular map.
     pub bind_group: wgpu::BindGroup,
+    /// The [`MaterialUniforms`] block (binding 0), `COPY_DST` so that it can be rewritten.
     pub uniforms: wgpu::Buffer,
 }
 
 impl GpuMaterial {
+    /// Uploads `desc` and `maps`: the base colour as `Rgba8UnormSrgb`, the normal map as
+    /// `Rgba8Unorm`, the specular map as sRGB for [`SpecularModel::Phong`] and linear for
+    /// [`SpecularModel::MetallicRoughness`]; missing or malformed maps become neutral 1x1 maps.
     pub fn new(
         device: &wgpu::Device,
         queue: &wgpu::Queue,

@@ -20,21 +20,29 @@ use pelage_core::model::{Model, PoseMatrices};
 /// One drawn primitive of one node.
 #[derive(Debug)]
 pub struct GpuModelPart {
+    /// Index of the node in the model's hierarchy.
     pub node: usize,
+    /// Index of the node's mesh in [`Model::meshes`].
     pub mesh_index: usize,
+    /// Index of the primitive within that mesh.
     pub primitive: usize,
+    /// The primitive's buffers; a skinned part's vertices are rewritten by its skin every frame.
     pub mesh: GpuMesh,
     /// Skin index and the compute skinning state, when the primitive is drawn skinned.
     pub skin: Option<(usize, GpuSkin)>,
+    /// The primitive's glTF material (see [`material_of`]).
     pub material: GpuMaterial,
+    /// Fur grown by [`GpuModel::add_fur`]; None until then.
     pub fur: Option<GpuFur>,
     /// Placement: identity for skinned parts (skinning outputs world space), else the node's
     /// world matrix.
     pub transform: Mat4,
 }
 
+/// A whole [`Model`] uploaded for drawing, with the pose matrices of its last update.
 #[derive(Debug)]
 pub struct GpuModel {
+    /// One part per drawn primitive with triangles, in node then primitive order.
     pub parts: Vec<GpuModelPart>,
     matrices: PoseMatrices,
 }
@@ -225,6 +233,7 @@ impl GpuModel {
         }
     }
 
+    /// Number of triangles of all parts (surfaces only, not fur).
     pub fn triangle_count(&self) -> u64 {
         self.parts
             .iter()

@@ -91,6 +91,8 @@ pub struct ProfileSupport {
 }
 
 impl ProfileSupport {
+    /// What `ctx`'s device can measure: its enabled features, and for timestamps inside
+    /// passes whether it is a hardware adapter.
     pub fn of(ctx: &GpuContext) -> ProfileSupport {
         let f = ctx.device.features();
         let timestamps = f.contains(wgpu::Features::TIMESTAMP_QUERY);

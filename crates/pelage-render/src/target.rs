@@ -9,6 +9,8 @@ use crate::error::RenderError;
 /// The offscreen colour format: sRGB-encoded 8-bit RGBA, so shaders write linear values and the
 /// stored bytes are display-ready (what a PNG expects).
 pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+/// The frame's depth format: 32-bit float, WebGPU depth 0..1, cleared to 1.0 (far) and tested
+/// with `Less`.
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 /// MSAA sample count: 4 is the one count every WebGPU adapter supports beside 1.
 pub const SAMPLE_COUNT: u32 = 4;
@@ -69,10 +71,15 @@ pub const MAX_TARGET_SIDE: u32 = 16384;
 /// Multisampled colour and depth attachments of one size and format.
 #[derive(Debug)]
 pub struct FrameBuffers {
+    /// Width in pixels.
     pub width: u32,
+    /// Height in pixels.
     pub height: u32,
+    /// Colour format of the multisampled attachment (and of the view it resolves into).
     pub format: wgpu::TextureFormat,
+    /// View of the [`SAMPLE_COUNT`]-sample colour attachment.
     pub msaa_view: wgpu::TextureView,
+    /// View of the [`SAMPLE_COUNT`]-sample [`DEPTH_FORMAT`] attachment.
     pub depth_view: wgpu::TextureView,
 }
 
@@ -112,6 +119,8 @@ pub fn target_texture(
 }
 
 impl FrameBuffers {
+    /// Multisampled colour (`format`) and depth attachments of `width` x `height` pixels; fails
+    /// with [`RenderError::TargetSize`] for a size [`check_size`] rejects.
     pub fn new(
         ctx: &GpuContext,
         width: u32,
@@ -186,12 +195,17 @@ impl FrameBuffers {
 /// back to the CPU.
 #[derive(Debug)]
 pub struct OffscreenTarget {
+    /// The multisampled attachments the frame draws into, in [`COLOR_FORMAT`].
     pub buffers: FrameBuffers,
+    /// Single-sample [`COLOR_FORMAT`] resolve texture (`RENDER_ATTACHMENT | COPY_SRC`).
     pub color: wgpu::Texture,
+    /// View of `color`: the resolve target of the frame's colour pass.
     pub color_view: wgpu::TextureView,
 }
 
 impl OffscreenTarget {
+    /// An offscreen target of `width` x `height` pixels in [`COLOR_FORMAT`]; fails with
+    /// [`RenderError::TargetSize`] for a size [`check_size`] rejects.
     pub fn new(ctx: &GpuContext, width: u32, height: u32) -> Result<OffscreenTarget, RenderError> {
         let buffers = FrameBuffers::new(ctx, width, height, COLOR_FORMAT)?;
         let color = target_texture(
@@ -211,10 +225,12 @@ impl OffscreenTarget {
         })
     }
 
+    /// Width in pixels.
     pub fn width(&self) -> u32 {
         self.buffers.width
     }
 
+    /// Height in pixels.
     pub fn height(&self) -> u32 {
         self.buffers.height
     }

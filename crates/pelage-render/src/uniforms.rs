@@ -8,7 +8,9 @@ use glam::{Mat4, Vec4};
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
 pub struct FrameUniforms {
+    /// World to clip space of the camera (WebGPU depth 0..1).
     pub view_proj: Mat4,
+    /// World to view space of the camera (right-handed, looking down -Z).
     pub view: Mat4,
     /// World to the shadow map's clip space (x, y in -1..1, z in 0..1).
     pub light_view_proj: Mat4,
@@ -49,12 +51,14 @@ pub struct MaterialUniforms {
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
 pub struct ObjectUniforms {
+    /// Model to world.
     pub model: Mat4,
     /// Inverse transpose of `model` (only the upper 3x3 is used).
     pub normal_matrix: Mat4,
 }
 
 impl ObjectUniforms {
+    /// The uniforms of an object placed by `model`, its normal matrix computed.
     pub fn new(model: Mat4) -> ObjectUniforms {
         ObjectUniforms {
             model,
@@ -83,5 +87,6 @@ pub struct FurUniforms {
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
 pub struct ShadowUniforms {
+    /// World to the shadow map's clip space (x, y in -1..1, z in 0..1).
     pub light_view_proj: Mat4,
 }

@@ -16,9 +16,11 @@ use pelage_core::scene_graph::FrameStats;
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct LineVertex {
+    /// World-space position.
     pub position: [f32; 3],
     /// 1 = drawn over everything (no depth test), 0 = depth-tested.
     pub on_top: u32,
+    /// Linear RGBA; alpha blends the line over the frame.
     pub color: [f32; 4],
 }
 
@@ -40,6 +42,7 @@ impl LineVertex {
         }
     }
 
+    /// Vertex buffer layout: position at shader location 0, `on_top` at 1, colour at 2.
     pub const LAYOUT: wgpu::VertexBufferLayout<'static> = wgpu::VertexBufferLayout {
         array_stride: size_of::<LineVertex>() as u64,
         step_mode: wgpu::VertexStepMode::Vertex,
@@ -62,6 +65,8 @@ pub struct LinePass {
 }
 
 impl LinePass {
+    /// Both pipelines for `target`, with the frame bind group (group 0) only; no buffer until
+    /// the first [`LinePass::prepare`].
     pub fn new(device: &wgpu::Device, layouts: &Layouts, target: &TargetFormat) -> LinePass {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("LinePass::shader"),

@@ -8,8 +8,10 @@
 
 use crate::target::TargetFormat;
 
+/// The probe's pipeline and, where the device supports them, its query sets and buffers.
 #[derive(Debug)]
 pub struct FillProbe {
+    /// Full-screen triangle, alpha-blended, depth compare `Always` and no depth write.
     pub pipeline: wgpu::RenderPipeline,
     /// Timestamps at the beginning and end of the pass.
     timestamps: Option<wgpu::QuerySet>,

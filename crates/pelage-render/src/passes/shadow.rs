@@ -96,7 +96,9 @@ pub fn caster_depth_state() -> wgpu::DepthStencilState {
 /// A fitted shadow map: world to shadow clip space, and the size of one texel in world units.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ShadowFit {
+    /// World to the shadow map's clip space (x, y in -1..1, z 0 nearest the light to 1).
     pub light_view_proj: Mat4,
+    /// Side of one shadow-map texel in world units.
     pub texel: f32,
     /// True when the map covers the camera's view rather than the whole of the bounds.
     pub fitted_to_view: bool,
@@ -112,8 +114,12 @@ pub fn light_view_proj(to_light: Vec3, bounds: &Aabb, size: u32) -> Mat4 {
 /// the eye at which receivers need shadows.
 #[derive(Debug, Clone, Copy)]
 pub struct ShadowView<'a> {
+    /// The camera the frame is drawn from.
     pub camera: &'a Camera,
+    /// Width over height of the frame.
     pub aspect: f32,
+    /// Farthest distance from the eye (world units) at which receivers need shadows; may be
+    /// infinite.
     pub distance: f32,
 }
 

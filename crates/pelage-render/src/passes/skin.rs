@@ -12,11 +12,15 @@ use wgpu::util::DeviceExt;
 
 const WORKGROUP: u32 = 64;
 
+/// Per-dispatch constants of the skinning shader (WGSL `SkinParams`, group 0 binding 0).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
 pub struct SkinParams {
+    /// Number of vertices to skin; invocations past it return early.
     pub vertex_count: u32,
+    /// Number of matrices in the joints buffer (at least 1).
     pub joint_count: u32,
+    /// Padding to 16 bytes, always zero.
     pub pad: [u32; 2],
 }
 
@@ -24,13 +28,19 @@ pub struct SkinParams {
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
 pub struct GpuInfluence {
+    /// Indices of up to four joints into the skin's joint matrices.
     pub joints: [u32; 4],
+    /// Weight of each of `joints`, in the same order.
     pub weights: [f32; 4],
 }
 
+/// The skinning compute pipeline, shared by every [`GpuSkin`].
 #[derive(Debug)]
 pub struct SkinPass {
+    /// Compute pipeline running `cs_main` of `skin.wgsl`, 64 vertices per workgroup.
     pub pipeline: wgpu::ComputePipeline,
+    /// Layout of group 0: binding 0 [`SkinParams`] uniform, 1 rest vertices, 2 influences,
+    /// 3 joint matrices (read-only storage), 4 skinned vertices (read-write storage).
     pub layout: wgpu::BindGroupLayout,
 }
 
@@ -48,6 +58,7 @@ fn storage(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
 }
 
 impl SkinPass {
+    /// Compiles the skinning shader and creates its pipeline and bind group layout.
     pub fn new(device: &wgpu::Device) -> SkinPass {
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("SkinPass::layout"),
@@ -109,12 +120,21 @@ impl SkinPass {
 /// that writes into the primitive's [`GpuMesh`](crate::GpuMesh).
 #[derive(Debug)]
 pub struct GpuSkin {
+    /// Rest-pose vertices as [`GpuVertex`](crate::GpuVertex)es (binding 1, storage).
     pub rest: wgpu::Buffer,
+    /// One [`GpuInfluence`] per vertex (binding 2, storage).
     pub influences: wgpu::Buffer,
+    /// `joint_count` column-major `Mat4` joint matrices, identity until the first
+    /// [`update_joints`](GpuSkin::update_joints) (binding 3, storage, `COPY_DST`).
     pub joints: wgpu::Buffer,
+    /// The [`SkinParams`] uniform (binding 0).
     pub params: wgpu::Buffer,
+    /// Group 0 of [`SkinPass`]: the four buffers above plus the target vertex buffer
+    /// (binding 4).
     pub bind_group: wgpu::BindGroup,
+    /// Number of vertices skinned per dispatch.
     pub vertex_count: u32,
+    /// Number of joint matrices the joints buffer holds (at least 1).
     pub joint_count: u32,
 }
 
