@@ -7,7 +7,7 @@
 //! [`FurRenderer::record`] inside it, after its opaque geometry: fins, then shells innermost
 //! first, blended, depth-tested against what the pass drew, depth never written.
 //!
-//! The vertex buffer holds [`GpuVertex`](crate::GpuVertex)es (48 bytes: position, normal,
+//! The vertex buffer holds [`GpuVertex`]es (48 bytes: position, normal,
 //! tangent as `vec4<f32>`), in the mesh's vertex order, with `VERTEX | STORAGE` usage (the fins
 //! read it as storage). A host that skins on the GPU writes it from its own compute pass, or runs
 //! pelage's [`SkinPass`](crate::passes::skin::SkinPass) into it; a host that skins in its vertex

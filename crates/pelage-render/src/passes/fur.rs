@@ -216,7 +216,8 @@ impl ShellPass {
         stats.triangles += fur.triangle_count() * fur.look.shells as u64;
     }
 
-    /// Records `fur`'s shadow casters (pipeline [`ShellPass::shadow_pipeline`] must be set).
+    /// Records `fur`'s shadow casters (pipeline
+    /// [`ShellPass::shadow_pipeline`](field@ShellPass::shadow_pipeline) must be set).
     pub fn record_casters(pass: &mut wgpu::RenderPass<'_>, fur: &GpuFur, stats: &mut FrameStats) {
         Self::bind_fur(pass, fur);
         let layers = Self::shadow_layers(fur.look.shells);
