@@ -21,7 +21,7 @@ pub struct GpuFurTextures {
     pub volume_view: wgpu::TextureView,
     /// The fin texture (linear `Rgba8Unorm`), bound at fur group 1 binding 2.
     pub fin_view: wgpu::TextureView,
-    /// Trilinear sampler, repeating in u and v, clamped across layers; fur group 1 binding 4.
+    /// Trilinear sampler repeating in u and v; fur group 1 binding 4.
     pub sampler: wgpu::Sampler,
     /// Number of volume layers (slices from root to tip).
     pub slices: u32,
