@@ -88,7 +88,14 @@ fn an_absurd_size_is_refused_before_allocating() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("huge.png");
     let o = pelage()
-        .args(["render", "--mesh", "sphere", "--size", "16384x16384", "--out"])
+        .args([
+            "render",
+            "--mesh",
+            "sphere",
+            "--size",
+            "16384x16384",
+            "--out",
+        ])
         .arg(&out)
         .output()
         .unwrap();
@@ -98,7 +105,10 @@ fn an_absurd_size_is_refused_before_allocating() {
         stderr.contains("16384x16384") && stderr.contains("MiB limit"),
         "{stderr}"
     );
-    assert!(!stderr.contains("Out of Memory") && !stderr.contains("wgpu"), "{stderr}");
+    assert!(
+        !stderr.contains("Out of Memory") && !stderr.contains("wgpu"),
+        "{stderr}"
+    );
     assert_eq!(stderr.lines().count(), 1, "one line: {stderr}");
     assert!(!out.exists());
 }

@@ -88,7 +88,14 @@ pub fn write_glb(path: &Path, model: &Model) -> Result<(), GlbError> {
 /// with zeros), refused when it would not fit the header's 32-bit length.
 fn glb(json_bytes: &[u8], bin: &[u8]) -> Result<Vec<u8>, GlbError> {
     let pad = |n: usize| n.div_ceil(4) * 4;
-    let total = 12 + 8 + pad(json_bytes.len()) + if bin.is_empty() { 0 } else { 8 + pad(bin.len()) };
+    let total = 12
+        + 8
+        + pad(json_bytes.len())
+        + if bin.is_empty() {
+            0
+        } else {
+            8 + pad(bin.len())
+        };
     u32::try_from(total).map_err(|_| GlbError::TooLarge { bytes: total })?;
     let container = gltf::Glb {
         header: gltf::binary::Header {
