@@ -227,32 +227,18 @@ impl GpuFur {
         });
         let color = upload_srgb_image(device, queue, "GpuFur::color_map", desc.color_map);
         let color_view = color.create_view(&Default::default());
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("GpuFur::bind_group"),
-            layout: &layouts.fur,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: uniforms.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: wgpu::BindingResource::TextureView(&textures.volume_view),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: wgpu::BindingResource::TextureView(&textures.fin_view),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 3,
-                    resource: wgpu::BindingResource::TextureView(&color_view),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 4,
-                    resource: wgpu::BindingResource::Sampler(&textures.sampler),
-                },
+        let bind_group = crate::layouts::bind_in_order(
+            device,
+            "GpuFur::bind_group",
+            &layouts.fur,
+            &[
+                uniforms.as_entire_binding(),
+                wgpu::BindingResource::TextureView(&textures.volume_view),
+                wgpu::BindingResource::TextureView(&textures.fin_view),
+                wgpu::BindingResource::TextureView(&color_view),
+                wgpu::BindingResource::Sampler(&textures.sampler),
             ],
-        });
+        );
         let mut edges = fin_edges(mesh);
         if edges.is_empty() {
             // A storage binding may not be empty; one degenerate edge is never visible.
@@ -273,24 +259,16 @@ impl GpuFur {
             contents: bytemuck::cast_slice(&edges),
             usage: wgpu::BufferUsages::STORAGE,
         });
-        let fin_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("GpuFur::fin_bind_group"),
-            layout: &layouts.fin_geometry,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: geometry.vertices.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: geometry.attributes.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: edge_buffer.as_entire_binding(),
-                },
+        let fin_bind_group = crate::layouts::bind_in_order(
+            device,
+            "GpuFur::fin_bind_group",
+            &layouts.fin_geometry,
+            &[
+                geometry.vertices.as_entire_binding(),
+                geometry.attributes.as_entire_binding(),
+                edge_buffer.as_entire_binding(),
             ],
-        });
+        );
         GpuFur {
             look: look.clone(),
             geometry,

@@ -27,16 +27,7 @@ pub struct LegacyRenderer {
 impl LegacyRenderer {
     /// The 2002-style pipelines for `renderer`'s targets.
     pub fn new(device: &wgpu::Device, renderer: &Renderer) -> LegacyRenderer {
-        let vertex_storage = |binding| wgpu::BindGroupLayoutEntry {
-            binding,
-            visibility: wgpu::ShaderStages::VERTEX,
-            ty: wgpu::BindingType::Buffer {
-                ty: wgpu::BufferBindingType::Storage { read_only: true },
-                has_dynamic_offset: false,
-                min_binding_size: None,
-            },
-            count: None,
-        };
+        let vertex_storage = crate::layouts::vertex_storage_entry;
         let skin_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("LegacyRenderer::skin_layout"),
             entries: &[vertex_storage(0), vertex_storage(1), vertex_storage(2)],
@@ -68,21 +59,16 @@ impl LegacyRenderer {
     /// Group 3 for re-skinning `skin` in the vertex shader: its rest vertices, influences and
     /// joint matrices.
     pub fn skin_bind_group(&self, device: &wgpu::Device, skin: &GpuSkin) -> wgpu::BindGroup {
-        fn entry(binding: u32, buffer: &wgpu::Buffer) -> wgpu::BindGroupEntry<'_> {
-            wgpu::BindGroupEntry {
-                binding,
-                resource: buffer.as_entire_binding(),
-            }
-        }
-        device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("LegacyRenderer::skin_bind_group"),
-            layout: &self.skin_layout,
-            entries: &[
-                entry(0, &skin.rest),
-                entry(1, &skin.influences),
-                entry(2, &skin.joints),
+        crate::layouts::bind_in_order(
+            device,
+            "LegacyRenderer::skin_bind_group",
+            &self.skin_layout,
+            &[
+                skin.rest.as_entire_binding(),
+                skin.influences.as_entire_binding(),
+                skin.joints.as_entire_binding(),
             ],
-        })
+        )
     }
 
     /// Draws `scene` the 2002 way. `skins[i]` (bind groups from

@@ -243,32 +243,18 @@ impl GpuMaterial {
         let view = texture.create_view(&Default::default());
         let normal_view = normal.create_view(&Default::default());
         let specular_view = specular.create_view(&Default::default());
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("GpuMaterial::bind_group"),
-            layout: &layouts.material,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: uniforms.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: wgpu::BindingResource::TextureView(&view),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: wgpu::BindingResource::Sampler(&sampler),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 3,
-                    resource: wgpu::BindingResource::TextureView(&normal_view),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 4,
-                    resource: wgpu::BindingResource::TextureView(&specular_view),
-                },
+        let bind_group = crate::layouts::bind_in_order(
+            device,
+            "GpuMaterial::bind_group",
+            &layouts.material,
+            &[
+                uniforms.as_entire_binding(),
+                wgpu::BindingResource::TextureView(&view),
+                wgpu::BindingResource::Sampler(&sampler),
+                wgpu::BindingResource::TextureView(&normal_view),
+                wgpu::BindingResource::TextureView(&specular_view),
             ],
-        });
+        );
         GpuMaterial {
             bind_group,
             uniforms,

@@ -5,7 +5,7 @@
 
 use crate::fur::GpuFur;
 use crate::gpu_mesh::{GpuAttributes, GpuVertex};
-use crate::layouts::Layouts;
+use crate::layouts::{Layouts, module_and_layout};
 use crate::target::TargetFormat;
 use pelage_core::scene_graph::FrameStats;
 
@@ -162,20 +162,13 @@ impl ShellPass {
         alpha_to_coverage: bool,
         skin_layout: Option<&wgpu::BindGroupLayout>,
     ) -> wgpu::RenderPipeline {
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some(&format!("{label}::shader")),
-            source: wgpu::ShaderSource::Wgsl(source.into()),
-        });
-        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some(&format!("{label}::layout")),
-            bind_group_layouts: &[
-                Some(&layouts.frame),
-                Some(&layouts.fur),
-                Some(&layouts.object),
-                skin_layout,
-            ],
-            immediate_size: 0,
-        });
+        let groups = [
+            Some(&layouts.frame),
+            Some(&layouts.fur),
+            Some(&layouts.object),
+            skin_layout,
+        ];
+        let (module, layout) = module_and_layout(device, label, source, &groups);
         let buffers = [Some(GpuVertex::LAYOUT), Some(GpuAttributes::LAYOUT)];
         blended_pipeline(
             device,

@@ -2,7 +2,7 @@
 
 use crate::frame_context::FrameContext;
 use crate::gpu_mesh::{GpuAttributes, GpuVertex};
-use crate::layouts::Layouts;
+use crate::layouts::{Layouts, module_and_layout};
 use crate::target::TargetFormat;
 use pelage_core::scene_graph::FrameStats;
 
@@ -71,20 +71,13 @@ impl MeshPass {
         skin_layout: Option<&wgpu::BindGroupLayout>,
         fragment_entry: &str,
     ) -> wgpu::RenderPipeline {
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some(&format!("{label}::shader")),
-            source: wgpu::ShaderSource::Wgsl(source.into()),
-        });
-        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some(&format!("{label}::layout")),
-            bind_group_layouts: &[
-                Some(&layouts.frame),
-                Some(&layouts.material),
-                Some(&layouts.object),
-                skin_layout,
-            ],
-            immediate_size: 0,
-        });
+        let groups = [
+            Some(&layouts.frame),
+            Some(&layouts.material),
+            Some(&layouts.object),
+            skin_layout,
+        ];
+        let (module, layout) = module_and_layout(device, label, &source, &groups);
         device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some(&format!("{label}::pipeline")),
             layout: Some(&layout),

@@ -186,32 +186,18 @@ impl GpuSkin {
             }),
             usage: wgpu::BufferUsages::UNIFORM,
         });
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("GpuSkin::bind_group"),
-            layout: &pass.layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: params.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: rest.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: influences.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 3,
-                    resource: joints.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 4,
-                    resource: target.as_entire_binding(),
-                },
+        let bind_group = crate::layouts::bind_in_order(
+            device,
+            "GpuSkin::bind_group",
+            &pass.layout,
+            &[
+                params.as_entire_binding(),
+                rest.as_entire_binding(),
+                influences.as_entire_binding(),
+                joints.as_entire_binding(),
+                target.as_entire_binding(),
             ],
-        });
+        );
         GpuSkin {
             rest,
             influences,
