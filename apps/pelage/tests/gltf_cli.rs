@@ -20,19 +20,24 @@ fn os(s: &str) -> &std::ffi::OsStr {
     std::ffi::OsStr::new(s)
 }
 
+/// What `pelage info FILE` prints; it must succeed.
+fn info_text(file: &std::path::Path) -> String {
+    let out = pelage(&[os("info"), file.as_os_str()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
 fn fox() -> std::path::PathBuf {
     pelage_test::gltf_assets().join("Fox/Fox.glb")
 }
 
 #[test]
 fn info_lists_meshes_skins_clips_and_materials() {
-    let out = pelage(&[os("info"), fox().as_os_str()]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let text = String::from_utf8(out.stdout).unwrap();
+    let text = info_text(&fox());
     for needle in [
         "576 triangles",
         "1728 vertices",
@@ -190,13 +195,7 @@ fn info_lists_extensions_ignored_and_repairs() {
         json!([{"extensions": {"KHR_materials_sheen": {"sheenRoughnessFactor": 0.5}}}]);
     doc["meshes"][0]["primitives"][0]["material"] = json!(0);
     let path = common::write_embedded(dir.path(), "ext.gltf", doc, &bin);
-    let out = pelage(&[os("info"), path.as_os_str()]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let text = String::from_utf8(out.stdout).unwrap();
+    let text = info_text(&path);
     for needle in [
         "extensions 2 used: KHR_materials_sheen, KHR_mesh_quantization; ignored: KHR_materials_sheen",
         "repairs    2",
