@@ -62,6 +62,11 @@ impl Default for FurToggles {
     }
 }
 
+/// Default hemisphere ambient from above (linear RGB), for scenes and embedded fur alike.
+pub const DEFAULT_SKY: Vec3 = Vec3::new(0.20, 0.22, 0.26);
+/// Default hemisphere ambient from below (linear RGB).
+pub const DEFAULT_GROUND: Vec3 = Vec3::new(0.08, 0.07, 0.06);
+
 /// Everything one frame needs besides GPU resources.
 #[derive(Debug, Clone)]
 pub struct FrameScene<'a> {
@@ -103,8 +108,8 @@ impl<'a> FrameScene<'a> {
         FrameScene {
             camera,
             light: DirectionalLight::default(),
-            sky: Vec3::new(0.20, 0.22, 0.26),
-            ground: Vec3::new(0.08, 0.07, 0.06),
+            sky: DEFAULT_SKY,
+            ground: DEFAULT_GROUND,
             clear: Vec3::new(0.045, 0.05, 0.06),
             time: 0.0,
             fog: glam::Vec4::ZERO,

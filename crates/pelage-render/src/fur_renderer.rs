@@ -24,7 +24,7 @@ use crate::gpu_mesh::{GpuVertex, pack_attributes};
 use crate::layouts::Layouts;
 use crate::object_slots::ObjectSlots;
 use crate::passes::fur::{FinPass, ShellPass};
-use crate::target::{DEPTH_FORMAT, TargetFormat};
+use crate::target::TargetFormat;
 use crate::uniforms::FrameUniforms;
 use glam::{Mat4, Vec3, Vec4};
 use pelage_core::camera::{Camera, DirectionalLight};
@@ -79,8 +79,8 @@ impl FurView {
             viewport: (width.max(1), height.max(1)),
             time: 0.0,
             light: DirectionalLight::default(),
-            sky: Vec3::new(0.20, 0.22, 0.26),
-            ground: Vec3::new(0.08, 0.07, 0.06),
+            sky: crate::frame::DEFAULT_SKY,
+            ground: crate::frame::DEFAULT_GROUND,
             fog: Vec4::ZERO,
             shadow: None,
         }
@@ -398,6 +398,3 @@ impl FurRenderer {
         }
     }
 }
-
-/// The shadow casters' depth format.
-pub const SHADOW_DEPTH_FORMAT: wgpu::TextureFormat = DEPTH_FORMAT;

@@ -229,22 +229,23 @@ impl Renderer {
         self.line_pass.prepare(&ctx.device, queue, scene.lines);
 
         // The fur: every furry object casts, the visible ones are drawn back to front.
-        let furry: Vec<usize> = (0..scene.objects.len())
-            .filter(|&i| scene.objects[i].fur.is_some())
-            .collect();
-        let slot_of = |object: u32| furry.iter().position(|&i| i == object as usize);
+        // Object i's fur is instance slot_of[i]: one pass, no search per visible object.
+        let mut instances = Vec::new();
+        let mut slot_of = vec![u32::MAX; scene.objects.len()];
+        for (i, o) in scene.objects.iter().enumerate() {
+            if let Some(fur) = o.fur {
+                slot_of[i] = instances.len() as u32;
+                instances.push(FurInstance {
+                    fur,
+                    transform: o.transform,
+                });
+            }
+        }
         let fur = FurDraws {
-            instances: (furry.iter())
-                .filter_map(|&i| {
-                    let o = &scene.objects[i];
-                    Some(FurInstance {
-                        fur: o.fur?,
-                        transform: o.transform,
-                    })
-                })
-                .collect(),
+            instances,
             visible: (self.list.blended.iter())
-                .filter_map(|item| slot_of(item.id).map(|s| s as u32))
+                .filter_map(|item| slot_of.get(item.id as usize).copied())
+                .filter(|&s| s != u32::MAX)
                 .collect(),
             shells: scene.fur.shells,
             fins: scene.fur.fins,
