@@ -113,8 +113,66 @@ pub fn write_png_rgba8(
     write_atomic(path, &bytes)
 }
 
+/// Halves an sRGB RGBA8 image (`width` x `height`, both even) by averaging each 2x2 block in
+/// linear light (the `image` crate's filters average the encoded values, which darkens edges
+/// between light and dark): the last step of a supersampled render.
+pub fn downsample_2x_srgb(rgba: &[u8], width: u32, height: u32) -> Vec<u8> {
+    let to_linear: Vec<f32> = (0..256)
+        .map(|i| {
+            let c = i as f32 / 255.0;
+            if c <= 0.04045 {
+                c / 12.92
+            } else {
+                ((c + 0.055) / 1.055).powf(2.4)
+            }
+        })
+        .collect();
+    let to_srgb = |l: f32| {
+        let c = if l <= 0.003_130_8 {
+            l * 12.92
+        } else {
+            1.055 * l.powf(1.0 / 2.4) - 0.055
+        };
+        (c.clamp(0.0, 1.0) * 255.0 + 0.5) as u8
+    };
+    let (w, h) = (width as usize, height as usize);
+    let (nw, nh) = (w / 2, h / 2);
+    let mut out = vec![0u8; nw * nh * 4];
+    for y in 0..nh {
+        for x in 0..nw {
+            let mut sum = [0f32; 4];
+            for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+                let p = &rgba[((2 * y + dy) * w + 2 * x + dx) * 4..][..4];
+                for c in 0..3 {
+                    sum[c] += to_linear[p[c] as usize];
+                }
+                sum[3] += p[3] as f32;
+            }
+            let o = &mut out[(y * nw + x) * 4..][..4];
+            for c in 0..3 {
+                o[c] = to_srgb(sum[c] * 0.25);
+            }
+            o[3] = (sum[3] * 0.25 + 0.5) as u8;
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn downsampling_averages_in_linear_light() {
+        // Black and white average to linear 0.5, which is sRGB 188, not 128.
+        let img = [0u8, 0, 0, 255, 255, 255, 255, 255].repeat(2);
+        let out = super::downsample_2x_srgb(&img, 2, 2);
+        assert_eq!(out, vec![188, 188, 188, 255]);
+        let grey = [77u8, 77, 77, 255].repeat(4);
+        assert_eq!(
+            super::downsample_2x_srgb(&grey, 2, 2),
+            vec![77, 77, 77, 255]
+        );
+    }
+
     use super::*;
 
     #[test]

@@ -45,6 +45,35 @@ pub struct FurLook {
     pub fin_fade: f32,
     /// Alpha-to-coverage for the shells instead of blending.
     pub alpha_to_coverage: bool,
+    /// The 2002 lighting: Kajiya-Kay (`ka`, `kd`, `ks`, `exponent`) with `root_darkening`,
+    /// instead of the two-lobe hair model and coat occlusion below.
+    pub kajiya_kay: bool,
+    /// Longitudinal shift of the primary highlight (R), degrees; negative moves it toward the
+    /// root (Marschner et al. 2003: -10 to -5). The secondary (TRT) shifts by -1.5 times it
+    /// toward the tip, transmission (TT) by -0.5 times it.
+    pub highlight_shift: f32,
+    /// Longitudinal width of the primary highlight, degrees (Marschner: 5 to 10); the secondary
+    /// is twice as wide, transmission half.
+    pub highlight_width: f32,
+    /// Strength of the primary, light-coloured highlight (R).
+    pub primary: f32,
+    /// Strength of the secondary, fur-coloured highlight (TRT).
+    pub secondary: f32,
+    /// How much the per-hair random value breaks up the secondary highlight (0 none, 1 full).
+    pub secondary_noise: f32,
+    /// Strength of the light transmitted through the hair (TT): the rim of backlit fur.
+    pub transmission: f32,
+    /// Per-hair brightness variation from the bake's per-hair random value (0 none).
+    pub hair_variation: f32,
+    /// Colour at the hair's tip relative to its root (linear RGB multiplier, 1 = uniform).
+    pub tip_color: [f32; 3],
+    /// Ambient occlusion inside the coat: ambient light at height h is attenuated by the fur
+    /// above it, exp(-occlusion * optical depth of the volume above h).
+    pub occlusion: f32,
+    /// Optical depth of this fur for the light, relative to how dense it is drawn (1 = as
+    /// dense; 0 = it casts no shadow on fur, skin or ground). Below 1 stands in for the light
+    /// that many bounces carry deeper into a real coat.
+    pub shadow_density: f32,
 }
 
 impl Default for FurLook {
@@ -67,6 +96,17 @@ impl Default for FurLook {
             fin_opacity: 1.0,
             fin_fade: 0.25,
             alpha_to_coverage: false,
+            kajiya_kay: false,
+            highlight_shift: -7.0,
+            highlight_width: 8.0,
+            primary: 0.6,
+            secondary: 1.0,
+            secondary_noise: 0.6,
+            transmission: 1.0,
+            hair_variation: 0.3,
+            tip_color: [1.15, 1.1, 1.05],
+            occlusion: 0.5,
+            shadow_density: 0.5,
         }
     }
 }
@@ -129,6 +169,53 @@ impl FurLook {
         FieldSpec::float(field!(FurLook: F32 fin_opacity), "fin opacity", 0.0, 1.0),
         FieldSpec::float(field!(FurLook: F32 fin_fade), "fin fade (|N.V|)", 0.01, 1.0),
         FieldSpec::flag(field!(FurLook: Bool alpha_to_coverage), "alpha to coverage"),
+        FieldSpec::flag(
+            field!(FurLook: Bool kajiya_kay),
+            "Kajiya-Kay (the 2002 look)",
+        )
+        .section("Hair lighting"),
+        FieldSpec::float(
+            field!(FurLook: F32 highlight_shift),
+            "highlight shift (deg)",
+            -30.0,
+            30.0,
+        ),
+        FieldSpec::float(
+            field!(FurLook: F32 highlight_width),
+            "highlight width (deg)",
+            1.0,
+            45.0,
+        ),
+        FieldSpec::float(field!(FurLook: F32 primary), "primary (R)", 0.0, 10.0),
+        FieldSpec::float(field!(FurLook: F32 secondary), "secondary (TRT)", 0.0, 10.0),
+        FieldSpec::float(
+            field!(FurLook: F32 secondary_noise),
+            "secondary noise",
+            0.0,
+            1.0,
+        ),
+        FieldSpec::float(
+            field!(FurLook: F32 transmission),
+            "transmission (TT, rim)",
+            0.0,
+            10.0,
+        ),
+        FieldSpec::float(
+            field!(FurLook: F32 hair_variation),
+            "per-hair variation",
+            0.0,
+            1.0,
+        ),
+        FieldSpec::float(field!(FurLook: Vec3 tip_color), "tip colour", 0.0, 10.0)
+            .hint(Hint::Color)
+            .step(0.01),
+        FieldSpec::float(field!(FurLook: F32 occlusion), "coat occlusion", 0.0, 10.0),
+        FieldSpec::float(
+            field!(FurLook: F32 shadow_density),
+            "shadow density",
+            0.0,
+            10.0,
+        ),
     ];
 
     /// Checks every field against [`FurLook::FIELDS`]; the error names the first bad field,
@@ -218,7 +305,7 @@ mod tests {
     #[test]
     fn the_table_lists_every_field_once_and_the_defaults_are_in_range() {
         let keys = keys();
-        assert_eq!(keys.len(), 17, "{keys:?}");
+        assert_eq!(keys.len(), 28, "{keys:?}");
         let problems = crate::field_table::audit(FurLook::FIELDS, &keys, &FurLook::default());
         assert!(problems.is_empty(), "{problems:#?}");
     }

@@ -46,9 +46,13 @@ pub struct FurToggles {
     pub fins: bool,
     /// The opaque surface under the fur.
     pub skin: bool,
-    /// Shells cast into the shadow map (hashed alpha test), so fur shadows the ground, the skin
-    /// and other fur; off = only opaque surfaces cast.
+    /// The fur casts shadows, so it shadows the ground, the skin and other fur; off = only
+    /// opaque surfaces cast.
     pub cast_shadows: bool,
+    /// Fur shadows through the deep opacity map (smooth falloff through the coat), where the
+    /// adapter can draw one; off = the shells cast into the shadow map as hashed alpha-tested
+    /// layers (the fallback, and the method before deep opacity maps).
+    pub deep_shadows: bool,
 }
 
 impl Default for FurToggles {
@@ -58,6 +62,7 @@ impl Default for FurToggles {
             fins: true,
             skin: true,
             cast_shadows: true,
+            deep_shadows: true,
         }
     }
 }

@@ -22,4 +22,6 @@ pub struct FrameContext<'f, 'a> {
     pub objects: &'f ObjectSlots,
     /// For objects without a material.
     pub default_material: &'f GpuMaterial,
+    /// The fur casts into the deep opacity map this frame (not into the shadow map).
+    pub deep_shadows: bool,
 }

@@ -25,6 +25,40 @@ pub struct GpuFurTextures {
     pub sampler: wgpu::Sampler,
     /// Number of volume layers (slices from root to tip).
     pub slices: u32,
+    /// How many texels of the volume's level 0 hold each alpha byte ([`AlphaHistogram::coat_depth`]).
+    pub alpha: AlphaHistogram,
+}
+
+/// How many texels of a fur volume hold each alpha value (byte): enough to know the optical depth
+/// of the coat at any density without reading the volume again.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AlphaHistogram(pub Box<[u64; 256]>);
+
+impl AlphaHistogram {
+    /// Counts the alpha bytes of `volume`'s level 0 (every slice).
+    pub fn of(volume: &pelage_core::fur::FurVolume) -> AlphaHistogram {
+        let mut h = Box::new([0u64; 256]);
+        for px in volume.levels[0].chunks_exact(4) {
+            h[px[3] as usize] += 1;
+        }
+        AlphaHistogram(h)
+    }
+
+    /// Mean optical depth -ln(1 - alpha) of one texel at `density` (the look's multiplier on
+    /// alpha): what one shell adds, on average, to the coat between a point and the sky.
+    pub fn coat_depth(&self, density: f32) -> f32 {
+        let total: u64 = self.0.iter().sum();
+        if total == 0 {
+            return 0.0;
+        }
+        let sum: f64 = (self.0.iter().enumerate())
+            .map(|(b, &n)| {
+                let a = (b as f64 / 255.0 * density as f64).min(0.995);
+                -(1.0 - a).ln() * n as f64
+            })
+            .sum();
+        (sum / total as f64) as f32
+    }
 }
 
 impl GpuFurTextures {
@@ -89,6 +123,7 @@ impl GpuFurTextures {
             fin_view: fin.create_view(&Default::default()),
             sampler,
             slices: v.slices,
+            alpha: AlphaHistogram::of(v),
         }
     }
 }
@@ -139,6 +174,7 @@ pub struct GpuFur {
     pub length: f32,
     base_color: Vec4,
     slices: u32,
+    alpha: AlphaHistogram,
 }
 
 /// What fur is made from, besides its geometry: the baked textures, the look, the length, the
@@ -159,8 +195,17 @@ pub struct FurDesc<'a> {
     pub base_color: Vec4,
 }
 
-/// Fur uniforms for `look` with fur `length` in world units and a base colour factor.
-pub fn fur_uniforms(look: &FurLook, length: f32, slices: u32, base_color: Vec4) -> FurUniforms {
+/// Fur uniforms for `look` with fur `length` in world units and a base colour factor;
+/// `coat_depth` is the mean optical depth of one shell ([`AlphaHistogram::coat_depth`]).
+pub fn fur_uniforms(
+    look: &FurLook,
+    length: f32,
+    slices: u32,
+    base_color: Vec4,
+    coat_depth: f32,
+) -> FurUniforms {
+    // The coat's optical depth along the normal: what every shell draws, through all of them.
+    let tau = coat_depth * look.shells as f32;
     let tint = Vec3::from(look.tint) * base_color.truncate();
     let comb = Vec3::from(look.comb).normalize_or_zero();
     FurUniforms {
@@ -174,6 +219,20 @@ pub fn fur_uniforms(look: &FurLook, length: f32, slices: u32, base_color: Vec4) 
             look.fin_fade,
         ),
         lighting: Vec4::new(look.ka, look.kd, look.ks, look.exponent),
+        hair: Vec4::new(
+            look.highlight_shift.to_radians(),
+            look.highlight_width.to_radians(),
+            look.primary,
+            look.secondary,
+        ),
+        hair2: Vec4::new(
+            look.transmission,
+            look.secondary_noise,
+            look.hair_variation,
+            if look.kajiya_kay { 1.0 } else { 0.0 },
+        ),
+        tip: Vec3::from(look.tip_color).extend(look.occlusion * tau),
+        coat: Vec4::new(tau, look.shadow_density, 0.0, 0.0),
     }
 }
 
@@ -222,7 +281,13 @@ impl GpuFur {
         } = *desc;
         let uniforms = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("GpuFur::uniforms"),
-            contents: bytemuck::bytes_of(&fur_uniforms(look, length, textures.slices, base_color)),
+            contents: bytemuck::bytes_of(&fur_uniforms(
+                look,
+                length,
+                textures.slices,
+                base_color,
+                textures.alpha.coat_depth(look.density),
+            )),
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
         let color = upload_srgb_image(device, queue, "GpuFur::color_map", desc.color_map);
@@ -279,6 +344,7 @@ impl GpuFur {
             length,
             base_color,
             slices: textures.slices,
+            alpha: textures.alpha.clone(),
         }
     }
 
@@ -300,7 +366,13 @@ impl GpuFur {
         queue.write_buffer(
             &self.uniforms,
             0,
-            bytemuck::bytes_of(&fur_uniforms(look, self.length, slices, base_color)),
+            bytemuck::bytes_of(&fur_uniforms(
+                look,
+                self.length,
+                slices,
+                base_color,
+                self.alpha.coat_depth(look.density),
+            )),
         );
     }
 }

@@ -22,7 +22,9 @@ use crate::error::RenderError;
 use crate::fur::{FurDesc, FurGeometry, GpuFur};
 use crate::gpu_mesh::{GpuVertex, pack_attributes};
 use crate::layouts::Layouts;
+use crate::layouts::ShadowMaps;
 use crate::object_slots::ObjectSlots;
+use crate::passes::deep_opacity::DeepOpacity;
 use crate::passes::fur::{FinPass, ShellPass};
 use crate::target::TargetFormat;
 use crate::uniforms::FrameUniforms;
@@ -92,7 +94,12 @@ impl FurView {
         let (light_view_proj, shadow) = match self.shadow {
             Some(s) => (
                 s.light_view_proj,
-                Vec4::new(1.0, s.texel, s.normal_offset, 0.0),
+                Vec4::new(
+                    1.0,
+                    s.texel,
+                    s.normal_offset,
+                    uv_per_world(&s.light_view_proj),
+                ),
             ),
             None => (Mat4::IDENTITY, Vec4::ZERO),
         };
@@ -108,8 +115,14 @@ impl FurView {
             ground_color: self.ground.extend(0.0),
             fog: self.fog,
             viewport: Vec4::new(w, h, 1.0 / w, 1.0 / h),
+            fur_shadow: Vec4::ZERO,
         }
     }
+}
+
+/// Shadow-map uv per world unit of an orthographic light (`light_view_proj` maps x to -1..1).
+pub fn uv_per_world(light_view_proj: &Mat4) -> f32 {
+    0.5 * light_view_proj.row(0).truncate().length()
 }
 
 /// One furry object of a frame: its fur and where it stands (identity for vertices skinned into
@@ -134,8 +147,12 @@ pub struct FurDraws<'a> {
     pub shells: bool,
     /// Draw the fins.
     pub fins: bool,
-    /// Draw shadow casters in [`FurRenderer::record_shadow_casters`].
+    /// Draw shadow casters in [`FurRenderer::record_shadow_casters`] and
+    /// [`FurRenderer::record_deep_opacity`].
     pub cast_shadows: bool,
+    /// Shadow the fur (and what is under it) by the deep opacity map, where the renderer has one
+    /// ([`FurRenderer::enable_deep_opacity`]); off = by the shadow map alone.
+    pub deep_shadows: bool,
 }
 
 impl<'a> FurDraws<'a> {
@@ -148,6 +165,7 @@ impl<'a> FurDraws<'a> {
             shells: true,
             fins: true,
             cast_shadows: true,
+            deep_shadows: true,
         }
     }
 
@@ -171,7 +189,14 @@ pub struct FurRenderer {
     /// The frame group with 1x1 stand-ins for the shadow maps, for drawing into a shadow map.
     casting_bind_group: wgpu::BindGroup,
     shadow_sampler: wgpu::Sampler,
+    linear_sampler: wgpu::Sampler,
     stand_in: wgpu::TextureView,
+    opacity_stand_in: wgpu::TextureView,
+    /// The host's shadow map (or the stand-in).
+    shadow_map: wgpu::TextureView,
+    deep: Option<DeepOpacity>,
+    /// The frame group of the opacity pass: the fur's nearest surface bound, the rest stand-ins.
+    opacity_bind_group: wgpu::BindGroup,
     objects: ObjectSlots,
 }
 
@@ -196,12 +221,21 @@ impl FurRenderer {
             mapped_at_creation: false,
         });
         let shadow_sampler = crate::passes::shadow::comparison_sampler(device);
+        let linear_sampler = crate::passes::deep_opacity::linear_sampler(device);
         let stand_in = crate::passes::shadow::stand_in_map(device);
-        let bind = |label, map: &wgpu::TextureView| {
-            layouts.frame_bind_group(device, label, &frame_buffer, map, &shadow_sampler, map)
+        let opacity_stand_in = crate::passes::deep_opacity::stand_in_opacity(device);
+        let maps = ShadowMaps {
+            shadow: &stand_in,
+            comparison: &shadow_sampler,
+            body: &stand_in,
+            fur_opacity: &opacity_stand_in,
+            fur_depth: &stand_in,
+            linear: &linear_sampler,
         };
-        let frame_bind_group = bind("FurRenderer::frame_bind_group", &stand_in);
-        let casting_bind_group = bind("FurRenderer::casting_bind_group", &stand_in);
+        let bind = |label| layouts.frame_bind_group(device, label, &frame_buffer, &maps);
+        let frame_bind_group = bind("FurRenderer::frame_bind_group");
+        let casting_bind_group = bind("FurRenderer::casting_bind_group");
+        let opacity_bind_group = bind("FurRenderer::opacity_bind_group");
         let objects = ObjectSlots::new(device, &layouts, "FurRenderer::object_uniforms", 8);
         FurRenderer {
             layouts,
@@ -212,9 +246,92 @@ impl FurRenderer {
             frame_bind_group,
             casting_bind_group,
             shadow_sampler,
+            linear_sampler,
+            shadow_map: stand_in.clone(),
             stand_in,
+            opacity_stand_in,
+            deep: None,
+            opacity_bind_group,
             objects,
         }
+    }
+
+    /// Makes the deep opacity map (see [`crate::passes::deep_opacity`]): from now on fur shadows
+    /// fur, the skin and (through [`FurRenderer::shadow_maps`]) anything else that reads it.
+    /// Check [`crate::passes::deep_opacity::support`] on the adapter first.
+    pub fn enable_deep_opacity(&mut self, device: &wgpu::Device) {
+        self.deep = Some(DeepOpacity::new(device, &self.layouts));
+        self.rebind(device);
+    }
+
+    /// True when [`FurRenderer::enable_deep_opacity`] made the deep opacity map.
+    pub fn has_deep_opacity(&self) -> bool {
+        self.deep.is_some()
+    }
+
+    /// The light's maps as the fur reads them, with `shadow` as the map of every caster (for a
+    /// host's own frame bind group, so its surfaces read the same deep opacity map).
+    pub fn shadow_maps<'a>(&'a self, shadow: &'a wgpu::TextureView) -> ShadowMaps<'a> {
+        ShadowMaps {
+            shadow,
+            comparison: &self.shadow_sampler,
+            body: &self.shadow_map,
+            fur_opacity: self
+                .deep
+                .as_ref()
+                .map_or(&self.opacity_stand_in, |d| &d.opacity_view),
+            fur_depth: self.deep.as_ref().map_or(&self.stand_in, |d| &d.depth_view),
+            linear: &self.linear_sampler,
+        }
+    }
+
+    fn rebind(&mut self, device: &wgpu::Device) {
+        let maps = self.shadow_maps(&self.shadow_map);
+        let frame_bind_group = self.layouts.frame_bind_group(
+            device,
+            "FurRenderer::frame_bind_group",
+            &self.frame_buffer,
+            &maps,
+        );
+        let opacity = ShadowMaps {
+            shadow: &self.stand_in,
+            body: &self.stand_in,
+            fur_opacity: &self.opacity_stand_in,
+            ..maps
+        };
+        let opacity_bind_group = self.layouts.frame_bind_group(
+            device,
+            "FurRenderer::opacity_bind_group",
+            &self.frame_buffer,
+            &opacity,
+        );
+        self.frame_bind_group = frame_bind_group;
+        self.opacity_bind_group = opacity_bind_group;
+    }
+
+    /// The `fur_shadow` frame uniform for `draws` seen with `uniforms` (its light and shadow
+    /// switch): the deep opacity map's layer spacing, from the longest fur drawn.
+    pub fn deep_shadow_uniform(&self, uniforms: &FrameUniforms, draws: &FurDraws<'_>) -> Vec4 {
+        let Some(deep) = &self.deep else {
+            return Vec4::ZERO;
+        };
+        if !(draws.deep_shadows && draws.cast_shadows && draws.shells)
+            || uniforms.shadow.x < 0.5
+            || draws.instances.is_empty()
+        {
+            return Vec4::ZERO;
+        }
+        let longest = (draws.instances.iter())
+            .map(|d| {
+                let scale = (d.transform.x_axis.truncate().length())
+                    .max(d.transform.y_axis.truncate().length())
+                    .max(d.transform.z_axis.truncate().length());
+                d.fur.length * scale
+            })
+            .fold(0.0f32, f32::max);
+        let z_per_world = uniforms.light_view_proj.row(2).truncate().length();
+        let layer = (longest * z_per_world).max(1e-6);
+        Vec4::new(1.0, layer, 1.0 / deep.size as f32, 0.0)
     }
 
     /// The bind group layouts fur is made with ([`GpuFur::new`] takes them).
@@ -230,15 +347,8 @@ impl FurRenderer {
     /// Binds the depth texture the fur reads its shadow from (a `texture_depth_2d`, compared
     /// with `LessEqual`), or none. The map is mapped by [`FurView::shadow`].
     pub fn set_shadow_map(&mut self, device: &wgpu::Device, map: Option<&wgpu::TextureView>) {
-        let map = map.unwrap_or(&self.stand_in);
-        self.frame_bind_group = self.layouts.frame_bind_group(
-            device,
-            "FurRenderer::frame_bind_group",
-            &self.frame_buffer,
-            map,
-            &self.shadow_sampler,
-            map,
-        );
+        self.shadow_map = map.unwrap_or(&self.stand_in).clone();
+        self.rebind(device);
     }
 
     /// Fur described by `desc` on the host's `vertices` ([`GpuVertex`] layout, `VERTEX |
@@ -314,7 +424,9 @@ impl FurRenderer {
         view: &FurView,
         draws: &FurDraws<'_>,
     ) {
-        self.prepare_uniforms(device, queue, &view.uniforms(), draws);
+        let mut uniforms = view.uniforms();
+        uniforms.fur_shadow = self.deep_shadow_uniform(&uniforms, draws);
+        self.prepare_uniforms(device, queue, &uniforms, draws);
     }
 
     /// [`FurRenderer::prepare`] from frame uniforms made elsewhere (pelage's renderer).
@@ -395,6 +507,42 @@ impl FurRenderer {
         for (i, d) in draws.instances.iter().enumerate() {
             self.objects.bind(pass, 2, i);
             ShellPass::record_casters(pass, d.fur, stats);
+        }
+    }
+
+    /// The deep opacity map of every instance (when the renderer has one and the uploaded
+    /// uniforms turned it on): two passes from the light, recorded into `enc` before the passes
+    /// that read it. The second pass gets `timestamps`.
+    pub fn record_deep_opacity(
+        &self,
+        enc: &mut wgpu::CommandEncoder,
+        draws: &FurDraws<'_>,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+        stats: &mut FrameStats,
+    ) {
+        let Some(deep) = &self.deep else {
+            return;
+        };
+        if !(draws.deep_shadows && draws.cast_shadows && draws.shells) {
+            return;
+        }
+        {
+            let mut pass = deep.begin_pass(enc, true, None);
+            pass.set_pipeline(&deep.outer_pipeline);
+            pass.set_bind_group(0, &self.casting_bind_group, &[]);
+            for (i, d) in draws.instances.iter().enumerate() {
+                self.objects.bind(&mut pass, 2, i);
+                ShellPass::bind_fur(&mut pass, d.fur);
+                pass.draw_indexed(0..d.fur.geometry.index_count, 0, 0..1);
+                stats.draw_calls += 1;
+            }
+        }
+        let mut pass = deep.begin_pass(enc, false, timestamps);
+        pass.set_pipeline(&deep.opacity_pipeline);
+        pass.set_bind_group(0, &self.opacity_bind_group, &[]);
+        for (i, d) in draws.instances.iter().enumerate() {
+            self.objects.bind(&mut pass, 2, i);
+            ShellPass::record_casters(&mut pass, d.fur, stats);
         }
     }
 }

@@ -90,6 +90,14 @@ impl Layouts {
                     count: None,
                 },
                 depth_texture_entry(3),
+                texture_entry(4, wgpu::TextureViewDimension::D2),
+                depth_texture_entry(5),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 6,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
             ],
         });
         let material = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -143,16 +151,13 @@ impl Layouts {
         }
     }
 
-    /// A group 0 bind group: `uniforms` ([`FrameUniforms`]), the shadow map read by opaque
-    /// surfaces, the comparison sampler, and the map read by the fur and the skin under it.
+    /// A group 0 bind group: `uniforms` ([`FrameUniforms`]) and the light's maps.
     pub fn frame_bind_group(
         &self,
         device: &wgpu::Device,
         label: &str,
         uniforms: &wgpu::Buffer,
-        shadow_map: &wgpu::TextureView,
-        sampler: &wgpu::Sampler,
-        body_shadow_map: &wgpu::TextureView,
+        maps: &ShadowMaps<'_>,
     ) -> wgpu::BindGroup {
         bind_in_order(
             device,
@@ -160,12 +165,34 @@ impl Layouts {
             &self.frame,
             &[
                 uniforms.as_entire_binding(),
-                wgpu::BindingResource::TextureView(shadow_map),
-                wgpu::BindingResource::Sampler(sampler),
-                wgpu::BindingResource::TextureView(body_shadow_map),
+                wgpu::BindingResource::TextureView(maps.shadow),
+                wgpu::BindingResource::Sampler(maps.comparison),
+                wgpu::BindingResource::TextureView(maps.body),
+                wgpu::BindingResource::TextureView(maps.fur_opacity),
+                wgpu::BindingResource::TextureView(maps.fur_depth),
+                wgpu::BindingResource::Sampler(maps.linear),
             ],
         )
     }
+}
+
+/// The light's maps a frame bind group holds (group 0, bindings 1-6). Where a map is not
+/// there, or is the one being drawn, a 1x1 stand-in takes its place.
+#[derive(Debug, Clone, Copy)]
+pub struct ShadowMaps<'a> {
+    /// Depth of every caster, read by opaque surfaces (binding 1).
+    pub shadow: &'a wgpu::TextureView,
+    /// The comparison sampler of the depth maps (binding 2).
+    pub comparison: &'a wgpu::Sampler,
+    /// Depth of the opaque casters only, read by the fur and the skin under it (binding 3).
+    pub body: &'a wgpu::TextureView,
+    /// The deep opacity map's layers, `Rgba16Float` (binding 4).
+    pub fur_opacity: &'a wgpu::TextureView,
+    /// Depth of the fur's nearest surface from the light, the deep opacity map's origin
+    /// (binding 5).
+    pub fur_depth: &'a wgpu::TextureView,
+    /// A linear, clamping sampler for the opacity map (binding 6).
+    pub linear: &'a wgpu::Sampler,
 }
 
 /// A bind group of `layout` with `resources` at bindings 0, 1, 2, ... in order.

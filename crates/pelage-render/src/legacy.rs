@@ -92,6 +92,7 @@ impl LegacyRenderer {
             frame_bind_group: &r.frame_bind_group,
             objects: &r.objects,
             default_material: &r.default_material,
+            deep_shadows: r.deep_this_frame,
         };
         let mut enc = ctx.device.create_command_encoder(&Default::default());
         r.hooks.begin_frame();

@@ -1,6 +1,7 @@
 //! One struct per pass, owning its pipeline: new / record. The frame function in
 //! `renderer.rs` calls them in pass order.
 
+pub mod deep_opacity;
 pub mod fur;
 pub mod lines;
 pub mod mesh;

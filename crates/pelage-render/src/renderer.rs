@@ -77,6 +77,10 @@ pub struct Renderer {
     pub(crate) list: DrawList,
     /// No-ops unless [`Renderer::set_profiling`] installed the profiler.
     pub(crate) hooks: Box<dyn FrameHooks>,
+    /// Whether the adapter can draw the deep opacity map, or why not.
+    deep_shadows: Result<(), String>,
+    /// The last prepared frame uses the deep opacity map.
+    pub(crate) deep_this_frame: bool,
 }
 
 impl Renderer {
@@ -89,6 +93,10 @@ impl Renderer {
         let mut fur = FurRenderer::with_layouts(device, layouts.clone(), target);
         // The fur (and the skin under it) reads the body's map: see ARCHITECTURE.md, Shadows.
         fur.set_shadow_map(device, Some(&shadow_pass.body_view));
+        let deep_shadows = crate::passes::deep_opacity::support(&ctx.adapter);
+        if deep_shadows.is_ok() {
+            fur.enable_deep_opacity(device);
+        }
         let frame_buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("Renderer::frame_uniforms"),
             size: size_of::<FrameUniforms>() as u64,
@@ -99,9 +107,7 @@ impl Renderer {
             device,
             "Renderer::frame_bind_group",
             &frame_buffer,
-            &shadow_pass.view,
-            &shadow_pass.sampler,
-            &shadow_pass.body_view,
+            &fur.shadow_maps(&shadow_pass.view),
         );
         Renderer {
             skin_pass: SkinPass::new(device),
@@ -123,7 +129,18 @@ impl Renderer {
             settings,
             list: DrawList::default(),
             hooks: Box::new(NoHooks),
+            deep_shadows,
+            deep_this_frame: false,
         }
+    }
+
+    /// Whether fur shadows are drawn with the deep opacity map (`Ok`), or why they fall back
+    /// to the shadow map's hashed fur casters.
+    pub fn deep_shadows(&self) -> Result<(), &str> {
+        self.deep_shadows
+            .as_ref()
+            .map(|_| ())
+            .map_err(|e| e.as_str())
     }
 
     /// Draws one frame of `scene` into `target` and submits it. Errors wgpu reported while
@@ -144,6 +161,7 @@ impl Renderer {
             frame_bind_group: &self.frame_bind_group,
             objects: &self.objects,
             default_material: &self.default_material,
+            deep_shadows: self.deep_this_frame,
         };
         let mut enc = ctx.device.create_command_encoder(&Default::default());
         self.hooks.begin_frame();
@@ -215,9 +233,9 @@ impl Renderer {
         let fit = scene
             .shadows
             .map(|b| Self::shadow_fit(scene, &b, aspect, self.shadow_pass.size));
-        let uniforms = Self::frame_uniforms(scene, buffers, fit.as_ref(), self.shadow_pass.size);
+        let mut uniforms =
+            Self::frame_uniforms(scene, buffers, fit.as_ref(), self.shadow_pass.size);
         let queue = &ctx.queue;
-        queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&uniforms));
         if let Some(fit) = fit {
             let u = ShadowUniforms {
                 light_view_proj: fit.light_view_proj,
@@ -250,7 +268,11 @@ impl Renderer {
             shells: scene.fur.shells,
             fins: scene.fur.fins,
             cast_shadows: scene.fur.cast_shadows,
+            deep_shadows: scene.fur.deep_shadows,
         };
+        uniforms.fur_shadow = self.fur.deep_shadow_uniform(&uniforms, &fur);
+        self.deep_this_frame = uniforms.fur_shadow.x > 0.5;
+        queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&uniforms));
         self.fur
             .prepare_uniforms(&ctx.device, queue, &uniforms, &fur);
         fur
@@ -281,7 +303,12 @@ impl Renderer {
             Some(fit) => (
                 fit.light_view_proj,
                 // Normal offset of about one and a half texels of the map.
-                Vec4::new(1.0, 1.0 / shadow_size as f32, 1.5 * fit.texel, 0.0),
+                Vec4::new(
+                    1.0,
+                    1.0 / shadow_size as f32,
+                    1.5 * fit.texel,
+                    crate::fur_renderer::uv_per_world(&fit.light_view_proj),
+                ),
             ),
             None => (glam::Mat4::IDENTITY, Vec4::ZERO),
         };
@@ -301,6 +328,7 @@ impl Renderer {
             ground_color: scene.ground.extend(0.0),
             fog: scene.fog,
             viewport: Vec4::new(w, h, 1.0 / w, 1.0 / h),
+            fur_shadow: Vec4::ZERO,
         }
     }
 

@@ -14,7 +14,8 @@ pub struct FrameUniforms {
     pub view: Mat4,
     /// World to the shadow map's clip space (x, y in -1..1, z in 0..1).
     pub light_view_proj: Mat4,
-    /// x 1 = shadows on, y one shadow-map texel in uv, z normal-offset bias (world units), w 0.
+    /// x 1 = shadows on, y one shadow-map texel in uv, z normal-offset bias (world units),
+    /// w shadow-map uv per world unit (the fur's soft-shadow radius is its length times this).
     pub shadow: Vec4,
     /// xyz eye position in world space, w time in seconds.
     pub camera_pos: Vec4,
@@ -30,6 +31,9 @@ pub struct FrameUniforms {
     pub fog: Vec4,
     /// width, height, 1/width, 1/height of the target in pixels.
     pub viewport: Vec4,
+    /// x 1 = the deep opacity map is on, y its layer spacing (light clip depth of the longest
+    /// fur), z one texel of it in uv, w 0.
+    pub fur_shadow: Vec4,
 }
 
 /// Group 1, binding 0: surface material. Mirrors WGSL `MaterialUniforms`.
@@ -81,6 +85,16 @@ pub struct FurUniforms {
     pub shade: Vec4,
     /// ka, kd, ks, exponent.
     pub lighting: Vec4,
+    /// x primary highlight shift (radians), y its width (radians), z primary strength,
+    /// w secondary strength.
+    pub hair: Vec4,
+    /// x transmission strength, y secondary noise, z per-hair variation, w 1 = Kajiya-Kay.
+    pub hair2: Vec4,
+    /// rgb tip colour over root colour, w ambient occlusion depth of the whole coat.
+    pub tip: Vec4,
+    /// x optical depth of the coat along the normal (analytic light without a deep opacity
+    /// map), y shadow density.
+    pub coat: Vec4,
 }
 
 /// Group 0 of ShadowPass. Mirrors WGSL `ShadowUniforms` (shadow.wgsl).

@@ -87,6 +87,48 @@ pub struct SceneTiming {
     /// Median fragment-shader invocations of the fins and shells per frame, where counted, in
     /// the driver's unit (see `probe_invocations_per_pixel`).
     pub fur_fragments: Option<u64>,
+    /// FLIP mean of the scene's image at the reference time against the reference image of
+    /// the same frame (`--reference` of `pelage render`: 64 shells, 2x2 supersampled, deep
+    /// shadows, two-lobe lighting); fur scenes only.
+    pub flip_vs_reference: Option<f64>,
+}
+
+/// How a fur scene is lit and shadowed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Lighting {
+    /// Kajiya-Kay with root darkening (the 2002 look) instead of the two-lobe model.
+    kajiya_kay: bool,
+    /// Fur shadows through the deep opacity map (else hashed casters in the shadow map).
+    deep: bool,
+}
+
+impl Lighting {
+    /// Everything this version draws: the two-lobe model, coat occlusion, deep opacity shadows.
+    const FULL: Lighting = Lighting {
+        kajiya_kay: false,
+        deep: true,
+    };
+    /// The 2002 look: Kajiya-Kay, root darkening, hashed shell casters.
+    const Y2002: Lighting = Lighting {
+        kajiya_kay: true,
+        deep: false,
+    };
+}
+
+/// The reference frame's time in the clip, s.
+const REFERENCE_TIME: f32 = 0.5;
+
+/// FLIP mean of `test` against `reference` (RGBA8 sRGB, same size).
+fn flip_mean(width: u32, height: u32, reference: &[u8], test: &[u8]) -> f64 {
+    let rgb = |rgba: &[u8]| -> Vec<u8> {
+        rgba.chunks_exact(4)
+            .flat_map(|p| [p[0], p[1], p[2]])
+            .collect()
+    };
+    let r = nv_flip::FlipImageRgb8::with_data(width, height, &rgb(reference));
+    let t = nv_flip::FlipImageRgb8::with_data(width, height, &rgb(test));
+    let err = nv_flip::flip(r, t, nv_flip::DEFAULT_PIXELS_PER_DEGREE);
+    nv_flip::FlipPool::from_image(&err).mean() as f64
 }
 
 /// Median per-pass times of a scene, ms.
@@ -135,6 +177,15 @@ pub struct BenchReport {
     /// Milliseconds per extra shell (least-squares slope over 8..64 shells) and the fit's R^2.
     pub ms_per_shell: f64,
     pub shell_fit_r2: f64,
+    /// What this version's hair lighting (two-lobe model, coat occlusion, soft body shadow) adds
+    /// to the 2002 lighting, ms: (two-lobe, hashed) - (Kajiya-Kay, hashed).
+    pub lighting_cost_ms: f64,
+    /// What the deep opacity map adds, ms: (two-lobe, deep) - (two-lobe, hashed).
+    pub deep_shadow_cost_ms: f64,
+    /// Both, as a share of the 2002-lit fur frame: ((1) - (Kajiya-Kay, hashed)) / that.
+    pub lighting_share: f64,
+    /// Whether the deep opacity map was drawn ("deep opacity map"), or why not.
+    pub fur_shadows: String,
 }
 
 fn median(v: &mut [f64]) -> f64 {
@@ -205,7 +256,9 @@ impl Bench<'_> {
         fur: bool,
         legacy: bool,
         fins: bool,
+        lighting: Lighting,
     ) -> anyhow::Result<SceneTiming> {
+        self.set_look(|l| l.kajiya_kay = lighting.kajiya_kay);
         let mut times = Vec::with_capacity(self.frames);
         let mut walls = Vec::with_capacity(self.frames);
         let mut profiles = Vec::with_capacity(self.frames);
@@ -217,6 +270,7 @@ impl Bench<'_> {
                 .update(self.ctx, self.model, &self.model.pose(self.clip, t));
             let mut scene = FrameScene::new(self.camera);
             scene.fur.fins = fins;
+            scene.fur.deep_shadows = lighting.deep;
             scene.shadows = Some(self.shadows);
             scene
                 .objects
@@ -283,17 +337,83 @@ impl Bench<'_> {
                 shells: pick(|p| p.shells_ms),
             },
             fur_fragments: fragments.map(|n| n.round() as u64),
+            flip_vs_reference: None,
         })
     }
 
-    fn set_shells(&mut self, shells: u32) {
+    /// One frame at [`REFERENCE_TIME`] as the scene draws it, into `target`, read back.
+    fn still(
+        &mut self,
+        fins: bool,
+        lighting: Lighting,
+        target: &OffscreenTarget,
+    ) -> anyhow::Result<Vec<u8>> {
+        self.set_look(|l| l.kajiya_kay = lighting.kajiya_kay);
+        self.gpu.update(
+            self.ctx,
+            self.model,
+            &self.model.pose(self.clip, REFERENCE_TIME),
+        );
+        let mut scene = FrameScene::new(self.camera);
+        scene.fur.fins = fins;
+        scene.fur.deep_shadows = lighting.deep;
+        scene.shadows = Some(self.shadows);
+        scene
+            .objects
+            .push(SceneObject::new(&self.ground, self.ground_at));
+        self.gpu.add_to(&mut scene, true);
+        self.renderer.render(self.ctx, &scene, target.into())?;
+        // The profiler expects a read after every frame.
+        self.renderer.read_profile(self.ctx)?;
+        Ok(target.read_rgba8(self.ctx)?)
+    }
+
+    /// The reference image of the reference frame: 64 shells, twice the size averaged down.
+    fn reference(&mut self) -> anyhow::Result<Vec<u8>> {
+        let (w, h) = (self.target.width(), self.target.height());
+        let big = OffscreenTarget::new(self.ctx, w * 2, h * 2)?;
+        let shells = self.shells();
+        self.set_look(|l| l.shells = pelage_core::fur_look::FurLook::MAX_SHELLS);
+        let rgba = self.still(true, Lighting::FULL, &big)?;
+        self.set_look(|l| l.shells = shells);
+        Ok(pelage_asset::output::downsample_2x_srgb(
+            &rgba,
+            w * 2,
+            h * 2,
+        ))
+    }
+
+    /// FLIP mean of the scene's still against `reference`.
+    fn score(&mut self, fins: bool, lighting: Lighting, reference: &[u8]) -> anyhow::Result<f64> {
+        let target = OffscreenTarget::new(self.ctx, self.target.width(), self.target.height())?;
+        let still = self.still(fins, lighting, &target)?;
+        Ok(flip_mean(
+            target.width(),
+            target.height(),
+            reference,
+            &still,
+        ))
+    }
+
+    fn shells(&self) -> u32 {
+        (self.gpu.parts.iter())
+            .find_map(|p| p.fur.as_ref().map(|f| f.look.shells))
+            .unwrap_or(16)
+    }
+
+    /// Changes every part's fur look by `edit`.
+    fn set_look(&mut self, edit: impl Fn(&mut pelage_core::fur_look::FurLook)) {
         for part in &mut self.gpu.parts {
             if let Some(fur) = &mut part.fur {
                 let mut look = fur.look.clone();
-                look.shells = shells;
+                edit(&mut look);
                 fur.set_shells(&self.ctx.queue, &look);
             }
         }
+    }
+
+    fn set_shells(&mut self, shells: u32) {
+        self.set_look(|l| l.shells = shells);
     }
 }
 
@@ -385,40 +505,85 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         gpu_clock,
     };
 
-    let progress = cli::progress(9, "benchmarking", "scenes");
+    let progress = cli::progress(12, "benchmarking", "scenes");
+    progress.set_message("reference");
+    let reference = b.reference()?;
+    progress.inc(1);
     let mut scenes = Vec::new();
     let mut step = |name: &str, s: SceneTiming| {
         progress.set_message(name.to_owned());
         progress.inc(1);
         scenes.push(s);
     };
+    // Each fur scene: timed, then scored against the reference at the same frame.
+    let full = Lighting::FULL;
+    let old = Lighting::Y2002;
+    let fur_scene = |b: &mut Bench<'_>, name: &str, legacy: bool, fins: bool, l: Lighting| {
+        let mut s = b.scene(name, true, legacy, fins, l)?;
+        if !legacy {
+            s.flip_vs_reference = Some(b.score(fins, l, &reference)?);
+        }
+        anyhow::Ok(s)
+    };
     step(
         "fur16",
-        b.scene("fur: 16 shells + fins + shadows", true, false, true)?,
+        fur_scene(&mut b, "fur: 16 shells + fins + shadows", false, true, full)?,
     );
-    step("nofur", b.scene("no fur", false, false, true)?);
+    step("nofur", b.scene("no fur", false, false, true, full)?);
     step(
         "legacy",
-        b.scene(
+        fur_scene(
+            &mut b,
             "fur the 2002 way: 16 shells, re-skinned per shell",
             true,
-            true,
             false,
+            old,
         )?,
     );
     step(
         "nofins",
-        b.scene(
+        fur_scene(
+            &mut b,
             "fur: 16 shells, no fins (the 2002 way's work)",
+            false,
+            false,
+            old,
+        )?,
+    );
+    step(
+        "kajiya-kay",
+        fur_scene(
+            &mut b,
+            "fur: 16 shells + fins, 2002 lighting, hashed shadows",
+            false,
             true,
+            old,
+        )?,
+    );
+    let two_lobe_hashed = Lighting {
+        deep: false,
+        ..full
+    };
+    step(
+        "two-lobe",
+        fur_scene(
+            &mut b,
+            "fur: 16 shells + fins, two-lobe, hashed shadows",
             false,
-            false,
+            true,
+            two_lobe_hashed,
         )?,
     );
     let mut shell_points = Vec::new();
     for n in [8u32, 16, 32, 64] {
         b.set_shells(n);
-        let s = b.scene(&format!("fur: {n} shells + fins"), true, false, true)?;
+        let s = fur_scene(
+            &mut b,
+            &format!("fur: {n} shells + fins"),
+            false,
+            true,
+            full,
+        )?;
         shell_points.push((n as f64, s.median_ms));
         step("shells", s);
     }
@@ -461,6 +626,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
             wall_median_ms: median(&mut walls),
             passes: PassTimes::default(),
             fur_fragments: None,
+            flip_vs_reference: None,
         },
     );
     progress.finish_and_clear();
@@ -503,6 +669,13 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         probe_pixels_per_second: probe_rate,
         ms_per_shell,
         shell_fit_r2,
+        lighting_cost_ms: scenes[5].median_ms - scenes[4].median_ms,
+        deep_shadow_cost_ms: scenes[0].median_ms - scenes[5].median_ms,
+        lighting_share: (scenes[0].median_ms - scenes[4].median_ms) / scenes[4].median_ms,
+        fur_shadows: match b.renderer.deep_shadows() {
+            Ok(()) => "deep opacity map".to_owned(),
+            Err(why) => format!("hashed (no deep opacity map: {why})"),
+        },
         scenes,
     };
     if args.json {
@@ -514,12 +687,12 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         report.adapter, report.width, report.height, report.asset, report.clock
     );
     println!(
-        "{:<52} {:>9} {:>9} {:>9} {:>9} {:>7} {:>10} {:>6}",
-        "scene", "median ms", "min", "max", "wall ms", "frames", "triangles", "draws"
+        "{:<52} {:>9} {:>9} {:>9} {:>9} {:>7} {:>10} {:>6} {:>7}",
+        "scene", "median ms", "min", "max", "wall ms", "frames", "triangles", "draws", "FLIP"
     );
     for s in &report.scenes {
         println!(
-            "{:<52} {:>9.2} {:>9.2} {:>9.2} {:>9.2} {:>7} {:>10} {:>6}",
+            "{:<52} {:>9.2} {:>9.2} {:>9.2} {:>9.2} {:>7} {:>10} {:>6} {:>7}",
             s.name,
             s.median_ms,
             s.min_ms,
@@ -527,9 +700,15 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
             s.wall_median_ms,
             s.frames,
             s.triangles,
-            s.draw_calls
+            s.draw_calls,
+            s.flip_vs_reference
+                .map_or_else(|| "-".to_owned(), |f| format!("{f:.4}"))
         );
     }
+    println!(
+        "FLIP: mean against the reference frame (64 shells, 2x2 supersampled) at t = {REFERENCE_TIME} s; fur shadows: {}",
+        report.fur_shadows
+    );
     let ms = |v: Option<f64>| v.map_or_else(|| "-".to_owned(), |v| format!("{v:.2}"));
     println!(
         "{:<52} {:>9} {:>9} {:>9} {:>9} {:>9} {:>12}",
@@ -578,6 +757,12 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     println!(
         "time per shell (8..64 shells):        {:.3} ms (R^2 {:.3})",
         report.ms_per_shell, report.shell_fit_r2
+    );
+    println!(
+        "new lighting over the 2002 lighting:  {:+.1}% of the fur frame (hair model {:+.2} ms, deep opacity map {:+.2} ms)",
+        report.lighting_share * 100.0,
+        report.lighting_cost_ms,
+        report.deep_shadow_cost_ms
     );
     Ok(())
 }

@@ -34,6 +34,16 @@ impl From<MeshArg> for Shape {
     }
 }
 
+/// How the fur casts shadows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum FurShadowArg {
+    /// The deep opacity map: light falls off smoothly through the coat (the default; falls back
+    /// to `hashed` where the adapter cannot draw it).
+    Deep,
+    /// The shells cast into the shadow map as hashed alpha-tested layers.
+    Hashed,
+}
+
 #[derive(Debug, Args)]
 pub struct RenderArgs {
     /// A glTF 2.0 asset (.gltf or .glb) to render; without it, a built-in mesh (--mesh).
@@ -104,6 +114,16 @@ pub struct RenderArgs {
     /// Fog density per bounding-box diagonal of distance (0 = none; 0.3 is light haze).
     #[arg(long, default_value_t = 0.0)]
     pub fog: f32,
+    /// How the fur casts shadows on itself, the skin and the ground.
+    #[arg(long, value_enum, default_value = "deep")]
+    pub fur_shadows: FurShadowArg,
+    /// Light the fur the 2002 way (Kajiya-Kay, root darkening), overriding the preset.
+    #[arg(long)]
+    pub kajiya_kay: bool,
+    /// The converged reference: 64 shells (unless --shells says otherwise), drawn at twice the
+    /// width and height and averaged down (16 samples a pixel with the 4x MSAA), deep shadows.
+    #[arg(long)]
+    pub reference: bool,
 }
 
 /// The street under the subject: a cobblestone square and its material.
@@ -169,6 +189,9 @@ pub fn render_shape(
         fog_color: None,
         no_ground: true,
         fog: 0.0,
+        fur_shadows: FurShadowArg::Deep,
+        kajiya_kay: false,
+        reference: false,
     };
     let mut renderer = Renderer::new(ctx, RendererSettings::default());
     let subject = shape_subject(ctx, &renderer, shape);
@@ -235,6 +258,7 @@ fn render_frame(
     scene.time = time;
     scene.fur.fins = !args.no_fins;
     scene.fur.shells = !args.no_shells;
+    scene.fur.deep_shadows = args.fur_shadows == FurShadowArg::Deep;
     match subject {
         Subject::Shape {
             gpu, material, fur, ..
@@ -285,8 +309,14 @@ fn build_subject(
         return Ok(subject);
     };
     let mut preset = fur_preset::load(spec)?;
+    if args.reference {
+        preset.look.shells = pelage_core::fur_look::FurLook::MAX_SHELLS;
+    }
     if let Some(n) = args.shells {
         preset.look.shells = n;
+    }
+    if args.kajiya_kay {
+        preset.look.kajiya_kay = true;
     }
     if let Some(l) = args.fur_length {
         preset.look.length = l;
@@ -334,6 +364,24 @@ fn build_subject(
     Ok(subject)
 }
 
+/// How the frame's fur cast its shadows, in words.
+pub fn fur_shadow_text(
+    renderer: &Renderer,
+    args: &RenderArgs,
+    stats: &pelage_render::FrameStats,
+) -> String {
+    if args.no_shadows || stats.shells == 0 {
+        return "no fur shadows".into();
+    }
+    match (args.fur_shadows, renderer.deep_shadows()) {
+        (FurShadowArg::Deep, Ok(())) => "deep opacity fur shadows".into(),
+        (FurShadowArg::Deep, Err(why)) => {
+            format!("hashed fur shadows (no deep opacity map: {why})")
+        }
+        (FurShadowArg::Hashed, _) => "hashed fur shadows".into(),
+    }
+}
+
 pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     if !(args.zoom.is_finite() && (0.01..=100.0).contains(&args.zoom)) {
         bail!("--zoom {} is out of range 0.01..=100", args.zoom);
@@ -351,8 +399,10 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     log::info!("rendering on {}", ctx.choice);
     let mut renderer = Renderer::new(&ctx, RendererSettings::default());
     let mut subject = build_subject(&ctx, &renderer, &args)?;
-    let target = OffscreenTarget::new(&ctx, args.size.width, args.size.height)?;
     let (w, h) = (args.size.width, args.size.height);
+    // The reference draws at twice the size and averages 2x2 pixels down.
+    let ss = if args.reference { 2 } else { 1 };
+    let target = OffscreenTarget::new(&ctx, w * ss, h * ss)?;
     let ground = (!args.no_ground).then(|| {
         make_ground(
             &ctx,
@@ -368,7 +418,7 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     // Poses the subject at `t`, draws it and writes the PNG to `path`.
     let mut frame_to = |t: f32, path: &std::path::Path| -> anyhow::Result<_> {
         pose_at(&mut subject, t);
-        let (rgba, stats) = render_frame(
+        let (mut rgba, stats) = render_frame(
             &ctx,
             &mut renderer,
             &subject,
@@ -377,6 +427,9 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
             &target,
             t,
         )?;
+        if ss > 1 {
+            rgba = pelage_asset::output::downsample_2x_srgb(&rgba, w * ss, h * ss);
+        }
         pelage_asset::output::write_png_rgba8(path, w, h, &rgba)
             .with_context(|| format!("writing {}", path.display()))?;
         Ok(stats)
@@ -385,11 +438,17 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
         None => {
             let stats = frame_to(args.time, &args.out)?;
             println!(
-                "wrote {} ({w}x{h}, {} triangles, {} shells, {} fins; {})",
+                "wrote {} ({w}x{h}{}, {} triangles, {} shells, {} fins, {}; {})",
                 args.out.display(),
+                if ss > 1 {
+                    ", reference: 2x2 supersampled"
+                } else {
+                    ""
+                },
                 stats.triangles,
                 stats.shells,
                 stats.fins,
+                fur_shadow_text(&renderer, &args, &stats),
                 ctx.choice
             );
         }

@@ -98,7 +98,9 @@ fn alpha_integrates_to_the_hairs_volume() {
 }
 
 #[test]
-fn tangents_are_unit_wherever_there_is_hair() {
+fn tangents_carry_the_hairs_random_value_in_their_length() {
+    // Fin tangents are unit; volume tangents are 0.5 + 0.5 rho long, rho the hair's random
+    // value, spread over the whole range (a single hair's texels all read the same rho).
     let p = FurParams {
         curl_radius: 0.01,
         curl_turns: 3.0,
@@ -107,14 +109,35 @@ fn tangents_are_unit_wherever_there_is_hair() {
     };
     let out = bake(&p).unwrap();
     let mut covered = 0;
-    for image in [&out.volume.levels[0][..], &out.fin.pixels[..]] {
-        for px in image.chunks_exact(4).filter(|px| px[3] > 0) {
-            let len = decode(px).length();
-            assert!((len - 1.0).abs() < 0.02, "tangent {px:?} has length {len}");
-            covered += 1;
-        }
+    for px in out.fin.pixels.chunks_exact(4).filter(|px| px[3] > 0) {
+        let len = decode(px).length();
+        assert!(
+            (len - 1.0).abs() < 0.02,
+            "fin tangent {px:?} has length {len}"
+        );
+        covered += 1;
+    }
+    let mut buckets = [0u32; 5];
+    for px in out.volume.levels[0].chunks_exact(4).filter(|px| px[3] > 0) {
+        let len = decode(px).length();
+        assert!(
+            (0.49..=1.01).contains(&len),
+            "tangent {px:?} has length {len}"
+        );
+        buckets[(((len - 0.5) * 2.0).clamp(0.0, 0.999) * 5.0) as usize] += 1;
+        covered += 1;
     }
     assert!(covered > 1000);
+    assert!(
+        buckets.iter().all(|&b| b > 50),
+        "rho is not spread: {buckets:?}"
+    );
+    // The value is the hair's: the same index, the same value; most indices differ.
+    assert_eq!(volume::hair_random(7), volume::hair_random(7));
+    let distinct: std::collections::BTreeSet<u32> = (0..100)
+        .map(|i| (volume::hair_random(i) * 1e6) as u32)
+        .collect();
+    assert!(distinct.len() > 95);
 }
 
 #[test]

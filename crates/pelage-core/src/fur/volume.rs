@@ -4,8 +4,14 @@
 //! pokes below the surface; hair above the top shell is cut off). A texel's alpha is the hair
 //! volume fraction of its cell, clamped to 1: the sum over texels of alpha times cell volume is
 //! the hairs' volume (length times cross-section), until cells saturate. Its RGB is the mean
-//! hair tangent (root -> tip, isotropic, unit) of the hair in it, weighted by volume and
-//! encoded t * 0.5 + 0.5; an empty texel holds +z. x and y wrap, so the slices tile.
+//! hair tangent (root -> tip, isotropic) of the hair in it, weighted by volume and encoded
+//! t * 0.5 + 0.5; an empty texel holds +z. The tangent's direction is the hair's; its length,
+//! 0.5 + 0.5 rho, carries the hair's random value rho in 0..1 (per hair, from its index: the
+//! shaders' per-hair colour variation and highlight noise), so a reader that normalises the
+//! tangent (as the 2002 shaders did) sees the plain tangent. Where several hairs share a texel,
+//! rho is their alpha-weighted mean. x and y wrap, so the slices tile. (The mip chain averages
+//! the encoded vectors, so where hairs of different directions meet in a coarse texel its
+//! length, and so rho, reads lower: the per-hair variation fades with distance.)
 //!
 //! Parallel by slice: segments are first binned (in hair order) into the slices their footprint
 //! can touch, then each slice is rasterised on its own thread into its own accumulator (reused
@@ -16,6 +22,7 @@ use super::hairs::Hairs;
 use super::splat::{SegmentSteps, fast_floor, fmax, fmin, wrap_offset};
 use glam::{Vec3, Vec4};
 use rayon::prelude::*;
+use std::ops::{AddAssign, Div, Mul};
 
 /// The baked volume: `levels[0]` is the full-size mip, every level holds all slices in order.
 #[derive(Debug, Clone, PartialEq)]
@@ -70,6 +77,69 @@ pub(crate) fn encode_cell(acc: [f32; 4]) -> [u8; 4] {
     [r, g, b, (acc[3].clamp(0.0, 1.0) * 255.0 + 0.5) as u8]
 }
 
+/// The random value of hair `i` in 0..1 (a fixed hash of its index; the hairs' placement
+/// already depends on the seed).
+#[inline]
+pub fn hair_random(i: usize) -> f32 {
+    super::rng::SplitMix64::for_item(0x6861_6972, 0, i as u64).next_f32()
+}
+
+/// Turns an accumulated cell (tangent sum and alpha, and the alpha-weighted sum of the hairs'
+/// random values) into RGBA8: the direction of the tangent sum, 0.5 + 0.5 mean rho long.
+#[inline]
+pub(crate) fn encode_hair_cell(acc: [f32; 4], rho: f32) -> [u8; 4] {
+    let t = Vec3::new(acc[0], acc[1], acc[2]);
+    let len = t.length();
+    if len <= 1e-20 || acc[3] <= 0.0 {
+        return encode_cell([0.0; 4]);
+    }
+    let scale = 0.5 + 0.5 * (rho / acc[3]).clamp(0.0, 1.0);
+    let [r, g, b] = encode_tangent(t * (scale / len));
+    [r, g, b, (acc[3].clamp(0.0, 1.0) * 255.0 + 0.5) as u8]
+}
+
+/// One cell of the bake's accumulator: tangent sum and alpha in `v`, and the alpha-weighted sum
+/// of the random values of the hairs in it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Acc {
+    v: Vec4,
+    rho: f32,
+}
+
+impl Acc {
+    const ZERO: Acc = Acc {
+        v: Vec4::ZERO,
+        rho: 0.0,
+    };
+}
+
+impl Mul<f32> for Acc {
+    type Output = Acc;
+    #[inline(always)]
+    fn mul(self, k: f32) -> Acc {
+        Acc {
+            v: self.v * k,
+            rho: self.rho * k,
+        }
+    }
+}
+
+impl Div<f32> for Acc {
+    type Output = Acc;
+    #[inline(always)]
+    fn div(self, k: f32) -> Acc {
+        self * (1.0 / k)
+    }
+}
+
+impl AddAssign for Acc {
+    #[inline(always)]
+    fn add_assign(&mut self, o: Acc) {
+        self.v += o.v;
+        self.rho += o.rho;
+    }
+}
+
 /// Rasterises every hair into the slices, calling `on_slice` once per finished slice (from any
 /// thread). Returns level 0: `slices` RGBA8 images, packed.
 pub fn voxelize(hairs: &Hairs, size: VolumeSize, on_slice: &(dyn Fn() + Sync)) -> Vec<u8> {
@@ -113,7 +183,7 @@ pub(crate) fn voxelize_into(
         .zip(bins.par_iter())
         .enumerate()
         .for_each_init(
-            || vec![Vec4::ZERO; band_texels],
+            || vec![Acc::ZERO; band_texels],
             |acc, (b, (out, bin))| {
                 rasterise_band(hairs, bin, b * band_rows, band_rows, size, cells, acc);
                 encode_slice(acc, out);
@@ -187,17 +257,17 @@ fn bin_segments(hairs: &Hairs, size: VolumeSize, bands: usize, band_rows: usize)
 }
 
 /// Encodes an accumulated slice into RGBA8 `out` and clears the accumulator for reuse.
-fn encode_slice(acc: &mut [Vec4], out: &mut [u8]) {
+fn encode_slice(acc: &mut [Acc], out: &mut [u8]) {
     let empty = encode_cell([0.0; 4]);
     for (a, px) in acc.iter_mut().zip(out.chunks_exact_mut(4)) {
         // Most texels of the upper slices hold no hair: skip the normalisation there.
-        let bytes = if *a == Vec4::ZERO {
+        let bytes = if a.v == Vec4::ZERO {
             empty
         } else {
-            encode_cell(a.to_array())
+            encode_hair_cell(a.v.to_array(), a.rho)
         };
         px.copy_from_slice(&bytes);
-        *a = Vec4::ZERO;
+        *a = Acc::ZERO;
     }
 }
 
@@ -208,7 +278,7 @@ fn encode_slice(acc: &mut [Vec4], out: &mut [u8]) {
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn splat_box(
-    acc: &mut [Vec4],
+    acc: &mut [Acc],
     w: u32,
     h: u32,
     row0: usize,
@@ -216,7 +286,7 @@ fn splat_box(
     c: Vec3,
     hx: f32,
     hy: f32,
-    v: Vec4,
+    v: Acc,
 ) {
     let (wf, hf) = (w as f32, h as f32);
     let (ax, bx) = ((c.x - hx) * wf, (c.x + hx) * wf);
@@ -252,7 +322,7 @@ fn rasterise_band(
     band_rows: usize,
     size: VolumeSize,
     cells: Vec3,
-    acc: &mut [Vec4],
+    acc: &mut [Acc],
 ) {
     let (w, h) = (size.width, size.height);
     let slices = size.slices as usize;
@@ -280,7 +350,11 @@ fn rasterise_band(
             step_cells,
         );
         let ext = seg.step_half_extent();
-        let t = seg.tangent.extend(1.0);
+        let rho = hair_random(j / hairs.points_per_hair);
+        let t = Acc {
+            v: seg.tangent.extend(1.0),
+            rho,
+        };
         // Alpha of one step per unit squared radius: pi r^2 * step length * alpha per volume.
         let volume_scale = std::f32::consts::PI * seg.step_len * alpha_per_volume;
         let reach_y = fmax(fmax(seg.r0, seg.r1), half_cell.y) + ext.y + half_cell.y;

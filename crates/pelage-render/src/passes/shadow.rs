@@ -315,11 +315,17 @@ impl ShadowPass {
         if frame.scene.shadows.is_none() {
             return;
         }
+        // With the deep opacity map on, the fur casts into it (after the body's map) instead of
+        // into a second depth map, and every receiver reads the body's map times the fur's.
+        let deep = frame.deep_shadows;
         let maps: &[(&wgpu::TextureView, bool)] = if frame.fur.instances.is_empty() {
             &[(&self.view, false)]
+        } else if deep {
+            &[(&self.body_view, false)]
         } else {
             &[(&self.body_view, false), (&self.view, true)]
         };
+        let passes = maps.len() + if deep { 1 } else { 0 };
         for (k, &(view, with_fur)) in maps.iter().enumerate() {
             let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("ShadowPass::render_pass"),
@@ -332,7 +338,7 @@ impl ShadowPass {
                     }),
                     stencil_ops: None,
                 }),
-                timestamp_writes: hooks.timestamps(PassKind::Shadow, k == 0, k + 1 == maps.len()),
+                timestamp_writes: hooks.timestamps(PassKind::Shadow, k == 0, k + 1 == passes),
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
@@ -348,6 +354,10 @@ impl ShadowPass {
             if with_fur {
                 fur.record_shadow_casters(&mut pass, frame.fur, stats);
             }
+        }
+        if deep {
+            let writes = hooks.timestamps(PassKind::Shadow, false, true);
+            fur.record_deep_opacity(enc, frame.fur, writes, stats);
         }
     }
 }

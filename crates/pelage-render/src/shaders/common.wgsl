@@ -6,7 +6,7 @@ struct FrameUniforms {
     view_proj: mat4x4<f32>,
     view: mat4x4<f32>,
     light_view_proj: mat4x4<f32>,
-    shadow: vec4<f32>,       // x on, y texel (uv), z normal-offset bias (world units)
+    shadow: vec4<f32>,       // x on, y texel (uv), z normal-offset bias (world units), w uv per world unit
     camera_pos: vec4<f32>,   // xyz eye, w time (s)
     light_dir: vec4<f32>,    // xyz toward the light
     light_color: vec4<f32>,  // rgb linear
@@ -14,12 +14,18 @@ struct FrameUniforms {
     ground_color: vec4<f32>, // rgb ambient from below
     fog: vec4<f32>,          // rgb colour, w density (0 = off)
     viewport: vec4<f32>,     // w, h, 1/w, 1/h
+    fur_shadow: vec4<f32>,   // x deep opacity map on, y layer spacing (light depth), z opacity-map texel (uv)
 };
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
 @group(0) @binding(1) var shadow_map: texture_depth_2d;
 @group(0) @binding(2) var shadow_sampler: sampler_comparison;
 @group(0) @binding(3) var body_shadow_map: texture_depth_2d;
+// The deep opacity map (Yuksel & Keyser 2008): optical depth of fur accumulated from the light in
+// four layers behind the fur's nearest surface (`fur_depth_map`); see deep_opacity_layers().
+@group(0) @binding(4) var fur_opacity_map: texture_2d<f32>;
+@group(0) @binding(5) var fur_depth_map: texture_depth_2d;
+@group(0) @binding(6) var linear_sampler: sampler;
 
 // Fraction of the directional light reaching `world_pos` (normal `n`) by the shadow map `map`,
 // compared with 3x3 PCF, after pushing the point along the normal by the bias (normal-offset
@@ -44,9 +50,76 @@ fn pcf_shadow(map: texture_depth_2d, world_pos: vec3<f32>, n: vec3<f32>) -> f32 
     return lit / 9.0;
 }
 
-// Light reaching a surface point, shadowed by everything: opaque objects and the fur's shells.
+// Light reaching a surface point, shadowed by everything: opaque objects and the fur (by the
+// deep opacity map where there is one, else by the fur's hashed casters in `shadow_map`).
 fn shadow_factor(world_pos: vec3<f32>, n: vec3<f32>) -> f32 {
+    if (frame.fur_shadow.x > 0.5) {
+        return pcf_shadow(body_shadow_map, world_pos, n) * exp(-fur_optical_depth(world_pos));
+    }
     return pcf_shadow(shadow_map, world_pos, n);
+}
+
+// Depth (light clip z) of the far end of each of the four layers of the deep opacity map,
+// relative to the fur's nearest surface: 0.5, 1 and 2 fur lengths, then everything.
+fn deep_opacity_layers() -> vec3<f32> {
+    return frame.fur_shadow.y * vec3<f32>(0.5, 1.0, 2.0);
+}
+
+// Optical depth of the fur between the light and `world_pos` (0 without a deep opacity map),
+// interpolated linearly between the layers' ends; exp(-depth) of the light gets through.
+fn fur_optical_depth(world_pos: vec3<f32>) -> f32 {
+    if (frame.fur_shadow.x < 0.5) {
+        return 0.0;
+    }
+    let p = frame.light_view_proj * vec4<f32>(world_pos, 1.0);
+    let ndc = p.xyz / p.w;
+    let uv = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5);
+    if (any(uv < vec2<f32>(0.0)) || any(uv > vec2<f32>(1.0))) {
+        return 0.0;
+    }
+    let size = vec2<f32>(textureDimensions(fur_depth_map));
+    let texel = vec2<i32>(clamp(uv * size, vec2<f32>(0.0), size - 1.0));
+    let z0 = textureLoad(fur_depth_map, texel, 0);
+    let rel = ndc.z - z0;
+    if (rel <= 0.0) {
+        return 0.0;
+    }
+    let o = textureSampleLevel(fur_opacity_map, linear_sampler, uv, 0.0);
+    let d = deep_opacity_layers();
+    var tau = 0.0;
+    if (rel < d.x) {
+        tau = o.x * rel / d.x;
+    } else if (rel < d.y) {
+        tau = mix(o.x, o.y, (rel - d.x) / (d.y - d.x));
+    } else if (rel < d.z) {
+        tau = mix(o.y, o.z, (rel - d.y) / (d.z - d.y));
+    } else {
+        tau = mix(o.z, o.w, clamp((rel - d.z) / d.z, 0.0, 1.0));
+    }
+    return tau;
+}
+
+// Like pcf_shadow, but over a disc of `radius` (uv) in 8 taps of a Vogel spiral turned by
+// `angle`: a soft shadow whose penumbra is as wide as the fur, for receivers inside a coat.
+fn soft_shadow(map: texture_depth_2d, world_pos: vec3<f32>, n: vec3<f32>, radius: f32, angle: f32) -> f32 {
+    if (frame.shadow.x < 0.5) {
+        return 1.0;
+    }
+    let p = frame.light_view_proj * vec4<f32>(world_pos + n * frame.shadow.z, 1.0);
+    let ndc = p.xyz / p.w;
+    let uv = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5);
+    if (any(uv < vec2<f32>(0.0)) || any(uv > vec2<f32>(1.0)) || ndc.z > 1.0) {
+        return 1.0;
+    }
+    let r = max(radius, frame.shadow.y * 1.5);
+    var lit = 0.0;
+    for (var i = 0; i < 8; i = i + 1) {
+        let fi = f32(i) + 0.5;
+        let a = angle + fi * 2.39996;
+        let o = vec2<f32>(cos(a), sin(a)) * (r * sqrt(fi / 8.0));
+        lit = lit + textureSampleCompareLevel(map, shadow_sampler, uv + o, ndc.z);
+    }
+    return lit / 8.0;
 }
 
 // Light reaching a point in the fur, shadowed by opaque objects only (the fur's own casters are

@@ -108,8 +108,11 @@ fn fs_main(in: FinOut) -> @location(0) vec4<f32> {
     let n = normalize(in.normal);
     let e = normalize(in.edge_dir - n * dot(in.edge_dir, n));
     // Fin texels hold tangents with x along the fin, z up the hair; y across the fin.
-    let t = decode_tangent(texel.rgb, e, cross(n, e), n);
-    let albedo = fur.color.rgb * in.color.rgb * textureSample(fur_color_map, fur_sampler, in.uv).rgb;
-    let h = 1.0 - in.fin_uv.y;
-    return vec4<f32>(shade_fur(albedo, t, n, in.world_pos, h), alpha);
+    var s: HairSample;
+    s.t = decode_tangent(texel.rgb, e, cross(n, e), n);
+    s.albedo = fur.color.rgb * in.color.rgb * textureSample(fur_color_map, fur_sampler, in.uv).rgb;
+    s.n = n;
+    s.h = 1.0 - in.fin_uv.y;
+    s.random = 0.5;
+    return vec4<f32>(shade_fur(s, in.world_pos, in.clip.xy), alpha);
 }

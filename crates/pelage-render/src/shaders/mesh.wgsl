@@ -102,7 +102,8 @@ fn shade_mesh(in: VertexOut, front: bool, under_fur: bool) -> vec4<f32> {
     // The shadow lookup uses the geometric normal: the bias must follow the real surface.
     var shadow = 0.0;
     if (under_fur) {
-        shadow = body_shadow_factor(in.world_pos, geometric);
+        // The skin under the coat: the body's shadow and the fur between it and the light.
+        shadow = body_shadow_factor(in.world_pos, geometric) * exp(-fur_optical_depth(in.world_pos));
     } else {
         shadow = shadow_factor(in.world_pos, geometric);
     }

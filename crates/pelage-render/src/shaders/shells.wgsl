@@ -54,9 +54,13 @@ fn fs_main(in: ShellOut) -> @location(0) vec4<f32> {
     let n = normalize(in.normal);
     let tw = normalize(in.tangent.xyz - n * dot(in.tangent.xyz, n));
     let bw = cross(n, tw) * in.tangent.w;
-    let t = decode_tangent(texel.rgb, tw, bw, n);
-    let albedo = fur.color.rgb * in.color.rgb * textureSample(fur_color_map, fur_sampler, in.uv).rgb;
-    return vec4<f32>(shade_fur(albedo, t, n, in.world_pos, in.height), alpha);
+    var s: HairSample;
+    s.t = decode_tangent(texel.rgb, tw, bw, n);
+    s.albedo = fur.color.rgb * in.color.rgb * textureSample(fur_color_map, fur_sampler, in.uv).rgb;
+    s.n = n;
+    s.h = in.height;
+    s.random = decode_random(texel.rgb);
+    return vec4<f32>(shade_fur(s, in.world_pos, in.clip.xy), alpha);
 }
 
 // Shadow casting (ShellPass::shadow_pipeline): `shadow_layers` of the shells are drawn into the
@@ -105,4 +109,29 @@ fn fs_shadow(in: ShellShadowOut) {
     if (alpha <= f32(h >> 8u) / 16777216.0) {
         discard;
     }
+}
+
+// The deep opacity map (ShellPass::outer_pipeline, opacity_pipeline). First the fur's nearest
+// surface from the light: the outermost shell, depth only. Then every caster layer adds its
+// optical depth -ln(1 - alpha) (raised to the shells it stands for, times the look's shadow
+// density) to each layer of the map whose far end lies behind it, and to the last layer always:
+// additive blending, so the order of fragments does not matter (Yuksel & Keyser 2008, with
+// optical depth instead of opacity so that transmittance multiplies exactly).
+@vertex
+fn vs_outer(v: VertexIn) -> @builtin(position) vec4<f32> {
+    let n = max(u32(fur.shape.z), 1u);
+    let s = shell_vertex(v, n - 1u);
+    return frame.light_view_proj * vec4<f32>(s.world_pos, 1.0);
+}
+
+@fragment
+fn fs_opacity(in: ShellShadowOut) -> @location(0) vec4<f32> {
+    let uv = in.uv * fur.shape.y;
+    let a = clamp(textureSample(fur_volume, fur_sampler, uv, in.slice).a * fur.color.a, 0.0, 0.995);
+    let sigma = -log(1.0 - a) * in.stands_for * fur.coat.y;
+    let z0 = textureLoad(fur_depth_map, vec2<i32>(in.clip.xy), 0);
+    let rel = in.clip.z - z0;
+    let d = deep_opacity_layers();
+    let inside = select(vec3<f32>(0.0), vec3<f32>(1.0), vec3<f32>(rel) < d);
+    return vec4<f32>(sigma * inside, sigma);
 }

@@ -106,12 +106,14 @@ const FINS_ONLY: FurToggles = FurToggles {
     fins: true,
     skin: true,
     cast_shadows: true,
+    deep_shadows: true,
 };
 const SHELLS_ONLY: FurToggles = FurToggles {
     shells: true,
     fins: false,
     skin: true,
     cast_shadows: true,
+    deep_shadows: true,
 };
 
 fn golden_furry_sphere() {
@@ -162,6 +164,7 @@ fn fins_appear_only_at_silhouettes() {
         fins: true,
         skin: false,
         cast_shadows: true,
+        deep_shadows: true,
     };
     let img = with_gpu(|ctx| furry_sphere(ctx, Vec3::Z, toggles, &look(), SIZE));
     let px = |x: u32, y: u32| &img[((y * SIZE + x) * 4) as usize..][..4];
@@ -196,8 +199,9 @@ fn fins_appear_only_at_silhouettes() {
     );
 }
 
-/// Inner shells are darker: with the root darkening off (1.0) the fur is brighter than with
-/// the default 0.8, and darker still at 0.4.
+/// Inner shells are darker. The 2002 lighting: with the root darkening off (1.0) the fur is
+/// brighter than with the default 0.8, and darker still at 0.4. The two-lobe lighting: ambient
+/// light falls off through the coat, more with more occlusion.
 fn inner_shells_are_darker() {
     let mean = |img: &[u8]| {
         let lit: Vec<_> = img
@@ -213,6 +217,7 @@ fn inner_shells_are_darker() {
         [1.0, 0.8, 0.4].map(|d| {
             let l = FurLook {
                 root_darkening: d,
+                kajiya_kay: true,
                 ..look()
             };
             mean(&furry_sphere(ctx, VIEW, SHELLS_ONLY, &l, SIZE))
@@ -220,7 +225,20 @@ fn inner_shells_are_darker() {
     });
     assert!(
         none > default + 2.0 && default > strong + 2.0,
-        "{none} {default} {strong}"
+        "Kajiya-Kay: {none} {default} {strong}"
+    );
+    let [none, default, strong] = with_gpu(|ctx| {
+        [0.0, FurLook::default().occlusion, 4.0].map(|occlusion| {
+            let l = FurLook {
+                occlusion,
+                ..look()
+            };
+            mean(&furry_sphere(ctx, VIEW, SHELLS_ONLY, &l, SIZE))
+        })
+    });
+    assert!(
+        none > default + 1.0 && default > strong + 2.0,
+        "coat occlusion: {none} {default} {strong}"
     );
 }
 

@@ -6,6 +6,7 @@
 mod basic;
 mod characters;
 mod fur;
+mod lighting;
 mod lines;
 mod profile;
 mod scene;
@@ -18,6 +19,7 @@ fn main() -> std::process::ExitCode {
             basic::TESTS,
             characters::TESTS,
             fur::TESTS,
+            lighting::TESTS,
             lines::TESTS,
             profile::TESTS,
             scene::TESTS,

@@ -185,6 +185,7 @@ fn fur_self_shadows() {
             fins: false,
             skin: true,
             cast_shadows: fur_casts,
+            deep_shadows: true,
         };
         if shadows {
             scene.shadows = Some(Aabb {

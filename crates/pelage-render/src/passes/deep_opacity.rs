@@ -1,0 +1,246 @@
+//! The deep opacity map (Yuksel & Keyser 2008): how much fur lies between the light and any
+//! point, so that fur shadows fur, the skin under it and the ground, with light falling off
+//! smoothly through the coat.
+//!
+//! Two passes from the light, after the body's shadow map: the fur's nearest surface (its
+//! outermost shell, depth only, into [`DeepOpacity::depth_view`]), then every shadow-casting shell
+//! layer adds its optical depth -ln(1 - alpha) to the four layers of [`DeepOpacity::opacity_view`]
+//! (`Rgba16Float`, additive blending) whose far ends (0.5, 1 and 2 fur lengths behind that surface,
+//! then everything) lie behind it. A receiver interpolates the optical depth at its own depth
+//! between the layers' ends and is lit by exp(-depth) (`fur_transmittance` in common.wgsl).
+//! Optical depth, not opacity, is summed: transmittance through several layers then multiplies
+//! exactly, whatever order the fragments arrive in.
+//!
+//! The opacity target needs a float format that can be rendered to and blended; where the
+//! adapter lacks it ([`support`]), the renderer keeps the hashed shell casters of the shadow map
+//! (see passes/shadow.rs) and says so.
+
+use crate::gpu_mesh::{GpuAttributes, GpuVertex};
+use crate::layouts::Layouts;
+use crate::target::DEPTH_FORMAT;
+
+/// Side of the deep opacity map in texels (at most the device's limit).
+pub const DEEP_OPACITY_SIZE: u32 = 1024;
+
+/// Format of the opacity layers.
+pub const OPACITY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+
+/// Whether `adapter` can draw the deep opacity map: `Ok`, or why not (for `pelage adapters`
+/// and the frame's report).
+pub fn support(adapter: &wgpu::Adapter) -> Result<(), String> {
+    let f = adapter.get_texture_format_features(OPACITY_FORMAT);
+    let usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING;
+    if !f.allowed_usages.contains(usage) {
+        return Err(format!("{OPACITY_FORMAT:?} cannot be rendered to"));
+    }
+    if !f.flags.contains(wgpu::TextureFormatFeatureFlags::BLENDABLE) {
+        return Err(format!("{OPACITY_FORMAT:?} cannot be blended"));
+    }
+    if !f
+        .flags
+        .contains(wgpu::TextureFormatFeatureFlags::FILTERABLE)
+    {
+        return Err(format!("{OPACITY_FORMAT:?} cannot be filtered"));
+    }
+    Ok(())
+}
+
+/// The deep opacity map's textures and the pipelines that fill them from the shells.
+#[derive(Debug)]
+pub struct DeepOpacity {
+    /// Depth of the fur's nearest surface from the light (`Depth32Float`).
+    pub depth_view: wgpu::TextureView,
+    /// Optical depth in four layers behind it ([`OPACITY_FORMAT`]).
+    pub opacity_view: wgpu::TextureView,
+    /// Outermost shell, depth only (`vs_outer` in shells.wgsl).
+    pub outer_pipeline: wgpu::RenderPipeline,
+    /// Shell layers adding their optical depth (`vs_shadow`, `fs_opacity`).
+    pub opacity_pipeline: wgpu::RenderPipeline,
+    /// Side of the maps in texels.
+    pub size: u32,
+}
+
+fn texture(
+    device: &wgpu::Device,
+    label: &str,
+    size: u32,
+    format: wgpu::TextureFormat,
+) -> wgpu::TextureView {
+    device
+        .create_texture(&wgpu::TextureDescriptor {
+            label: Some(label),
+            size: wgpu::Extent3d {
+                width: size,
+                height: size,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        })
+        .create_view(&Default::default())
+}
+
+/// A 1x1 opacity map of no fur, bound where there is no deep opacity map.
+pub fn stand_in_opacity(device: &wgpu::Device) -> wgpu::TextureView {
+    device
+        .create_texture(&wgpu::TextureDescriptor {
+            label: Some("deep_opacity::stand_in"),
+            size: wgpu::Extent3d {
+                width: 1,
+                height: 1,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: OPACITY_FORMAT,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        })
+        .create_view(&Default::default())
+}
+
+/// The sampler the opacity map is read with: linear, clamped to the edge.
+pub fn linear_sampler(device: &wgpu::Device) -> wgpu::Sampler {
+    device.create_sampler(&wgpu::SamplerDescriptor {
+        label: Some("deep_opacity::linear_sampler"),
+        mag_filter: wgpu::FilterMode::Linear,
+        min_filter: wgpu::FilterMode::Linear,
+        ..Default::default()
+    })
+}
+
+impl DeepOpacity {
+    /// The maps and pipelines, in `layouts` (groups: frame, fur, object).
+    pub fn new(device: &wgpu::Device, layouts: &Layouts) -> DeepOpacity {
+        let size = DEEP_OPACITY_SIZE.min(device.limits().max_texture_dimension_2d);
+        let groups = [
+            Some(&layouts.frame),
+            Some(&layouts.fur),
+            Some(&layouts.object),
+        ];
+        let (module, layout) = crate::layouts::module_and_layout(
+            device,
+            "DeepOpacity",
+            &crate::shaders::shells(),
+            &groups,
+        );
+        let constants = [(
+            "shadow_layers",
+            crate::passes::fur::FUR_SHADOW_LAYERS as f64,
+        )];
+        let options = wgpu::PipelineCompilationOptions {
+            constants: &constants,
+            ..Default::default()
+        };
+        let buffers = [Some(GpuVertex::LAYOUT), Some(GpuAttributes::LAYOUT)];
+        let primitive = wgpu::PrimitiveState {
+            cull_mode: None,
+            ..Default::default()
+        };
+        let outer_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("DeepOpacity::outer_pipeline"),
+            layout: Some(&layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_outer"),
+                compilation_options: options.clone(),
+                buffers: &buffers,
+            },
+            fragment: None,
+            primitive,
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::LessEqual),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: Default::default(),
+            multiview_mask: None,
+            cache: None,
+        });
+        let add = wgpu::BlendComponent {
+            src_factor: wgpu::BlendFactor::One,
+            dst_factor: wgpu::BlendFactor::One,
+            operation: wgpu::BlendOperation::Add,
+        };
+        let opacity_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("DeepOpacity::opacity_pipeline"),
+            layout: Some(&layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_shadow"),
+                compilation_options: options.clone(),
+                buffers: &buffers,
+            },
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some("fs_opacity"),
+                compilation_options: options,
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: OPACITY_FORMAT,
+                    blend: Some(wgpu::BlendState {
+                        color: add,
+                        alpha: add,
+                    }),
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            primitive,
+            depth_stencil: None,
+            multisample: Default::default(),
+            multiview_mask: None,
+            cache: None,
+        });
+        DeepOpacity {
+            depth_view: texture(device, "DeepOpacity::depth", size, DEPTH_FORMAT),
+            opacity_view: texture(device, "DeepOpacity::opacity", size, OPACITY_FORMAT),
+            outer_pipeline,
+            opacity_pipeline,
+            size,
+        }
+    }
+
+    /// The depth pass (`outer` = true) or the opacity pass into its map, cleared first.
+    pub fn begin_pass<'e>(
+        &self,
+        enc: &'e mut wgpu::CommandEncoder,
+        outer: bool,
+        timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) -> wgpu::RenderPass<'e> {
+        let color = [Some(wgpu::RenderPassColorAttachment {
+            view: &self.opacity_view,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations {
+                load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                store: wgpu::StoreOp::Store,
+            },
+        })];
+        let depth = wgpu::RenderPassDepthStencilAttachment {
+            view: &self.depth_view,
+            depth_ops: Some(wgpu::Operations {
+                load: wgpu::LoadOp::Clear(1.0),
+                store: wgpu::StoreOp::Store,
+            }),
+            stencil_ops: None,
+        };
+        enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some(if outer {
+                "DeepOpacity::depth_pass"
+            } else {
+                "DeepOpacity::opacity_pass"
+            }),
+            color_attachments: if outer { &[] } else { &color },
+            depth_stencil_attachment: if outer { Some(depth) } else { None },
+            timestamp_writes,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        })
+    }
+}
