@@ -15,9 +15,13 @@ pub fn run(_args: AdaptersArgs) -> anyhow::Result<()> {
         }
         .into());
     }
-    for (i, (_, c)) in ranked.iter().enumerate() {
+    for (i, (adapter, c)) in ranked.iter().enumerate() {
         let mark = if i == 0 { "*" } else { " " };
-        println!("{mark} {c}");
+        let fur_shadows = match pelage_render::passes::deep_opacity::support(adapter) {
+            Ok(()) => "fur shadows: deep opacity map".to_owned(),
+            Err(why) => format!("fur shadows: hashed casters ({why})"),
+        };
+        println!("{mark} {c}; {fur_shadows}");
     }
     Ok(())
 }
