@@ -31,7 +31,7 @@ fn bench_quick_json_reports_every_scene() {
     assert!(o.status.success(), "{stderr}");
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
     let scenes = v["scenes"].as_array().expect("scenes");
-    assert_eq!(scenes.len(), 9);
+    assert_eq!(scenes.len(), 11);
     for s in scenes {
         assert!(s["median_ms"].as_f64().unwrap() > 0.0, "{s}");
         assert!(s["min_ms"].as_f64().unwrap() <= s["median_ms"].as_f64().unwrap());
@@ -43,9 +43,29 @@ fn bench_quick_json_reports_every_scene() {
         "probe_pixels_per_second",
         "ms_per_shell",
         "shell_fit_r2",
+        "lighting_cost_ms",
+        "deep_shadow_cost_ms",
+        "lighting_share",
     ] {
         assert!(v[key].as_f64().is_some_and(f64::is_finite), "{key}: {v}");
     }
+    // Every fur scene but the 2002 path is scored against the reference frame: more shells
+    // come closer to it.
+    for (i, s) in scenes.iter().enumerate() {
+        let flip = s["flip_vs_reference"].as_f64();
+        match i {
+            1 | 2 | 10 => assert!(flip.is_none(), "{s}"),
+            _ => assert!(flip.is_some_and(|f| (0.0..1.0).contains(&f)), "{s}"),
+        }
+    }
+    let flip = |i: usize| scenes[i]["flip_vs_reference"].as_f64().unwrap();
+    assert!(
+        flip(9) < flip(6),
+        "64 shells {} vs 8 shells {}",
+        flip(9),
+        flip(6)
+    );
+    assert_eq!(v["fur_shadows"].as_str(), Some("deep opacity map"), "{v}");
     let clock = v["clock"].as_str().expect("clock");
     assert!(clock == "gpu-timestamps" || clock == "wall", "{clock}");
     for s in scenes {
