@@ -190,6 +190,7 @@ pub struct FurRenderer {
     casting_bind_group: wgpu::BindGroup,
     shadow_sampler: wgpu::Sampler,
     linear_sampler: wgpu::Sampler,
+    nearest_sampler: wgpu::Sampler,
     stand_in: wgpu::TextureView,
     opacity_stand_in: wgpu::TextureView,
     /// The host's shadow map (or the stand-in).
@@ -222,6 +223,10 @@ impl FurRenderer {
         });
         let shadow_sampler = crate::passes::shadow::comparison_sampler(device);
         let linear_sampler = crate::passes::deep_opacity::linear_sampler(device);
+        let nearest_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("FurRenderer::nearest_sampler"),
+            ..Default::default()
+        });
         let stand_in = crate::passes::shadow::stand_in_map(device);
         let opacity_stand_in = crate::passes::deep_opacity::stand_in_opacity(device);
         let maps = ShadowMaps {
@@ -231,6 +236,7 @@ impl FurRenderer {
             fur_opacity: &opacity_stand_in,
             fur_depth: &stand_in,
             linear: &linear_sampler,
+            nearest: &nearest_sampler,
         };
         let bind = |label| layouts.frame_bind_group(device, label, &frame_buffer, &maps);
         let frame_bind_group = bind("FurRenderer::frame_bind_group");
@@ -247,6 +253,7 @@ impl FurRenderer {
             casting_bind_group,
             shadow_sampler,
             linear_sampler,
+            nearest_sampler,
             shadow_map: stand_in.clone(),
             stand_in,
             opacity_stand_in,
@@ -282,6 +289,7 @@ impl FurRenderer {
                 .map_or(&self.opacity_stand_in, |d| &d.opacity_view),
             fur_depth: self.deep.as_ref().map_or(&self.stand_in, |d| &d.depth_view),
             linear: &self.linear_sampler,
+            nearest: &self.nearest_sampler,
         }
     }
 

@@ -98,6 +98,12 @@ impl Layouts {
                     ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
                     count: None,
                 },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 7,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::NonFiltering),
+                    count: None,
+                },
             ],
         });
         let material = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -171,6 +177,7 @@ impl Layouts {
                 wgpu::BindingResource::TextureView(maps.fur_opacity),
                 wgpu::BindingResource::TextureView(maps.fur_depth),
                 wgpu::BindingResource::Sampler(maps.linear),
+                wgpu::BindingResource::Sampler(maps.nearest),
             ],
         )
     }
@@ -193,6 +200,8 @@ pub struct ShadowMaps<'a> {
     pub fur_depth: &'a wgpu::TextureView,
     /// A linear, clamping sampler for the opacity map (binding 6).
     pub linear: &'a wgpu::Sampler,
+    /// A nearest, non-filtering sampler for the fur's depth map (binding 7).
+    pub nearest: &'a wgpu::Sampler,
 }
 
 /// A bind group of `layout` with `resources` at bindings 0, 1, 2, ... in order.

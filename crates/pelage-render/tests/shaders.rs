@@ -144,6 +144,7 @@ fn uniform_structs_match_their_wgsl_layout() {
             ground_color,
             fog,
             viewport,
+            fur_shadow,
         ]
     );
     same_names!(
@@ -155,7 +156,7 @@ fn uniform_structs_match_their_wgsl_layout() {
     same_names!(
         FurUniforms,
         "FurUniforms",
-        [color, shape, comb, shade, lighting]
+        [color, shape, comb, shade, lighting, hair, hair2, tip, coat]
     );
     same_names!(ShadowUniforms, "ShadowUniforms", [light_view_proj]);
     // Rust's `pad: [u32; 2]` is WGSL's pad0 and pad1.

@@ -129,7 +129,7 @@ fn fs_opacity(in: ShellShadowOut) -> @location(0) vec4<f32> {
     let uv = in.uv * fur.shape.y;
     let a = clamp(textureSample(fur_volume, fur_sampler, uv, in.slice).a * fur.color.a, 0.0, 0.995);
     let sigma = -log(1.0 - a) * in.stands_for * fur.coat.y;
-    let z0 = textureLoad(fur_depth_map, vec2<i32>(in.clip.xy), 0);
+    let z0 = textureSampleLevel(fur_depth_map, nearest_sampler, in.clip.xy * frame.fur_shadow.z, 0);
     let rel = in.clip.z - z0;
     let d = deep_opacity_layers();
     let inside = select(vec3<f32>(0.0), vec3<f32>(1.0), vec3<f32>(rel) < d);
