@@ -190,8 +190,8 @@ pub struct FurRenderer {
     casting_bind_group: wgpu::BindGroup,
     shadow_sampler: wgpu::Sampler,
     linear_sampler: wgpu::Sampler,
-    nearest_sampler: wgpu::Sampler,
     stand_in: wgpu::TextureView,
+    depth_stand_in: wgpu::TextureView,
     opacity_stand_in: wgpu::TextureView,
     /// The host's shadow map (or the stand-in).
     shadow_map: wgpu::TextureView,
@@ -223,10 +223,7 @@ impl FurRenderer {
         });
         let shadow_sampler = crate::passes::shadow::comparison_sampler(device);
         let linear_sampler = crate::passes::deep_opacity::linear_sampler(device);
-        let nearest_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("FurRenderer::nearest_sampler"),
-            ..Default::default()
-        });
+        let depth_stand_in = crate::passes::deep_opacity::stand_in_depth(device);
         let stand_in = crate::passes::shadow::stand_in_map(device);
         let opacity_stand_in = crate::passes::deep_opacity::stand_in_opacity(device);
         let maps = ShadowMaps {
@@ -234,9 +231,8 @@ impl FurRenderer {
             comparison: &shadow_sampler,
             body: &stand_in,
             fur_opacity: &opacity_stand_in,
-            fur_depth: &stand_in,
+            fur_depth: &depth_stand_in,
             linear: &linear_sampler,
-            nearest: &nearest_sampler,
         };
         let bind = |label| layouts.frame_bind_group(device, label, &frame_buffer, &maps);
         let frame_bind_group = bind("FurRenderer::frame_bind_group");
@@ -253,7 +249,7 @@ impl FurRenderer {
             casting_bind_group,
             shadow_sampler,
             linear_sampler,
-            nearest_sampler,
+            depth_stand_in,
             shadow_map: stand_in.clone(),
             stand_in,
             opacity_stand_in,
@@ -287,9 +283,8 @@ impl FurRenderer {
                 .deep
                 .as_ref()
                 .map_or(&self.opacity_stand_in, |d| &d.opacity_view),
-            fur_depth: self.deep.as_ref().map_or(&self.stand_in, |d| &d.depth_view),
+            fur_depth: (self.deep.as_ref()).map_or(&self.depth_stand_in, |d| &d.nearest_view),
             linear: &self.linear_sampler,
-            nearest: &self.nearest_sampler,
         }
     }
 

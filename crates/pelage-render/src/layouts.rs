@@ -91,17 +91,20 @@ impl Layouts {
                 },
                 depth_texture_entry(3),
                 texture_entry(4, wgpu::TextureViewDimension::D2),
-                depth_texture_entry(5),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 5,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
                 wgpu::BindGroupLayoutEntry {
                     binding: 6,
                     visibility: wgpu::ShaderStages::FRAGMENT,
                     ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 7,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::NonFiltering),
                     count: None,
                 },
             ],
@@ -177,7 +180,6 @@ impl Layouts {
                 wgpu::BindingResource::TextureView(maps.fur_opacity),
                 wgpu::BindingResource::TextureView(maps.fur_depth),
                 wgpu::BindingResource::Sampler(maps.linear),
-                wgpu::BindingResource::Sampler(maps.nearest),
             ],
         )
     }
@@ -196,12 +198,10 @@ pub struct ShadowMaps<'a> {
     /// The deep opacity map's layers, `Rgba16Float` (binding 4).
     pub fur_opacity: &'a wgpu::TextureView,
     /// Depth of the fur's nearest surface from the light, the deep opacity map's origin
-    /// (binding 5).
+    /// (`R32Float`, binding 5).
     pub fur_depth: &'a wgpu::TextureView,
     /// A linear, clamping sampler for the opacity map (binding 6).
     pub linear: &'a wgpu::Sampler,
-    /// A nearest, non-filtering sampler for the fur's depth map (binding 7).
-    pub nearest: &'a wgpu::Sampler,
 }
 
 /// A bind group of `layout` with `resources` at bindings 0, 1, 2, ... in order.

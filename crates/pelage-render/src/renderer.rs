@@ -93,7 +93,7 @@ impl Renderer {
         let mut fur = FurRenderer::with_layouts(device, layouts.clone(), target);
         // The fur (and the skin under it) reads the body's map: see ARCHITECTURE.md, Shadows.
         fur.set_shadow_map(device, Some(&shadow_pass.body_view));
-        let deep_shadows = crate::passes::deep_opacity::support(&ctx.adapter);
+        let deep_shadows = crate::passes::deep_opacity::support(&ctx.adapter, device.features());
         if deep_shadows.is_ok() {
             fur.enable_deep_opacity(device);
         }

@@ -17,7 +17,9 @@ pub fn run(_args: AdaptersArgs) -> anyhow::Result<()> {
     }
     for (i, (adapter, c)) in ranked.iter().enumerate() {
         let mark = if i == 0 { "*" } else { " " };
-        let fur_shadows = match pelage_render::passes::deep_opacity::support(adapter) {
+        // pelage's devices ask for no format features beyond the optional queries.
+        let features = adapter.features() & pelage_render::GpuContext::OPTIONAL_FEATURES;
+        let fur_shadows = match pelage_render::passes::deep_opacity::support(adapter, features) {
             Ok(()) => "fur shadows: deep opacity map".to_owned(),
             Err(why) => format!("fur shadows: hashed casters ({why})"),
         };

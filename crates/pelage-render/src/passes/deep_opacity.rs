@@ -3,7 +3,7 @@
 //! smoothly through the coat.
 //!
 //! Two passes from the light, after the body's shadow map: the fur's nearest surface (its
-//! outermost shell, depth only, into [`DeepOpacity::depth_view`]), then every shadow-casting shell
+//! outermost shell, depth-tested, its depth written into [`DeepOpacity::nearest_view`]), then every shadow-casting shell
 //! layer adds its optical depth -ln(1 - alpha) to the four layers of [`DeepOpacity::opacity_view`]
 //! (`Rgba16Float`, additive blending) whose far ends (0.5, 1 and 2 fur lengths behind that surface,
 //! then everything) lie behind it. A receiver interpolates the optical depth at its own depth
@@ -25,11 +25,33 @@ pub const DEEP_OPACITY_SIZE: u32 = 1024;
 /// Format of the opacity layers.
 pub const OPACITY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 
-/// Whether `adapter` can draw the deep opacity map: `Ok`, or why not (for `pelage adapters`
-/// and the frame's report).
-pub fn support(adapter: &wgpu::Adapter) -> Result<(), String> {
-    let f = adapter.get_texture_format_features(OPACITY_FORMAT);
+/// Format the fur's nearest depth is kept in for the receivers (a colour texture: GLSL cannot
+/// read a depth texture by texel).
+pub const NEAREST_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
+
+/// Whether a device of `adapter` (with `device_features`) can draw the deep opacity map: `Ok`,
+/// or why not (for `pelage adapters` and the frame's report). A device without
+/// `TEXTURE_ADAPTER_SPECIFIC_FORMAT_FEATURES` gets only the formats' guaranteed features, and a
+/// downlevel one (the GL backend) not even all of those: there the formats must be offered
+/// outright.
+pub fn support(adapter: &wgpu::Adapter, device_features: wgpu::Features) -> Result<(), String> {
+    let specific =
+        device_features.contains(wgpu::Features::TEXTURE_ADAPTER_SPECIFIC_FORMAT_FEATURES);
+    if !specific && !adapter.get_downlevel_capabilities().is_webgpu_compliant() {
+        return Err(format!(
+            "the {:?} backend is downlevel: no float render targets without adapter-specific format features",
+            adapter.get_info().backend
+        ));
+    }
+    let features = |format: wgpu::TextureFormat| {
+        if specific {
+            adapter.get_texture_format_features(format)
+        } else {
+            format.guaranteed_format_features(device_features)
+        }
+    };
     let usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING;
+    let f = features(OPACITY_FORMAT);
     if !f.allowed_usages.contains(usage) {
         return Err(format!("{OPACITY_FORMAT:?} cannot be rendered to"));
     }
@@ -42,17 +64,23 @@ pub fn support(adapter: &wgpu::Adapter) -> Result<(), String> {
     {
         return Err(format!("{OPACITY_FORMAT:?} cannot be filtered"));
     }
+    if !features(NEAREST_FORMAT).allowed_usages.contains(usage) {
+        return Err(format!("{NEAREST_FORMAT:?} cannot be rendered to"));
+    }
     Ok(())
 }
 
 /// The deep opacity map's textures and the pipelines that fill them from the shells.
 #[derive(Debug)]
 pub struct DeepOpacity {
-    /// Depth of the fur's nearest surface from the light (`Depth32Float`).
+    /// The depth buffer of the first pass (`Depth32Float`).
     pub depth_view: wgpu::TextureView,
+    /// Depth of the fur's nearest surface from the light, as the receivers read it
+    /// ([`NEAREST_FORMAT`]).
+    pub nearest_view: wgpu::TextureView,
     /// Optical depth in four layers behind it ([`OPACITY_FORMAT`]).
     pub opacity_view: wgpu::TextureView,
-    /// Outermost shell, depth only (`vs_outer` in shells.wgsl).
+    /// Outermost shell, its nearest depth (`vs_outer`, `fs_outer` in shells.wgsl).
     pub outer_pipeline: wgpu::RenderPipeline,
     /// Shell layers adding their optical depth (`vs_shadow`, `fs_opacity`).
     pub opacity_pipeline: wgpu::RenderPipeline,
@@ -98,6 +126,26 @@ pub fn stand_in_opacity(device: &wgpu::Device) -> wgpu::TextureView {
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
             format: OPACITY_FORMAT,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        })
+        .create_view(&Default::default())
+}
+
+/// A 1x1 nearest-depth map, bound where there is no deep opacity map.
+pub fn stand_in_depth(device: &wgpu::Device) -> wgpu::TextureView {
+    device
+        .create_texture(&wgpu::TextureDescriptor {
+            label: Some("deep_opacity::stand_in_depth"),
+            size: wgpu::Extent3d {
+                width: 1,
+                height: 1,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: NEAREST_FORMAT,
             usage: wgpu::TextureUsages::TEXTURE_BINDING,
             view_formats: &[],
         })
@@ -151,7 +199,16 @@ impl DeepOpacity {
                 compilation_options: options.clone(),
                 buffers: &buffers,
             },
-            fragment: None,
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some("fs_outer"),
+                compilation_options: options.clone(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: NEAREST_FORMAT,
+                    blend: None,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
             primitive,
             depth_stencil: Some(wgpu::DepthStencilState {
                 format: DEPTH_FORMAT,
@@ -199,6 +256,7 @@ impl DeepOpacity {
         });
         DeepOpacity {
             depth_view: texture(device, "DeepOpacity::depth", size, DEPTH_FORMAT),
+            nearest_view: texture(device, "DeepOpacity::nearest", size, NEAREST_FORMAT),
             opacity_view: texture(device, "DeepOpacity::opacity", size, OPACITY_FORMAT),
             outer_pipeline,
             opacity_pipeline,
@@ -213,12 +271,18 @@ impl DeepOpacity {
         outer: bool,
         timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) -> wgpu::RenderPass<'e> {
+        // The depth pass clears the nearest depth to the far plane, the opacity pass to none.
+        let (view, clear) = if outer {
+            (&self.nearest_view, wgpu::Color::WHITE)
+        } else {
+            (&self.opacity_view, wgpu::Color::TRANSPARENT)
+        };
         let color = [Some(wgpu::RenderPassColorAttachment {
-            view: &self.opacity_view,
+            view,
             depth_slice: None,
             resolve_target: None,
             ops: wgpu::Operations {
-                load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                load: wgpu::LoadOp::Clear(clear),
                 store: wgpu::StoreOp::Store,
             },
         })];
@@ -236,7 +300,7 @@ impl DeepOpacity {
             } else {
                 "DeepOpacity::opacity_pass"
             }),
-            color_attachments: if outer { &[] } else { &color },
+            color_attachments: &color,
             depth_stencil_attachment: if outer { Some(depth) } else { None },
             timestamp_writes,
             occlusion_query_set: None,

@@ -24,10 +24,10 @@ struct FrameUniforms {
 // The deep opacity map (Yuksel & Keyser 2008): optical depth of fur accumulated from the light in
 // four layers behind the fur's nearest surface (`fur_depth_map`); see deep_opacity_layers().
 @group(0) @binding(4) var fur_opacity_map: texture_2d<f32>;
-@group(0) @binding(5) var fur_depth_map: texture_depth_2d;
+// Light depth of the fur's nearest surface, in r (a colour target, not a depth texture: GLSL
+// cannot read a depth texture by texel).
+@group(0) @binding(5) var fur_depth_map: texture_2d<f32>;
 @group(0) @binding(6) var linear_sampler: sampler;
-// Nearest, non-filtering: reads fur_depth_map by value (GLSL has no texel load from depth).
-@group(0) @binding(7) var nearest_sampler: sampler;
 
 // Fraction of the directional light reaching `world_pos` (normal `n`) by the shadow map `map`,
 // compared with 3x3 PCF, after pushing the point along the normal by the bias (normal-offset
@@ -79,7 +79,9 @@ fn fur_optical_depth(world_pos: vec3<f32>) -> f32 {
     if (any(uv < vec2<f32>(0.0)) || any(uv > vec2<f32>(1.0))) {
         return 0.0;
     }
-    let z0 = textureSampleLevel(fur_depth_map, nearest_sampler, uv, 0);
+    let size = vec2<f32>(textureDimensions(fur_depth_map));
+    let texel = vec2<i32>(clamp(uv * size, vec2<f32>(0.0), size - 1.0));
+    let z0 = textureLoad(fur_depth_map, texel, 0).r;
     let rel = ndc.z - z0;
     if (rel <= 0.0) {
         return 0.0;

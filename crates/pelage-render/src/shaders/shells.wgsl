@@ -124,12 +124,18 @@ fn vs_outer(v: VertexIn) -> @builtin(position) vec4<f32> {
     return frame.light_view_proj * vec4<f32>(s.world_pos, 1.0);
 }
 
+// The nearest surface's depth, kept by the depth test, written as a colour the receivers load.
+@fragment
+fn fs_outer(@builtin(position) p: vec4<f32>) -> @location(0) vec4<f32> {
+    return vec4<f32>(p.z, 0.0, 0.0, 1.0);
+}
+
 @fragment
 fn fs_opacity(in: ShellShadowOut) -> @location(0) vec4<f32> {
     let uv = in.uv * fur.shape.y;
     let a = clamp(textureSample(fur_volume, fur_sampler, uv, in.slice).a * fur.color.a, 0.0, 0.995);
     let sigma = -log(1.0 - a) * in.stands_for * fur.coat.y;
-    let z0 = textureSampleLevel(fur_depth_map, nearest_sampler, in.clip.xy * frame.fur_shadow.z, 0);
+    let z0 = textureLoad(fur_depth_map, vec2<i32>(in.clip.xy), 0).r;
     let rel = in.clip.z - z0;
     let d = deep_opacity_layers();
     let inside = select(vec3<f32>(0.0), vec3<f32>(1.0), vec3<f32>(rel) < d);

@@ -287,11 +287,17 @@ fn wolf_shoulder(ctx: &GpuContext, y2002: bool, shadows: bool) -> Vec<u8> {
         .expect("render")
 }
 
-/// Both software drivers here can draw the deep opacity map (float targets with blending): the
-/// fallback is for adapters without them.
+/// Vulkan adapters (lavapipe here) draw the deep opacity map; the GL backend (downlevel: no
+/// float render targets) falls back to hashed casters and says why.
 fn the_adapter_draws_deep_opacity_maps() {
     with_gpu(|ctx| {
         let renderer = Renderer::new(ctx, RendererSettings::default());
-        assert_eq!(renderer.deep_shadows(), Ok(()), "{}", ctx.choice);
+        match ctx.adapter.get_info().backend {
+            wgpu::Backend::Gl => {
+                let why = renderer.deep_shadows().expect_err("GL has no deep opacity map");
+                assert!(why.contains("downlevel"), "{why}");
+            }
+            _ => assert_eq!(renderer.deep_shadows(), Ok(()), "{}", ctx.choice),
+        }
     });
 }
