@@ -103,8 +103,13 @@ struct HairSample {
 // fur (the coat scatters the edge of a shadow), y the optical depth of the fur between the point
 // and the light (deep opacity map; without one, the coat above the point, analytically).
 fn fur_light(world_pos: vec3<f32>, n: vec3<f32>, l: vec3<f32>, h: f32, angle: f32) -> vec2<f32> {
-    let radius = fur.shape.x * frame.shadow.w;
-    let body = soft_shadow(body_shadow_map, world_pos, n, radius, angle);
+    var body = 0.0;
+    if (fur.hair2.w > 0.5) {
+        // The 2002 look: the body's map through the plain 3x3 PCF.
+        body = body_shadow_factor(world_pos, n);
+    } else {
+        body = soft_shadow(body_shadow_map, world_pos, n, fur.shape.x * frame.shadow.w, angle);
+    }
     var tau = 0.0;
     if (frame.fur_shadow.x > 0.5) {
         tau = fur_optical_depth(world_pos);

@@ -20,6 +20,7 @@ pub(crate) const TESTS: &[pelage_test::harness::Test] = pelage_test::tests!(Adap
     golden_backlit_fur_glows_at_the_rim,
     golden_fur_shadows_fur,
     golden_wolf_shoulder,
+    a_shadow_edge_on_fur_is_as_soft_as_the_fur_is_deep,
     the_adapter_draws_deep_opacity_maps,
 );
 
@@ -48,11 +49,18 @@ struct Setup {
     view: Vec3,
     deep: bool,
     fur_casts: bool,
+    /// Bounds to frame instead of the shapes' own, and the bounds the shadow map covers
+    /// instead of theirs (so that two scenes line up).
+    frame: Option<(Aabb, Aabb)>,
 }
 
-/// Furry `shapes` (each placed by its transform, with its look) over no ground, shadows on,
-/// seen from `setup.view`, lit from `setup.light`.
-fn furry_shapes(ctx: &GpuContext, shapes: &[(Shape, Mat4, FurLook)], setup: Setup) -> Vec<u8> {
+/// `shapes` (each placed by its transform, furry with its look or bare) over no ground, shadows
+/// on, seen from `setup.view`, lit from `setup.light`.
+fn furry_shapes(
+    ctx: &GpuContext,
+    shapes: &[(Shape, Mat4, Option<FurLook>)],
+    setup: Setup,
+) -> Vec<u8> {
     let mut renderer = Renderer::new(ctx, RendererSettings::default());
     let textures = GpuFurTextures::new(&ctx.device, &ctx.queue, bake());
     let material = renderer.material(
@@ -71,19 +79,21 @@ fn furry_shapes(ctx: &GpuContext, shapes: &[(Shape, Mat4, FurLook)], setup: Setu
             let (at, look) = (*at, look);
             let mesh = shape.build();
             let gpu = GpuMesh::new(&ctx.device, &mesh);
-            let length = look.length * gpu.bounds.diagonal();
-            let fur = GpuFur::new(
-                &ctx.device,
-                &ctx.queue,
-                &renderer.layouts,
-                &textures,
-                look,
-                length,
-                &mesh,
-                &gpu,
-                None,
-                tip,
-            );
+            let fur = look.as_ref().map(|look| {
+                let length = look.length * gpu.bounds.diagonal();
+                GpuFur::new(
+                    &ctx.device,
+                    &ctx.queue,
+                    &renderer.layouts,
+                    &textures,
+                    look,
+                    length,
+                    &mesh,
+                    &gpu,
+                    None,
+                    tip,
+                )
+            });
             (gpu, fur, at)
         })
         .collect();
@@ -91,16 +101,17 @@ fn furry_shapes(ctx: &GpuContext, shapes: &[(Shape, Mat4, FurLook)], setup: Setu
     for (gpu, _, at) in &parts {
         bounds = bounds.union(pelage_core::scene_graph::transform_aabb(at, &gpu.bounds));
     }
+    let (bounds, shadow_box) = setup.frame.unwrap_or((bounds, bounds));
     let camera = Camera::framing(&bounds, setup.view, 40f32.to_radians()).zoomed(1.1);
     let mut scene = FrameScene::new(camera);
     scene.light = DirectionalLight {
         direction: setup.light.normalize(),
         color: Vec3::ONE,
     };
-    let pad = Vec3::splat(bounds.diagonal() * 0.2);
+    let pad = Vec3::splat(shadow_box.diagonal() * 0.2);
     scene.shadows = Some(Aabb {
-        min: bounds.min - pad,
-        max: bounds.max + pad,
+        min: shadow_box.min - pad,
+        max: shadow_box.max + pad,
     });
     scene.fur.deep_shadows = setup.deep;
     scene.fur.cast_shadows = setup.fur_casts;
@@ -109,7 +120,7 @@ fn furry_shapes(ctx: &GpuContext, shapes: &[(Shape, Mat4, FurLook)], setup: Setu
             mesh: gpu,
             material: Some(&material),
             transform: *at,
-            fur: Some(fur),
+            fur: fur.as_ref(),
             bounds: None,
         });
     }
@@ -143,8 +154,9 @@ fn golden_backlit_fur_glows_at_the_rim() {
         view,
         deep: true,
         fur_casts: true,
+        frame: None,
     };
-    let sphere = |look| [(Shape::Sphere, Mat4::IDENTITY, look)];
+    let sphere = |look| [(Shape::Sphere, Mat4::IDENTITY, Some(look))];
     let (rim, none) = with_gpu(|ctx| {
         let none = FurLook {
             transmission: 0.0,
@@ -188,15 +200,15 @@ fn golden_backlit_fur_glows_at_the_rim() {
 fn golden_fur_shadows_fur() {
     let shapes = |density| {
         [
-            (Shape::Sphere, Mat4::IDENTITY, look()),
+            (Shape::Sphere, Mat4::IDENTITY, Some(look())),
             (
                 Shape::Torus,
                 Mat4::from_translation(Vec3::new(0.2, 1.25, 0.0))
                     * Mat4::from_scale(Vec3::splat(0.9)),
-                FurLook {
+                Some(FurLook {
                     shadow_density: density,
                     ..look()
-                },
+                }),
             ),
         ]
     };
@@ -205,6 +217,7 @@ fn golden_fur_shadows_fur() {
         view: Vec3::new(0.9, 0.3, 1.6),
         deep: true,
         fur_casts: true,
+        frame: None,
     };
     let (golden, shadowed, bare) = with_gpu(|ctx| {
         (
@@ -247,6 +260,96 @@ fn golden_wolf_shoulder() {
         &img,
         Tolerance::RENDER,
     );
+}
+
+/// A board floating over half of a furry cube's top, lit from straight above: where the board's
+/// shadow edge crosses the fur, the 2002 lighting (3x3 PCF at each shell) draws a narrow edge
+/// (7 px here: the shells' parallax and the coat's texture blur even a sharp one), and the soft
+/// body shadow of the coat a ramp about as wide as the fur is long (13 px; the fur is about 16
+/// px long). Measured on the shadow alone (the image over the same scene without the board), as
+/// the number of pixels in the middle half of the change, along rows crossing the edge.
+fn a_shadow_edge_on_fur_is_as_soft_as_the_fur_is_deep() {
+    let board = (
+        Shape::Cube,
+        Mat4::from_translation(Vec3::new(0.8, 4.5, 0.0))
+            * Mat4::from_scale(Vec3::new(1.0, 0.05, 1.25)),
+        None,
+    );
+    let setup = Setup {
+        light: Vec3::new(0.0, 1.0, 0.02),
+        // Looking down at the top (the board is high enough to see it under), framing it.
+        view: Vec3::new(0.0, 1.0, 0.7),
+        deep: true,
+        fur_casts: true,
+        frame: Some((
+            Aabb {
+                min: Vec3::new(-0.9, 0.6, -0.9),
+                max: Vec3::new(0.9, 1.0, 0.9),
+            },
+            Aabb {
+                min: Vec3::new(-1.0, -1.0, -1.1),
+                max: Vec3::new(1.7, 4.6, 1.1),
+            },
+        )),
+    };
+    let widths = with_gpu(|ctx| {
+        [false, true].map(|y2002| {
+            let fur = FurLook {
+                kajiya_kay: y2002,
+                ..look()
+            };
+            let cube = (Shape::Cube, Mat4::IDENTITY, Some(fur));
+            let setup = Setup {
+                deep: !y2002,
+                ..setup
+            };
+            let shadowed = furry_shapes(ctx, &[cube.clone(), board.clone()], setup);
+            let open = furry_shapes(ctx, &[cube], setup);
+            edge_width(&shadowed, &open)
+        })
+    });
+    let (now, old) = (widths[0], widths[1]);
+    assert!(
+        now >= 8.0 && now >= old * 1.5,
+        "the shadow's edge on the fur is {now:.1} px wide, {old:.1} px with the 2002 lighting"
+    );
+}
+
+/// Median over the rows of the middle third of the image of the width (pixels) over which
+/// shadowed / open goes from 25% to 75% between its lowest and highest value on the row, over
+/// the pixels of the subject of `open`.
+fn edge_width(shadowed: &[u8], open: &[u8]) -> f64 {
+    let mut cube = vec![false; (SIZE * SIZE) as usize];
+    for i in subject_pixels(open) {
+        cube[i] = true;
+    }
+    let mut widths = Vec::new();
+    for y in SIZE / 3..2 * SIZE / 3 {
+        // The cube's pixels on this row (the board is not among them: the scene without it).
+        let ratio: Vec<f64> = (0..SIZE)
+            .filter(|&x| cube[(y * SIZE + x) as usize])
+            .map(|x| {
+                let i = ((y * SIZE + x) * 4) as usize;
+                luminance(&shadowed[i..]) / luminance(&open[i..]).max(4.0)
+            })
+            .collect();
+        let (lo, hi) = ratio
+            .iter()
+            .fold((f64::MAX, f64::MIN), |(a, b), &r| (a.min(r), b.max(r)));
+        if hi - lo < 0.3 {
+            continue;
+        }
+        // Pixels in the middle half of the change: for one edge, its width.
+        let (a, b) = (lo + 0.25 * (hi - lo), lo + 0.75 * (hi - lo));
+        widths.push(ratio.iter().filter(|&&r| r > a && r < b).count() as f64);
+    }
+    assert!(
+        widths.len() > 10,
+        "the edge crosses only {} rows",
+        widths.len()
+    );
+    widths.sort_by(f64::total_cmp);
+    widths[widths.len() / 2]
 }
 
 /// The wolf at 0.5 s of its walk, shoulder framed; `y2002` = Kajiya-Kay with hashed casters.
@@ -294,7 +397,9 @@ fn the_adapter_draws_deep_opacity_maps() {
         let renderer = Renderer::new(ctx, RendererSettings::default());
         match ctx.adapter.get_info().backend {
             wgpu::Backend::Gl => {
-                let why = renderer.deep_shadows().expect_err("GL has no deep opacity map");
+                let why = renderer
+                    .deep_shadows()
+                    .expect_err("GL has no deep opacity map");
                 assert!(why.contains("downlevel"), "{why}");
             }
             _ => assert_eq!(renderer.deep_shadows(), Ok(()), "{}", ctx.choice),
