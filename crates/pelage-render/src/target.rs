@@ -138,6 +138,33 @@ pub fn target_texture(
     })
 }
 
+/// A view of a `size` x `size` single-sample texture of one mip level: shadow maps, the deep
+/// opacity map and their 1x1 stand-ins.
+pub fn square_view(
+    device: &wgpu::Device,
+    label: &str,
+    size: u32,
+    format: wgpu::TextureFormat,
+    usage: wgpu::TextureUsages,
+) -> wgpu::TextureView {
+    device
+        .create_texture(&wgpu::TextureDescriptor {
+            label: Some(label),
+            size: wgpu::Extent3d {
+                width: size,
+                height: size,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format,
+            usage,
+            view_formats: &[],
+        })
+        .create_view(&Default::default())
+}
+
 impl FrameBuffers {
     /// Multisampled colour (`format`) and depth attachments of `width` x `height` pixels; fails
     /// with [`RenderError::TargetSize`] for a size [`check_size`] rejects.

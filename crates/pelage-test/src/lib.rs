@@ -22,6 +22,12 @@ use pelage_render::{GpuContext, RenderError};
 use std::path::{Path, PathBuf};
 use std::sync::{Mutex, OnceLock};
 
+/// [`small_fur_bake`], baked once for the whole test binary.
+pub fn shared_fur_bake() -> &'static pelage_core::fur::FurBake {
+    static BAKE: OnceLock<pelage_core::fur::FurBake> = OnceLock::new();
+    BAKE.get_or_init(small_fur_bake)
+}
+
 /// A small, quick fur bake for GPU tests: 8 slices of 64x64, a few thousand hairs.
 pub fn small_fur_bake() -> pelage_core::fur::FurBake {
     // The goldens were made with this bake: denser and thicker than the core's small one.

@@ -248,6 +248,22 @@ fn min_max(v: &[f64]) -> (f64, f64) {
         .fold((f64::MAX, 0f64), |(a, b), &t| (a.min(t), b.max(t)))
 }
 
+/// The benchmark's frame: the character (with fur or not) on the ground, shadowed. A macro, not
+/// a method: the scene borrows some of the bench's fields while the renderer, another, draws it.
+macro_rules! street_scene {
+    ($b:expr, $fins:expr, $lighting:expr, $fur:expr) => {{
+        let mut scene = FrameScene::new($b.camera);
+        scene.fur.fins = $fins;
+        scene.fur.deep_shadows = $lighting.deep;
+        scene.shadows = Some($b.shadows);
+        scene
+            .objects
+            .push(SceneObject::new(&$b.ground, $b.ground_at));
+        $b.gpu.add_to(&mut scene, $fur);
+        scene
+    }};
+}
+
 impl Bench<'_> {
     /// Times `frames` frames (after `warmup`), the clip advancing 1/30 s a frame.
     fn scene(
@@ -268,14 +284,7 @@ impl Bench<'_> {
             let start = Instant::now();
             self.gpu
                 .update(self.ctx, self.model, &self.model.pose(self.clip, t));
-            let mut scene = FrameScene::new(self.camera);
-            scene.fur.fins = fins;
-            scene.fur.deep_shadows = lighting.deep;
-            scene.shadows = Some(self.shadows);
-            scene
-                .objects
-                .push(SceneObject::new(&self.ground, self.ground_at));
-            self.gpu.add_to(&mut scene, fur);
+            let scene = street_scene!(self, fins, lighting, fur);
             let target = (&self.target).into();
             let stats = if legacy {
                 // The ground first, then the model's parts in order, as `add_to` put them.
@@ -354,14 +363,7 @@ impl Bench<'_> {
             self.model,
             &self.model.pose(self.clip, REFERENCE_TIME),
         );
-        let mut scene = FrameScene::new(self.camera);
-        scene.fur.fins = fins;
-        scene.fur.deep_shadows = lighting.deep;
-        scene.shadows = Some(self.shadows);
-        scene
-            .objects
-            .push(SceneObject::new(&self.ground, self.ground_at));
-        self.gpu.add_to(&mut scene, true);
+        let scene = street_scene!(self, fins, lighting, true);
         self.renderer.render(self.ctx, &scene, target.into())?;
         // The profiler expects a read after every frame.
         self.renderer.read_profile(self.ctx)?;

@@ -59,22 +59,8 @@ pub fn comparison_sampler(device: &wgpu::Device) -> wgpu::Sampler {
 /// A 1x1 depth texture standing in for a shadow map where none is bound, or where the map is
 /// the one being drawn (a texture cannot be sampled and drawn into at once).
 pub fn stand_in_map(device: &wgpu::Device) -> wgpu::TextureView {
-    device
-        .create_texture(&wgpu::TextureDescriptor {
-            label: Some("shadow::stand_in_map"),
-            size: wgpu::Extent3d {
-                width: 1,
-                height: 1,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: DEPTH_FORMAT,
-            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::RENDER_ATTACHMENT,
-            view_formats: &[],
-        })
-        .create_view(&Default::default())
+    let usage = wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::RENDER_ATTACHMENT;
+    crate::target::square_view(device, "shadow::stand_in_map", 1, DEPTH_FORMAT, usage)
 }
 
 /// Depth state of every shadow caster's pipeline: slope-scaled bias against acne (the normal
@@ -210,25 +196,8 @@ impl ShadowPass {
     /// The maps (at most [`SHADOW_MAP_SIZE`], within the device's limit) and caster pipeline.
     pub fn new(device: &wgpu::Device, layouts: &Layouts) -> ShadowPass {
         let size = SHADOW_MAP_SIZE.min(device.limits().max_texture_dimension_2d);
-        let map = |label| {
-            device
-                .create_texture(&wgpu::TextureDescriptor {
-                    label: Some(label),
-                    size: wgpu::Extent3d {
-                        width: size,
-                        height: size,
-                        depth_or_array_layers: 1,
-                    },
-                    mip_level_count: 1,
-                    sample_count: 1,
-                    dimension: wgpu::TextureDimension::D2,
-                    format: DEPTH_FORMAT,
-                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT
-                        | wgpu::TextureUsages::TEXTURE_BINDING,
-                    view_formats: &[],
-                })
-                .create_view(&Default::default())
-        };
+        let usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING;
+        let map = |label| crate::target::square_view(device, label, size, DEPTH_FORMAT, usage);
         let view = map("ShadowPass::map");
         let body_view = map("ShadowPass::body_map");
         let sampler = comparison_sampler(device);

@@ -29,6 +29,18 @@ struct FrameUniforms {
 @group(0) @binding(5) var fur_depth_map: texture_2d<f32>;
 @group(0) @binding(6) var linear_sampler: sampler;
 
+// `world_pos` in the light's maps: uv (x, y) and depth (z); none of it is in a map when
+// light_outside() says so.
+fn light_coords(world_pos: vec3<f32>) -> vec3<f32> {
+    let p = frame.light_view_proj * vec4<f32>(world_pos, 1.0);
+    let ndc = p.xyz / p.w;
+    return vec3<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5, ndc.z);
+}
+
+fn light_outside(c: vec3<f32>) -> bool {
+    return any(c.xy < vec2<f32>(0.0)) || any(c.xy > vec2<f32>(1.0)) || c.z > 1.0;
+}
+
 // Fraction of the directional light reaching `world_pos` (normal `n`) by the shadow map `map`,
 // compared with 3x3 PCF, after pushing the point along the normal by the bias (normal-offset
 // shadows, against acne on surfaces at grazing angles). 1 outside the map and with shadows off.
@@ -36,17 +48,16 @@ fn pcf_shadow(map: texture_depth_2d, world_pos: vec3<f32>, n: vec3<f32>) -> f32 
     if (frame.shadow.x < 0.5) {
         return 1.0;
     }
-    let p = frame.light_view_proj * vec4<f32>(world_pos + n * frame.shadow.z, 1.0);
-    let ndc = p.xyz / p.w;
-    let uv = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5);
-    if (any(uv < vec2<f32>(0.0)) || any(uv > vec2<f32>(1.0)) || ndc.z > 1.0) {
+    let c = light_coords(world_pos + n * frame.shadow.z);
+    if (light_outside(c)) {
         return 1.0;
     }
+    let uv = c.xy;
     var lit = 0.0;
     for (var y = -1; y <= 1; y = y + 1) {
         for (var x = -1; x <= 1; x = x + 1) {
             let o = vec2<f32>(f32(x), f32(y)) * frame.shadow.y;
-            lit = lit + textureSampleCompareLevel(map, shadow_sampler, uv + o, ndc.z);
+            lit = lit + textureSampleCompareLevel(map, shadow_sampler, uv + o, c.z);
         }
     }
     return lit / 9.0;
@@ -73,16 +84,15 @@ fn fur_optical_depth(world_pos: vec3<f32>) -> f32 {
     if (frame.fur_shadow.x < 0.5) {
         return 0.0;
     }
-    let p = frame.light_view_proj * vec4<f32>(world_pos, 1.0);
-    let ndc = p.xyz / p.w;
-    let uv = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5);
-    if (any(uv < vec2<f32>(0.0)) || any(uv > vec2<f32>(1.0))) {
+    let c = light_coords(world_pos);
+    if (light_outside(c)) {
         return 0.0;
     }
+    let uv = c.xy;
     let size = vec2<f32>(textureDimensions(fur_depth_map));
     let texel = vec2<i32>(clamp(uv * size, vec2<f32>(0.0), size - 1.0));
     let z0 = textureLoad(fur_depth_map, texel, 0).r;
-    let rel = ndc.z - z0;
+    let rel = c.z - z0;
     if (rel <= 0.0) {
         return 0.0;
     }
@@ -107,19 +117,18 @@ fn soft_shadow(map: texture_depth_2d, world_pos: vec3<f32>, n: vec3<f32>, radius
     if (frame.shadow.x < 0.5) {
         return 1.0;
     }
-    let p = frame.light_view_proj * vec4<f32>(world_pos + n * frame.shadow.z, 1.0);
-    let ndc = p.xyz / p.w;
-    let uv = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5);
-    if (any(uv < vec2<f32>(0.0)) || any(uv > vec2<f32>(1.0)) || ndc.z > 1.0) {
+    let c = light_coords(world_pos + n * frame.shadow.z);
+    if (light_outside(c)) {
         return 1.0;
     }
+    let uv = c.xy;
     let r = max(radius, frame.shadow.y * 1.5);
     var lit = 0.0;
     for (var i = 0; i < 8; i = i + 1) {
         let fi = f32(i) + 0.5;
         let a = angle + fi * 2.39996;
         let o = vec2<f32>(cos(a), sin(a)) * (r * sqrt(fi / 8.0));
-        lit = lit + textureSampleCompareLevel(map, shadow_sampler, uv + o, ndc.z);
+        lit = lit + textureSampleCompareLevel(map, shadow_sampler, uv + o, c.z);
     }
     return lit / 8.0;
 }

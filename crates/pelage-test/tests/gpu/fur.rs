@@ -14,7 +14,7 @@ use pelage_render::{
     FrameScene, GpuContext, GpuFur, GpuFurTextures, GpuMesh, GpuModel, LegacyRenderer,
     MaterialDesc, OffscreenTarget, Renderer, RendererSettings, SceneObject, posed_bounds,
 };
-use pelage_test::{Tolerance, assert_golden, gltf_assets, small_fur_bake, with_gpu};
+use pelage_test::{Tolerance, assert_golden, gltf_assets, with_gpu};
 use std::sync::OnceLock;
 
 /// The tests of this file, run by `pelage_test::harness` (each needs an adapter).
@@ -34,8 +34,7 @@ pub(crate) const TESTS: &[pelage_test::harness::Test] = pelage_test::tests!(Adap
 const SIZE: u32 = 128;
 
 fn bake() -> &'static FurBake {
-    static BAKE: OnceLock<FurBake> = OnceLock::new();
-    BAKE.get_or_init(small_fur_bake)
+    pelage_test::shared_fur_bake()
 }
 
 fn look() -> FurLook {

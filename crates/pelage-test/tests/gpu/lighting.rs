@@ -12,7 +12,7 @@ use pelage_render::{
     FrameScene, GpuContext, GpuFur, GpuFurTextures, GpuMesh, GpuModel, MaterialDesc,
     OffscreenTarget, Renderer, RendererSettings, SceneObject, Stage, posed_bounds,
 };
-use pelage_test::{Tolerance, assert_golden, small_fur_bake, with_gpu};
+use pelage_test::{Tolerance, assert_golden, with_gpu};
 use std::sync::OnceLock;
 
 /// The tests of this file, run by `pelage_test::harness` (each needs an adapter).
@@ -29,8 +29,7 @@ const SIZE: u32 = 128;
 const WOLF_SIZE: u32 = 256;
 
 fn bake() -> &'static FurBake {
-    static BAKE: OnceLock<FurBake> = OnceLock::new();
-    BAKE.get_or_init(small_fur_bake)
+    pelage_test::shared_fur_bake()
 }
 
 fn look() -> FurLook {
