@@ -34,12 +34,10 @@ pub struct HairLobes {
     pub tt: f32,
     /// Transmission, internal reflection, transmission (TRT): the secondary, coloured highlight.
     pub trt: f32,
-    /// cos(theta_d), the half difference of the longitudinal angles (for the absorption tint).
-    pub cos_d: f32,
 }
 
-/// The longitudinal lobe: a Gaussian of width `b` in theta_h, normalised over theta_v (theta_h
-/// moves half as fast as theta_v, hence the 1/2) so that no lobe scatters more than arrives.
+/// The longitudinal lobe: a Gaussian of width `b`, normalised over theta_v (theta_h moves half
+/// as fast as theta_v, hence the 1/2) so that no lobe scatters more than arrives.
 fn gauss(b: f32, x: f32) -> f32 {
     0.5 * (-0.5 * x * x / (b * b)).exp() / (b * (2.0 * std::f32::consts::PI).sqrt())
 }
@@ -49,36 +47,39 @@ fn fresnel(cos_t: f32) -> f32 {
     f0 + (1.0 - f0) * (1.0 - cos_t.clamp(0.0, 1.0)).powi(5)
 }
 
-/// Marschner et al. 2003's R, TT and TRT lobes: longitudinal Gaussians in the half angle
-/// theta_h = (theta_l + theta_v) / 2 (theta measured from the plane normal to `t`, positive toward
-/// the tip), R shifted by `shift` and `width` wide, TT by -shift/2 and width/2, TRT by -3 shift/2
-/// and 2 width; azimuthal terms from Karis 2016 (R: cos(phi/2)/4 with Fresnel, TT:
-/// exp(-3.65 cos phi - 3.98), TRT: exp(17 cos phi - 16.78)).
+/// Marschner et al. 2003's R, TT and TRT lobes: longitudinal Gaussians in sin(theta_h), theta_h
+/// the half angle (theta from the plane normal to `t`, positive toward the tip), whose sine is
+/// (sin theta_l + sin theta_v) / (2 cos theta_d), so no inverse trigonometry is needed; R is
+/// centred on sin(shift) and `width` wide, TT on sin(-shift/2) and width/2, TRT on
+/// sin(-3 shift/2) and 2 width. Azimuthal terms from Karis 2016 (R: cos(phi/2)/4 with Fresnel,
+/// TT: exp(-3.65 cos phi - 3.98), TRT: exp(17 cos phi - 16.78)).
 pub fn marschner(t: Vec3, l: Vec3, v: Vec3, shift: f32, width: f32) -> HairLobes {
     let sin_l = t.dot(l).clamp(-1.0, 1.0);
     let sin_v = t.dot(v).clamp(-1.0, 1.0);
-    let (theta_l, theta_v) = (sin_l.asin(), sin_v.asin());
-    let theta_h = 0.5 * (theta_l + theta_v);
-    let cos_d = (0.5 * (theta_v - theta_l)).cos().max(1e-3);
+    let cos_l = (1.0 - sin_l * sin_l).max(0.0).sqrt();
+    let cos_v = (1.0 - sin_v * sin_v).max(0.0).sqrt();
+    let cos_diff = cos_v * cos_l + sin_v * sin_l;
+    let cos_d = (0.5 + 0.5 * cos_diff).max(0.0).sqrt().max(1e-3);
+    let sin_h = ((sin_l + sin_v) / (2.0 * cos_d)).clamp(-1.0, 1.0);
     let lp = l - sin_l * t;
     let vp = v - sin_v * t;
     let cos_phi = lp.dot(vp) / (lp.length_squared() * vp.length_squared()).max(1e-8).sqrt();
     let cos_half_phi = (0.5 + 0.5 * cos_phi).clamp(0.0, 1.0).sqrt();
-    let r = gauss(width, theta_h - shift)
+    let r = gauss(width, sin_h - shift.sin())
         * 0.25
         * cos_half_phi
         * fresnel((0.5 + 0.5 * l.dot(v)).clamp(0.0, 1.0).sqrt());
     let f = fresnel(cos_d * 0.5);
-    let tt = gauss(width * 0.5, theta_h + 0.5 * shift)
+    let tt = gauss(width * 0.5, sin_h - (-0.5 * shift).sin())
         * (-3.65 * cos_phi - 3.98).exp()
         * (1.0 - f)
         * (1.0 - f);
-    let trt = gauss(width * 2.0, theta_h + 1.5 * shift)
+    let trt = gauss(width * 2.0, sin_h - (-1.5 * shift).sin())
         * (17.0 * cos_phi - 16.78).exp()
         * (1.0 - f)
         * (1.0 - f)
         * f;
-    HairLobes { r, tt, trt, cos_d }
+    HairLobes { r, tt, trt }
 }
 
 /// Default coefficients, from NVIDIA's 2007 DirectX 10 fur sample.

@@ -206,6 +206,7 @@ pub fn fur_uniforms(
 ) -> FurUniforms {
     // The coat's optical depth along the normal: what every shell draws, through all of them.
     let tau = coat_depth * look.shells as f32;
+    let shift = look.highlight_shift.to_radians();
     let tint = Vec3::from(look.tint) * base_color.truncate();
     let comb = Vec3::from(look.comb).normalize_or_zero();
     FurUniforms {
@@ -220,7 +221,7 @@ pub fn fur_uniforms(
         ),
         lighting: Vec4::new(look.ka, look.kd, look.ks, look.exponent),
         hair: Vec4::new(
-            look.highlight_shift.to_radians(),
+            shift.sin(),
             look.highlight_width.to_radians(),
             look.primary,
             look.secondary,
@@ -232,7 +233,12 @@ pub fn fur_uniforms(
             if look.kajiya_kay { 1.0 } else { 0.0 },
         ),
         tip: Vec3::from(look.tip_color).extend(look.occlusion * tau),
-        coat: Vec4::new(tau, look.shadow_density, 0.0, 0.0),
+        coat: Vec4::new(
+            tau,
+            look.shadow_density,
+            (-0.5 * shift).sin(),
+            (-1.5 * shift).sin(),
+        ),
     }
 }
 

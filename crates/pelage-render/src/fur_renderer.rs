@@ -196,6 +196,8 @@ pub struct FurRenderer {
     /// The host's shadow map (or the stand-in).
     shadow_map: wgpu::TextureView,
     deep: Option<DeepOpacity>,
+    /// The uploaded frame uses the deep opacity map (its pipelines are the deep variants).
+    deep_on: bool,
     /// The frame group of the opacity pass: the fur's nearest surface bound, the rest stand-ins.
     opacity_bind_group: wgpu::BindGroup,
     objects: ObjectSlots,
@@ -254,6 +256,7 @@ impl FurRenderer {
             stand_in,
             opacity_stand_in,
             deep: None,
+            deep_on: false,
             opacity_bind_group,
             objects,
         }
@@ -441,6 +444,7 @@ impl FurRenderer {
         draws: &FurDraws<'_>,
     ) {
         queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(uniforms));
+        self.deep_on = uniforms.fur_shadow.x > 0.5;
         self.objects.write(
             device,
             queue,
@@ -468,11 +472,10 @@ impl FurRenderer {
         if !draws.fins {
             return;
         }
-        pass.set_pipeline(&self.fins.pipeline);
         pass.set_bind_group(0, &self.frame_bind_group, &[]);
         for (i, fur) in draws.each_visible() {
             self.objects.bind(pass, 2, i);
-            FinPass::record(pass, fur, stats);
+            self.fins.record(pass, fur, self.deep_on, stats);
         }
     }
 
@@ -489,7 +492,7 @@ impl FurRenderer {
         pass.set_bind_group(0, &self.frame_bind_group, &[]);
         for (i, fur) in draws.each_visible() {
             self.objects.bind(pass, 2, i);
-            self.shells.record(pass, fur, stats);
+            self.shells.record(pass, fur, self.deep_on, stats);
         }
     }
 

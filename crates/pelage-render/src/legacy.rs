@@ -9,7 +9,7 @@ use crate::error::RenderError;
 use crate::frame::FrameScene;
 use crate::frame_context::FrameContext;
 use crate::hooks::{Mark, PassKind};
-use crate::passes::fur::ShellPass;
+use crate::passes::fur::{ShadeVariant, ShellPass};
 use crate::passes::mesh::MeshPass;
 use crate::passes::skin::GpuSkin;
 use crate::renderer::{Renderer, TargetViews, clear_color};
@@ -19,8 +19,10 @@ use pelage_core::scene_graph::FrameStats;
 /// Pipelines of the 2002 path and the layout of its skin group (group 3).
 #[derive(Debug)]
 pub struct LegacyRenderer {
-    mesh: wgpu::RenderPipeline,
-    shells: wgpu::RenderPipeline,
+    /// Without and with the deep opacity map.
+    mesh: [wgpu::RenderPipeline; 2],
+    /// One per [`ShadeVariant`].
+    shells: Vec<wgpu::RenderPipeline>,
     skin_layout: wgpu::BindGroupLayout,
 }
 
@@ -34,24 +36,33 @@ impl LegacyRenderer {
         });
         let target = TargetFormat::new(renderer.settings.color_format);
         let layouts = &renderer.layouts;
+        let shells_source = crate::shaders::legacy_shells();
         LegacyRenderer {
-            mesh: MeshPass::pipeline(
-                device,
-                layouts,
-                &target,
-                "LegacyRenderer::mesh",
-                crate::shaders::legacy_mesh(),
-                Some(&skin_layout),
-            ),
-            shells: ShellPass::pipeline(
-                device,
-                layouts,
-                &target,
-                "LegacyRenderer::shells",
-                &crate::shaders::legacy_shells(),
-                false,
-                Some(&skin_layout),
-            ),
+            mesh: [false, true].map(|deep| {
+                MeshPass::pipeline(
+                    device,
+                    layouts,
+                    &target,
+                    "LegacyRenderer::mesh",
+                    crate::shaders::legacy_mesh(),
+                    Some(&skin_layout),
+                    ShadeVariant::new(false, deep),
+                )
+            }),
+            shells: (ShadeVariant::ALL.iter())
+                .map(|&v| {
+                    ShellPass::pipeline(
+                        device,
+                        layouts,
+                        &target,
+                        "LegacyRenderer::shells",
+                        &shells_source,
+                        false,
+                        Some(&skin_layout),
+                        v,
+                    )
+                })
+                .collect(),
             skin_layout,
         }
     }
@@ -115,19 +126,19 @@ impl LegacyRenderer {
                 }
                 match skins.get(i).copied().flatten() {
                     Some((group, vertices)) => {
-                        pass.set_pipeline(&self.mesh);
+                        pass.set_pipeline(&self.mesh[usize::from(frame.deep_shadows)]);
                         pass.set_bind_group(3, group, &[]);
                         stats.skinned_vertices += vertices as u64;
                     }
-                    None if o.fur.is_some() => pass.set_pipeline(&r.mesh_pass.pipeline_under_fur),
-                    None => pass.set_pipeline(&r.mesh_pass.pipeline),
+                    None => {
+                        pass.set_pipeline(r.mesh_pass.select(o.fur.is_some(), frame.deep_shadows))
+                    }
                 }
                 MeshPass::draw_object(&mut pass, &frame, i, &mut stats);
             }
             r.hooks.mark(&mut pass, Mark::BeforeFins);
             r.hooks.mark(&mut pass, Mark::BeforeShells);
             if scene.fur.shells {
-                pass.set_pipeline(&self.shells);
                 for item in &frame.list.blended {
                     let i = item.id as usize;
                     let (Some(f), Some((group, vertices))) =
@@ -135,6 +146,8 @@ impl LegacyRenderer {
                     else {
                         continue;
                     };
+                    let v = ShadeVariant::new(f.look.kajiya_kay, frame.deep_shadows);
+                    pass.set_pipeline(&self.shells[v.index()]);
                     // One draw call per shell, each re-skinning every vertex.
                     ShellPass::bind_fur(&mut pass, f);
                     frame.objects.bind(&mut pass, 2, i);

@@ -85,7 +85,7 @@ pub struct FurUniforms {
     pub shade: Vec4,
     /// ka, kd, ks, exponent.
     pub lighting: Vec4,
-    /// x primary highlight shift (radians), y its width (radians), z primary strength,
+    /// x sine of the primary highlight's shift, y its width (radians), z primary strength,
     /// w secondary strength.
     pub hair: Vec4,
     /// x transmission strength, y secondary noise, z per-hair variation, w 1 = Kajiya-Kay.
@@ -93,7 +93,8 @@ pub struct FurUniforms {
     /// rgb tip colour over root colour, w ambient occlusion depth of the whole coat.
     pub tip: Vec4,
     /// x optical depth of the coat along the normal (analytic light without a deep opacity
-    /// map), y shadow density.
+    /// map), y shadow density, z and w the sines of the transmission's and the secondary's
+    /// shifts (-1/2 and -3/2 of the primary's).
     pub coat: Vec4,
 }
 

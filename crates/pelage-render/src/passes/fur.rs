@@ -9,6 +9,48 @@ use crate::layouts::{Layouts, module_and_layout};
 use crate::target::TargetFormat;
 use pelage_core::scene_graph::FrameStats;
 
+/// Which shading a fur or surface pipeline is specialised for (the `override` constants of
+/// common.wgsl): software rasterisers pay for both sides of a branch on a uniform, so each
+/// combination is its own pipeline and a frame draws with the one it needs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ShadeVariant {
+    /// The 2002 lighting (Kajiya-Kay) instead of the two-lobe model.
+    pub kajiya_kay: bool,
+    /// Shadows from the deep opacity map instead of the hashed casters' map.
+    pub deep_shadows: bool,
+}
+
+impl ShadeVariant {
+    /// Every variant, in [`ShadeVariant::index`] order.
+    pub const ALL: [ShadeVariant; 4] = [
+        ShadeVariant::new(false, false),
+        ShadeVariant::new(false, true),
+        ShadeVariant::new(true, false),
+        ShadeVariant::new(true, true),
+    ];
+
+    /// The variant of these choices.
+    pub const fn new(kajiya_kay: bool, deep_shadows: bool) -> ShadeVariant {
+        ShadeVariant {
+            kajiya_kay,
+            deep_shadows,
+        }
+    }
+
+    /// Position in [`ShadeVariant::ALL`].
+    pub fn index(self) -> usize {
+        usize::from(self.kajiya_kay) * 2 + usize::from(self.deep_shadows)
+    }
+
+    /// The pipeline constants that select it.
+    pub fn constants(self) -> [(&'static str, f64); 2] {
+        [
+            ("KAJIYA_KAY", f64::from(u8::from(self.kajiya_kay))),
+            ("DEEP_SHADOWS", f64::from(u8::from(self.deep_shadows))),
+        ]
+    }
+}
+
 /// A blended fur pipeline; `alpha_to_coverage` makes it write depth and resolve order by
 /// coverage instead of blending.
 #[allow(clippy::too_many_arguments)] // one descriptor's worth of choices, each named at the call
@@ -22,21 +64,27 @@ fn blended_pipeline(
     cull_mode: Option<wgpu::Face>,
     alpha_to_coverage: bool,
     vs_entry: &str,
+    variant: ShadeVariant,
 ) -> wgpu::RenderPipeline {
     let a2c = alpha_to_coverage && target.samples > 1;
+    let constants = variant.constants();
+    let options = wgpu::PipelineCompilationOptions {
+        constants: &constants,
+        ..Default::default()
+    };
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(label),
         layout: Some(layout),
         vertex: wgpu::VertexState {
             module,
             entry_point: Some(vs_entry),
-            compilation_options: Default::default(),
+            compilation_options: options.clone(),
             buffers,
         },
         fragment: Some(wgpu::FragmentState {
             module,
             entry_point: Some("fs_main"),
-            compilation_options: Default::default(),
+            compilation_options: options,
             targets: &[Some(wgpu::ColorTargetState {
                 format: target.color,
                 blend: if a2c {
@@ -69,10 +117,11 @@ pub const FUR_SHADOW_LAYERS: u32 = 8;
 /// shadow casters.
 #[derive(Debug)]
 pub struct ShellPass {
-    /// Blended shells.
-    pub pipeline: wgpu::RenderPipeline,
-    /// Alpha-to-coverage shells (depth written); the blended pipeline on single-sample targets.
-    pub pipeline_a2c: wgpu::RenderPipeline,
+    /// Blended shells, one per [`ShadeVariant`] (by [`ShadeVariant::index`]).
+    pub pipelines: Vec<wgpu::RenderPipeline>,
+    /// Alpha-to-coverage shells (depth written; the blended pipeline on single-sample targets),
+    /// one per [`ShadeVariant`].
+    pub pipelines_a2c: Vec<wgpu::RenderPipeline>,
     /// Depth only, into a `Depth32Float` shadow map: shells as hashed alpha-tested casters
     /// (`vs_shadow`, `fs_shadow` in shells.wgsl).
     pub shadow_pipeline: wgpu::RenderPipeline,
@@ -82,17 +131,14 @@ impl ShellPass {
     /// The shell pipelines for `target`.
     pub fn new(device: &wgpu::Device, layouts: &Layouts, target: &TargetFormat) -> ShellPass {
         let source = crate::shaders::shells();
+        let each = |label: &str, a2c: bool| {
+            (ShadeVariant::ALL.iter())
+                .map(|&v| Self::pipeline(device, layouts, target, label, &source, a2c, None, v))
+                .collect()
+        };
         ShellPass {
-            pipeline: Self::pipeline(device, layouts, target, "ShellPass", &source, false, None),
-            pipeline_a2c: Self::pipeline(
-                device,
-                layouts,
-                target,
-                "ShellPass::a2c",
-                &source,
-                true,
-                None,
-            ),
+            pipelines: each("ShellPass", false),
+            pipelines_a2c: each("ShellPass::a2c", true),
             shadow_pipeline: Self::shadow_pipeline(device, layouts, &source),
         }
     }
@@ -153,6 +199,7 @@ impl ShellPass {
 
     /// A shell pipeline from `source`; with `skin_layout` it is the 2002-style variant that
     /// re-skins in the vertex shader (entry `vs_legacy`, group 3 = the skin).
+    #[allow(clippy::too_many_arguments)] // one descriptor's worth of choices, each named at the call
     pub fn pipeline(
         device: &wgpu::Device,
         layouts: &Layouts,
@@ -161,6 +208,7 @@ impl ShellPass {
         source: &str,
         alpha_to_coverage: bool,
         skin_layout: Option<&wgpu::BindGroupLayout>,
+        variant: ShadeVariant,
     ) -> wgpu::RenderPipeline {
         let groups = [
             Some(&layouts.frame),
@@ -184,6 +232,7 @@ impl ShellPass {
             } else {
                 "vs_main"
             },
+            variant,
         )
     }
 
@@ -195,12 +244,20 @@ impl ShellPass {
         pass.set_index_buffer(fur.geometry.indices.slice(..), wgpu::IndexFormat::Uint32);
     }
 
-    /// Records `fur`'s shells: one instanced draw, innermost shell first.
-    pub fn record(&self, pass: &mut wgpu::RenderPass<'_>, fur: &GpuFur, stats: &mut FrameStats) {
+    /// Records `fur`'s shells: one instanced draw, innermost shell first, lit as its look says
+    /// and shadowed by the deep opacity map when `deep_shadows`.
+    pub fn record(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        fur: &GpuFur,
+        deep_shadows: bool,
+        stats: &mut FrameStats,
+    ) {
+        let v = ShadeVariant::new(fur.look.kajiya_kay, deep_shadows).index();
         pass.set_pipeline(if fur.look.alpha_to_coverage {
-            &self.pipeline_a2c
+            &self.pipelines_a2c[v]
         } else {
-            &self.pipeline
+            &self.pipelines[v]
         });
         Self::bind_fur(pass, fur);
         pass.draw_indexed(0..fur.geometry.index_count, 0, 0..fur.look.shells);
@@ -222,8 +279,8 @@ impl ShellPass {
 /// The fins: one instanced draw of 6 vertices per edge, per furry object.
 #[derive(Debug)]
 pub struct FinPass {
-    /// Blended fins, seen from both sides.
-    pub pipeline: wgpu::RenderPipeline,
+    /// Blended fins, seen from both sides, one per [`ShadeVariant`].
+    pub pipelines: Vec<wgpu::RenderPipeline>,
 }
 
 impl FinPass {
@@ -244,25 +301,39 @@ impl FinPass {
             immediate_size: 0,
         });
         // Fins are seen from both sides.
-        let pipeline = blended_pipeline(
-            device,
-            "FinPass::pipeline",
-            &layout,
-            &module,
-            &[],
-            target,
-            None,
-            false,
-            "vs_main",
-        );
-        FinPass { pipeline }
+        let pipelines = (ShadeVariant::ALL.iter())
+            .map(|&v| {
+                blended_pipeline(
+                    device,
+                    "FinPass::pipeline",
+                    &layout,
+                    &module,
+                    &[],
+                    target,
+                    None,
+                    false,
+                    "vs_main",
+                    v,
+                )
+            })
+            .collect();
+        FinPass { pipelines }
     }
 
-    /// Records `fur`'s fins, when its look has them (pipeline [`FinPass::pipeline`] must be set).
-    pub fn record(pass: &mut wgpu::RenderPass<'_>, fur: &GpuFur, stats: &mut FrameStats) {
+    /// Records `fur`'s fins, when its look has them, with the pipeline of its look and
+    /// `deep_shadows`.
+    pub fn record(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        fur: &GpuFur,
+        deep_shadows: bool,
+        stats: &mut FrameStats,
+    ) {
         if !fur.look.fins || fur.fin_count == 0 {
             return;
         }
+        let v = ShadeVariant::new(fur.look.kajiya_kay, deep_shadows).index();
+        pass.set_pipeline(&self.pipelines[v]);
         pass.set_bind_group(1, &fur.bind_group, &[]);
         pass.set_bind_group(3, &fur.fin_bind_group, &[]);
         pass.draw(0..6, 0..fur.fin_count);

@@ -3,42 +3,53 @@
 use crate::frame_context::FrameContext;
 use crate::gpu_mesh::{GpuAttributes, GpuVertex};
 use crate::layouts::{Layouts, module_and_layout};
+use crate::passes::fur::ShadeVariant;
 use crate::target::TargetFormat;
 use pelage_core::scene_graph::FrameStats;
 
 /// Opaque surfaces: one draw per visible object, front to back.
 #[derive(Debug)]
 pub struct MeshPass {
-    /// Surfaces read the full shadow map.
-    pub pipeline: wgpu::RenderPipeline,
-    /// For the skin under fur (`fs_under_fur`: the body's shadow map).
-    pub pipeline_under_fur: wgpu::RenderPipeline,
+    /// Surfaces read the full shadow map (`[0]`), or the body's and the deep opacity map
+    /// (`[1]`).
+    pub pipelines: [wgpu::RenderPipeline; 2],
+    /// For the skin under fur (`fs_under_fur`: the body's shadow map, `[1]` with the deep
+    /// opacity map).
+    pub pipelines_under_fur: [wgpu::RenderPipeline; 2],
 }
 
 impl MeshPass {
     /// The pass's pipelines for `target`.
     pub fn new(device: &wgpu::Device, layouts: &Layouts, target: &TargetFormat) -> MeshPass {
-        let pipeline = Self::pipeline(
-            device,
-            layouts,
-            target,
-            "MeshPass",
-            crate::shaders::mesh(),
-            None,
-        );
-        let pipeline_under_fur = Self::pipeline_with(
-            device,
-            layouts,
-            target,
-            "MeshPass::under_fur",
-            crate::shaders::mesh(),
-            None,
-            "fs_under_fur",
-        );
+        let each = |label: &str, fragment_entry: &str| {
+            [false, true].map(|deep| {
+                Self::pipeline_with(
+                    device,
+                    layouts,
+                    target,
+                    label,
+                    crate::shaders::mesh(),
+                    None,
+                    fragment_entry,
+                    ShadeVariant::new(false, deep),
+                )
+            })
+        };
         MeshPass {
-            pipeline,
-            pipeline_under_fur,
+            pipelines: each("MeshPass", "fs_main"),
+            pipelines_under_fur: each("MeshPass::under_fur", "fs_under_fur"),
         }
+    }
+
+    /// The pipeline for an object (`under_fur`: a furry object's skin) in a frame with or
+    /// without the deep opacity map.
+    pub fn select(&self, under_fur: bool, deep_shadows: bool) -> &wgpu::RenderPipeline {
+        let set = if under_fur {
+            &self.pipelines_under_fur
+        } else {
+            &self.pipelines
+        };
+        &set[usize::from(deep_shadows)]
     }
 
     /// The pass's pipeline from `source`; with `skin_layout` it is the 2002-style variant that
@@ -50,6 +61,7 @@ impl MeshPass {
         label: &str,
         source: String,
         skin_layout: Option<&wgpu::BindGroupLayout>,
+        variant: ShadeVariant,
     ) -> wgpu::RenderPipeline {
         Self::pipeline_with(
             device,
@@ -59,9 +71,11 @@ impl MeshPass {
             source,
             skin_layout,
             "fs_main",
+            variant,
         )
     }
 
+    #[allow(clippy::too_many_arguments)] // one descriptor's worth of choices, each named at the call
     fn pipeline_with(
         device: &wgpu::Device,
         layouts: &Layouts,
@@ -70,7 +84,13 @@ impl MeshPass {
         source: String,
         skin_layout: Option<&wgpu::BindGroupLayout>,
         fragment_entry: &str,
+        variant: ShadeVariant,
     ) -> wgpu::RenderPipeline {
+        let constants = variant.constants();
+        let options = wgpu::PipelineCompilationOptions {
+            constants: &constants,
+            ..Default::default()
+        };
         let groups = [
             Some(&layouts.frame),
             Some(&layouts.material),
@@ -88,13 +108,13 @@ impl MeshPass {
                 } else {
                     "vs_main"
                 }),
-                compilation_options: Default::default(),
+                compilation_options: options.clone(),
                 buffers: &[Some(GpuVertex::LAYOUT), Some(GpuAttributes::LAYOUT)],
             },
             fragment: Some(wgpu::FragmentState {
                 module: &module,
                 entry_point: Some(fragment_entry),
-                compilation_options: Default::default(),
+                compilation_options: options,
                 targets: &[Some(wgpu::ColorTargetState {
                     format: target.color,
                     blend: None,
@@ -115,7 +135,7 @@ impl MeshPass {
     }
 
     /// Draws the visible objects front to back (a furry object's skin with
-    /// [`MeshPass::pipeline_under_fur`], or not at all when the frame hides it).
+    /// [`MeshPass::pipelines_under_fur`], or not at all when the frame hides it).
     pub fn record(
         &self,
         pass: &mut wgpu::RenderPass<'_>,
@@ -129,11 +149,7 @@ impl MeshPass {
             if o.fur.is_some() && !frame.scene.fur.skin {
                 continue;
             }
-            pass.set_pipeline(if o.fur.is_some() {
-                &self.pipeline_under_fur
-            } else {
-                &self.pipeline
-            });
+            pass.set_pipeline(self.select(o.fur.is_some(), frame.deep_shadows));
             Self::draw_object(pass, frame, i, stats);
         }
     }

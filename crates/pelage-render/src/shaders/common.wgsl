@@ -17,6 +17,13 @@ struct FrameUniforms {
     fur_shadow: vec4<f32>,   // x deep opacity map on, y layer spacing (light depth), z opacity-map texel (uv)
 };
 
+// Pipeline variants (passes::fur::ShadeVariant): the software rasterisers run both sides of a
+// branch on a uniform, so what a frame does not use must not be in its shaders at all.
+// Fur and the surfaces read the deep opacity map (else the hashed casters' map).
+override DEEP_SHADOWS: bool = false;
+// Fur is lit the 2002 way (Kajiya-Kay, root darkening, 3x3 PCF) instead of the two-lobe model.
+override KAJIYA_KAY: bool = false;
+
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
 @group(0) @binding(1) var shadow_map: texture_depth_2d;
 @group(0) @binding(2) var shadow_sampler: sampler_comparison;
@@ -66,7 +73,7 @@ fn pcf_shadow(map: texture_depth_2d, world_pos: vec3<f32>, n: vec3<f32>) -> f32 
 // Light reaching a surface point, shadowed by everything: opaque objects and the fur (by the
 // deep opacity map where there is one, else by the fur's hashed casters in `shadow_map`).
 fn shadow_factor(world_pos: vec3<f32>, n: vec3<f32>) -> f32 {
-    if (frame.fur_shadow.x > 0.5) {
+    if (DEEP_SHADOWS) {
         return pcf_shadow(body_shadow_map, world_pos, n) * exp(-fur_optical_depth(world_pos));
     }
     return pcf_shadow(shadow_map, world_pos, n);
@@ -112,8 +119,21 @@ fn fur_optical_depth(world_pos: vec3<f32>) -> f32 {
 }
 
 // Like pcf_shadow, but over a disc of `radius` (uv) in 8 taps of a Vogel spiral turned by
-// `angle`: a soft shadow whose penumbra is as wide as the fur, for receivers inside a coat.
-fn soft_shadow(map: texture_depth_2d, world_pos: vec3<f32>, n: vec3<f32>, radius: f32, angle: f32) -> f32 {
+// `rotation` (cos, sin of the angle): a soft shadow whose penumbra is as wide as the fur, for receivers inside a coat.
+// The 8 taps of a Vogel spiral of radius 1: tap i at angle i x 137.5 degrees, radius
+// sqrt((i + 0.5) / 8).
+const VOGEL8 = array<vec2<f32>, 8>(
+    vec2<f32>(0.25, 0.0),
+    vec2<f32>(-0.3266, 0.2993),
+    vec2<f32>(0.0543, -0.5564),
+    vec2<f32>(0.3929, 0.5222),
+    vec2<f32>(-0.7332, -0.1264),
+    vec2<f32>(0.6621, -0.4525),
+    vec2<f32>(-0.1917, 0.8635),
+    vec2<f32>(-0.4959, -0.8339),
+);
+
+fn soft_shadow(map: texture_depth_2d, world_pos: vec3<f32>, n: vec3<f32>, radius: f32, rotation: vec2<f32>) -> f32 {
     if (frame.shadow.x < 0.5) {
         return 1.0;
     }
@@ -123,12 +143,11 @@ fn soft_shadow(map: texture_depth_2d, world_pos: vec3<f32>, n: vec3<f32>, radius
     }
     let uv = c.xy;
     let r = max(radius, frame.shadow.y * 1.5);
+    // The spiral turned by `rotation` (cos, sin) and scaled to r.
+    let m = mat2x2<f32>(rotation.x, rotation.y, -rotation.y, rotation.x) * r;
     var lit = 0.0;
     for (var i = 0; i < 8; i = i + 1) {
-        let fi = f32(i) + 0.5;
-        let a = angle + fi * 2.39996;
-        let o = vec2<f32>(cos(a), sin(a)) * (r * sqrt(fi / 8.0));
-        lit = lit + textureSampleCompareLevel(map, shadow_sampler, uv + o, c.z);
+        lit = lit + textureSampleCompareLevel(map, shadow_sampler, uv + m * VOGEL8[i], c.z);
     }
     return lit / 8.0;
 }

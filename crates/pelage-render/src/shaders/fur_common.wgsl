@@ -7,10 +7,10 @@ struct FurUniforms {
     comb: vec4<f32>,     // xyz comb direction (world), w strength
     shade: vec4<f32>,    // x root darkening, y spacing exponent, z fin opacity, w fin fade |N.V|
     lighting: vec4<f32>, // ka, kd, ks, exponent
-    hair: vec4<f32>,     // R shift (rad), R width (rad), primary (R), secondary (TRT)
-    hair2: vec4<f32>,    // transmission (TT), secondary noise, per-hair variation, 1 = Kajiya-Kay
+    hair: vec4<f32>,     // sin(R shift), R width (rad), primary (R), secondary (TRT)
+    hair2: vec4<f32>,    // transmission (TT), secondary noise, per-hair variation, 1 = Kajiya-Kay (the pipeline's KAJIYA_KAY follows it)
     tip: vec4<f32>,      // rgb tip colour over root colour, w ambient occlusion depth of the coat
-    coat: vec4<f32>,     // x optical depth of the coat along the normal, y shadow density
+    coat: vec4<f32>,     // x optical depth of the coat along the normal, y shadow density, z sin(TT shift), w sin(TRT shift)
 };
 
 @group(1) @binding(0) var<uniform> fur: FurUniforms;
@@ -47,46 +47,50 @@ fn hair_gauss(b: f32, x: f32) -> f32 {
 // Schlick's Fresnel for hair (index 1.55, F0 = 0.046).
 fn hair_fresnel(cos_t: f32) -> f32 {
     let f0 = 0.046;
-    return f0 + (1.0 - f0) * pow(1.0 - clamp(cos_t, 0.0, 1.0), 5.0);
+    let x = 1.0 - clamp(cos_t, 0.0, 1.0);
+    let x2 = x * x;
+    return f0 + (1.0 - f0) * x2 * x2 * x;
 }
 
 // The three lobes of Marschner et al. 2003 with the azimuthal fits of Karis 2016 (CPU mirror and
 // its tests: pelage-core hair_lighting.rs, `marschner`). L and V point away from the hair. The
-// longitudinal lobes are Gaussians in the half angle theta_h, shifted by alpha (R at `shift`,
-// TT at -shift/2, TRT at -3 shift/2) and as wide as beta (R), beta/2 (TT), 2 beta (TRT).
-// Returns (R, TT, TRT) before colours: TT and TRT are then tinted by the absorption of the hair.
+// longitudinal lobes are Gaussians in sin(theta_h) (theta_h the half angle, whose sine is
+// (sin theta_l + sin theta_v) / (2 cos theta_d): no inverse trigonometry), centred on the sine of
+// the lobe's shift: R at the highlight shift alpha, TT at -alpha/2, TRT at -3 alpha/2; as wide as
+// beta (R), beta/2 (TT), 2 beta (TRT). Returns (R, TT, TRT) before colours: TT and TRT are then tinted by the
+// absorption of the hair.
 struct HairLobes {
     r: f32,
     tt: f32,
     trt: f32,
-    cos_d: f32,
 };
 
-fn marschner(t: vec3<f32>, l: vec3<f32>, v: vec3<f32>, shift: f32, width: f32) -> HairLobes {
+// `centers`: sin of the R, TT and TRT shifts (fur.hair.x, fur.coat.z, fur.coat.w).
+fn marschner(t: vec3<f32>, l: vec3<f32>, v: vec3<f32>, centers: vec3<f32>, width: f32) -> HairLobes {
     let sin_l = clamp(dot(t, l), -1.0, 1.0);
     let sin_v = clamp(dot(t, v), -1.0, 1.0);
-    let theta_l = asin(sin_l);
-    let theta_v = asin(sin_v);
-    let theta_h = 0.5 * (theta_l + theta_v);
-    let cos_d = max(cos(0.5 * (theta_v - theta_l)), 1e-3);
+    let cos_l = sqrt(max(1.0 - sin_l * sin_l, 0.0));
+    let cos_v = sqrt(max(1.0 - sin_v * sin_v, 0.0));
+    // cos(theta_v - theta_l) and the half-angle identities.
+    let cos_diff = cos_v * cos_l + sin_v * sin_l;
+    let cos_d = max(sqrt(max(0.5 + 0.5 * cos_diff, 0.0)), 1e-3);
+    let sin_h = clamp((sin_l + sin_v) / (2.0 * cos_d), -1.0, 1.0);
     // Azimuth between L and V projected on the plane normal to T.
     let lp = l - sin_l * t;
     let vp = v - sin_v * t;
     let cos_phi = dot(lp, vp) * inverseSqrt(max(dot(lp, lp) * dot(vp, vp), 1e-8));
     let cos_half_phi = sqrt(clamp(0.5 + 0.5 * cos_phi, 0.0, 1.0));
     var out: HairLobes;
-    out.cos_d = cos_d;
     // R: reflection off the surface of the hair, white, toward the root.
-    let m_r = hair_gauss(width, theta_h - shift);
+    let m_r = hair_gauss(width, sin_h - centers.x);
     out.r = m_r * 0.25 * cos_half_phi * hair_fresnel(sqrt(clamp(0.5 + 0.5 * dot(l, v), 0.0, 1.0)));
     // TT: through the hair, forward-scattered (strong when the light is behind it).
-    let m_tt = hair_gauss(width * 0.5, theta_h + 0.5 * shift);
-    let f_tt = hair_fresnel(cos_d * 0.5);
-    out.tt = m_tt * exp(-3.65 * cos_phi - 3.98) * (1.0 - f_tt) * (1.0 - f_tt);
+    let f = hair_fresnel(cos_d * 0.5);
+    let m_tt = hair_gauss(width * 0.5, sin_h - centers.y);
+    out.tt = m_tt * exp(-3.65 * cos_phi - 3.98) * (1.0 - f) * (1.0 - f);
     // TRT: in, reflected inside, out: the secondary, coloured highlight, toward the tip.
-    let m_trt = hair_gauss(width * 2.0, theta_h + 1.5 * shift);
-    let f_trt = hair_fresnel(cos_d * 0.5);
-    out.trt = m_trt * exp(17.0 * cos_phi - 16.78) * (1.0 - f_trt) * (1.0 - f_trt) * f_trt;
+    let m_trt = hair_gauss(width * 2.0, sin_h - centers.z);
+    out.trt = m_trt * exp(17.0 * cos_phi - 16.78) * (1.0 - f) * (1.0 - f) * f;
     return out;
 }
 
@@ -102,36 +106,31 @@ struct HairSample {
 // Light reaching a point in the fur: x the body's shadow, softened over a disc as wide as the
 // fur (the coat scatters the edge of a shadow), y the optical depth of the fur between the point
 // and the light (deep opacity map; without one, the coat above the point, analytically).
-fn fur_light(world_pos: vec3<f32>, n: vec3<f32>, l: vec3<f32>, h: f32, angle: f32) -> vec2<f32> {
-    var body = 0.0;
-    if (fur.hair2.w > 0.5) {
-        // The 2002 look: the body's map through the plain 3x3 PCF.
-        body = body_shadow_factor(world_pos, n);
-    } else {
-        body = soft_shadow(body_shadow_map, world_pos, n, fur.shape.x * frame.shadow.w, angle);
-    }
+fn fur_light(world_pos: vec3<f32>, n: vec3<f32>, l: vec3<f32>, h: f32, rotation: vec2<f32>) -> vec2<f32> {
+    let body = soft_shadow(body_shadow_map, world_pos, n, fur.shape.x * frame.shadow.w, rotation);
     var tau = 0.0;
-    if (frame.fur_shadow.x > 0.5) {
+    if (DEEP_SHADOWS) {
         tau = fur_optical_depth(world_pos);
-    } else if (fur.hair2.w < 0.5) {
+    } else {
         tau = fur.coat.x * fur.coat.y * (1.0 - h) / max(dot(n, l), 0.25);
     }
     return vec2<f32>(mix(0.15, 1.0, body), tau);
 }
 
-// Shaded fur colour at a fragment. The two-lobe model (default) or Kajiya-Kay (the 2002 look).
-// `pixel` seeds the rotation of the soft-shadow taps.
+// Shaded fur colour at a fragment. The two-lobe model (default) or Kajiya-Kay (the 2002 look,
+// which does none of the newer work). `pixel` seeds the rotation of the soft-shadow taps.
 fn shade_fur(s: HairSample, world_pos: vec3<f32>, pixel: vec2<f32>) -> vec3<f32> {
     let l = normalize(frame.light_dir.xyz);
     let v = normalize(frame.camera_pos.xyz - world_pos);
     let n = s.n;
-    let angle = fract(sin(dot(pixel, vec2<f32>(12.9898, 78.233)) + s.h * 7.0) * 43758.547) * 6.2831853;
     let nl = dot(n, l);
     // Hair lit from behind the surface is dimmed by a wrapped N.L (Scheuermann 2004).
     let wrap = mix(0.25, 1.0, clamp(nl, 0.0, 1.0));
-    let shadow = fur_light(world_pos, n, l, s.h, angle);
-    if (fur.hair2.w > 0.5) {
-        let light = shadow.x * exp(-shadow.y) * frame.light_color.rgb;
+    if (KAJIYA_KAY) {
+        var light = mix(0.2, 1.0, body_shadow_factor(world_pos, n)) * frame.light_color.rgb;
+        if (DEEP_SHADOWS) {
+            light = light * exp(-fur_optical_depth(world_pos));
+        }
         let kk = kajiya_kay(s.t, l, v, fur.lighting.w);
         let dark = fur_darkening(s.h);
         let ambient = fur.lighting.x * hemisphere_ambient(n);
@@ -139,14 +138,18 @@ fn shade_fur(s: HairSample, world_pos: vec3<f32>, pixel: vec2<f32>) -> vec3<f32>
         let specular = fur.lighting.z * kk.y * wrap * light;
         return apply_fog(s.albedo * dark * (ambient + diffuse) + specular * dark, world_pos);
     }
+    // A rotation of the soft shadow's taps per pixel and shell, from a hash (no trigonometry).
+    let hx = fract(sin(dot(pixel, vec2<f32>(12.9898, 78.233)) + s.h * 7.0) * 43758.547) * 2.0 - 1.0;
+    let rotation = vec2<f32>(hx, sqrt(max(1.0 - hx * hx, 0.0)));
+    let shadow = fur_light(world_pos, n, l, s.h, rotation);
     // Per-hair colour: a random brightness per hair, and the root-to-tip colour.
     let variation = 1.0 + fur.hair2.z * (s.random * 2.0 - 1.0) * 0.5;
     let albedo = s.albedo * variation * mix(vec3<f32>(1.0), fur.tip.rgb, s.h);
     // Light scattered forward by a hair goes on into the coat: through the coat, diffuse light
-    // falls off as exp(-tau (1 - a_f)), a_f the forward-scattered fraction, about the hair's
-    // albedo (Zinke et al. 2008); the highlights are single scattering and fall off as exp(-tau).
-    // A hair scatters more than the coat's colour suggests (the colour is what is left after
-    // many bounces): take a_f = sqrt(luminance of the albedo).
+    // falls off as exp(-tau (1 - a_f)), a_f the forward-scattered fraction (Zinke et al. 2008);
+    // a hair scatters more than the coat's colour suggests (the colour is what is left after
+    // many bounces), so a_f = sqrt(luminance of the albedo). The highlights are single
+    // scattering and fall off as exp(-tau).
     let forward = clamp(sqrt(dot(albedo, vec3<f32>(0.3, 0.59, 0.11))), 0.0, 0.95);
     let direct = shadow.x * exp(-shadow.y) * frame.light_color.rgb;
     let scattered = shadow.x * exp(-shadow.y * (1.0 - forward)) * frame.light_color.rgb;
@@ -155,17 +158,17 @@ fn shade_fur(s: HairSample, world_pos: vec3<f32>, pixel: vec2<f32>) -> vec3<f32>
     let ambient = fur.lighting.x * hemisphere_ambient(n) * occlusion;
     let sin_tl = sqrt(max(1.0 - dot(s.t, l) * dot(s.t, l), 0.0));
     let diffuse = fur.lighting.y * sin_tl * wrap;
-    let lobes = marschner(s.t, l, v, fur.hair.x, fur.hair.y);
+    let lobes = marschner(s.t, l, v, vec3<f32>(fur.hair.x, fur.coat.zw), fur.hair.y);
     // The highlights need the light on the near side of the surface; transmission reaches
     // through the coat's edge, where N.L is about 0, but not through the body.
     let front = smoothstep(-0.1, 0.3, nl);
     let through = smoothstep(-0.6, 0.0, nl);
     let noise = 1.0 - fur.hair2.y * (1.0 - s.random);
-    let tint_tt = pow(albedo, vec3<f32>(0.5 / lobes.cos_d));
-    let tint_trt = pow(albedo, vec3<f32>(0.8 / lobes.cos_d));
+    // Absorption along the paths through the hair: about one diameter for TT, two for TRT
+    // (Marschner's albedo^(k / cos theta_d) at cos theta_d = 1, k 0.5 and 0.8 rounded).
     let spec = vec3<f32>(fur.hair.z * lobes.r * front)
-        + fur.hair.w * lobes.trt * noise * front * tint_trt
-        + fur.hair2.x * lobes.tt * through * tint_tt;
+        + fur.hair.w * lobes.trt * noise * front * albedo
+        + fur.hair2.x * lobes.tt * through * sqrt(albedo);
     let c = albedo * (ambient + diffuse * scattered) + spec * direct;
     return apply_fog(c, world_pos);
 }

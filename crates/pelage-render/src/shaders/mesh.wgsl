@@ -103,7 +103,10 @@ fn shade_mesh(in: VertexOut, front: bool, under_fur: bool) -> vec4<f32> {
     var shadow = 0.0;
     if (under_fur) {
         // The skin under the coat: the body's shadow and the fur between it and the light.
-        shadow = body_shadow_factor(in.world_pos, geometric) * exp(-fur_optical_depth(in.world_pos));
+        shadow = body_shadow_factor(in.world_pos, geometric);
+        if (DEEP_SHADOWS) {
+            shadow = shadow * exp(-fur_optical_depth(in.world_pos));
+        }
     } else {
         shadow = shadow_factor(in.world_pos, geometric);
     }
