@@ -180,9 +180,11 @@ pub struct BenchReport {
     /// What this version's hair lighting (two-lobe model, coat occlusion, soft body shadow) adds
     /// to the 2002 lighting, ms: (two-lobe, hashed) - (Kajiya-Kay, hashed).
     pub lighting_cost_ms: f64,
-    /// What the deep opacity map adds, ms: (two-lobe, deep) - (two-lobe, hashed).
+    /// What the deep opacity map adds, ms: (two-lobe, deep: the 16-shell scene of the shell
+    /// sweep) - (two-lobe, hashed).
     pub deep_shadow_cost_ms: f64,
-    /// Both, as a share of the 2002-lit fur frame: ((1) - (Kajiya-Kay, hashed)) / that.
+    /// Both, as a share of the 2002-lit fur frame: ((two-lobe, deep) - (Kajiya-Kay, hashed)) /
+    /// (Kajiya-Kay, hashed).
     pub lighting_share: f64,
     /// Whether the deep opacity map was drawn ("deep opacity map"), or why not.
     pub fur_shadows: String,
@@ -385,16 +387,10 @@ impl Bench<'_> {
         ))
     }
 
-    /// FLIP mean of the scene's still against `reference`.
-    fn score(&mut self, fins: bool, lighting: Lighting, reference: &[u8]) -> anyhow::Result<f64> {
+    /// The scene's still at the reference time, at the benchmark's size.
+    fn snapshot(&mut self, fins: bool, lighting: Lighting) -> anyhow::Result<Vec<u8>> {
         let target = OffscreenTarget::new(self.ctx, self.target.width(), self.target.height())?;
-        let still = self.still(fins, lighting, &target)?;
-        Ok(flip_mean(
-            target.width(),
-            target.height(),
-            reference,
-            &still,
-        ))
+        self.still(fins, lighting, &target)
     }
 
     fn shells(&self) -> u32 {
@@ -508,30 +504,35 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     };
 
     let progress = cli::progress(12, "benchmarking", "scenes");
-    progress.set_message("reference");
-    let reference = b.reference()?;
-    progress.inc(1);
     let mut scenes = Vec::new();
-    let mut step = |name: &str, s: SceneTiming| {
+    // The still of each fur scene at the reference time, scored once all are timed (the
+    // reference's big frame is drawn last, so that it cannot slow the timing after it).
+    let mut stills: Vec<Option<Vec<u8>>> = Vec::new();
+    let mut step = |name: &str, (s, still): (SceneTiming, Option<Vec<u8>>)| {
         progress.set_message(name.to_owned());
         progress.inc(1);
         scenes.push(s);
+        stills.push(still);
     };
-    // Each fur scene: timed, then scored against the reference at the same frame.
     let full = Lighting::FULL;
     let old = Lighting::Y2002;
     let fur_scene = |b: &mut Bench<'_>, name: &str, legacy: bool, fins: bool, l: Lighting| {
-        let mut s = b.scene(name, true, legacy, fins, l)?;
-        if !legacy {
-            s.flip_vs_reference = Some(b.score(fins, l, &reference)?);
-        }
-        anyhow::Ok(s)
+        let s = b.scene(name, true, legacy, fins, l)?;
+        let still = if legacy {
+            None
+        } else {
+            Some(b.snapshot(fins, l)?)
+        };
+        anyhow::Ok((s, still))
     };
     step(
         "fur16",
         fur_scene(&mut b, "fur: 16 shells + fins + shadows", false, true, full)?,
     );
-    step("nofur", b.scene("no fur", false, false, true, full)?);
+    step(
+        "nofur",
+        (b.scene("no fur", false, false, true, full)?, None),
+    );
     step(
         "legacy",
         fur_scene(
@@ -586,7 +587,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
             true,
             full,
         )?;
-        shell_points.push((n as f64, s.median_ms));
+        shell_points.push((n as f64, s.0.median_ms));
         step("shells", s);
     }
     b.set_shells(16);
@@ -617,21 +618,37 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     let probe_ms = median(&mut times);
     step(
         "probe",
-        SceneTiming {
-            name: format!("fill probe: {layers} blended full-screen layers"),
-            median_ms: probe_ms,
-            min_ms: min,
-            max_ms: max,
-            frames,
-            triangles: layers as u64,
-            draw_calls: 1,
-            wall_median_ms: median(&mut walls),
-            passes: PassTimes::default(),
-            fur_fragments: None,
-            flip_vs_reference: None,
-        },
+        (
+            SceneTiming {
+                name: format!("fill probe: {layers} blended full-screen layers"),
+                median_ms: probe_ms,
+                min_ms: min,
+                max_ms: max,
+                frames,
+                triangles: layers as u64,
+                draw_calls: 1,
+                wall_median_ms: median(&mut walls),
+                passes: PassTimes::default(),
+                fur_fragments: None,
+                flip_vs_reference: None,
+            },
+            None,
+        ),
     );
+    progress.set_message("reference");
+    let reference = b.reference()?;
+    progress.inc(1);
     progress.finish_and_clear();
+    for (s, still) in scenes.iter_mut().zip(&stills) {
+        if let Some(still) = still {
+            s.flip_vs_reference = Some(flip_mean(
+                args.size.width,
+                args.size.height,
+                &reference,
+                still,
+            ));
+        }
+    }
 
     let pixels = args.size.width as f64 * args.size.height as f64;
     let (ms_per_shell, shell_fit_r2) = fit(&shell_points);
@@ -671,9 +688,12 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         probe_pixels_per_second: probe_rate,
         ms_per_shell,
         shell_fit_r2,
+        // The lit scenes measured one after the other (the first scene of a run, right after the
+        // reference frame, runs slow on the software driver: its twin in the shell sweep is
+        // the one compared).
         lighting_cost_ms: scenes[5].median_ms - scenes[4].median_ms,
-        deep_shadow_cost_ms: scenes[0].median_ms - scenes[5].median_ms,
-        lighting_share: (scenes[0].median_ms - scenes[4].median_ms) / scenes[4].median_ms,
+        deep_shadow_cost_ms: scenes[7].median_ms - scenes[5].median_ms,
+        lighting_share: (scenes[7].median_ms - scenes[4].median_ms) / scenes[4].median_ms,
         fur_shadows: match b.renderer.deep_shadows() {
             Ok(()) => "deep opacity map".to_owned(),
             Err(why) => format!("hashed (no deep opacity map: {why})"),
