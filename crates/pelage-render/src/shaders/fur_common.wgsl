@@ -167,9 +167,11 @@ fn shade_fur(s: HairSample, world_pos: vec3<f32>, pixel: vec2<f32>) -> vec3<f32>
     // Absorption along the paths through the hair: about one diameter for TT, two for TRT
     // (Marschner's albedo^(k / cos theta_d) at cos theta_d = 1, k 0.5 and 0.8 rounded).
     let spec = vec3<f32>(fur.hair.z * lobes.r * front)
-        + fur.hair.w * lobes.trt * noise * front * albedo
-        + fur.hair2.x * lobes.tt * through * sqrt(albedo);
-    let c = albedo * (ambient + diffuse * scattered) + spec * direct;
+        + fur.hair.w * lobes.trt * noise * front * albedo;
+    // Transmitted light is light scattered forward: it reaches the rim through the coat as the
+    // diffuse does, not as the single-scattered highlights.
+    let transmitted = fur.hair2.x * lobes.tt * through * sqrt(albedo);
+    let c = albedo * (ambient + diffuse * scattered) + spec * direct + transmitted * scattered;
     return apply_fog(c, world_pos);
 }
 

@@ -72,6 +72,8 @@ struct Toggles {
     shells: bool,
     fins: bool,
     shadows: bool,
+    /// Fur shadows through the deep opacity map (off: the hashed casters).
+    deep_shadows: bool,
     fog: bool,
     ground: bool,
     wireframe: bool,
@@ -184,6 +186,7 @@ impl ViewerApp {
                 shells: true,
                 fins: true,
                 shadows: true,
+                deep_shadows: true,
                 fog: false,
                 ground: true,
                 wireframe: false,

@@ -27,6 +27,7 @@ impl ViewerApp {
                         (&mut t.shells, "shells"),
                         (&mut t.fins, "fins"),
                         (&mut t.shadows, "shadows"),
+                        (&mut t.deep_shadows, "deep fur shadows"),
                         (&mut t.fog, "fog"),
                         (&mut t.ground, "ground"),
                         (&mut t.wireframe, "wireframe"),
