@@ -12,8 +12,10 @@ fn main() -> std::process::ExitCode {
                 render_writes_a_png_of_the_lit_mesh,
                 an_unwritable_output_fails_naming_the_file,
                 an_absurd_size_is_refused_before_allocating,
+                the_reference_and_the_fur_shadow_method_are_reported,
             ),
             pelage_test::tests!(Nothing:
+                an_out_of_range_lighting_field_names_it_and_its_range,
                 no_adapter_exits_with_a_clear_message,
                 a_bad_size_is_rejected_with_the_reason,
                 help_and_version,
@@ -44,6 +46,79 @@ fn render_writes_a_png_of_the_lit_mesh() {
     assert!(brightest > lum(img.get_pixel(0, 0)) + 150, "nothing lit");
     // Nothing else is left in the folder (the temporary name was renamed).
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+}
+
+/// `--reference` draws 64 shells at twice the size and averages down to the size asked for;
+/// `--fur-shadows hashed` and the default say which method the fur's shadows used.
+fn the_reference_and_the_fur_shadow_method_are_reported() {
+    let dir = tempfile::tempdir().unwrap();
+    let preset = dir.path().join("fur.toml");
+    std::fs::write(&preset, "bake = \"guard\"\n[params]\ndensity = 2000\nslices = 8\nwidth = 64\nheight = 64\n[look]\nshells = 4\n").unwrap();
+    let run = |extra: &[&str], name: &str| {
+        let out = dir.path().join(name);
+        let o = pelage()
+            .args([
+                "render",
+                "--mesh",
+                "sphere",
+                "--size",
+                "64x48",
+                "--no-ground",
+                "--fur",
+            ])
+            .arg(&preset)
+            .args(extra)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        let stdout = String::from_utf8_lossy(&o.stdout).into_owned();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let img = image::open(&out).unwrap().to_rgba8();
+        assert_eq!(img.dimensions(), (64, 48), "{stdout}");
+        stdout
+    };
+    let reference = run(&["--reference"], "reference.png");
+    assert!(
+        reference.contains("reference: 2x2 supersampled"),
+        "{reference}"
+    );
+    assert!(reference.contains("64 shells"), "{reference}");
+    let hashed = run(&["--fur-shadows", "hashed", "--kajiya-kay"], "hashed.png");
+    assert!(
+        hashed.contains("4 shells") && hashed.contains("hashed fur shadows"),
+        "{hashed}"
+    );
+    let default = run(&[], "default.png");
+    assert!(
+        default.contains("deep opacity fur shadows")
+            || default.contains("hashed fur shadows (no deep opacity map:"),
+        "{default}"
+    );
+}
+
+/// A lighting field of the look out of its range is refused, naming the field and the range.
+fn an_out_of_range_lighting_field_names_it_and_its_range() {
+    let dir = tempfile::tempdir().unwrap();
+    let preset = dir.path().join("fur.toml");
+    std::fs::write(
+        &preset,
+        "bake = \"guard\"\n[look]\nhighlight_width = 90.0\n",
+    )
+    .unwrap();
+    let o = pelage()
+        .args(["render", "--mesh", "sphere", "--size", "32x32", "--fur"])
+        .arg(&preset)
+        .arg("--out")
+        .arg(dir.path().join("x.png"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("highlight_width") && stderr.contains("1..=45"),
+        "{stderr}"
+    );
 }
 
 fn no_adapter_exits_with_a_clear_message() {
