@@ -9,7 +9,7 @@ use crate::error::RenderError;
 use crate::frame::FrameScene;
 use crate::frame_context::FrameContext;
 use crate::hooks::{Mark, PassKind};
-use crate::passes::fur::{ShadeVariant, ShellPass};
+use crate::passes::fur::{ShadeVariant, ShellPass, Variants};
 use crate::passes::mesh::MeshPass;
 use crate::passes::skin::GpuSkin;
 use crate::renderer::{Renderer, TargetViews, clear_color};
@@ -19,10 +19,10 @@ use pelage_core::scene_graph::FrameStats;
 /// Pipelines of the 2002 path and the layout of its skin group (group 3).
 #[derive(Debug)]
 pub struct LegacyRenderer {
-    /// Without and with the deep opacity map.
-    mesh: [wgpu::RenderPipeline; 2],
-    /// One per [`ShadeVariant`].
-    shells: Vec<wgpu::RenderPipeline>,
+    /// Re-skinning surfaces, by deep opacity map (no look).
+    mesh: Variants,
+    /// Re-skinning shells, one per [`ShadeVariant`].
+    shells: Variants,
     skin_layout: wgpu::BindGroupLayout,
 }
 
@@ -37,32 +37,19 @@ impl LegacyRenderer {
         let target = TargetFormat::new(renderer.settings.color_format);
         let layouts = &renderer.layouts;
         let shells_source = crate::shaders::legacy_shells();
+        let (d, l, s) = (device.clone(), layouts.clone(), skin_layout.clone());
+        let mesh = Variants::new(move |v| {
+            let source = crate::shaders::legacy_mesh();
+            MeshPass::pipeline(&d, &l, &target, "LegacyRenderer::mesh", source, Some(&s), v)
+        });
+        let (d, l, s) = (device.clone(), layouts.clone(), skin_layout.clone());
+        let shells = Variants::new(move |v| {
+            let label = "LegacyRenderer::shells";
+            ShellPass::pipeline(&d, &l, &target, label, &shells_source, false, Some(&s), v)
+        });
         LegacyRenderer {
-            mesh: [false, true].map(|deep| {
-                MeshPass::pipeline(
-                    device,
-                    layouts,
-                    &target,
-                    "LegacyRenderer::mesh",
-                    crate::shaders::legacy_mesh(),
-                    Some(&skin_layout),
-                    ShadeVariant::new(false, deep),
-                )
-            }),
-            shells: (ShadeVariant::ALL.iter())
-                .map(|&v| {
-                    ShellPass::pipeline(
-                        device,
-                        layouts,
-                        &target,
-                        "LegacyRenderer::shells",
-                        &shells_source,
-                        false,
-                        Some(&skin_layout),
-                        v,
-                    )
-                })
-                .collect(),
+            mesh,
+            shells,
             skin_layout,
         }
     }
@@ -126,7 +113,8 @@ impl LegacyRenderer {
                 }
                 match skins.get(i).copied().flatten() {
                     Some((group, vertices)) => {
-                        pass.set_pipeline(&self.mesh[usize::from(frame.deep_shadows)]);
+                        let v = ShadeVariant::new(false, frame.deep_shadows);
+                        pass.set_pipeline(self.mesh.get(v));
                         pass.set_bind_group(3, group, &[]);
                         stats.skinned_vertices += vertices as u64;
                     }
@@ -147,7 +135,7 @@ impl LegacyRenderer {
                         continue;
                     };
                     let v = ShadeVariant::new(f.look.kajiya_kay, frame.deep_shadows);
-                    pass.set_pipeline(&self.shells[v.index()]);
+                    pass.set_pipeline(self.shells.get(v));
                     // One draw call per shell, each re-skinning every vertex.
                     ShellPass::bind_fur(&mut pass, f);
                     frame.objects.bind(&mut pass, 2, i);

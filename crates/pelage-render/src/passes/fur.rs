@@ -8,6 +8,7 @@ use crate::gpu_mesh::{GpuAttributes, GpuVertex};
 use crate::layouts::{Layouts, module_and_layout};
 use crate::target::TargetFormat;
 use pelage_core::scene_graph::FrameStats;
+use std::sync::OnceLock;
 
 /// Which shading a fur or surface pipeline is specialised for (the `override` constants of
 /// common.wgsl): software rasterisers pay for both sides of a branch on a uniform, so each
@@ -48,6 +49,40 @@ impl ShadeVariant {
             ("KAJIYA_KAY", f64::from(u8::from(self.kajiya_kay))),
             ("DEEP_SHADOWS", f64::from(u8::from(self.deep_shadows))),
         ]
+    }
+}
+
+/// A pipeline per [`ShadeVariant`], each made the first time a frame asks for it (a renderer
+/// that never draws the 2002 look never compiles it; the software drivers take a while per
+/// pipeline).
+pub struct Variants {
+    make: Box<dyn Fn(ShadeVariant) -> wgpu::RenderPipeline + Send + Sync>,
+    made: [OnceLock<wgpu::RenderPipeline>; 4],
+}
+
+impl std::fmt::Debug for Variants {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let made: Vec<_> = (ShadeVariant::ALL.iter())
+            .filter(|v| self.made[v.index()].get().is_some())
+            .collect();
+        f.debug_struct("Variants").field("made", &made).finish()
+    }
+}
+
+impl Variants {
+    /// Variants made by `make` when first asked for.
+    pub fn new(
+        make: impl Fn(ShadeVariant) -> wgpu::RenderPipeline + Send + Sync + 'static,
+    ) -> Variants {
+        Variants {
+            make: Box::new(make),
+            made: Default::default(),
+        }
+    }
+
+    /// The pipeline of `variant`, made now if it was not yet.
+    pub fn get(&self, variant: ShadeVariant) -> &wgpu::RenderPipeline {
+        self.made[variant.index()].get_or_init(|| (self.make)(variant))
     }
 }
 
@@ -117,11 +152,11 @@ pub const FUR_SHADOW_LAYERS: u32 = 8;
 /// shadow casters.
 #[derive(Debug)]
 pub struct ShellPass {
-    /// Blended shells, one per [`ShadeVariant`] (by [`ShadeVariant::index`]).
-    pub pipelines: Vec<wgpu::RenderPipeline>,
+    /// Blended shells, one per [`ShadeVariant`].
+    pub pipelines: Variants,
     /// Alpha-to-coverage shells (depth written; the blended pipeline on single-sample targets),
     /// one per [`ShadeVariant`].
-    pub pipelines_a2c: Vec<wgpu::RenderPipeline>,
+    pub pipelines_a2c: Variants,
     /// Depth only, into a `Depth32Float` shadow map: shells as hashed alpha-tested casters
     /// (`vs_shadow`, `fs_shadow` in shells.wgsl).
     pub shadow_pipeline: wgpu::RenderPipeline,
@@ -131,10 +166,12 @@ impl ShellPass {
     /// The shell pipelines for `target`.
     pub fn new(device: &wgpu::Device, layouts: &Layouts, target: &TargetFormat) -> ShellPass {
         let source = crate::shaders::shells();
-        let each = |label: &str, a2c: bool| {
-            (ShadeVariant::ALL.iter())
-                .map(|&v| Self::pipeline(device, layouts, target, label, &source, a2c, None, v))
-                .collect()
+        let each = |label: &'static str, a2c: bool| {
+            let (device, layouts, target) = (device.clone(), layouts.clone(), *target);
+            let source = source.clone();
+            Variants::new(move |v| {
+                Self::pipeline(&device, &layouts, &target, label, &source, a2c, None, v)
+            })
         };
         ShellPass {
             pipelines: each("ShellPass", false),
@@ -253,11 +290,11 @@ impl ShellPass {
         deep_shadows: bool,
         stats: &mut FrameStats,
     ) {
-        let v = ShadeVariant::new(fur.look.kajiya_kay, deep_shadows).index();
+        let v = ShadeVariant::new(fur.look.kajiya_kay, deep_shadows);
         pass.set_pipeline(if fur.look.alpha_to_coverage {
-            &self.pipelines_a2c[v]
+            self.pipelines_a2c.get(v)
         } else {
-            &self.pipelines[v]
+            self.pipelines.get(v)
         });
         Self::bind_fur(pass, fur);
         pass.draw_indexed(0..fur.geometry.index_count, 0, 0..fur.look.shells);
@@ -280,7 +317,7 @@ impl ShellPass {
 #[derive(Debug)]
 pub struct FinPass {
     /// Blended fins, seen from both sides, one per [`ShadeVariant`].
-    pub pipelines: Vec<wgpu::RenderPipeline>,
+    pub pipelines: Variants,
 }
 
 impl FinPass {
@@ -301,22 +338,21 @@ impl FinPass {
             immediate_size: 0,
         });
         // Fins are seen from both sides.
-        let pipelines = (ShadeVariant::ALL.iter())
-            .map(|&v| {
-                blended_pipeline(
-                    device,
-                    "FinPass::pipeline",
-                    &layout,
-                    &module,
-                    &[],
-                    target,
-                    None,
-                    false,
-                    "vs_main",
-                    v,
-                )
-            })
-            .collect();
+        let (device, target) = (device.clone(), *target);
+        let pipelines = Variants::new(move |v| {
+            blended_pipeline(
+                &device,
+                "FinPass::pipeline",
+                &layout,
+                &module,
+                &[],
+                &target,
+                None,
+                false,
+                "vs_main",
+                v,
+            )
+        });
         FinPass { pipelines }
     }
 
@@ -332,8 +368,8 @@ impl FinPass {
         if !fur.look.fins || fur.fin_count == 0 {
             return;
         }
-        let v = ShadeVariant::new(fur.look.kajiya_kay, deep_shadows).index();
-        pass.set_pipeline(&self.pipelines[v]);
+        let v = ShadeVariant::new(fur.look.kajiya_kay, deep_shadows);
+        pass.set_pipeline(self.pipelines.get(v));
         pass.set_bind_group(1, &fur.bind_group, &[]);
         pass.set_bind_group(3, &fur.fin_bind_group, &[]);
         pass.draw(0..6, 0..fur.fin_count);

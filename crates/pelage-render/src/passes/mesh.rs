@@ -3,35 +3,36 @@
 use crate::frame_context::FrameContext;
 use crate::gpu_mesh::{GpuAttributes, GpuVertex};
 use crate::layouts::{Layouts, module_and_layout};
-use crate::passes::fur::ShadeVariant;
+use crate::passes::fur::{ShadeVariant, Variants};
 use crate::target::TargetFormat;
 use pelage_core::scene_graph::FrameStats;
 
 /// Opaque surfaces: one draw per visible object, front to back.
 #[derive(Debug)]
 pub struct MeshPass {
-    /// Surfaces read the full shadow map (`[0]`), or the body's and the deep opacity map
-    /// (`[1]`).
-    pub pipelines: [wgpu::RenderPipeline; 2],
-    /// For the skin under fur (`fs_under_fur`: the body's shadow map, `[1]` with the deep
-    /// opacity map).
-    pub pipelines_under_fur: [wgpu::RenderPipeline; 2],
+    /// Surfaces read the full shadow map, or (variants with `deep_shadows`) the body's and the
+    /// deep opacity map.
+    pub pipelines: Variants,
+    /// For the skin under fur (`fs_under_fur`: the body's shadow map, and the deep opacity map
+    /// in the `deep_shadows` variants).
+    pub pipelines_under_fur: Variants,
 }
 
 impl MeshPass {
     /// The pass's pipelines for `target`.
     pub fn new(device: &wgpu::Device, layouts: &Layouts, target: &TargetFormat) -> MeshPass {
-        let each = |label: &str, fragment_entry: &str| {
-            [false, true].map(|deep| {
+        let each = |label: &'static str, fragment_entry: &'static str| {
+            let (device, layouts, target) = (device.clone(), layouts.clone(), *target);
+            Variants::new(move |v| {
                 Self::pipeline_with(
-                    device,
-                    layouts,
-                    target,
+                    &device,
+                    &layouts,
+                    &target,
                     label,
                     crate::shaders::mesh(),
                     None,
                     fragment_entry,
-                    ShadeVariant::new(false, deep),
+                    v,
                 )
             })
         };
@@ -49,7 +50,7 @@ impl MeshPass {
         } else {
             &self.pipelines
         };
-        &set[usize::from(deep_shadows)]
+        set.get(ShadeVariant::new(false, deep_shadows))
     }
 
     /// The pass's pipeline from `source`; with `skin_layout` it is the 2002-style variant that
