@@ -13,7 +13,11 @@
 //! pelage's [`SkinPass`](crate::passes::skin::SkinPass) into it; a host that skins in its vertex
 //! shader runs the `SkinPass` once per frame into this buffer for the fur (its own draws are
 //! untouched). Shadows are optional: [`FurRenderer::set_shadow_map`] binds a depth texture the
-//! host rendered from its light, and [`FurShadow`] says how it maps the world.
+//! host rendered from its light, and [`FurShadow`] says how it maps the world. For fur that
+//! shadows fur (and the host's surfaces, through [`FurRenderer::shadow_maps`] in its own frame
+//! group), call [`FurRenderer::enable_deep_opacity`] once, where
+//! [`crate::passes::deep_opacity::support`] allows, and [`FurRenderer::record_deep_opacity`]
+//! each frame after [`FurRenderer::prepare`] and before the pass that draws the fur.
 //!
 //! Nothing here installs a device error handler or reads files; errors surface through the
 //! host's own wgpu error handling.
