@@ -333,6 +333,9 @@ pub struct FrameStats {
     pub shells: u32,
     /// Fin quads drawn.
     pub fins: u64,
+    /// The fur cast its shadows through the deep opacity map (false: through the shadow map's
+    /// hashed casters, or not at all).
+    pub deep_fur_shadows: bool,
 }
 
 /// What to draw this frame: opaque front to back, blended back to front.

@@ -83,6 +83,7 @@ impl LegacyRenderer {
         let fur = renderer.prepare(ctx, scene, target.buffers);
         let r = &mut *renderer;
         let mut stats = r.list.stats;
+        stats.deep_fur_shadows = r.deep_this_frame;
         let frame = FrameContext {
             scene,
             list: &r.list,

@@ -154,6 +154,7 @@ impl Renderer {
         // Culling, sorting and uploads: frame and object uniforms, overlays.
         let fur = self.prepare(ctx, scene, target.buffers);
         let mut stats = self.list.stats;
+        stats.deep_fur_shadows = self.deep_this_frame;
         let frame = FrameContext {
             scene,
             list: &self.list,

@@ -373,12 +373,14 @@ pub fn fur_shadow_text(
     if args.no_shadows || stats.shells == 0 {
         return "no fur shadows".into();
     }
+    if stats.deep_fur_shadows {
+        return "deep opacity fur shadows".into();
+    }
     match (args.fur_shadows, renderer.deep_shadows()) {
-        (FurShadowArg::Deep, Ok(())) => "deep opacity fur shadows".into(),
         (FurShadowArg::Deep, Err(why)) => {
             format!("hashed fur shadows (no deep opacity map: {why})")
         }
-        (FurShadowArg::Hashed, _) => "hashed fur shadows".into(),
+        _ => "hashed fur shadows".into(),
     }
 }
 

@@ -174,7 +174,7 @@ impl ViewerApp {
         ui.horizontal(|ui| {
             let s = &self.stats;
             ui.label(format!(
-                "frame {:.1} ms ({:.1} fps), render {:.1} ms | {} triangles, {} draw calls, {} shells, {} fins, {} culled",
+                "frame {:.1} ms ({:.1} fps), render {:.1} ms | {} triangles, {} draw calls, {} shells, {} fins, {} culled, fur shadows: {}",
                 self.frame_ms,
                 if self.frame_ms > 0.0 { 1e3 / self.frame_ms } else { 0.0 },
                 self.render_ms,
@@ -182,7 +182,8 @@ impl ViewerApp {
                 s.draw_calls,
                 s.shells,
                 s.fins,
-                s.culled
+                s.culled,
+                if s.deep_fur_shadows { "deep opacity map" } else { "shadow map" }
             ));
         });
         ui.label(RichText::new(&self.status).small());
