@@ -230,7 +230,8 @@ pub fn fur_uniforms(
             look.transmission,
             look.secondary_noise,
             look.hair_variation,
-            if look.kajiya_kay { 1.0 } else { 0.0 },
+            // The lighting model is a pipeline constant (passes::fur::ShadeVariant).
+            0.0,
         ),
         tip: Vec3::from(look.tip_color).extend(look.occlusion * tau),
         coat: Vec4::new(

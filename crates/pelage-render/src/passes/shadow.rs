@@ -34,8 +34,6 @@ pub struct ShadowPass {
     pub view: wgpu::TextureView,
     /// Opaque casters only, read by the fur itself (see common.wgsl, `body_shadow_factor`).
     pub body_view: wgpu::TextureView,
-    /// The comparison sampler the receivers' 3x3 PCF uses.
-    pub sampler: wgpu::Sampler,
     /// The light's view-projection ([`ShadowUniforms`]), group 0 of the caster pipeline.
     pub uniforms: wgpu::Buffer,
     /// Group 0 of the caster pipeline.
@@ -200,7 +198,6 @@ impl ShadowPass {
         let map = |label| crate::target::square_view(device, label, size, DEPTH_FORMAT, usage);
         let view = map("ShadowPass::map");
         let body_view = map("ShadowPass::body_map");
-        let sampler = comparison_sampler(device);
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("ShadowPass::layout"),
             entries: &[wgpu::BindGroupLayoutEntry {
@@ -260,7 +257,6 @@ impl ShadowPass {
             pipeline,
             view,
             body_view,
-            sampler,
             uniforms,
             bind_group,
             size,

@@ -48,15 +48,25 @@ fn light_outside(c: vec3<f32>) -> bool {
     return any(c.xy < vec2<f32>(0.0)) || any(c.xy > vec2<f32>(1.0)) || c.z > 1.0;
 }
 
+// `world_pos` pushed along `n` by the normal-offset bias, in the shadow maps: (uv, depth, 1);
+// w = 0 where shadows are off or the point lies outside the map.
+fn shadow_coords(world_pos: vec3<f32>, n: vec3<f32>) -> vec4<f32> {
+    if (frame.shadow.x < 0.5) {
+        return vec4<f32>(0.0);
+    }
+    let c = light_coords(world_pos + n * frame.shadow.z);
+    if (light_outside(c)) {
+        return vec4<f32>(0.0);
+    }
+    return vec4<f32>(c, 1.0);
+}
+
 // Fraction of the directional light reaching `world_pos` (normal `n`) by the shadow map `map`,
 // compared with 3x3 PCF, after pushing the point along the normal by the bias (normal-offset
 // shadows, against acne on surfaces at grazing angles). 1 outside the map and with shadows off.
 fn pcf_shadow(map: texture_depth_2d, world_pos: vec3<f32>, n: vec3<f32>) -> f32 {
-    if (frame.shadow.x < 0.5) {
-        return 1.0;
-    }
-    let c = light_coords(world_pos + n * frame.shadow.z);
-    if (light_outside(c)) {
+    let c = shadow_coords(world_pos, n);
+    if (c.w == 0.0) {
         return 1.0;
     }
     let uv = c.xy;
@@ -118,8 +128,6 @@ fn fur_optical_depth(world_pos: vec3<f32>) -> f32 {
     return tau;
 }
 
-// Like pcf_shadow, but over a disc of `radius` (uv) in 8 taps of a Vogel spiral turned by
-// `rotation` (cos, sin of the angle): a soft shadow whose penumbra is as wide as the fur, for receivers inside a coat.
 // The 8 taps of a Vogel spiral of radius 1: tap i at angle i x 137.5 degrees, radius
 // sqrt((i + 0.5) / 8).
 const VOGEL8 = array<vec2<f32>, 8>(
@@ -133,12 +141,12 @@ const VOGEL8 = array<vec2<f32>, 8>(
     vec2<f32>(-0.4959, -0.8339),
 );
 
+// Like pcf_shadow, but over a disc of `radius` (uv) in 8 taps of a Vogel spiral turned by
+// `rotation` (cos, sin of the angle): a soft shadow whose penumbra is as wide as the fur, for
+// receivers inside a coat.
 fn soft_shadow(map: texture_depth_2d, world_pos: vec3<f32>, n: vec3<f32>, radius: f32, rotation: vec2<f32>) -> f32 {
-    if (frame.shadow.x < 0.5) {
-        return 1.0;
-    }
-    let c = light_coords(world_pos + n * frame.shadow.z);
-    if (light_outside(c)) {
+    let c = shadow_coords(world_pos, n);
+    if (c.w == 0.0) {
         return 1.0;
     }
     let uv = c.xy;

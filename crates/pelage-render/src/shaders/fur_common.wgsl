@@ -8,7 +8,7 @@ struct FurUniforms {
     shade: vec4<f32>,    // x root darkening, y spacing exponent, z fin opacity, w fin fade |N.V|
     lighting: vec4<f32>, // ka, kd, ks, exponent
     hair: vec4<f32>,     // sin(R shift), R width (rad), primary (R), secondary (TRT)
-    hair2: vec4<f32>,    // transmission (TT), secondary noise, per-hair variation, 1 = Kajiya-Kay (the pipeline's KAJIYA_KAY follows it)
+    hair2: vec4<f32>,    // transmission (TT), secondary noise, per-hair variation, w unused (KAJIYA_KAY is a pipeline constant)
     tip: vec4<f32>,      // rgb tip colour over root colour, w ambient occlusion depth of the coat
     coat: vec4<f32>,     // x optical depth of the coat along the normal, y shadow density, z sin(TT shift), w sin(TRT shift)
 };
@@ -36,10 +36,8 @@ fn fur_darkening(h: f32) -> f32 {
     return mix(fur.shade.x, 1.0, h);
 }
 
-const PI: f32 = 3.14159265;
-
-// The longitudinal lobe M of Marschner et al. 2003: a Gaussian of width `b` (radians) in
-// theta_h, normalised over theta_v (hence 0.5; see hair_lighting.rs).
+// The longitudinal lobe M of Marschner et al. 2003: a Gaussian of width `b` (radians), in
+// sin(theta_h) here, normalised over theta_v (hence 0.5; see hair_lighting.rs).
 fn hair_gauss(b: f32, x: f32) -> f32 {
     return 0.5 * exp(-0.5 * x * x / (b * b)) / (b * 2.5066283);
 }
@@ -138,7 +136,8 @@ fn shade_fur(s: HairSample, world_pos: vec3<f32>, pixel: vec2<f32>) -> vec3<f32>
         let specular = fur.lighting.z * kk.y * wrap * light;
         return apply_fog(s.albedo * dark * (ambient + diffuse) + specular * dark, world_pos);
     }
-    // A rotation of the soft shadow's taps per pixel and shell, from a hash (no trigonometry).
+    // A rotation of the soft shadow's taps per pixel and shell, from a hash (its cosine, and the
+    // sine from it: one sin() in the hash, none per tap).
     let hx = fract(sin(dot(pixel, vec2<f32>(12.9898, 78.233)) + s.h * 7.0) * 43758.547) * 2.0 - 1.0;
     let rotation = vec2<f32>(hx, sqrt(max(1.0 - hx * hx, 0.0)));
     let shadow = fur_light(world_pos, n, l, s.h, rotation);
