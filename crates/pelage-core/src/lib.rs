@@ -10,6 +10,7 @@
 pub mod animation;
 pub mod camera;
 pub mod creature;
+pub mod dynamics;
 pub mod edges;
 pub mod field_table;
 pub mod fur;
