@@ -68,6 +68,11 @@ pub fn parse_direction(s: &str) -> Result<Vec3, String> {
         .ok_or_else(|| format!("direction '{s}' has zero length"))
 }
 
+/// Parses "X,Y,Z" as any finite vector (the zero vector included).
+pub fn parse_vector(s: &str) -> Result<Vec3, String> {
+    parse_triple(s, "X,Y,Z", "4,0,0")
+}
+
 /// Parses "R,G,B" as a linear colour, each channel 0..=100 (above 1 is a brighter light).
 pub fn parse_color(s: &str) -> Result<Vec3, String> {
     let c = parse_triple(s, "R,G,B", "1.0,0.9,0.8")?;

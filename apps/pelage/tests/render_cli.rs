@@ -13,11 +13,13 @@ fn main() -> std::process::ExitCode {
                 an_unwritable_output_fails_naming_the_file,
                 an_absurd_size_is_refused_before_allocating,
                 the_reference_and_the_fur_shadow_method_are_reported,
+                wind_leans_the_fur_downwind,
             ),
             pelage_test::tests!(Nothing:
                 an_out_of_range_lighting_field_names_it_and_its_range,
                 no_adapter_exits_with_a_clear_message,
                 a_bad_size_is_rejected_with_the_reason,
+                an_out_of_range_wind_names_the_field_and_range,
                 help_and_version,
             ),
         ],
@@ -94,6 +96,95 @@ fn the_reference_and_the_fur_shadow_method_are_reported() {
         default.contains("deep opacity fur shadows")
             || default.contains("hashed fur shadows (no deep opacity map:"),
         "{default}"
+    );
+}
+
+/// `--wind 4,0,0` and `--wind -4,0,0` on a furry sphere seen from the front lean its
+/// silhouette opposite ways: the fur's coverage moves right, then left, of the still fur's.
+fn wind_leans_the_fur_downwind() {
+    let dir = tempfile::tempdir().unwrap();
+    let preset = dir.path().join("fur.toml");
+    std::fs::write(
+        &preset,
+        "bake = \"guard\"\n[params]\ndensity = 3000\nslices = 8\nwidth = 64\nheight = 64\n\
+         [look]\nshells = 8\nlength = 0.08\ntiling = 2.0\n\
+         [dynamics]\ngust = 0.0\nturbulence = 0.0\n",
+    )
+    .unwrap();
+    let run = |extra: &[&str], name: &str| {
+        let out = dir.path().join(name);
+        let o = pelage()
+            .args([
+                "render",
+                "--mesh",
+                "sphere",
+                "--size",
+                "96x96",
+                "--no-ground",
+            ])
+            .args(["--no-shadows", "--view", "0,0,1", "--zoom", "1.6", "--fur"])
+            .arg(&preset)
+            .args(extra)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        let stdout = String::from_utf8_lossy(&o.stdout).into_owned();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        (image::open(&out).unwrap().to_rgba8(), stdout)
+    };
+    let (still, text) = run(&["--no-dynamics"], "still.png");
+    assert!(!text.contains("fur dynamics"), "{text}");
+    let (east, text) = run(&["--wind", "4,0,0"], "east.png");
+    assert!(text.contains("fur dynamics"), "{text}");
+    let (west, _) = run(&["--wind=-4,0,0"], "west.png");
+    // The silhouette's middle: per row, halfway between the first and last pixel that differs
+    // from the background, averaged over the rows the subject covers.
+    let middle = |img: &image::RgbaImage| {
+        let bg = img.get_pixel(0, 0).0;
+        let covered = |x: u32, y: u32| {
+            let p = img.get_pixel(x, y).0;
+            (0..3)
+                .map(|c| (p[c] as i32 - bg[c] as i32).abs())
+                .sum::<i32>()
+                > 24
+        };
+        let (mut sum, mut rows) = (0.0f64, 0);
+        for y in 0..img.height() {
+            let xs: Vec<u32> = (0..img.width()).filter(|&x| covered(x, y)).collect();
+            if let (Some(a), Some(b)) = (xs.first(), xs.last()) {
+                sum += f64::from(a + b) / 2.0;
+                rows += 1;
+            }
+        }
+        sum / f64::from(rows.max(1))
+    };
+    let (s, e, w) = (middle(&still), middle(&east), middle(&west));
+    assert!(
+        e > s + 1.0 && w < s - 1.0,
+        "silhouette middles: west {w:.2}, still {s:.2}, east {e:.2}"
+    );
+}
+
+/// A wind component past its range is refused before any rendering, naming the range.
+fn an_out_of_range_wind_names_the_field_and_range() {
+    let o = pelage()
+        .args([
+            "render",
+            "--mesh",
+            "sphere",
+            "--wind",
+            "80,0,0",
+            "--out",
+            "unused.png",
+        ])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("--wind") && stderr.contains("wind") && stderr.contains("-50..=50"),
+        "{stderr}"
     );
 }
 

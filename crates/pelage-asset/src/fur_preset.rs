@@ -13,8 +13,12 @@
 //! [look]                # optional: FurLook fields (shells, length, tiling, comb, ...)
 //! shells = 16
 //! length = 0.03
+//! [dynamics]            # optional: FurDynamics fields (enabled, stiffness, wind, ...)
+//! enabled = true
+//! wind = [2.0, 0.0, 0.0]
 //! ```
 
+use pelage_core::dynamics::{DynamicsError, FurDynamics};
 use pelage_core::fur::{FurParams, presets};
 use pelage_core::fur_look::{FurLook, LookError};
 use std::path::{Path, PathBuf};
@@ -45,6 +49,8 @@ pub struct FurPreset {
     pub params: FurParams,
     /// How it is drawn.
     pub look: FurLook,
+    /// How it moves.
+    pub dynamics: FurDynamics,
 }
 
 /// A preset that could not be resolved. Each variant names where the problem is; the cause, if
@@ -99,6 +105,15 @@ pub enum FurPresetError {
         #[source]
         source: LookError,
     },
+    /// A `[dynamics]` field is out of range.
+    #[error("{source_name}: [dynamics]")]
+    Dynamics {
+        /// The file or built-in.
+        source_name: String,
+        /// Which field and its range.
+        #[source]
+        source: DynamicsError,
+    },
     /// The `bake` the preset names could not be resolved.
     #[error("{source_name}: bake")]
     Bake {
@@ -120,6 +135,8 @@ struct PresetFile {
     params: Option<toml::Table>,
     #[serde(default)]
     look: FurLook,
+    #[serde(default)]
+    dynamics: FurDynamics,
 }
 
 fn parse_params(text: &str, source: &str) -> Result<FurParams, FurPresetError> {
@@ -184,6 +201,7 @@ pub fn load(spec: &str) -> Result<FurPreset, FurPresetError> {
         params: parse_params(&text, &source)?,
         source,
         look: FurLook::default(),
+        dynamics: FurDynamics::default(),
     })
 }
 
@@ -198,6 +216,7 @@ pub fn parse(text: &str, source: &str, base: Option<&Path>) -> Result<FurPreset,
             params: parse_params(text, source)?,
             source: source.to_owned(),
             look: FurLook::default(),
+            dynamics: FurDynamics::default(),
         });
     }
     let file: PresetFile = toml::from_str(text).map_err(toml_error(source, "not a fur preset"))?;
@@ -220,25 +239,41 @@ pub fn parse(text: &str, source: &str, base: Option<&Path>) -> Result<FurPreset,
         source_name: source.to_owned(),
         source: e,
     })?;
+    file.dynamics
+        .validate()
+        .map_err(|e| FurPresetError::Dynamics {
+            source_name: source.to_owned(),
+            source: e,
+        })?;
     Ok(FurPreset {
         source: source.to_owned(),
         params,
         look: file.look,
+        dynamics: file.dynamics,
     })
 }
 
-/// A self-contained preset file for `params` and `look`: every field written under `[params]`
-/// and `[look]` and no `bake`, so [`load`] reads back exactly these.
-pub fn to_toml(params: &FurParams, look: &FurLook) -> Result<String, FurPresetError> {
+/// A self-contained preset file for `params`, `look` and `dynamics`: every field written under
+/// `[params]`, `[look]` and `[dynamics]` and no `bake`, so [`load`] reads back exactly these.
+pub fn to_toml(
+    params: &FurParams,
+    look: &FurLook,
+    dynamics: &FurDynamics,
+) -> Result<String, FurPresetError> {
     #[derive(serde::Serialize)]
     struct Out<'a> {
         params: &'a FurParams,
         look: &'a FurLook,
+        dynamics: &'a FurDynamics,
     }
-    let body =
-        toml::to_string(&Out { params, look }).map_err(|e| FurPresetError::Write(Box::new(e)))?;
+    let body = toml::to_string(&Out {
+        params,
+        look,
+        dynamics,
+    })
+    .map_err(|e| FurPresetError::Write(Box::new(e)))?;
     Ok(format!(
-        "# Fur preset: [params] are the bake, [look] how it is drawn.\n{body}"
+        "# Fur preset: [params] are the bake, [look] how it is drawn, [dynamics] how it moves.\n{body}"
     ))
 }
 
@@ -303,10 +338,16 @@ mod tests {
         };
         let dir = tempfile::tempdir().unwrap();
         let f = dir.path().join("saved.toml");
-        std::fs::write(&f, to_toml(&params, &look).unwrap()).unwrap();
+        let dynamics = FurDynamics {
+            enabled: true,
+            wind: [1.5, 0.0, -2.0],
+            ..FurDynamics::default()
+        };
+        std::fs::write(&f, to_toml(&params, &look, &dynamics).unwrap()).unwrap();
         let p = load(f.to_str().unwrap()).unwrap();
         assert_eq!(p.params, params);
         assert_eq!(p.look, look);
+        assert_eq!(p.dynamics, dynamics);
     }
 
     #[test]
@@ -324,6 +365,13 @@ mod tests {
             e.contains("no-such-preset") && e.contains("built-ins") && e.contains("wolf"),
             "{e}"
         );
+        std::fs::write(&f, "bake = \"guard\"\n[dynamics]\nstiffness = 500\n").unwrap();
+        let e = chain(&load(f.to_str().unwrap()).unwrap_err());
+        assert!(
+            e.contains("bad.toml") && e.contains("[dynamics]") && e.contains("stiffness"),
+            "{e}"
+        );
+        assert!(e.contains("0.2..=50"), "{e}");
         std::fs::write(&f, "bake = \"nope\"\n").unwrap();
         let e = chain(&load(f.to_str().unwrap()).unwrap_err());
         assert!(e.contains("bad.toml") && e.contains("nope"), "{e}");

@@ -21,7 +21,8 @@ mod tests;
 
 pub use noise::{noise1, noise3};
 pub use step::{
-    HairInput, HairState, SimFrame, constrain_tip, hair_frequency, step_hair, wind_at,
+    HairInput, HairState, MAX_OMEGA, SimFrame, constrain_tip, hair_frequency, hair_input,
+    step_hair, wind_at,
 };
 
 use crate::field_table::{FieldSpec, Hint, Notation, field};
@@ -128,7 +129,13 @@ impl FurDynamics {
             0.0,
             0.9,
         ),
-        FieldSpec::float(field!(FurDynamics: F32 body_size), "body size (m)", 0.01, 100.0).log(),
+        FieldSpec::float(
+            field!(FurDynamics: F32 body_size),
+            "body size (m)",
+            0.01,
+            100.0,
+        )
+        .log(),
         FieldSpec::float(field!(FurDynamics: F32 preroll), "pre-roll (s)", 0.0, 10.0),
     ];
 

@@ -286,6 +286,33 @@ impl Model {
         }
     }
 
+    /// Whether clip `clip` is a loop: its last pose is its first (every node's world matrix
+    /// within 0.1 % of the skeleton's extent), so time before its start can be taken from its
+    /// end. False for an out-of-range index or an empty clip.
+    pub fn clip_loops(&self, clip: usize) -> bool {
+        let Some(c) = self.clips.get(clip) else {
+            return false;
+        };
+        let d = c.duration();
+        if !(d > 0.0) {
+            return false;
+        }
+        let (a, b) = (
+            self.evaluate(&self.pose(Some(clip), 0.0)),
+            self.evaluate(&self.pose(Some(clip), d)),
+        );
+        let extent = (a.world.iter())
+            .map(|m| m.w_axis.truncate().length())
+            .fold(0.0f32, f32::max)
+            .max(1e-6);
+        a.world.iter().zip(&b.world).all(|(x, y)| {
+            (x.to_cols_array().iter().zip(y.to_cols_array()))
+                .enumerate()
+                // Translations relative to the extent, the rest (rotation, scale) absolute.
+                .all(|(i, (p, q))| (p - q).abs() <= 1e-3 * if i >= 12 { extent } else { 1.0 })
+        })
+    }
+
     /// The clip named `key` (exact name first), else the clip at index `key`.
     pub fn find_clip(&self, key: &str) -> Result<usize, ClipNotFound> {
         if let Some(i) = self

@@ -4,6 +4,7 @@
 use crate::fur::GpuFur;
 use crate::gpu_mesh::GpuMesh;
 use crate::material::GpuMaterial;
+use crate::passes::dynamics::GpuFurSim;
 use crate::passes::skin::GpuSkin;
 use glam::{Mat4, Vec3};
 use pelage_core::camera::{Camera, DirectionalLight};
@@ -101,6 +102,9 @@ pub struct FrameScene<'a> {
     pub shadow_distance: f32,
     /// Skinning to run (compute, once) before anything is drawn.
     pub skins: Vec<&'a GpuSkin>,
+    /// Fur simulations to step (compute, after skinning), each advanced by its owner
+    /// ([`GpuFurSim::advance`]) before the frame.
+    pub fur_sims: Vec<&'a GpuFurSim>,
     /// The meshes to draw; the renderer culls and orders them.
     pub objects: Vec<SceneObject<'a>>,
     /// World-space line list drawn last, depth-tested, unlit (inspection overlays).
@@ -122,6 +126,7 @@ impl<'a> FrameScene<'a> {
             shadows: None,
             shadow_distance: f32::INFINITY,
             skins: Vec::new(),
+            fur_sims: Vec::new(),
             objects: Vec::new(),
             lines: &[],
         }

@@ -172,6 +172,13 @@ pub struct GpuFur {
     pub fin_count: u32,
     /// Fur length in world units.
     pub length: f32,
+    /// Number of vertices of the mesh it grows on.
+    pub vertex_count: u32,
+    /// Each vertex's simulated hair-tip offset, world units (`vec4<f32>`, w unused; `STORAGE |
+    /// COPY_DST`, fur group 1 binding 5): all zero (fur frozen to the skin) until a
+    /// [`GpuFurSim`](crate::passes::dynamics::GpuFurSim) writes it. The shells and fins bend
+    /// toward it: a point at height h of the hair moves by `tip * h^2`.
+    pub tips: wgpu::Buffer,
     base_color: Vec4,
     slices: u32,
     alpha: AlphaHistogram,
@@ -297,6 +304,16 @@ impl GpuFur {
             )),
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
+        let vertex_count = mesh.vertex_count() as u32;
+        // Zero-initialised by wgpu; at least one element, as a storage binding may not be empty.
+        let tips = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("GpuFur::tips"),
+            size: u64::from(vertex_count.max(1)) * 16,
+            usage: wgpu::BufferUsages::STORAGE
+                | wgpu::BufferUsages::COPY_DST
+                | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        });
         let color = upload_srgb_image(device, queue, "GpuFur::color_map", desc.color_map);
         let color_view = color.create_view(&Default::default());
         let bind_group = crate::layouts::bind_in_order(
@@ -309,6 +326,7 @@ impl GpuFur {
                 wgpu::BindingResource::TextureView(&textures.fin_view),
                 wgpu::BindingResource::TextureView(&color_view),
                 wgpu::BindingResource::Sampler(&textures.sampler),
+                tips.as_entire_binding(),
             ],
         );
         let mut edges = fin_edges(mesh);
@@ -349,6 +367,8 @@ impl GpuFur {
             fin_bind_group,
             fin_count,
             length,
+            vertex_count,
+            tips,
             base_color,
             slices: textures.slices,
             alpha: textures.alpha.clone(),

@@ -15,6 +15,15 @@ pub enum PassKind {
     Main,
 }
 
+/// The compute work of a frame, before anything is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ComputeKind {
+    /// Skinning.
+    Skin,
+    /// The fur simulation (after skinning).
+    Dynamics,
+}
+
 /// Points inside the colour pass between its parts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Mark {
@@ -31,11 +40,13 @@ pub trait FrameHooks: std::fmt::Debug + Send {
     /// A frame begins.
     fn begin_frame(&mut self) {}
 
-    /// Records the skinning (`record` writes the compute pass into the encoder it is given).
-    /// The default records into the frame's encoder; a profiler may submit it alone and time it.
-    fn skin(
+    /// Records the compute work `kind` (`record` writes the compute pass into the encoder it is
+    /// given). The default records into the frame's encoder; a profiler may submit it alone
+    /// and time it.
+    fn compute(
         &mut self,
         _ctx: &GpuContext,
+        _kind: ComputeKind,
         enc: &mut wgpu::CommandEncoder,
         record: &mut dyn FnMut(&mut wgpu::CommandEncoder),
     ) -> Result<(), RenderError> {

@@ -12,7 +12,8 @@ pub struct Layouts {
     pub material: wgpu::BindGroupLayout,
     /// Group 2: one object's uniforms at a dynamic offset.
     pub object: wgpu::BindGroupLayout,
-    /// Group 1 of the fur passes: uniforms, volume (2D array), fin texture, colour map, sampler.
+    /// Group 1 of the fur passes: uniforms, volume (2D array), fin texture, colour map, sampler,
+    /// the simulated tip offsets (vertex storage).
     pub fur: wgpu::BindGroupLayout,
     /// Group 3 of the fin pass: skinned vertices, attributes and fin edges as storage.
     pub fin_geometry: wgpu::BindGroupLayout,
@@ -141,6 +142,7 @@ impl Layouts {
                     ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
                     count: None,
                 },
+                vertex_storage_entry(5),
             ],
         });
         let fin_geometry = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {

@@ -40,6 +40,7 @@ pub use gpu_mesh::{GpuMesh, GpuVertex};
 pub use legacy::LegacyRenderer;
 pub use material::{GpuMaterial, ImageRef, MaterialDesc, MaterialMaps, SpecularModel};
 pub use model::{GpuModel, material_of, posed_bounds};
+pub use passes::dynamics::GpuFurSim;
 pub use passes::lines::LineVertex;
 pub use passes::skin::GpuSkin;
 pub use pelage_core::scene_graph::FrameStats;

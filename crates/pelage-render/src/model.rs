@@ -3,14 +3,17 @@
 //! [`GpuModel::add_to`] puts its objects and skins into a [`FrameScene`].
 
 use crate::context::GpuContext;
+use crate::error::RenderError;
 use crate::frame::{FrameScene, SceneObject};
 use crate::fur::{GpuFur, GpuFurTextures};
 use crate::gpu_mesh::GpuMesh;
 use crate::material::{GpuMaterial, ImageRef, MaterialDesc, MaterialMaps, SpecularModel};
+use crate::passes::dynamics::GpuFurSim;
 use crate::passes::skin::GpuSkin;
 use crate::renderer::Renderer;
 use glam::{Mat4, Vec3, Vec4};
 use pelage_core::animation::Pose;
+use pelage_core::dynamics::FurDynamics;
 use pelage_core::edges::welded_normals;
 use pelage_core::fur_look::FurLook;
 use pelage_core::material::{Material, TextureRef};
@@ -34,6 +37,8 @@ pub struct GpuModelPart {
     pub material: GpuMaterial,
     /// Fur grown by [`GpuModel::add_fur`]; None until then.
     pub fur: Option<GpuFur>,
+    /// The fur's simulation, made by [`GpuModel::enable_dynamics`].
+    pub sim: Option<GpuFurSim>,
     /// Placement: identity for skinned parts (skinning outputs world space), else the node's
     /// world matrix.
     pub transform: Mat4,
@@ -149,6 +154,7 @@ impl GpuModel {
                     skin,
                     material,
                     fur: None,
+                    sim: None,
                     transform: Mat4::IDENTITY,
                 });
             }
@@ -186,6 +192,71 @@ impl GpuModel {
         }
     }
 
+    /// Makes every furry part's fur move with `params` (see [`GpuFurSim`]) in a world of
+    /// `units_per_metre`; replaces earlier simulations. Refuses parameters out of range.
+    pub fn enable_dynamics(
+        &mut self,
+        ctx: &GpuContext,
+        renderer: &Renderer,
+        params: &FurDynamics,
+        units_per_metre: f32,
+    ) -> Result<(), RenderError> {
+        for part in &mut self.parts {
+            part.sim = match &part.fur {
+                Some(fur) => Some(GpuFurSim::new(
+                    &ctx.device,
+                    renderer.dynamics_pass(),
+                    fur,
+                    params,
+                    units_per_metre,
+                )?),
+                None => None,
+            };
+        }
+        Ok(())
+    }
+
+    /// New dynamics parameters (and world scale) for every simulation, from the next frame on.
+    pub fn set_dynamics(
+        &mut self,
+        ctx: &GpuContext,
+        params: &FurDynamics,
+        units_per_metre: f32,
+    ) -> Result<(), RenderError> {
+        for sim in self.parts.iter_mut().filter_map(|p| p.sim.as_mut()) {
+            sim.set_params(&ctx.queue, params, units_per_metre)?;
+        }
+        Ok(())
+    }
+
+    /// Makes every simulation start from rest at its next frame (a cut, a clip change).
+    pub fn reset_dynamics(&mut self) {
+        for sim in self.parts.iter_mut().filter_map(|p| p.sim.as_mut()) {
+            sim.reset();
+        }
+    }
+
+    /// Advances every simulation to scene time `time`, after [`GpuModel::update`] placed the
+    /// parts for it; the frame drawn (or [`GpuModel::simulate`]) next runs the step.
+    pub fn advance_dynamics(&mut self, ctx: &GpuContext, time: f64) {
+        for part in &mut self.parts {
+            if let (Some(fur), Some(sim)) = (&part.fur, &mut part.sim) {
+                sim.advance(&ctx.queue, fur, time, part.transform);
+            }
+        }
+    }
+
+    /// Skins and simulates without drawing (a pre-roll frame; see [`Renderer::simulate`]).
+    pub fn simulate(&self, ctx: &GpuContext, renderer: &mut Renderer) -> Result<(), RenderError> {
+        let skins: Vec<&GpuSkin> = self
+            .parts
+            .iter()
+            .filter_map(|p| Some(&p.skin.as_ref()?.1))
+            .collect();
+        let sims: Vec<&GpuFurSim> = self.parts.iter().filter_map(|p| p.sim.as_ref()).collect();
+        renderer.simulate(ctx, &skins, &sims)
+    }
+
     /// Uploads `pose`: joint matrices of every skin and placements of rigid parts.
     pub fn update(&mut self, ctx: &GpuContext, model: &Model, pose: &Pose) {
         model.evaluate_into(pose, &mut self.matrices);
@@ -216,6 +287,9 @@ impl GpuModel {
         for part in &self.parts {
             if let Some((_, skin)) = &part.skin {
                 scene.skins.push(skin);
+            }
+            if let Some(sim) = part.sim.as_ref().filter(|_| with_fur) {
+                scene.fur_sims.push(sim);
             }
             scene.objects.push(SceneObject {
                 mesh: &part.mesh,

@@ -2,6 +2,7 @@
 //! `renderer.rs` calls them in pass order.
 
 pub mod deep_opacity;
+pub mod dynamics;
 pub mod fur;
 pub mod lines;
 pub mod mesh;

@@ -9,8 +9,9 @@
 //!   software rasterisers: lavapipe bins a whole render pass before it rasterises it, and the
 //!   timestamps it writes inside a pass do not bracket the draws between them (a frame with no
 //!   fins measured 350 ms "between" the fins' timestamps). There the split is left out.
-//! - **Skinning** (compute) is timed by wall clock: the skin pass is submitted on its own and
-//!   waited for, because compute-pass timestamps are wrong on some drivers (lavapipe).
+//! - **Skinning** and the **fur simulation** (compute) are timed by wall clock: each is
+//!   submitted on its own and waited for, because compute-pass timestamps are wrong on some
+//!   drivers (lavapipe).
 //! - **Fragments**: one `FRAGMENT_SHADER_INVOCATIONS` query around the fins and one around the
 //!   shells. What is counted is fragment-shader invocations, as the driver counts them: one per
 //!   covered pixel (not per sample: the 4x MSAA target runs the shader once per pixel, there is
@@ -20,7 +21,7 @@
 
 use crate::context::GpuContext;
 use crate::error::RenderError;
-use crate::hooks::{FrameHooks, Mark, PassKind};
+use crate::hooks::{ComputeKind, FrameHooks, Mark, PassKind};
 
 /// Timestamp slots, in the order they are written in a frame.
 const SHADOW_BEGIN: u32 = 0;
@@ -45,6 +46,9 @@ const SLOT: u64 = wgpu::QUERY_RESOLVE_BUFFER_ALIGNMENT;
 pub struct FrameProfile {
     /// Compute skinning, wall clock (submitted alone, waited for), ms.
     pub skin_wall_ms: f64,
+    /// The fur simulation (DynamicsPass), wall clock as for skinning, ms (0 when nothing
+    /// was simulated).
+    pub dynamics_wall_ms: f64,
     /// Shadow map pass, GPU ms (`None` also when the frame has no shadows).
     pub shadow_ms: Option<f64>,
     /// The whole colour pass (opaque + fins + shells + MSAA resolve), GPU ms.
@@ -118,6 +122,7 @@ pub struct Profiler {
     /// Timestamp slots written by the last frame.
     written: [bool; TIMESTAMPS as usize],
     skin_wall_ms: f64,
+    dynamics_wall_ms: f64,
     pending: bool,
 }
 
@@ -165,6 +170,7 @@ impl Profiler {
             readback,
             written: [false; TIMESTAMPS as usize],
             skin_wall_ms: 0.0,
+            dynamics_wall_ms: 0.0,
             pending: false,
         }
     }
@@ -227,12 +233,14 @@ impl FrameHooks for Profiler {
     fn begin_frame(&mut self) {
         self.written = [false; TIMESTAMPS as usize];
         self.skin_wall_ms = 0.0;
+        self.dynamics_wall_ms = 0.0;
     }
 
-    /// The skin pass alone, submitted and waited for, timed by wall clock.
-    fn skin(
+    /// The skin pass (or the simulation) alone, submitted and waited for, timed by wall clock.
+    fn compute(
         &mut self,
         ctx: &GpuContext,
+        kind: ComputeKind,
         _enc: &mut wgpu::CommandEncoder,
         record: &mut dyn FnMut(&mut wgpu::CommandEncoder),
     ) -> Result<(), RenderError> {
@@ -240,12 +248,16 @@ impl FrameHooks for Profiler {
         let mut skin = ctx
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("Profiler::skin"),
+                label: Some("Profiler::compute"),
             });
         record(&mut skin);
         ctx.queue.submit([skin.finish()]);
         ctx.wait_idle()?;
-        self.skin_wall_ms = start.elapsed().as_secs_f64() * 1e3;
+        let ms = start.elapsed().as_secs_f64() * 1e3;
+        match kind {
+            ComputeKind::Skin => self.skin_wall_ms = ms,
+            ComputeKind::Dynamics => self.dynamics_wall_ms = ms,
+        }
         Ok(())
     }
 
@@ -312,6 +324,7 @@ impl FrameHooks for Profiler {
         let timestamps = self.timestamps.is_some();
         let stats = self.stats.is_some();
         let (period_ns, skin_wall_ms) = (self.period_ns, self.skin_wall_ms);
+        let dynamics_wall_ms = self.dynamics_wall_ms;
         let profile = crate::readback::map_read(ctx, &self.readback, |data| {
             let value = |slot: u32| {
                 let at = (SLOT * slot as u64) as usize;
@@ -323,6 +336,7 @@ impl FrameHooks for Profiler {
             };
             FrameProfile {
                 skin_wall_ms,
+                dynamics_wall_ms,
                 shadow_ms: ms(SHADOW_BEGIN, SHADOW_END),
                 main_ms: ms(MAIN_BEGIN, MAIN_END),
                 opaque_ms: ms(MAIN_BEGIN, AFTER_OPAQUE),

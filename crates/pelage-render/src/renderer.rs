@@ -7,10 +7,11 @@ use crate::error::RenderError;
 use crate::frame::FrameScene;
 use crate::frame_context::FrameContext;
 use crate::fur_renderer::{FurDraws, FurInstance, FurRenderer};
-use crate::hooks::{FrameHooks, Mark, NoHooks, PassKind};
+use crate::hooks::{ComputeKind, FrameHooks, Mark, NoHooks, PassKind};
 use crate::layouts::Layouts;
 use crate::material::{GpuMaterial, MaterialDesc, MaterialMaps};
 use crate::object_slots::ObjectSlots;
+use crate::passes::dynamics::DynamicsPass;
 use crate::passes::lines::LinePass;
 use crate::passes::mesh::MeshPass;
 use crate::passes::shadow::{ShadowFit, ShadowPass, ShadowView, fit_shadow};
@@ -65,6 +66,7 @@ pub struct Renderer {
     /// What the renderer was made for.
     pub settings: RendererSettings,
     pub(crate) skin_pass: SkinPass,
+    pub(crate) dynamics_pass: DynamicsPass,
     pub(crate) shadow_pass: ShadowPass,
     pub(crate) mesh_pass: MeshPass,
     pub(crate) fur: FurRenderer,
@@ -111,6 +113,7 @@ impl Renderer {
         );
         Renderer {
             skin_pass: SkinPass::new(device),
+            dynamics_pass: DynamicsPass::new(device),
             mesh_pass: MeshPass::new(device, &layouts, &target),
             line_pass: LinePass::new(device, &layouts, &target),
             objects: ObjectSlots::new(device, &layouts, "Renderer::object_uniforms", 16),
@@ -168,9 +171,15 @@ impl Renderer {
         self.hooks.begin_frame();
         // 1. Skinning, once, for every pass below.
         let skin = &self.skin_pass;
-        self.hooks
-            .skin(ctx, &mut enc, &mut |e| skin.record(e, &scene.skins))?;
+        (self.hooks).compute(ctx, ComputeKind::Skin, &mut enc, &mut |e| {
+            skin.record(e, &scene.skins)
+        })?;
         stats.skinned_vertices = scene.skins.iter().map(|s| s.vertex_count as u64).sum();
+        // 1b. Fur dynamics: the hair tips the fur passes below bend toward.
+        let dynamics = &self.dynamics_pass;
+        (self.hooks).compute(ctx, ComputeKind::Dynamics, &mut enc, &mut |e| {
+            dynamics.record(e, &scene.fur_sims)
+        })?;
         // 2. Shadow maps: depth from the light, skinned vertices and fur casters included.
         (self.shadow_pass).record(&mut enc, &frame, &self.fur, self.hooks.as_mut(), &mut stats);
         {
@@ -355,6 +364,27 @@ impl Renderer {
     /// The compute skinning pass, for making [`crate::GpuSkin`]s.
     pub fn skin_pass(&self) -> &SkinPass {
         &self.skin_pass
+    }
+
+    /// The fur simulation pass, for making [`crate::GpuFurSim`]s.
+    pub fn dynamics_pass(&self) -> &DynamicsPass {
+        &self.dynamics_pass
+    }
+
+    /// Runs the frame's compute work alone, drawing nothing: skinning, then the fur
+    /// simulations (each advanced by its owner first). For pre-rolling a simulation before the
+    /// first frame of a render.
+    pub fn simulate(
+        &mut self,
+        ctx: &GpuContext,
+        skins: &[&crate::GpuSkin],
+        sims: &[&crate::GpuFurSim],
+    ) -> Result<(), RenderError> {
+        let mut enc = ctx.device.create_command_encoder(&Default::default());
+        self.skin_pass.record(&mut enc, skins);
+        self.dynamics_pass.record(&mut enc, sims);
+        ctx.queue.submit([enc.finish()]);
+        ctx.check()
     }
 
     /// The fur passes this renderer draws with (for fur made outside [`crate::GpuModel`]).

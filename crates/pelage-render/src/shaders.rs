@@ -78,6 +78,11 @@ pub fn legacy_shells() -> String {
     )
 }
 
+/// DynamicsPass: the fur simulation (compute; no frame prelude).
+pub fn dynamics() -> String {
+    join(&[VERTEX, include_str!("shaders/dynamics.wgsl")])
+}
+
 /// ShadowPass: depth from the light (no frame prelude).
 pub fn shadow() -> String {
     join(&[OBJECT, include_str!("shaders/shadow.wgsl")])
@@ -98,6 +103,7 @@ pub fn all() -> Vec<(&'static str, String)> {
     vec![
         ("mesh", mesh()),
         ("skin", skin()),
+        ("dynamics", dynamics()),
         ("shells", shells()),
         ("fins", fins()),
         ("legacy_mesh", legacy_mesh()),

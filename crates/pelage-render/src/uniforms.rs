@@ -106,3 +106,27 @@ pub struct ShadowUniforms {
     /// World to the shadow map's clip space (x, y in -1..1, z in 0..1).
     pub light_view_proj: Mat4,
 }
+
+/// Group 0, binding 0 of DynamicsPass. Mirrors WGSL `DynamicsUniforms` (dynamics.wgsl).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+pub struct DynamicsUniforms {
+    /// Model to world of the fur's vertices this frame.
+    pub model: Mat4,
+    /// Inverse transpose of `model`'s upper 3x3, for normals.
+    pub normal_matrix: Mat4,
+    /// xyz comb direction, w strength (as [`FurUniforms::comb`]).
+    pub comb: Vec4,
+    /// x fur length (world units), y world units per metre, z time at the frame's end (s),
+    /// w seconds since the last frame.
+    pub shape: Vec4,
+    /// x angular frequency of a 5 cm hair (rad/s), y damping ratio, z inertia scale,
+    /// w clearance (hair lengths).
+    pub spring: Vec4,
+    /// xyz gravity (m/s^2), w gust amplitude.
+    pub gravity: Vec4,
+    /// xyz mean wind (m/s), w turbulence amplitude.
+    pub wind: Vec4,
+    /// x sub-steps, y reset (0 or 1), z vertex count, w sub-steps that settle a reset.
+    pub steps: [u32; 4],
+}

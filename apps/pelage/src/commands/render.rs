@@ -1,6 +1,8 @@
 //! `pelage render`: one still image of a built-in mesh (later: a glTF character, with fur).
 
-use crate::cli::{self, FrameRange, Size, parse_color, parse_direction, parse_frames, parse_size};
+use crate::cli::{
+    self, FrameRange, Size, parse_color, parse_direction, parse_frames, parse_size, parse_vector,
+};
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
 use glam::{Mat4, Vec3, Vec4};
@@ -11,7 +13,7 @@ use pelage_core::mesh::Aabb;
 use pelage_core::model::Model;
 use pelage_core::procedural::Shape;
 use pelage_render::{
-    FrameScene, GpuContext, GpuFur, GpuFurTextures, GpuMesh, GpuModel, MaterialDesc,
+    FrameScene, GpuContext, GpuFur, GpuFurSim, GpuFurTextures, GpuMesh, GpuModel, MaterialDesc,
     OffscreenTarget, Renderer, RendererSettings, SceneObject, Stage, posed_bounds,
 };
 use std::path::PathBuf;
@@ -124,6 +126,17 @@ pub struct RenderArgs {
     /// width and height and averaged down (16 samples a pixel with the 4x MSAA), deep shadows.
     #[arg(long)]
     pub reference: bool,
+    /// Simulate the fur's motion (inertia, gravity, wind), whatever the preset's
+    /// `[dynamics] enabled` says.
+    #[arg(long, overrides_with = "no_dynamics")]
+    pub dynamics: bool,
+    /// Fur frozen to the skin, whatever the preset says.
+    #[arg(long, overrides_with = "dynamics")]
+    pub no_dynamics: bool,
+    /// Wind velocity X,Y,Z in m/s, world space (its length is the strength; each component
+    /// -50..=50); turns the dynamics on unless --no-dynamics.
+    #[arg(long, value_parser = parse_vector, allow_hyphen_values = true)]
+    pub wind: Option<Vec3>,
 }
 
 /// The street under the subject: a cobblestone square and its material.
@@ -149,12 +162,71 @@ enum Subject {
         gpu: GpuMesh,
         material: pelage_render::GpuMaterial,
         fur: Option<GpuFur>,
+        sim: Option<GpuFurSim>,
     },
     Model {
         model: Box<Model>,
         gpu: GpuModel,
         clip: Option<usize>,
+        /// The clip is a loop (times before its start come from its end when pre-rolling).
+        loops: bool,
     },
+}
+
+impl Subject {
+    /// Poses the subject at scene time `t` (a loop's time wrapped when `wrap`).
+    fn pose_at(&mut self, ctx: &GpuContext, t: f32, wrap: bool) {
+        if let Subject::Model {
+            model,
+            gpu,
+            clip,
+            loops,
+        } = self
+        {
+            let ct = match clip {
+                Some(c) if wrap && *loops && t < 0.0 => t.rem_euclid(model.clips[*c].duration()),
+                _ => t,
+            };
+            gpu.update(ctx, model, &model.pose(*clip, ct));
+        }
+    }
+
+    /// Advances the fur's simulation (if any) to scene time `t`, after [`Subject::pose_at`].
+    fn advance(&mut self, ctx: &GpuContext, t: f32) {
+        match self {
+            Subject::Shape {
+                fur: Some(fur),
+                sim: Some(sim),
+                ..
+            } => {
+                sim.advance(&ctx.queue, fur, f64::from(t), Mat4::IDENTITY);
+            }
+            Subject::Model { gpu, .. } => gpu.advance_dynamics(ctx, f64::from(t)),
+            _ => {}
+        }
+    }
+
+    /// Whether the fur moves.
+    fn simulated(&self) -> bool {
+        match self {
+            Subject::Shape { sim, .. } => sim.as_ref().is_some_and(|s| s.running()),
+            Subject::Model { gpu, .. } => {
+                (gpu.parts.iter()).any(|p| p.sim.as_ref().is_some_and(|s| s.running()))
+            }
+        }
+    }
+
+    /// Simulates (skinning and dynamics) without drawing: a pre-roll frame.
+    fn simulate(&self, ctx: &GpuContext, renderer: &mut Renderer) -> anyhow::Result<()> {
+        match self {
+            Subject::Shape { sim, .. } => {
+                let sims: Vec<&GpuFurSim> = sim.iter().collect();
+                renderer.simulate(ctx, &[], &sims)?;
+            }
+            Subject::Model { gpu, .. } => gpu.simulate(ctx, renderer)?,
+        }
+        Ok(())
+    }
 }
 
 /// Renders a built-in shape into an RGBA8 image (shared with tests).
@@ -192,6 +264,9 @@ pub fn render_shape(
         fur_shadows: FurShadowArg::Deep,
         kajiya_kay: false,
         reference: false,
+        dynamics: false,
+        no_dynamics: true,
+        wind: None,
     };
     let mut renderer = Renderer::new(ctx, RendererSettings::default());
     let subject = shape_subject(ctx, &renderer, shape);
@@ -217,6 +292,7 @@ fn shape_subject(ctx: &GpuContext, renderer: &Renderer, shape: Shape) -> Subject
         gpu,
         material,
         fur: None,
+        sim: None,
     }
 }
 
@@ -261,14 +337,21 @@ fn render_frame(
     scene.fur.deep_shadows = args.fur_shadows == FurShadowArg::Deep;
     match subject {
         Subject::Shape {
-            gpu, material, fur, ..
-        } => scene.objects.push(SceneObject {
-            mesh: gpu,
-            material: Some(material),
-            transform: Mat4::IDENTITY,
-            fur: fur.as_ref(),
-            bounds: None,
-        }),
+            gpu,
+            material,
+            fur,
+            sim,
+            ..
+        } => {
+            scene.objects.push(SceneObject {
+                mesh: gpu,
+                material: Some(material),
+                transform: Mat4::IDENTITY,
+                fur: fur.as_ref(),
+                bounds: None,
+            });
+            scene.fur_sims.extend(sim.iter().filter(|s| s.running()));
+        }
         Subject::Model { gpu, .. } => gpu.add_to_with_bounds(&mut scene, true, Some(bounds)),
     }
     let stats = renderer.render(ctx, &scene, target.into())?;
@@ -276,11 +359,12 @@ fn render_frame(
 }
 
 /// Loads the asset (or builds the shape) and grows fur on it as the arguments say.
+/// Also returns the seconds to simulate before the first frame (the preset's pre-roll).
 fn build_subject(
     ctx: &GpuContext,
     renderer: &Renderer,
     args: &RenderArgs,
-) -> anyhow::Result<Subject> {
+) -> anyhow::Result<(Subject, f32)> {
     let mut subject = match &args.asset {
         None => shape_subject(ctx, renderer, args.mesh.into()),
         Some(path) => {
@@ -298,15 +382,17 @@ fn build_subject(
             if gpu.parts.is_empty() {
                 bail!("{}: the default scene draws no triangles", path.display());
             }
+            let loops = clip.is_some_and(|c| model.clip_loops(c));
             Subject::Model {
                 model: Box::new(model),
                 gpu,
                 clip,
+                loops,
             }
         }
     };
     let Some(spec) = args.fur.as_deref().filter(|_| !args.no_fur) else {
-        return Ok(subject);
+        return Ok((subject, 0.0));
     };
     let mut preset = fur_preset::load(spec)?;
     if args.reference {
@@ -322,15 +408,31 @@ fn build_subject(
         preset.look.length = l;
     }
     preset.look.validate().context("fur options")?;
+    let mut dynamics = preset.dynamics.clone();
+    if let Some(w) = args.wind {
+        dynamics.wind = w.to_array();
+        dynamics.enabled = true;
+    }
+    if args.dynamics {
+        dynamics.enabled = true;
+    }
+    if args.no_dynamics {
+        dynamics.enabled = false;
+    }
+    dynamics.validate().context("fur options")?;
     let bake = cli::bake(&preset)?;
     let textures = GpuFurTextures::new(&ctx.device, &ctx.queue, &bake);
-    let length = preset.look.length * subject_bounds(&subject, args.time).diagonal();
+    let diagonal = subject_bounds(&subject, args.time).diagonal();
+    let length = preset.look.length * diagonal;
+    // The subject is `body_size` metres across, as its fur is `length` of its size.
+    let units_per_metre = diagonal / dynamics.body_size;
     match &mut subject {
         Subject::Shape {
             mesh,
             gpu,
             material,
             fur,
+            sim,
         } => {
             let tip = Vec3::from(bake.params.tip_color);
             let root = Vec3::from(bake.params.root_color);
@@ -356,12 +458,25 @@ fn build_subject(
                 None,
                 tip.extend(1.0),
             ));
+            if let Some(f) = fur.as_ref().filter(|_| dynamics.enabled) {
+                let pass = renderer.dynamics_pass();
+                *sim = Some(GpuFurSim::new(
+                    &ctx.device,
+                    pass,
+                    f,
+                    &dynamics,
+                    units_per_metre,
+                )?);
+            }
         }
         Subject::Model { model, gpu, .. } => {
-            gpu.add_fur(ctx, renderer, model, &textures, &preset.look, length)
+            gpu.add_fur(ctx, renderer, model, &textures, &preset.look, length);
+            if dynamics.enabled {
+                gpu.enable_dynamics(ctx, renderer, &dynamics, units_per_metre)?;
+            }
         }
     }
-    Ok(subject)
+    Ok((subject, dynamics.preroll))
 }
 
 /// How the frame's fur cast its shadows, in words.
@@ -384,6 +499,15 @@ pub fn fur_shadow_text(
     }
 }
 
+/// Whether the fur moved, in words (for the line `render` prints).
+fn dynamics_text(simulated: bool, preroll: f32) -> String {
+    if simulated {
+        format!(", fur dynamics ({preroll} s pre-roll)")
+    } else {
+        String::new()
+    }
+}
+
 pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     if !(args.zoom.is_finite() && (0.01..=100.0).contains(&args.zoom)) {
         bail!("--zoom {} is out of range 0.01..=100", args.zoom);
@@ -397,10 +521,18 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     if !args.time.is_finite() {
         bail!("--time {} is not a number of seconds", args.time);
     }
+    if let Some(w) = args.wind {
+        // Checked before any GPU work: the same range the preset's [dynamics] wind has.
+        let d = pelage_core::dynamics::FurDynamics {
+            wind: w.to_array(),
+            ..Default::default()
+        };
+        d.validate().context("--wind")?;
+    }
     let ctx = GpuContext::headless()?;
     log::info!("rendering on {}", ctx.choice);
     let mut renderer = Renderer::new(&ctx, RendererSettings::default());
-    let mut subject = build_subject(&ctx, &renderer, &args)?;
+    let (mut subject, preroll) = build_subject(&ctx, &renderer, &args)?;
     let (w, h) = (args.size.width, args.size.height);
     // The reference draws at twice the size and averages 2x2 pixels down.
     let ss = if args.reference { 2 } else { 1 };
@@ -412,14 +544,21 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
             subject_bounds(&subject, args.time).diagonal() * 4.0,
         )
     });
-    let pose_at = |subject: &mut Subject, t: f32| {
-        if let Subject::Model { model, gpu, clip } = subject {
-            gpu.update(&ctx, model, &model.pose(*clip, t));
+    // Moving fur starts settled and in motion: the simulation runs `preroll` seconds before
+    // the first frame (a loop's end stands in for the time before its start).
+    let first = args.time + args.frames.map_or(0, |r| r.start) as f32 / args.fps;
+    let simulated = subject.simulated();
+    if simulated {
+        for t in pelage_core::dynamics::preroll_times(first, preroll, args.fps) {
+            subject.pose_at(&ctx, t, true);
+            subject.advance(&ctx, t);
+            subject.simulate(&ctx, &mut renderer)?;
         }
-    };
+    }
     // Poses the subject at `t`, draws it and writes the PNG to `path`.
     let mut frame_to = |t: f32, path: &std::path::Path| -> anyhow::Result<_> {
-        pose_at(&mut subject, t);
+        subject.pose_at(&ctx, t, false);
+        subject.advance(&ctx, t);
         let (mut rgba, stats) = render_frame(
             &ctx,
             &mut renderer,
@@ -440,7 +579,7 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
         None => {
             let stats = frame_to(args.time, &args.out)?;
             println!(
-                "wrote {} ({w}x{h}{}, {} triangles, {} shells, {} fins, {}; {})",
+                "wrote {} ({w}x{h}{}, {} triangles, {} shells, {} fins, {}{}; {})",
                 args.out.display(),
                 if ss > 1 {
                     ", reference: 2x2 supersampled"
@@ -451,6 +590,7 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
                 stats.shells,
                 stats.fins,
                 fur_shadow_text(&renderer, &args, &stats),
+                dynamics_text(simulated, preroll),
                 ctx.choice
             );
         }

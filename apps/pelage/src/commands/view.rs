@@ -108,8 +108,13 @@ pub fn run(args: ViewArgs) -> anyhow::Result<()> {
     let builtin = args.asset.is_none();
     let mut preset = startup_preset(args.fur.as_deref(), builtin)?;
     for s in &args.settings {
-        panel::apply_setting(&mut preset.params, &mut preset.look, s)
-            .map_err(anyhow::Error::msg)?;
+        panel::apply_setting(
+            &mut preset.params,
+            &mut preset.look,
+            &mut preset.dynamics,
+            s,
+        )
+        .map_err(anyhow::Error::msg)?;
     }
     // A bad asset stops a scripted run before a window opens; interactively the window opens
     // and shows the error (another file can be dropped in).
@@ -126,6 +131,7 @@ pub fn run(args: ViewArgs) -> anyhow::Result<()> {
         loaded,
         params: preset.params,
         look: preset.look,
+        dynamics: preset.dynamics,
         preset_source: preset.source,
         script,
     };

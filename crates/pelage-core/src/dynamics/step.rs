@@ -16,9 +16,7 @@
 //!    dynamics, Mueller et al. 2007), so the constraint removes motion into the skin.
 
 use super::noise::{noise1, noise3};
-use super::{
-    Advance, FurDynamics, GRAVITY, REFERENCE_LENGTH, SETTLE_STEPS, STEP, WIND_DRAG,
-};
+use super::{Advance, FurDynamics, GRAVITY, REFERENCE_LENGTH, SETTLE_STEPS, STEP, WIND_DRAG};
 use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
 
@@ -254,5 +252,27 @@ pub fn step_hair(s: &mut HairState, input: &HairInput, frame: &SimFrame) {
     let max = MAX_SPEED * length;
     if u.length() > max {
         s.velocity = v4(u * (max / u.length()), 0.0);
+    }
+}
+
+/// A fur vertex as the simulation sees it (what `dynamics.wgsl` computes from the vertex
+/// buffers): `position` and unit `normal` in world units, the fur's full `length` in world
+/// units times the vertex's `local_length` (colour alpha), combed by `comb` with `strength` as
+/// the shells are, converted to metres at `units_per_metre`.
+pub fn hair_input(
+    position: Vec3,
+    normal: Vec3,
+    local_length: f32,
+    comb: Vec3,
+    strength: f32,
+    length: f32,
+    units_per_metre: f32,
+) -> HairInput {
+    let n = normal.normalize();
+    HairInput {
+        root: position / units_per_metre,
+        normal: n,
+        rest_dir: (n + comb * strength).normalize(),
+        length: length * local_length / units_per_metre,
     }
 }

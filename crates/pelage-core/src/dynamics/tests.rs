@@ -92,7 +92,10 @@ fn a_started_and_stopped_root_lags_overshoots_and_settles() {
         expected * 100.0
     );
     assert!(peak > 0.05, "peak {peak}");
-    assert!((rebound - expected).abs() < 0.08, "rebound {rebound} vs {expected}");
+    assert!(
+        (rebound - expected).abs() < 0.08,
+        "rebound {rebound} vs {expected}"
+    );
     assert!(settle > 0.2 && settle < 1.5, "settle {settle}");
     // Critical damping does not overshoot.
     let critical = FurDynamics {
@@ -123,7 +126,10 @@ fn gravity_droops_long_fur_more_than_short_and_soft_more_than_stiff() {
         enabled: true,
         ..Default::default()
     };
-    let angles: Vec<f32> = [0.01, 0.03, 0.06].iter().map(|&l| droop(&params, l)).collect();
+    let angles: Vec<f32> = [0.01, 0.03, 0.06]
+        .iter()
+        .map(|&l| droop(&params, l))
+        .collect();
     println!("droop at 1, 3, 6 cm: {angles:?} rad");
     assert!(angles[0] > 0.0 && angles[0] < angles[1] && angles[1] < angles[2]);
     let stiff = FurDynamics {
@@ -149,10 +155,15 @@ fn wind_bends_tips_downwind_and_varies_in_time_and_space() {
         };
         let track = run(&params, 30.0, 3.0, |_| upright(Vec3::ZERO, 0.05));
         let mean_x: f32 = track.iter().map(|(_, o)| o.x).sum::<f32>() / track.len() as f32;
-        assert!(mean_x * sign > 0.1 * 0.05, "wind {sign}: mean tip x {mean_x}");
+        assert!(
+            mean_x * sign > 0.1 * 0.05,
+            "wind {sign}: mean tip x {mean_x}"
+        );
         // Gusts and turbulence: the tip does not sit still.
         let xs: Vec<f32> = track[30..].iter().map(|(_, o)| o.x).collect();
-        let (lo, hi) = xs.iter().fold((f32::MAX, f32::MIN), |(a, b), &x| (a.min(x), b.max(x)));
+        let (lo, hi) = xs
+            .iter()
+            .fold((f32::MAX, f32::MIN), |(a, b), &x| (a.min(x), b.max(x)));
         assert!(hi - lo > 0.02 * 0.05, "wind {sign}: tip range {lo}..{hi}");
     }
     // Two hairs a metre apart do not move in lock-step.
@@ -199,7 +210,11 @@ fn no_tip_goes_below_its_skin() {
             q.dot(normal),
             params.clearance * 0.04
         );
-        assert!((q.length() - 0.04).abs() < 1e-4, "t {t}: length {}", q.length());
+        assert!(
+            (q.length() - 0.04).abs() < 1e-4,
+            "t {t}: length {}",
+            q.length()
+        );
     }
 }
 
@@ -238,9 +253,15 @@ fn the_motion_is_the_same_at_24_30_and_60_fps() {
     let worst = (a.iter().zip(&c).chain(b.iter().zip(&c)))
         .map(|(x, y)| (*x - *y).length())
         .fold(0.0f32, f32::max);
-    println!("frame rates: largest difference {:.2} % of the largest offset", worst / peak * 100.0);
+    println!(
+        "frame rates: largest difference {:.2} % of the largest offset",
+        worst / peak * 100.0
+    );
     assert!(peak > 0.1 * 0.05, "the fur should move: peak {peak}");
-    assert!(worst < 0.1 * peak, "24/30 vs 60 fps differ by {worst} (peak {peak})");
+    assert!(
+        worst < 0.1 * peak,
+        "24/30 vs 60 fps differ by {worst} (peak {peak})"
+    );
 }
 
 #[test]
@@ -259,7 +280,10 @@ fn the_first_frame_and_a_jump_start_settled() {
     let settled = track.last().unwrap().1;
     // Frame 0 already droops as far as the fur settles, and does not spring from there.
     let first = track[0].1;
-    assert!((first - settled).length() < 0.02 * 0.05, "{first} vs {settled}");
+    assert!(
+        (first - settled).length() < 0.02 * 0.05,
+        "{first} vs {settled}"
+    );
     let mut sim = CpuFurSim::new(1);
     sim.step(&params, 0.0, &[side(0.0)]);
     sim.step(&params, 5.0, &[side(5.0)]);
@@ -323,7 +347,9 @@ fn the_same_frames_give_the_same_bytes() {
     let a = run(&params, 30.0, 2.0, trot);
     let b = run(&params, 30.0, 2.0, trot);
     let bits = |t: &[(f64, Vec3)]| -> Vec<u32> {
-        t.iter().flat_map(|(_, o)| o.to_array().map(f32::to_bits)).collect()
+        t.iter()
+            .flat_map(|(_, o)| o.to_array().map(f32::to_bits))
+            .collect()
     };
     assert_eq!(bits(&a), bits(&b));
 }

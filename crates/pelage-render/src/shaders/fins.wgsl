@@ -81,10 +81,14 @@ fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) ei: u32) -> 
     }
     let i = select(e.v0, e.v1, corner == 1u);
     let p = select(p0, p1, corner == 1u);
-    let n = select(nv0, nv1, corner == 1u);
-    let dir = normalize(n + fur.comb.w * fur.comb.xyz);
+    let n0 = select(nv0, nv1, corner == 1u);
+    let dir = normalize(n0 + fur.comb.w * fur.comb.xyz);
     let c = attr_color(i);
-    let world = p + dir * (up * fur.shape.x * c.a);
+    // The fin's top edge is the hairs' tips: bent as the shells are (fur_common.wgsl).
+    let tip = fur_tips[i].xyz;
+    let len = fur.shape.x * c.a;
+    let world = p + dir * (up * len) + tip * (up * up);
+    let n = bent_normal(n0, tip, up, len);
     out.clip = frame.view_proj * vec4<f32>(world, 1.0);
     out.world_pos = world;
     out.normal = n;

@@ -18,6 +18,16 @@ struct FurUniforms {
 @group(1) @binding(2) var fin_texture: texture_2d<f32>;
 @group(1) @binding(3) var fur_color_map: texture_2d<f32>;
 @group(1) @binding(4) var fur_sampler: sampler;
+// Each vertex's simulated hair-tip offset, world units (DynamicsPass; zero when the fur does not
+// move). A point at height h (0..1) of the hair moves by tip * h^2: the curve
+// root + d L h + tip h^2 leaves the root along the rest direction d, so the root never moves.
+@group(1) @binding(5) var<storage, read> fur_tips: array<vec4<f32>>;
+
+// The surface normal turned as the hair bends at height h (the curve's direction
+// d + 2 h tip / L, applied to the normal for small bends); `len` is the hair's length.
+fn bent_normal(n: vec3<f32>, tip: vec3<f32>, h: f32, len: f32) -> vec3<f32> {
+    return normalize(n + tip * (2.0 * h / max(len, 1e-6)));
+}
 @group(2) @binding(0) var<uniform> object: ObjectUniforms;
 
 // Kajiya-Kay 1989 with L and V both pointing away from the surface (CPU mirror and the unit

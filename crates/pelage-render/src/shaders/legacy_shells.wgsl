@@ -1,5 +1,6 @@
 // legacy_shells.wgsl: Entry point for the 2002-style comparison (legacy.wgsl joined after this file).
 @vertex
 fn vs_legacy(v: VertexIn, @builtin(instance_index) k: u32, @builtin(vertex_index) i: u32) -> ShellOut {
-    return shell_vertex(legacy_vertex(i, v), k);
+    // The 2002 way had no dynamics: the tips stay on the skin.
+    return shell_vertex(legacy_vertex(i, v), k, vec3<f32>(0.0));
 }

@@ -19,18 +19,21 @@ fn shell_height(k: u32) -> f32 {
 }
 
 @vertex
-fn vs_main(v: VertexIn, @builtin(instance_index) k: u32) -> ShellOut {
-    return shell_vertex(v, k);
+fn vs_main(v: VertexIn, @builtin(instance_index) k: u32, @builtin(vertex_index) i: u32) -> ShellOut {
+    return shell_vertex(v, k, fur_tips[i].xyz);
 }
 
-fn shell_vertex(v: VertexIn, k: u32) -> ShellOut {
+// Shell k's vertex of `v`, bent toward the simulated `tip` offset (fur_common.wgsl).
+fn shell_vertex(v: VertexIn, k: u32, tip: vec3<f32>) -> ShellOut {
     var out: ShellOut;
     let world = (object.model * vec4<f32>(v.position.xyz, 1.0)).xyz;
-    let n = normalize((object.normal_matrix * vec4<f32>(v.normal.xyz, 0.0)).xyz);
+    let n0 = normalize((object.normal_matrix * vec4<f32>(v.normal.xyz, 0.0)).xyz);
     let t = normalize((object.model * vec4<f32>(v.tangent.xyz, 0.0)).xyz);
-    let dir = normalize(n + fur.comb.w * fur.comb.xyz);
+    let dir = normalize(n0 + fur.comb.w * fur.comb.xyz);
     let h = shell_height(k);
-    let p = world + dir * (h * fur.shape.x * v.color.a);
+    let len = fur.shape.x * v.color.a;
+    let p = world + dir * (h * len) + tip * (h * h);
+    let n = bent_normal(n0, tip, h, len);
     out.clip = frame.view_proj * vec4<f32>(p, 1.0);
     out.world_pos = p;
     out.normal = n;
@@ -79,11 +82,15 @@ struct ShellShadowOut {
 };
 
 @vertex
-fn vs_shadow(v: VertexIn, @builtin(instance_index) j: u32) -> ShellShadowOut {
+fn vs_shadow(
+    v: VertexIn,
+    @builtin(instance_index) j: u32,
+    @builtin(vertex_index) i: u32,
+) -> ShellShadowOut {
     let n = max(u32(fur.shape.z), 1u);
     let m = clamp(shadow_layers, 1u, n);
     let k = ((j + 1u) * n) / m - 1u;
-    let s = shell_vertex(v, k);
+    let s = shell_vertex(v, k, fur_tips[i].xyz);
     var out: ShellShadowOut;
     out.clip = frame.light_view_proj * vec4<f32>(s.world_pos, 1.0);
     out.uv = s.uv;
@@ -118,9 +125,9 @@ fn fs_shadow(in: ShellShadowOut) {
 // additive blending, so the order of fragments does not matter (Yuksel & Keyser 2008, with
 // optical depth instead of opacity so that transmittance multiplies exactly).
 @vertex
-fn vs_outer(v: VertexIn) -> @builtin(position) vec4<f32> {
+fn vs_outer(v: VertexIn, @builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
     let n = max(u32(fur.shape.z), 1u);
-    let s = shell_vertex(v, n - 1u);
+    let s = shell_vertex(v, n - 1u, fur_tips[i].xyz);
     return frame.light_view_proj * vec4<f32>(s.world_pos, 1.0);
 }
 

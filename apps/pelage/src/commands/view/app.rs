@@ -13,6 +13,7 @@ use pelage_asset::fur_preset;
 mod controls;
 mod scene;
 use glam::Vec3;
+use pelage_core::dynamics::FurDynamics;
 use pelage_core::fur::{FurBake, FurParams};
 use pelage_core::fur_look::FurLook;
 use pelage_core::mesh::Aabb;
@@ -62,6 +63,7 @@ pub struct Startup {
     pub loaded: Result<Loaded, String>,
     pub params: FurParams,
     pub look: FurLook,
+    pub dynamics: FurDynamics,
     pub preset_source: String,
     pub script: Option<Script>,
 }
@@ -104,6 +106,10 @@ pub struct ViewerApp {
     light_elevation: f32,
     params: FurParams,
     look: FurLook,
+    dynamics: FurDynamics,
+    /// Scene time of the fur simulation: runs on with play, unlike the clip's time, which
+    /// loops (a loop's seam is not a jump for the fur).
+    sim_time: f64,
     params_error: Option<String>,
     preset_path: String,
     export_path: String,
@@ -197,6 +203,8 @@ impl ViewerApp {
             light_elevation,
             params: startup.params,
             look: startup.look,
+            dynamics: startup.dynamics,
+            sim_time: 0.0,
             params_error: None,
             preset_path: "fur-preset.toml".into(),
             export_path: "out/bake".into(),
@@ -242,7 +250,7 @@ impl ViewerApp {
         match Subject::new(&self.gpu, &self.renderer, loaded) {
             Ok(mut s) => {
                 if let Some(t) = &self.textures {
-                    s.grow_fur(&self.gpu, &self.renderer, t, &self.look);
+                    s.grow_fur(&self.gpu, &self.renderer, t, &self.look, &self.dynamics);
                 }
                 self.orbit = OrbitCamera::framing(&overlay::with_preview(&s.rest));
                 self.ground = Some(Ground::new(
@@ -312,7 +320,13 @@ impl ViewerApp {
                 self.first_bake_ms.get_or_insert(ms);
                 let textures = GpuFurTextures::new(&self.gpu.device, &self.gpu.queue, &bake);
                 if let Some(s) = self.subject.as_mut() {
-                    s.grow_fur(&self.gpu, &self.renderer, &textures, &self.look);
+                    s.grow_fur(
+                        &self.gpu,
+                        &self.renderer,
+                        &textures,
+                        &self.look,
+                        &self.dynamics,
+                    );
                 }
                 if let Some(t) = self.edited_at.take() {
                     self.edit_to_fur_ms = Some(t.elapsed().as_secs_f64() * 1e3);
@@ -328,11 +342,11 @@ impl ViewerApp {
 
     fn save_preset(&mut self) {
         let path = PathBuf::from(self.preset_path.trim());
-        let result = (fur_preset::to_toml(&self.params, &self.look).map_err(anyhow::Error::from))
-            .and_then(|text| {
-                pelage_asset::output::write_atomic(&path, text.as_bytes())
-                    .map_err(anyhow::Error::from)
-            });
+        let result = (fur_preset::to_toml(&self.params, &self.look, &self.dynamics)
+            .map_err(anyhow::Error::from))
+        .and_then(|text| {
+            pelage_asset::output::write_atomic(&path, text.as_bytes()).map_err(anyhow::Error::from)
+        });
         match result {
             Ok(()) => self.status = format!("saved fur preset {}", path.display()),
             Err(e) => self.error = Some(format!("saving {}: {e:#}", path.display())),
@@ -345,10 +359,12 @@ impl ViewerApp {
             Ok(p) => {
                 self.params = p.params;
                 self.look = p.look;
+                self.dynamics = p.dynamics;
                 self.status = format!("loaded fur preset {}", p.source);
                 if let Some(s) = self.subject.as_mut() {
                     s.set_look(&self.gpu, &self.look);
                 }
+                self.apply_dynamics();
                 self.edited_at = Some(Instant::now());
                 self.request_bake();
             }
@@ -481,12 +497,31 @@ impl ViewerApp {
         }
     }
 
+    /// Hands the dynamics panel's values to the simulations (live).
+    fn apply_dynamics(&mut self) {
+        if let Some(s) = self.subject.as_mut()
+            && let Err(e) = s.set_dynamics(&self.gpu, &self.dynamics)
+        {
+            self.error = Some(format!("fur dynamics: {e}"));
+        }
+    }
+
+    /// The clip or its time was changed by hand: the fur starts again from rest.
+    fn time_jumped(&mut self) {
+        if let Some(s) = self.subject.as_mut() {
+            s.gpu.reset_dynamics();
+        }
+    }
+
     fn advance_time(&mut self, dt: f32) {
         let Some(s) = &self.subject else { return };
         let duration = self
             .clip
             .and_then(|c| s.model.clips.get(c))
             .map_or(0.0, |c| c.duration());
+        if self.playing {
+            self.sim_time += f64::from(dt * self.speed);
+        }
         if self.playing && duration > 0.0 {
             self.time = (self.time + dt * self.speed).rem_euclid(duration);
         }

@@ -3,6 +3,7 @@
 
 use super::load::{Loaded, clip_names};
 use super::overlay::EdgeLists;
+use pelage_core::dynamics::FurDynamics;
 use pelage_core::fur_look::FurLook;
 use pelage_core::mesh::Aabb;
 use pelage_core::model::Model;
@@ -53,17 +54,38 @@ impl Subject {
         look.length * self.rest.diagonal()
     }
 
-    /// (Re)grows the fur from `textures` (after a bake or a model change).
+    /// World units per metre for `dynamics`: the rest bounds' diagonal is its body size.
+    fn units_per_metre(&self, dynamics: &FurDynamics) -> f32 {
+        self.rest.diagonal() / dynamics.body_size
+    }
+
+    /// (Re)grows the fur from `textures` (after a bake or a model change), with its
+    /// simulation (running or not as `dynamics` says).
     pub fn grow_fur(
         &mut self,
         ctx: &GpuContext,
         renderer: &Renderer,
         textures: &GpuFurTextures,
         look: &FurLook,
+        dynamics: &FurDynamics,
     ) {
         let length = self.fur_length(look);
         self.gpu
             .add_fur(ctx, renderer, &self.model, textures, look, length);
+        let upm = self.units_per_metre(dynamics);
+        if let Err(e) = self.gpu.enable_dynamics(ctx, renderer, dynamics, upm) {
+            log::warn!("fur dynamics: {e}");
+        }
+    }
+
+    /// New dynamics parameters for the grown fur's simulations (live).
+    pub fn set_dynamics(
+        &mut self,
+        ctx: &GpuContext,
+        dynamics: &FurDynamics,
+    ) -> Result<(), RenderError> {
+        let upm = self.units_per_metre(dynamics);
+        self.gpu.set_dynamics(ctx, dynamics, upm)
     }
 
     /// Changes the look of the grown fur (uniforms only).

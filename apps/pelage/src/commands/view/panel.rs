@@ -10,6 +10,7 @@
 use super::script::{named, named_slider};
 use egui::emath::Numeric;
 use egui::{ComboBox, DragValue, Slider, SliderClamping, Ui};
+use pelage_core::dynamics::FurDynamics;
 use pelage_core::field_table::{Access, FieldSpec, Hint, Range, Rule};
 use pelage_core::fur::FurParams;
 use pelage_core::fur_look::FurLook;
@@ -202,12 +203,18 @@ pub fn look_ui(ui: &mut Ui, l: &mut FurLook) -> bool {
     table_ui(ui, FurLook::FIELDS, l)
 }
 
+/// The dynamics' sliders (live: the simulation takes them from the next frame).
+pub fn dynamics_ui(ui: &mut Ui, d: &mut FurDynamics) -> bool {
+    table_ui(ui, FurDynamics::FIELDS, d)
+}
+
 /// Applies `key=value` (TOML value syntax) to the preset: `params.KEY` or a bare FurParams key
 /// for the bake, `look.KEY` for the look. The result is validated; an unknown key, a wrong type
 /// or a value out of range is an error naming the key.
 pub fn apply_setting(
     params: &mut FurParams,
     look: &mut FurLook,
+    dynamics: &mut FurDynamics,
     setting: &str,
 ) -> Result<(), String> {
     let (key, value) = setting
@@ -247,9 +254,15 @@ pub fn apply_setting(
             l.validate().map_err(|e| format!("--set {setting}: {e}"))?;
             *look = l;
         }
+        "dynamics" => {
+            let mut d = dynamics.clone();
+            set(&mut d, field, value).map_err(|e| format!("--set {setting}: {e}"))?;
+            d.validate().map_err(|e| format!("--set {setting}: {e}"))?;
+            *dynamics = d;
+        }
         other => {
             return Err(format!(
-                "--set {setting}: unknown section '{other}' (use params.KEY or look.KEY)"
+                "--set {setting}: unknown section '{other}' (use params.KEY, look.KEY or dynamics.KEY)"
             ));
         }
     }
@@ -264,10 +277,14 @@ mod tests {
     fn settings_apply_and_bad_ones_are_refused() {
         let mut p = FurParams::default();
         let mut l = FurLook::default();
-        apply_setting(&mut p, &mut l, "curl_turns=3.5").unwrap();
-        apply_setting(&mut p, &mut l, "params.seed = 9").unwrap();
-        apply_setting(&mut p, &mut l, "look.shells=8").unwrap();
-        apply_setting(&mut p, &mut l, "root_color=[0.1, 0.2, 0.3]").unwrap();
+        let mut d = FurDynamics::default();
+        apply_setting(&mut p, &mut l, &mut d, "curl_turns=3.5").unwrap();
+        apply_setting(&mut p, &mut l, &mut d, "params.seed = 9").unwrap();
+        apply_setting(&mut p, &mut l, &mut d, "look.shells=8").unwrap();
+        apply_setting(&mut p, &mut l, &mut d, "root_color=[0.1, 0.2, 0.3]").unwrap();
+        apply_setting(&mut p, &mut l, &mut d, "dynamics.wind=[2.0, 0.0, 0.0]").unwrap();
+        assert_eq!(d.wind, [2.0, 0.0, 0.0]);
+        assert!(apply_setting(&mut p, &mut l, &mut d, "dynamics.damping=9").is_err());
         assert_eq!((p.curl_turns, p.seed, l.shells), (3.5, 9, 8));
         assert_eq!(p.root_color, [0.1, 0.2, 0.3]);
         let before = (p.clone(), l.clone());
@@ -279,7 +296,7 @@ mod tests {
             "nothing",
             "x.y=1",
         ] {
-            let e = apply_setting(&mut p, &mut l, bad).unwrap_err();
+            let e = apply_setting(&mut p, &mut l, &mut d, bad).unwrap_err();
             assert!(
                 e.contains(bad.split('=').next().unwrap().trim()),
                 "{bad}: {e}"

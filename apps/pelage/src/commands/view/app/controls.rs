@@ -71,6 +71,13 @@ impl ViewerApp {
                     s.set_look(&self.gpu, &self.look);
                 }
             });
+        egui::CollapsingHeader::new("Fur dynamics")
+            .default_open(false)
+            .show(ui, |ui| {
+                if panel::dynamics_ui(ui, &mut self.dynamics) {
+                    self.apply_dynamics();
+                }
+            });
         egui::CollapsingHeader::new("Fur bake")
             .default_open(true)
             .show(ui, |ui| {
@@ -140,6 +147,7 @@ impl ViewerApp {
                 .clip
                 .and_then(|c| clips.get(c).cloned())
                 .unwrap_or_else(|| "rest pose".into());
+            let before = self.clip;
             egui::ComboBox::from_id_salt("clip")
                 .selected_text(label)
                 .show_ui(ui, |ui| {
@@ -148,6 +156,9 @@ impl ViewerApp {
                         ui.selectable_value(&mut self.clip, Some(i), name);
                     }
                 });
+            if self.clip != before {
+                self.time_jumped();
+            }
             let label = if self.playing { "Pause" } else { "Play" };
             let r = ui.button(label);
             named(ui, label, &r);
@@ -160,11 +171,14 @@ impl ViewerApp {
                 .zip(self.clip)
                 .and_then(|(s, c)| s.model.clips.get(c))
                 .map_or(0.0, |c| c.duration());
-            ui.add(
+            let scrub = ui.add(
                 egui::Slider::new(&mut self.time, 0.0..=duration.max(1e-3))
                     .text("s")
                     .max_decimals(2),
             );
+            if scrub.changed() {
+                self.time_jumped();
+            }
             ui.add(
                 egui::Slider::new(&mut self.speed, 0.05..=4.0)
                     .text("speed")

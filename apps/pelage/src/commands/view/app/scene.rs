@@ -42,6 +42,7 @@ impl ViewerApp {
         };
         let pose = subject.model.pose(self.clip, self.time);
         subject.gpu.update(&self.gpu, &subject.model, &pose);
+        subject.gpu.advance_dynamics(&self.gpu, self.sim_time);
         let subject = &*subject;
         self.lines.clear();
         if self.show.hairs {
