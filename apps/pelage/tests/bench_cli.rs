@@ -31,7 +31,7 @@ fn bench_quick_json_reports_every_scene() {
     assert!(o.status.success(), "{stderr}");
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
     let scenes = v["scenes"].as_array().expect("scenes");
-    assert_eq!(scenes.len(), 11);
+    assert_eq!(scenes.len(), 12);
     for s in scenes {
         assert!(s["median_ms"].as_f64().unwrap() > 0.0, "{s}");
         assert!(s["min_ms"].as_f64().unwrap() <= s["median_ms"].as_f64().unwrap());
@@ -46,6 +46,9 @@ fn bench_quick_json_reports_every_scene() {
         "lighting_cost_ms",
         "deep_shadow_cost_ms",
         "lighting_share",
+        "dynamics_ms",
+        "dynamics_share",
+        "dynamics_ns_per_vertex",
     ] {
         assert!(v[key].as_f64().is_some_and(f64::is_finite), "{key}: {v}");
     }
@@ -54,7 +57,7 @@ fn bench_quick_json_reports_every_scene() {
     for (i, s) in scenes.iter().enumerate() {
         let flip = s["flip_vs_reference"].as_f64();
         match i {
-            1 | 2 | 10 => assert!(flip.is_none(), "{s}"),
+            1 | 2 | 10 | 11 => assert!(flip.is_none(), "{s}"),
             _ => assert!(flip.is_some_and(|f| (0.0..1.0).contains(&f)), "{s}"),
         }
     }
@@ -66,6 +69,13 @@ fn bench_quick_json_reports_every_scene() {
         flip(6)
     );
     assert_eq!(v["fur_shadows"].as_str(), Some("deep opacity map"), "{v}");
+    // The simulation runs in the dynamics scene (10) only, and on three sphere sizes.
+    for (i, s) in scenes.iter().enumerate() {
+        let d = s["passes"]["dynamics_wall"].as_f64();
+        assert_eq!(d.is_some(), i == 10, "{s}");
+    }
+    let scaling = v["dynamics_scaling"].as_array().expect("dynamics_scaling");
+    assert_eq!(scaling.len(), 3, "{v}");
     let clock = v["clock"].as_str().expect("clock");
     assert!(clock == "gpu-timestamps" || clock == "wall", "{clock}");
     for s in scenes {

@@ -175,11 +175,14 @@ impl Renderer {
             skin.record(e, &scene.skins)
         })?;
         stats.skinned_vertices = scene.skins.iter().map(|s| s.vertex_count as u64).sum();
-        // 1b. Fur dynamics: the hair tips the fur passes below bend toward.
-        let dynamics = &self.dynamics_pass;
-        (self.hooks).compute(ctx, ComputeKind::Dynamics, &mut enc, &mut |e| {
-            dynamics.record(e, &scene.fur_sims)
-        })?;
+        // 1b. Fur dynamics: the hair tips the fur passes below bend toward (when any runs: a
+        // profiler times it apart, and times nothing where nothing runs).
+        if scene.fur_sims.iter().any(|s| s.running()) {
+            let dynamics = &self.dynamics_pass;
+            (self.hooks).compute(ctx, ComputeKind::Dynamics, &mut enc, &mut |e| {
+                dynamics.record(e, &scene.fur_sims)
+            })?;
+        }
         // 2. Shadow maps: depth from the light, skinned vertices and fur casters included.
         (self.shadow_pass).record(&mut enc, &frame, &self.fur, self.hooks.as_mut(), &mut stats);
         {

@@ -5,7 +5,8 @@
 //!
 //! Clock: where the device has timestamp queries (`clock` = "gpu-timestamps"), a frame's time
 //! is the GPU time of its render passes (shadow + colour) plus the wall time of the compute
-//! skinning (submitted alone and waited for: compute timestamps are wrong on lavapipe); without
+//! skinning and fur simulation (each submitted alone and waited for: compute timestamps are
+//! wrong on lavapipe); without
 //! them (`clock` = "wall"), the wall time of the whole frame with full synchronisation (submit,
 //! then wait for the GPU). The wall time is reported in both cases, and per-pass GPU medians
 //! where the device can split the colour pass (timestamps inside passes).
@@ -25,6 +26,7 @@ use glam::{Mat4, Vec3};
 use pelage_asset::fur_preset;
 use pelage_asset::gltf::ImportOptions;
 use pelage_core::camera::Camera;
+use pelage_core::dynamics::FurDynamics;
 use pelage_core::mesh::Aabb;
 use pelage_core::model::Model;
 use pelage_render::passes::probe::FillProbe;
@@ -135,6 +137,8 @@ fn flip_mean(width: u32, height: u32, reference: &[u8], test: &[u8]) -> f64 {
 #[derive(Debug, Clone, Default, Serialize)]
 pub struct PassTimes {
     pub skin_wall: Option<f64>,
+    /// The fur simulation, wall clock as for skinning (scenes with dynamics on).
+    pub dynamics_wall: Option<f64>,
     pub shadow: Option<f64>,
     pub opaque: Option<f64>,
     pub fins: Option<f64>,
@@ -188,6 +192,15 @@ pub struct BenchReport {
     pub lighting_share: f64,
     /// Whether the deep opacity map was drawn ("deep opacity map"), or why not.
     pub fur_shadows: String,
+    /// The fur simulation's median time in the dynamics scene (DynamicsPass alone, wall clock),
+    /// ms, and as a share of that scene's frame.
+    pub dynamics_ms: Option<f64>,
+    pub dynamics_share: Option<f64>,
+    /// The simulation alone on spheres of growing vertex count: (vertices, median ms), the
+    /// least-squares time per vertex (ns) and the fit's R^2.
+    pub dynamics_scaling: Vec<(u32, f64)>,
+    pub dynamics_ns_per_vertex: f64,
+    pub dynamics_fit_r2: f64,
 }
 
 fn median(v: &mut [f64]) -> f64 {
@@ -286,6 +299,7 @@ impl Bench<'_> {
             let start = Instant::now();
             self.gpu
                 .update(self.ctx, self.model, &self.model.pose(self.clip, t));
+            self.gpu.advance_dynamics(self.ctx, f64::from(t));
             let scene = street_scene!(self, fins, lighting, fur);
             let target = (&self.target).into();
             let stats = if legacy {
@@ -308,7 +322,7 @@ impl Bench<'_> {
                 let p = profile.unwrap_or_default();
                 let gpu = p
                     .gpu_ms(scene.shadows.is_some())
-                    .map(|g| g + p.skin_wall_ms);
+                    .map(|g| g + p.skin_wall_ms + p.dynamics_wall_ms);
                 times.push(if self.gpu_clock {
                     gpu.unwrap_or(wall)
                 } else {
@@ -342,6 +356,7 @@ impl Bench<'_> {
             wall_median_ms: median(&mut walls),
             passes: PassTimes {
                 skin_wall: (!legacy).then(|| pick(|p| Some(p.skin_wall_ms))).flatten(),
+                dynamics_wall: pick(|p| Some(p.dynamics_wall_ms)).filter(|&ms| ms > 0.0),
                 shadow: pick(|p| p.shadow_ms),
                 opaque: pick(|p| p.opaque_ms),
                 fins: pick(|p| p.fins_ms),
@@ -503,7 +518,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         gpu_clock,
     };
 
-    let progress = cli::progress(12, "benchmarking", "scenes");
+    let progress = cli::progress(14, "benchmarking", "scenes");
     let mut scenes = Vec::new();
     // The still of each fur scene at the reference time, scored once all are timed (the
     // reference's big frame is drawn last, so that it cannot slow the timing after it).
@@ -591,6 +606,28 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         step("shells", s);
     }
     b.set_shells(16);
+    // The same frame with the fur moving: inertia from the walk, gravity and a gusty breeze.
+    // Not scored against the reference, which is still.
+    let units_per_metre = bounds.diagonal() / preset.dynamics.body_size;
+    let moving = FurDynamics {
+        enabled: true,
+        wind: [2.0, 0.0, 1.0],
+        ..preset.dynamics.clone()
+    };
+    b.gpu.enable_dynamics(&ctx, &b.renderer, &moving, units_per_metre)?;
+    let s = b.scene("fur: 16 shells + fins + dynamics (wind)", true, false, true, full)?;
+    let dynamics_ms = s.passes.dynamics_wall;
+    let dynamics_share = dynamics_ms.map(|d| d / s.median_ms);
+    step("dynamics", (s, None));
+    let still = FurDynamics {
+        enabled: false,
+        ..moving.clone()
+    };
+    b.gpu.set_dynamics(&ctx, &still, units_per_metre)?;
+    let dynamics_scaling = dynamics_scaling(&ctx, &mut b.renderer, &textures, &moving, warmup + frames)?;
+    let (slope, dynamics_fit_r2) = fit(&(dynamics_scaling.iter())
+        .map(|&(n, ms)| (f64::from(n), ms))
+        .collect::<Vec<_>>());
     // Fill probe: 16 full-screen blended layers, the same count of blended layers as the fur.
     let mut probe = FillProbe::new(&ctx.device, pelage_render::COLOR_FORMAT);
     if args.no_queries {
@@ -698,6 +735,11 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
             Ok(()) => "deep opacity map".to_owned(),
             Err(why) => format!("hashed (no deep opacity map: {why})"),
         },
+        dynamics_ms,
+        dynamics_share,
+        dynamics_scaling,
+        dynamics_ns_per_vertex: slope * 1e6,
+        dynamics_fit_r2,
         scenes,
     };
     if args.json {
@@ -733,15 +775,16 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     );
     let ms = |v: Option<f64>| v.map_or_else(|| "-".to_owned(), |v| format!("{v:.2}"));
     println!(
-        "{:<52} {:>9} {:>9} {:>9} {:>9} {:>9} {:>12}",
-        "per-pass medians, ms", "skin", "shadow", "opaque", "fins", "shells", "fur invoc."
+        "{:<52} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>12}",
+        "per-pass medians, ms", "skin", "dynamics", "shadow", "opaque", "fins", "shells", "fur invoc."
     );
     for s in report.scenes.iter().filter(|s| s.passes.shadow.is_some()) {
         let p = &s.passes;
         println!(
-            "{:<52} {:>9} {:>9} {:>9} {:>9} {:>9} {:>12}",
+            "{:<52} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>12}",
             s.name,
             ms(p.skin_wall),
+            ms(p.dynamics_wall),
             ms(p.shadow),
             ms(p.opaque),
             ms(p.fins),
@@ -786,7 +829,69 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         report.lighting_cost_ms,
         report.deep_shadow_cost_ms
     );
+    println!(
+        "fur dynamics:                         {} ms a frame, {} of the moving fur frame; {:.1} ns a vertex (R^2 {:.3} over {})",
+        ms(report.dynamics_ms),
+        report
+            .dynamics_share
+            .map_or_else(|| "-".to_owned(), |s| format!("{:.2}%", s * 100.0)),
+        report.dynamics_ns_per_vertex,
+        report.dynamics_fit_r2,
+        (report.dynamics_scaling.iter())
+            .map(|(n, ms)| format!("{n} vertices {ms:.2} ms"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
     Ok(())
+}
+
+/// The fur simulation alone (advance, dispatch, wait: wall clock) on furry spheres of about
+/// 2,500, 10,000 and 40,000 vertices, `frames` frames each: (vertices, median ms).
+fn dynamics_scaling(
+    ctx: &GpuContext,
+    renderer: &mut Renderer,
+    textures: &GpuFurTextures,
+    params: &FurDynamics,
+    frames: usize,
+) -> anyhow::Result<Vec<(u32, f64)>> {
+    let mut out = Vec::new();
+    for segments in [70u32, 140, 280] {
+        let mesh = pelage_core::procedural::uv_sphere(1.0, segments, segments / 2);
+        let gpu = GpuMesh::new(&ctx.device, &mesh);
+        let look = pelage_core::fur_look::FurLook::default();
+        let fur = pelage_render::GpuFur::new(
+            &ctx.device,
+            &ctx.queue,
+            &renderer.layouts,
+            textures,
+            &look,
+            0.05,
+            &mesh,
+            &gpu,
+            None,
+            glam::Vec4::ONE,
+        );
+        let mut sim = pelage_render::GpuFurSim::new(
+            &ctx.device,
+            renderer.dynamics_pass(),
+            &fur,
+            params,
+            2.0,
+        )?;
+        let mut times = Vec::new();
+        for f in 0..frames + 1 {
+            let start = Instant::now();
+            sim.advance(&ctx.queue, &fur, f as f64 / 30.0, Mat4::IDENTITY);
+            renderer.simulate(ctx, &[], &[&sim])?;
+            ctx.wait_idle()?;
+            // The first frame resets (it settles the fur): not a step like the others.
+            if f > 0 {
+                times.push(start.elapsed().as_secs_f64() * 1e3);
+            }
+        }
+        out.push((mesh.vertex_count() as u32, median(&mut times)));
+    }
+    Ok(out)
 }
 
 #[cfg(test)]

@@ -5,6 +5,7 @@
 
 mod basic;
 mod characters;
+mod dynamics;
 mod fur;
 mod lighting;
 mod lines;
@@ -18,6 +19,7 @@ fn main() -> std::process::ExitCode {
         &[
             basic::TESTS,
             characters::TESTS,
+            dynamics::TESTS,
             fur::TESTS,
             lighting::TESTS,
             lines::TESTS,
