@@ -172,6 +172,15 @@ pub struct ClipNotFound {
     pub clips: Vec<String>,
 }
 
+/// How a looping clip repeats ([`Model::clip_cycle`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ClipCycle {
+    /// Seconds a cycle.
+    pub duration: f32,
+    /// The node the clip moves on each cycle and by how much (its parent's frame), if any.
+    pub root_motion: Option<(usize, glam::Vec3)>,
+}
+
 /// World and joint matrices of one pose.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct PoseMatrices {
@@ -286,31 +295,55 @@ impl Model {
         }
     }
 
-    /// Whether clip `clip` is a loop: its last pose is its first (every node's world matrix
-    /// within 0.1 % of the skeleton's extent), so time before its start can be taken from its
-    /// end. False for an out-of-range index or an empty clip.
-    pub fn clip_loops(&self, clip: usize) -> bool {
-        let Some(c) = self.clips.get(clip) else {
-            return false;
-        };
+    /// Whether clip `clip` is a loop, and how far it moves its character each cycle: its last
+    /// pose is its first (every node's local transform within 0.1 % of the skeleton's extent)
+    /// but for at most one node's translation (root motion: a walk that moves on one stride a
+    /// cycle). `None` for a clip that does not loop, an out-of-range index or an empty clip.
+    pub fn clip_cycle(&self, clip: usize) -> Option<ClipCycle> {
+        let c = self.clips.get(clip)?;
         let d = c.duration();
         if !(d > 0.0) {
-            return false;
+            return None;
         }
-        let (a, b) = (
-            self.evaluate(&self.pose(Some(clip), 0.0)),
-            self.evaluate(&self.pose(Some(clip), d)),
-        );
-        let extent = (a.world.iter())
+        let (a, b) = (self.pose(Some(clip), 0.0), self.pose(Some(clip), d));
+        let world = self.evaluate(&a).world;
+        let extent = (world.iter())
             .map(|m| m.w_axis.truncate().length())
             .fold(0.0f32, f32::max)
             .max(1e-6);
-        a.world.iter().zip(&b.world).all(|(x, y)| {
-            (x.to_cols_array().iter().zip(y.to_cols_array()))
-                .enumerate()
-                // Translations relative to the extent, the rest (rotation, scale) absolute.
-                .all(|(i, (p, q))| (p - q).abs() <= 1e-3 * if i >= 12 { extent } else { 1.0 })
+        let mut moved = None;
+        for (i, (x, y)) in a.local.iter().zip(&b.local).enumerate() {
+            let (x, y) = (x.matrix(), y.matrix());
+            let same_frame = (x.to_cols_array()[..12].iter().zip(&y.to_cols_array()[..12]))
+                .all(|(p, q)| (p - q).abs() <= 1e-3);
+            if !same_frame {
+                return None;
+            }
+            let delta = (y.w_axis - x.w_axis).truncate();
+            if delta.length() > 1e-3 * extent {
+                if moved.is_some() {
+                    return None;
+                }
+                moved = Some((i, delta));
+            }
+        }
+        Some(ClipCycle {
+            duration: d,
+            root_motion: moved,
         })
+    }
+
+    /// Clip `clip` at any time, looped as `cycle` says: sampled at `time` modulo the cycle,
+    /// the moving node carried on by a cycle's motion per cycle (before the clip's start, back).
+    pub fn pose_looped(&self, clip: usize, cycle: &ClipCycle, time: f32) -> Pose {
+        let k = (time / cycle.duration).floor();
+        let mut pose = self.pose(Some(clip), time - k * cycle.duration);
+        if let Some((node, delta)) = cycle.root_motion
+            && let Some(local) = pose.local.get_mut(node)
+        {
+            local.trs_mut().translation += delta * k;
+        }
+        pose
     }
 
     /// The clip named `key` (exact name first), else the clip at index `key`.

@@ -5,12 +5,13 @@
 
 use glam::Mat4;
 use naga::valid::{Capabilities, ValidationFlags, Validator};
+use pelage_core::dynamics::HairState;
 use pelage_core::edges::FinEdge;
 use pelage_render::LineVertex;
 use pelage_render::gpu_mesh::{GpuAttributes, GpuVertex};
 use pelage_render::passes::skin::{GpuInfluence, SkinParams};
 use pelage_render::uniforms::{
-    FrameUniforms, FurUniforms, MaterialUniforms, ObjectUniforms, ShadowUniforms,
+    DynamicsUniforms, FrameUniforms, FurUniforms, MaterialUniforms, ObjectUniforms, ShadowUniforms,
 };
 use std::collections::BTreeMap;
 use std::mem::offset_of;
@@ -159,6 +160,20 @@ fn uniform_structs_match_their_wgsl_layout() {
         [color, shape, comb, shade, lighting, hair, hair2, tip, coat]
     );
     same_names!(ShadowUniforms, "ShadowUniforms", [light_view_proj]);
+    same_names!(
+        DynamicsUniforms,
+        "DynamicsUniforms",
+        [
+            model,
+            normal_matrix,
+            comb,
+            shape,
+            spring,
+            gravity,
+            wind,
+            steps
+        ]
+    );
     // Rust's `pad: [u32; 2]` is WGSL's pad0 and pad1.
     check_struct(
         "SkinParams",
@@ -178,6 +193,11 @@ fn storage_structs_match_their_wgsl_layout() {
     same_names!(GpuVertex, "SkinVertex", [position, normal, tangent]);
     same_names!(GpuInfluence, "Influence", [joints, weights]);
     same_names!(FinEdge, "FinEdge", [v0, v1, o0, o1]);
+    same_names!(
+        HairState,
+        "HairState",
+        [offset, velocity, prev_tip, prev_velocity]
+    );
 }
 
 /// The array stride of storage variable `var` in `shader`.
@@ -213,6 +233,12 @@ fn storage_arrays_have_the_rust_element_stride() {
         ("skin", "joints", joint),
         ("fins", "vertices", vertex),
         ("fins", "edges", size_of::<FinEdge>() as u32),
+        ("fins", "fur_tips", 16),
+        ("shells", "fur_tips", 16),
+        ("dynamics", "vertices", vertex),
+        ("dynamics", "hairs", size_of::<HairState>() as u32),
+        ("dynamics", "tips", 16),
+        ("dynamics", "attributes", 4),
         ("legacy_mesh", "legacy_rest", vertex),
         ("legacy_mesh", "legacy_influences", influence),
         ("legacy_mesh", "legacy_joints", joint),
@@ -249,6 +275,12 @@ fn fins_index_the_attributes_as_rust_lays_them_out() {
     ] {
         assert!(src.contains(&needle), "fins.wgsl no longer reads {needle}");
     }
+    // The simulation reads the colour's alpha (the local fur length) the same way.
+    let alpha = format!("attributes[i * {floats}u + {}u]", color + 3);
+    assert!(
+        pelage_render::shaders::dynamics().contains(&alpha),
+        "dynamics.wgsl no longer reads {alpha}"
+    );
 }
 
 /// (component count, scalar kind) of a vertex format.

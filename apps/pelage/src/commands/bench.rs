@@ -614,8 +614,15 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         wind: [2.0, 0.0, 1.0],
         ..preset.dynamics.clone()
     };
-    b.gpu.enable_dynamics(&ctx, &b.renderer, &moving, units_per_metre)?;
-    let s = b.scene("fur: 16 shells + fins + dynamics (wind)", true, false, true, full)?;
+    b.gpu
+        .enable_dynamics(&ctx, &b.renderer, &moving, units_per_metre)?;
+    let s = b.scene(
+        "fur: 16 shells + fins + dynamics (wind)",
+        true,
+        false,
+        true,
+        full,
+    )?;
     let dynamics_ms = s.passes.dynamics_wall;
     let dynamics_share = dynamics_ms.map(|d| d / s.median_ms);
     step("dynamics", (s, None));
@@ -624,7 +631,8 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         ..moving.clone()
     };
     b.gpu.set_dynamics(&ctx, &still, units_per_metre)?;
-    let dynamics_scaling = dynamics_scaling(&ctx, &mut b.renderer, &textures, &moving, warmup + frames)?;
+    let dynamics_scaling =
+        dynamics_scaling(&ctx, &mut b.renderer, &textures, &moving, warmup + frames)?;
     let (slope, dynamics_fit_r2) = fit(&(dynamics_scaling.iter())
         .map(|&(n, ms)| (f64::from(n), ms))
         .collect::<Vec<_>>());
@@ -776,7 +784,14 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     let ms = |v: Option<f64>| v.map_or_else(|| "-".to_owned(), |v| format!("{v:.2}"));
     println!(
         "{:<52} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>12}",
-        "per-pass medians, ms", "skin", "dynamics", "shadow", "opaque", "fins", "shells", "fur invoc."
+        "per-pass medians, ms",
+        "skin",
+        "dynamics",
+        "shadow",
+        "opaque",
+        "fins",
+        "shells",
+        "fur invoc."
     );
     for s in report.scenes.iter().filter(|s| s.passes.shadow.is_some()) {
         let p = &s.passes;

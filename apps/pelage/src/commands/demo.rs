@@ -2,7 +2,7 @@
 //! shadowed and fogged, under a camera that follows it and slowly orbits. Writes numbered PNG
 //! frames and an animated GIF. Everything is generated: nothing to download.
 
-use crate::cli::{self, Size, parse_size};
+use crate::cli::{self, Size, parse_size, parse_vector};
 use anyhow::{Context, bail};
 use glam::{Mat4, Vec3, Vec4};
 use pelage_asset::fur_preset;
@@ -47,7 +47,17 @@ pub struct DemoArgs {
     /// Write no GIF (frames only).
     #[arg(long)]
     pub no_gif: bool,
+    /// Fur frozen to the skin (by default it moves: inertia from the gait, gravity, a breeze).
+    #[arg(long)]
+    pub no_dynamics: bool,
+    /// Wind velocity X,Y,Z in m/s, world space (default: the preset's wind, or a light breeze
+    /// of 1.3 m/s across the street where the preset has none).
+    #[arg(long, value_parser = parse_vector, allow_hyphen_values = true)]
+    pub wind: Option<Vec3>,
 }
+
+/// The breeze down the street when the preset has no wind, m/s.
+const BREEZE: [f32; 3] = [1.2, 0.0, 0.5];
 
 /// Most frames one run may write.
 const MAX_FRAMES: u32 = 10_000;
@@ -110,6 +120,14 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         preset.look.shells = n;
     }
     preset.look.validate().context("fur options")?;
+    let mut dynamics = preset.dynamics.clone();
+    dynamics.enabled = !args.no_dynamics;
+    dynamics.wind = match args.wind {
+        Some(w) => w.to_array(),
+        None if dynamics.wind == [0.0; 3] => BREEZE,
+        None => dynamics.wind,
+    };
+    dynamics.validate().context("fur options")?;
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("creating {}", args.out.display()))?;
 
@@ -130,6 +148,21 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         &preset.look,
         preset.look.length * size,
     );
+    if dynamics.enabled {
+        wolf.enable_dynamics(&ctx, &renderer, &dynamics, size / dynamics.body_size)?;
+        // Start settled and in stride: the walk before the first frame (a loop, carried back a
+        // stride a cycle), or its first pose held.
+        let cycle = model.clip_cycle(clip);
+        for t in pelage_core::dynamics::preroll_times(0.0, dynamics.preroll, args.fps) {
+            let pose = match &cycle {
+                Some(c) => model.pose_looped(clip, c, t),
+                None => model.pose(Some(clip), 0.0),
+            };
+            wolf.update(&ctx, &model, &pose);
+            wolf.advance_dynamics(&ctx, f64::from(t));
+            wolf.simulate(&ctx, &mut renderer)?;
+        }
+    }
     let street = street(&ctx, size);
     let stone = renderer.cobblestone_material(&ctx, 256, 8, 5);
     let wood = renderer.material(
@@ -154,6 +187,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         let t = f as f32 / args.fps;
         let pose = model.pose(Some(clip), t);
         wolf.update(&ctx, &model, &pose);
+        wolf.advance_dynamics(&ctx, f64::from(t));
         let bounds = posed_bounds(&model, &pose);
         // Follow the creature, orbiting slowly around it.
         let angle = 0.9 + t * 0.25;
@@ -217,12 +251,17 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         pelage_asset::output::write_atomic(&path, &bytes)?;
     }
     println!(
-        "wrote {} frames to {} ({w}x{h}, {:.0} ms a frame with the PNG, {} triangles a frame, {:.1} props culled a frame, {})",
+        "wrote {} frames to {} ({w}x{h}, {:.0} ms a frame with the PNG, {} triangles a frame, {:.1} props culled a frame, fur {}, {})",
         args.frames,
         args.out.display(),
         per_frame,
         triangles,
         culled as f64 / args.frames as f64,
+        if dynamics.enabled {
+            format!("moving (wind {:?} m/s)", dynamics.wind)
+        } else {
+            "frozen to the skin".to_owned()
+        },
         ctx.choice
     );
     Ok(())

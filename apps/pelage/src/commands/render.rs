@@ -80,6 +80,9 @@ pub struct RenderArgs {
     /// Frames per second for --frames.
     #[arg(long, default_value_t = 30.0)]
     pub fps: f32,
+    /// With --frames: also write the frames as an animated GIF, anim.gif in the --out folder.
+    #[arg(long)]
+    pub gif: bool,
     /// Grow fur: a built-in bake preset, a FurParams TOML, or a fur preset TOML.
     #[arg(long)]
     pub fur: Option<String>,
@@ -168,8 +171,9 @@ enum Subject {
         model: Box<Model>,
         gpu: GpuModel,
         clip: Option<usize>,
-        /// The clip is a loop (times before its start come from its end when pre-rolling).
-        loops: bool,
+        /// How the clip loops, if it does (times before its start come from its end when
+        /// pre-rolling).
+        cycle: Option<pelage_core::model::ClipCycle>,
     },
 }
 
@@ -180,14 +184,14 @@ impl Subject {
             model,
             gpu,
             clip,
-            loops,
+            cycle,
         } = self
         {
-            let ct = match clip {
-                Some(c) if wrap && *loops && t < 0.0 => t.rem_euclid(model.clips[*c].duration()),
-                _ => t,
+            let pose = match (*clip, cycle.as_ref()) {
+                (Some(c), Some(cycle)) if wrap && t < 0.0 => model.pose_looped(c, cycle, t),
+                _ => model.pose(*clip, t),
             };
-            gpu.update(ctx, model, &model.pose(*clip, ct));
+            gpu.update(ctx, model, &pose);
         }
     }
 
@@ -249,6 +253,7 @@ pub fn render_shape(
         time: 0.0,
         frames: None,
         fps: 30.0,
+        gif: false,
         fur: None,
         no_fur: true,
         shells: None,
@@ -382,12 +387,12 @@ fn build_subject(
             if gpu.parts.is_empty() {
                 bail!("{}: the default scene draws no triangles", path.display());
             }
-            let loops = clip.is_some_and(|c| model.clip_loops(c));
+            let cycle = clip.and_then(|c| model.clip_cycle(c));
             Subject::Model {
                 model: Box::new(model),
                 gpu,
                 clip,
-                loops,
+                cycle,
             }
         }
     };
@@ -573,11 +578,14 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
         }
         pelage_asset::output::write_png_rgba8(path, w, h, &rgba)
             .with_context(|| format!("writing {}", path.display()))?;
-        Ok(stats)
+        Ok((stats, rgba))
     };
     match args.frames {
         None => {
-            let stats = frame_to(args.time, &args.out)?;
+            if args.gif {
+                bail!("--gif needs --frames");
+            }
+            let (stats, _) = frame_to(args.time, &args.out)?;
             println!(
                 "wrote {} ({w}x{h}{}, {} triangles, {} shells, {} fins, {}{}; {})",
                 args.out.display(),
@@ -598,16 +606,29 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
             std::fs::create_dir_all(&args.out)
                 .with_context(|| format!("creating {}", args.out.display()))?;
             let bar = cli::progress((range.end - range.start) as u64, "rendering", "frames");
+            let mut gif = Vec::new();
             for f in range.start..range.end {
                 let t = args.time + f as f32 / args.fps;
-                frame_to(t, &args.out.join(format!("frame_{f:05}.png")))?;
+                let (_, rgba) = frame_to(t, &args.out.join(format!("frame_{f:05}.png")))?;
+                if args.gif {
+                    gif.push(rgba);
+                }
                 bar.inc(1);
             }
             bar.finish_and_clear();
+            if args.gif {
+                let path = args.out.join("anim.gif");
+                let delay = (100.0 / args.fps).round().max(2.0) as u16;
+                let bytes = pelage_asset::gif::encode_gif(w, h, &gif, delay)
+                    .with_context(|| format!("encoding {}", path.display()))?;
+                pelage_asset::output::write_atomic(&path, &bytes)?;
+            }
             println!(
-                "wrote {} frames to {}",
+                "wrote {} frames to {}{}{}",
                 range.end - range.start,
-                args.out.display()
+                args.out.display(),
+                if args.gif { " and anim.gif" } else { "" },
+                dynamics_text(simulated, preroll)
             );
         }
     }

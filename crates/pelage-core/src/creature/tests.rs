@@ -334,3 +334,44 @@ fn parameters_are_validated_with_the_field_and_range() {
         );
     }
 }
+
+#[test]
+fn clip_cycles_are_found_with_and_without_root_motion() {
+    let m = default_model();
+    for c in 0..m.clips.len() {
+        let cycle = m.clip_cycle(c).expect("the creature's clips loop");
+        assert_eq!(cycle.root_motion, None, "in place, nothing moves on");
+    }
+    let walking = build(&CreatureParams {
+        root_motion: true,
+        ..Default::default()
+    })
+    .unwrap();
+    let cycle = walking
+        .clip_cycle(0)
+        .expect("a walk with root motion still loops");
+    let (node, stride) = cycle
+        .root_motion
+        .expect("the root moves on a stride a cycle");
+    assert!(stride.z > 0.0 && stride.x.abs() < 1e-4, "{stride}");
+    // Looped, the walk carries on without a jump across the cycle's seam, forward and back.
+    let d = cycle.duration;
+    for seam in [d, 0.0, -d] {
+        let a = walking.evaluate(&walking.pose_looped(0, &cycle, seam - 1e-3));
+        let b = walking.evaluate(&walking.pose_looped(0, &cycle, seam + 1e-3));
+        let jump = (a.world[node].w_axis - b.world[node].w_axis).length();
+        assert!(
+            jump < 0.01 * stride.length(),
+            "seam at {seam}: root jumps {jump}"
+        );
+    }
+    // A clip whose last pose turns a joint away from its first does not loop.
+    let mut once = walking.clone();
+    let turned = (once.clips[0].channels.iter_mut()).find_map(|c| match &mut c.sampler.values {
+        crate::animation::Values::Rotation(v) => Some(v),
+        _ => None,
+    });
+    let last = turned.expect("a rotation channel").last_mut().unwrap();
+    *last = glam::Quat::from_rotation_x(1.0) * *last;
+    assert!(once.clip_cycle(0).is_none());
+}

@@ -9,8 +9,8 @@ use pelage_core::dynamics::{CpuFurSim, FurDynamics, HairInput, hair_input};
 use pelage_core::fur_look::FurLook;
 use pelage_core::model::Model;
 use pelage_render::{
-    FrameScene, GpuContext, GpuFurTextures, GpuModel, OffscreenTarget, Renderer,
-    RendererSettings, posed_bounds,
+    FrameScene, GpuContext, GpuFurTextures, GpuModel, OffscreenTarget, Renderer, RendererSettings,
+    posed_bounds,
 };
 use pelage_test::{gltf_assets, shared_fur_bake, with_gpu};
 
@@ -80,7 +80,9 @@ impl Furry {
         self.gpu
             .update(ctx, &self.model, &self.model.pose(clip, t.rem_euclid(d)));
         self.gpu.advance_dynamics(ctx, f64::from(t));
-        self.gpu.simulate(ctx, &mut self.renderer).expect("simulate");
+        self.gpu
+            .simulate(ctx, &mut self.renderer)
+            .expect("simulate");
     }
 
     /// The simulation's inputs this frame, from the GPU's own skinned vertices.
@@ -141,7 +143,9 @@ fn gpu_dynamics_matches_the_cpu_reference_over_300_frames() {
                 // No tip below its skin's tangent plane (less the clearance).
                 let q = input.rest_dir * input.length + g.offset();
                 assert!(
-                    q.dot(input.normal) >= p.clearance.min(input.rest_dir.dot(input.normal)) * input.length - 1e-4 * input.length,
+                    q.dot(input.normal)
+                        >= p.clearance.min(input.rest_dir.dot(input.normal)) * input.length
+                            - 1e-4 * input.length,
                     "frame {f}, vertex {i}: tip below the skin"
                 );
             }
@@ -177,7 +181,11 @@ fn gpu_dynamics_is_deterministic_and_moves_the_drawn_fur() {
         };
         let mut a = run();
         let b = run();
-        assert_eq!(a.tips(ctx), b.tips(ctx), "the same frames gave different tips");
+        assert_eq!(
+            a.tips(ctx),
+            b.tips(ctx),
+            "the same frames gave different tips"
+        );
         // The same pose drawn with the simulated tips and with the tips zeroed differs.
         let target = OffscreenTarget::new(ctx, 96, 96).expect("target");
         let t = 44.0 / 30.0;
@@ -189,6 +197,9 @@ fn gpu_dynamics_is_deterministic_and_moves_the_drawn_fur() {
         let changed = (moving.chunks(4).zip(frozen.chunks(4)))
             .filter(|(x, y)| (0..3).any(|c| x[c].abs_diff(y[c]) > 8))
             .count();
-        assert!(changed > 100, "moving fur drew like frozen fur ({changed} pixels differ)");
+        assert!(
+            changed > 100,
+            "moving fur drew like frozen fur ({changed} pixels differ)"
+        );
     });
 }
