@@ -302,7 +302,7 @@ impl Model {
     pub fn clip_cycle(&self, clip: usize) -> Option<ClipCycle> {
         let c = self.clips.get(clip)?;
         let d = c.duration();
-        if !(d > 0.0) {
+        if d.is_nan() || d <= 0.0 {
             return None;
         }
         let (a, b) = (self.pose(Some(clip), 0.0), self.pose(Some(clip), d));
