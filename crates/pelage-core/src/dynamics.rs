@@ -240,13 +240,6 @@ pub fn preroll_times(time: f32, preroll: f32, fps: f32) -> Vec<f32> {
     (0..n).map(|i| time - (n - i) as f32 / fps).collect()
 }
 
-impl FurDynamics {
-    /// The keys a `[dynamics]` table may hold, for messages.
-    pub fn keys() -> impl Iterator<Item = &'static str> {
-        Self::FIELDS.iter().map(|s| s.name)
-    }
-}
-
 /// The CPU reference of a whole fur: one [`HairState`] per vertex, stepped with [`step_hair`].
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct CpuFurSim {

@@ -19,6 +19,12 @@
 //! [`crate::passes::deep_opacity::support`] allows, and [`FurRenderer::record_deep_opacity`]
 //! each frame after [`FurRenderer::prepare`] and before the pass that draws the fur.
 //!
+//! Fur that moves: make a [`DynamicsPass`](crate::passes::dynamics::DynamicsPass) and a
+//! [`GpuFurSim`](crate::passes::dynamics::GpuFurSim) per fur, call
+//! [`GpuFurSim::advance`](crate::passes::dynamics::GpuFurSim::advance) with the scene time each
+//! frame and record the pass after skinning: it writes [`GpuFur::tips`], which the shells, fins
+//! and casters recorded here bend toward.
+//!
 //! Nothing here installs a device error handler or reads files; errors surface through the
 //! host's own wgpu error handling.
 

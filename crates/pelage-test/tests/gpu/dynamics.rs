@@ -18,6 +18,7 @@ use pelage_test::{gltf_assets, shared_fur_bake, with_gpu};
 pub(crate) const TESTS: &[pelage_test::harness::Test] = pelage_test::tests!(Adapter:
     gpu_dynamics_matches_the_cpu_reference_over_300_frames,
     gpu_dynamics_is_deterministic_and_moves_the_drawn_fur,
+    gpu_dynamics_survives_extreme_parameters_and_jumps,
 );
 
 /// Fur length as a fraction of the Fox's size (its preset's).
@@ -201,5 +202,57 @@ fn gpu_dynamics_is_deterministic_and_moves_the_drawn_fur() {
             changed > 100,
             "moving fur drew like frozen fur ({changed} pixels differ)"
         );
+    });
+}
+
+/// The stiffest, least damped, heaviest, windiest fur there may be, its clip jumping about in
+/// time: every tip stays finite and within two hair lengths of its rest position (no NaN, no
+/// runaway), and a jump starts it again settled (no velocity).
+fn gpu_dynamics_survives_extreme_parameters_and_jumps() {
+    with_gpu(|ctx| {
+        for (stiffness, damping) in [(50.0, 0.0), (0.2, 0.0), (0.2, 4.0)] {
+            let p = FurDynamics {
+                enabled: true,
+                stiffness,
+                damping,
+                gravity: 10.0,
+                inertia: 10.0,
+                wind: [50.0, -50.0, 50.0],
+                gust: 2.0,
+                turbulence: 2.0,
+                clearance: 0.9,
+                ..Default::default()
+            };
+            let mut fox = furry_fox(ctx, &p);
+            let look = fox.gpu.parts[0].fur.as_ref().expect("fur").look.clone();
+            let mut t = 0.0f32;
+            for f in 0..40 {
+                // Every tenth frame jumps ahead (a cut), the rest run at 60 fps.
+                t += if f % 10 == 9 { 3.0 } else { 1.0 / 60.0 };
+                fox.step(ctx, t);
+            }
+            let inputs = fox.inputs(ctx, &look);
+            let sim = fox.gpu.parts[0].sim.as_ref().expect("sim");
+            let state = sim.read_state(ctx).expect("state");
+            for (i, (s, input)) in state.iter().zip(&inputs).enumerate() {
+                let o = s.offset();
+                assert!(
+                    o.is_finite() && s.velocity().is_finite(),
+                    "{stiffness} Hz: NaN at {i}"
+                );
+                assert!(
+                    o.length() <= 2.0 * input.length * (1.0 + 1e-4),
+                    "{stiffness} Hz: vertex {i} ran away: {o}"
+                );
+            }
+            // A jump now: settled, at rest.
+            fox.step(ctx, t + 5.0);
+            let sim = fox.gpu.parts[0].sim.as_ref().expect("sim");
+            let state = sim.read_state(ctx).expect("state");
+            assert!(
+                state.iter().all(|s| s.velocity().length() == 0.0),
+                "a reset is at rest"
+            );
+        }
     });
 }
