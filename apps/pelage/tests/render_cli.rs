@@ -14,6 +14,7 @@ fn main() -> std::process::ExitCode {
                 an_absurd_size_is_refused_before_allocating,
                 the_reference_and_the_fur_shadow_method_are_reported,
                 wind_leans_the_fur_downwind,
+                frames_with_gif_write_an_animation,
             ),
             pelage_test::tests!(Nothing:
                 an_out_of_range_lighting_field_names_it_and_its_range,
@@ -164,6 +165,35 @@ fn wind_leans_the_fur_downwind() {
         e > s + 1.0 && w < s - 1.0,
         "silhouette middles: west {w:.2}, still {s:.2}, east {e:.2}"
     );
+}
+
+/// `--frames A..B --gif` writes the PNG frames and anim.gif of them; `--gif` alone is refused.
+fn frames_with_gif_write_an_animation() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("seq");
+    let o = pelage()
+        .args([
+            "render", "--mesh", "cube", "--size", "48x32", "--frames", "0..3", "--gif",
+        ])
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("anim.gif"));
+    let gif = std::fs::read(out.join("anim.gif")).unwrap();
+    assert_eq!(&gif[..6], b"GIF89a");
+    for f in 0..3 {
+        assert!(out.join(format!("frame_{f:05}.png")).is_file());
+    }
+    let o = pelage()
+        .args(["render", "--mesh", "cube", "--size", "48x32", "--gif"])
+        .arg("--out")
+        .arg(dir.path().join("x.png"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--gif needs --frames"));
 }
 
 /// A wind component past its range is refused before any rendering, naming the range.

@@ -126,6 +126,11 @@ screenshot = "{resized}"
             "height=64",
             "--set",
             "look.shells=6",
+            // The fur moves in a breeze while the session runs.
+            "--set",
+            "dynamics.enabled=true",
+            "--set",
+            "dynamics.wind=[1.5, 0.0, 0.0]",
         ])
         .output()
         .unwrap();
@@ -158,6 +163,17 @@ screenshot = "{resized}"
         .parse()
         .unwrap();
     let curl = saved["params"]["curl_radius"].as_float().unwrap();
+    // ... and the dynamics it ran with.
+    assert_eq!(
+        saved["dynamics"]["enabled"].as_bool(),
+        Some(true),
+        "{saved}"
+    );
+    assert_eq!(
+        saved["dynamics"]["wind"][0].as_float(),
+        Some(1.5),
+        "{saved}"
+    );
     assert!(
         (curl - after).abs() < 1e-3,
         "saved curl {curl}, slider {after}"

@@ -526,6 +526,9 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     if !args.time.is_finite() {
         bail!("--time {} is not a number of seconds", args.time);
     }
+    if args.gif && args.frames.is_none() {
+        bail!("--gif needs --frames (a GIF of one frame is a PNG)");
+    }
     if let Some(w) = args.wind {
         // Checked before any GPU work: the same range the preset's [dynamics] wind has.
         let d = pelage_core::dynamics::FurDynamics {
@@ -582,9 +585,6 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     };
     match args.frames {
         None => {
-            if args.gif {
-                bail!("--gif needs --frames");
-            }
             let (stats, _) = frame_to(args.time, &args.out)?;
             println!(
                 "wrote {} ({w}x{h}{}, {} triangles, {} shells, {} fins, {}{}; {})",

@@ -520,7 +520,10 @@ impl ViewerApp {
             .and_then(|c| s.model.clips.get(c))
             .map_or(0.0, |c| c.duration());
         if self.playing {
-            self.sim_time += f64::from(dt * self.speed);
+            // At most the simulation's longest frame: a slow window (or a fast speed) slows the
+            // fur down rather than resetting it every frame.
+            let most = pelage_core::dynamics::STEP * pelage_core::dynamics::MAX_SUBSTEPS as f32;
+            self.sim_time += f64::from((dt * self.speed).min(most));
         }
         if self.playing && duration > 0.0 {
             self.time = (self.time + dt * self.speed).rem_euclid(duration);
