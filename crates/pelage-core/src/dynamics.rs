@@ -142,16 +142,14 @@ impl FurDynamics {
     /// Checks every field against [`FurDynamics::FIELDS`]; the error names the first bad field,
     /// its value and its range.
     pub fn validate(&self) -> Result<(), DynamicsError> {
-        for spec in Self::FIELDS {
-            if let Err(v) = spec.check(self) {
-                return Err(DynamicsError {
-                    field: spec.name,
-                    value: v.to_string(),
-                    range: spec.range_text(Notation::Interval),
-                });
-            }
+        match crate::field_table::first_out_of_range(Self::FIELDS, self, Notation::Interval) {
+            Some((field, value, range)) => Err(DynamicsError {
+                field,
+                value,
+                range,
+            }),
+            None => Ok(()),
         }
-        Ok(())
     }
 
     /// Angular natural frequency of a [`REFERENCE_LENGTH`] hair, rad/s.

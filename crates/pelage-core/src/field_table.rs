@@ -353,6 +353,19 @@ pub fn find<'a, T>(table: &'a [FieldSpec<T>], name: &str) -> Option<&'a FieldSpe
     table.iter().find(|s| s.name == name)
 }
 
+/// The first field of `table` whose value in `t` is out of its range: its name, the value as
+/// text and the range in `notation` (what a struct's `validate` reports).
+pub fn first_out_of_range<T>(
+    table: &[FieldSpec<T>],
+    t: &T,
+    notation: Notation,
+) -> Option<(&'static str, String, String)> {
+    table.iter().find_map(|spec| {
+        let v = spec.check(t).err()?;
+        Some((spec.name, v.to_string(), spec.range_text(notation)))
+    })
+}
+
 /// Checks a table against its struct's default and serialised form; for each struct's tests.
 /// `keys` are the struct's serialised field names (for example a TOML table's keys). Returns
 /// every problem found, empty when the table is sound: each key in the table exactly once and

@@ -221,16 +221,14 @@ impl FurLook {
     /// Checks every field against [`FurLook::FIELDS`]; the error names the first bad field,
     /// its value and its range.
     pub fn validate(&self) -> Result<(), LookError> {
-        for spec in Self::FIELDS {
-            if let Err(v) = spec.check(self) {
-                return Err(LookError {
-                    field: spec.name,
-                    value: v.to_string(),
-                    range: spec.range_text(Notation::Interval),
-                });
-            }
+        match crate::field_table::first_out_of_range(Self::FIELDS, self, Notation::Interval) {
+            Some((field, value, range)) => Err(LookError {
+                field,
+                value,
+                range,
+            }),
+            None => Ok(()),
         }
-        Ok(())
     }
 
     /// Height of shell `k` (0-based) of `self.shells`, in 0..=1 of the fur length.

@@ -33,57 +33,26 @@ pub struct DynamicsPass {
     pub layout: wgpu::BindGroupLayout,
 }
 
-fn storage(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::COMPUTE,
-        ty: wgpu::BindingType::Buffer {
-            ty: wgpu::BufferBindingType::Storage { read_only },
-            has_dynamic_offset: false,
-            min_binding_size: None,
-        },
-        count: None,
-    }
-}
-
 impl DynamicsPass {
     /// Compiles the simulation shader.
     pub fn new(device: &wgpu::Device) -> DynamicsPass {
+        use crate::layouts::{compute_storage_entry as storage, compute_uniform_entry};
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("DynamicsPass::layout"),
             entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::COMPUTE,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: wgpu::BufferSize::new(
-                            size_of::<DynamicsUniforms>() as u64
-                        ),
-                    },
-                    count: None,
-                },
+                compute_uniform_entry(0, size_of::<DynamicsUniforms>()),
                 storage(1, true),
                 storage(2, true),
                 storage(3, false),
                 storage(4, false),
             ],
         });
-        let (module, pipeline_layout) = crate::layouts::module_and_layout(
+        let pipeline = crate::layouts::compute_pipeline(
             device,
             "DynamicsPass",
             &crate::shaders::dynamics(),
-            &[Some(&layout)],
+            &layout,
         );
-        let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-            label: Some("DynamicsPass::pipeline"),
-            layout: Some(&pipeline_layout),
-            module: &module,
-            entry_point: Some("cs_main"),
-            compilation_options: Default::default(),
-            cache: None,
-        });
         DynamicsPass { pipeline, layout }
     }
 

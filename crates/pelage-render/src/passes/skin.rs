@@ -44,58 +44,22 @@ pub struct SkinPass {
     pub layout: wgpu::BindGroupLayout,
 }
 
-fn storage(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::COMPUTE,
-        ty: wgpu::BindingType::Buffer {
-            ty: wgpu::BufferBindingType::Storage { read_only },
-            has_dynamic_offset: false,
-            min_binding_size: None,
-        },
-        count: None,
-    }
-}
-
 impl SkinPass {
     /// Compiles the skinning shader and creates its pipeline and bind group layout.
     pub fn new(device: &wgpu::Device) -> SkinPass {
+        use crate::layouts::{compute_storage_entry as storage, compute_uniform_entry};
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("SkinPass::layout"),
             entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::COMPUTE,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: wgpu::BufferSize::new(size_of::<SkinParams>() as u64),
-                    },
-                    count: None,
-                },
+                compute_uniform_entry(0, size_of::<SkinParams>()),
                 storage(1, true),
                 storage(2, true),
                 storage(3, true),
                 storage(4, false),
             ],
         });
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("SkinPass::shader"),
-            source: wgpu::ShaderSource::Wgsl(crate::shaders::skin().into()),
-        });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("SkinPass::pipeline_layout"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
-        let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-            label: Some("SkinPass::pipeline"),
-            layout: Some(&pipeline_layout),
-            module: &module,
-            entry_point: Some("cs_main"),
-            compilation_options: Default::default(),
-            cache: None,
-        });
+        let pipeline =
+            crate::layouts::compute_pipeline(device, "SkinPass", &crate::shaders::skin(), &layout);
         SkinPass { pipeline, layout }
     }
 
