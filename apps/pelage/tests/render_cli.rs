@@ -51,6 +51,35 @@ fn render_writes_a_png_of_the_lit_mesh() {
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
 }
 
+/// `pelage render --mesh sphere --no-ground --fur PRESET --size SIZE EXTRA --out OUT`, which
+/// must succeed: the image and what it printed.
+fn furry_sphere(
+    preset: &std::path::Path,
+    size: &str,
+    extra: &[&str],
+    out: &std::path::Path,
+) -> (image::RgbaImage, String) {
+    let o = pelage()
+        .args([
+            "render",
+            "--mesh",
+            "sphere",
+            "--no-ground",
+            "--size",
+            size,
+            "--fur",
+        ])
+        .arg(preset)
+        .args(extra)
+        .arg("--out")
+        .arg(out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stdout = String::from_utf8_lossy(&o.stdout).into_owned();
+    (image::open(out).unwrap().to_rgba8(), stdout)
+}
+
 /// `--reference` draws 64 shells at twice the size and averages down to the size asked for;
 /// `--fur-shadows hashed` and the default say which method the fur's shadows used.
 fn the_reference_and_the_fur_shadow_method_are_reported() {
@@ -58,26 +87,7 @@ fn the_reference_and_the_fur_shadow_method_are_reported() {
     let preset = dir.path().join("fur.toml");
     std::fs::write(&preset, "bake = \"guard\"\n[params]\ndensity = 2000\nslices = 8\nwidth = 64\nheight = 64\n[look]\nshells = 4\n").unwrap();
     let run = |extra: &[&str], name: &str| {
-        let out = dir.path().join(name);
-        let o = pelage()
-            .args([
-                "render",
-                "--mesh",
-                "sphere",
-                "--size",
-                "64x48",
-                "--no-ground",
-                "--fur",
-            ])
-            .arg(&preset)
-            .args(extra)
-            .arg("--out")
-            .arg(&out)
-            .output()
-            .unwrap();
-        let stdout = String::from_utf8_lossy(&o.stdout).into_owned();
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        let img = image::open(&out).unwrap().to_rgba8();
+        let (img, stdout) = furry_sphere(&preset, "64x48", extra, &dir.path().join(name));
         assert_eq!(img.dimensions(), (64, 48), "{stdout}");
         stdout
     };
@@ -112,27 +122,10 @@ fn wind_leans_the_fur_downwind() {
          [dynamics]\ngust = 0.0\nturbulence = 0.0\n",
     )
     .unwrap();
+    let view = ["--no-shadows", "--view", "0,0,1", "--zoom", "1.6"];
     let run = |extra: &[&str], name: &str| {
-        let out = dir.path().join(name);
-        let o = pelage()
-            .args([
-                "render",
-                "--mesh",
-                "sphere",
-                "--size",
-                "96x96",
-                "--no-ground",
-            ])
-            .args(["--no-shadows", "--view", "0,0,1", "--zoom", "1.6", "--fur"])
-            .arg(&preset)
-            .args(extra)
-            .arg("--out")
-            .arg(&out)
-            .output()
-            .unwrap();
-        let stdout = String::from_utf8_lossy(&o.stdout).into_owned();
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        (image::open(&out).unwrap().to_rgba8(), stdout)
+        let args: Vec<&str> = view.iter().chain(extra).copied().collect();
+        furry_sphere(&preset, "96x96", &args, &dir.path().join(name))
     };
     let (still, text) = run(&["--no-dynamics"], "still.png");
     assert!(!text.contains("fur dynamics"), "{text}");
