@@ -14,7 +14,7 @@
 //! it from the subject's size ([`FurDynamics::body_size`]), as it takes the fur length.
 //! Must not depend on any GPU or file crate.
 
-mod noise;
+pub mod noise;
 mod step;
 #[cfg(test)]
 mod tests;

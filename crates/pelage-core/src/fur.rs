@@ -4,7 +4,8 @@
 //! as a particle system in spherical coordinates ([`hairs`]), voxelized into a tiling volume of
 //! N slices whose alpha is hair density and RGB the hair tangent ([`volume`]), drawn side-on
 //! into a fin texture ([`fin`]), drawn as line strips into a preview image ([`preview`]), and
-//! the volume gets a box-filtered mip chain ([`mips`]). [`params`] holds the knobs, read from
+//! the volume gets a box-filtered mip chain ([`mips`]); [`strands`] grows the same hairs as
+//! geometry over a mesh. [`params`] holds the knobs, read from
 //! TOML presets (built-ins in [`presets`]); [`rng`] the seeded generator.
 //!
 //! Everything here is deterministic from the parameters: the same [`FurParams`] give the same
@@ -19,6 +20,7 @@ pub mod presets;
 pub mod preview;
 pub mod rng;
 mod splat;
+pub mod strands;
 pub mod volume;
 
 #[cfg(test)]

@@ -74,6 +74,19 @@ pub struct FurLook {
     /// dense; 0 = it casts no shadow on fur, skin or ground). Below 1 stands in for the light
     /// that many bounces carry deeper into a real coat.
     pub shadow_density: f32,
+    /// Strands grown over the mesh from the same hairs, where the renderer draws them (0 = shells
+    /// and fins only). They fade in as the fur grows on screen (`strand_fade_start` to
+    /// `strand_fade_end`), and the outer shells and the fins fade out as they do.
+    pub strands: u32,
+    /// Segments per strand.
+    pub strand_segments: u32,
+    /// Strand width relative to the bake's hair thickness.
+    pub strand_width: f32,
+    /// Fur length on screen, pixels, below which no strands are drawn.
+    pub strand_fade_start: f32,
+    /// Fur length on screen, pixels, from which the strands are fully drawn (and the outer
+    /// shells and fins fully faded). 0 for both = strands always.
+    pub strand_fade_end: f32,
 }
 
 impl Default for FurLook {
@@ -107,6 +120,11 @@ impl Default for FurLook {
             tip_color: [1.15, 1.1, 1.05],
             occlusion: 0.5,
             shadow_density: 0.5,
+            strands: 0,
+            strand_segments: 6,
+            strand_width: 1.0,
+            strand_fade_start: 3.0,
+            strand_fade_end: 8.0,
         }
     }
 }
@@ -216,6 +234,40 @@ impl FurLook {
             0.0,
             10.0,
         ),
+        FieldSpec::int(
+            field!(FurLook: U32 strands),
+            "strands",
+            0,
+            crate::fur::strands::MAX_STRANDS as u64,
+        )
+        .section("Strands"),
+        FieldSpec::int(
+            field!(FurLook: U32 strand_segments),
+            "strand segments",
+            1,
+            32,
+        ),
+        FieldSpec::float(
+            field!(FurLook: F32 strand_width),
+            "strand width",
+            0.05,
+            20.0,
+        )
+        .log(),
+        FieldSpec::float(
+            field!(FurLook: F32 strand_fade_start),
+            "strands from (fur px)",
+            0.0,
+            10000.0,
+        )
+        .track(0.0, 64.0),
+        FieldSpec::float(
+            field!(FurLook: F32 strand_fade_end),
+            "strands full at (fur px)",
+            0.0,
+            10000.0,
+        )
+        .track(0.0, 64.0),
     ];
 
     /// Checks every field against [`FurLook::FIELDS`]; the error names the first bad field,
@@ -229,6 +281,27 @@ impl FurLook {
             }),
             None => Ok(()),
         }
+    }
+
+    /// How much of the fur is drawn as strands (0 none: shells and fins; 1 all: strands and the
+    /// inner shells) when it is `pixels` long on screen: a smooth step from `strand_fade_start`
+    /// to `strand_fade_end`, 1 everywhere when both are 0, 0 without strands.
+    pub fn strand_weight(&self, pixels: f32) -> f32 {
+        if self.strands == 0 {
+            return 0.0;
+        }
+        let (a, b) = (
+            self.strand_fade_start,
+            self.strand_fade_end.max(self.strand_fade_start),
+        );
+        if b <= 0.0 {
+            return 1.0;
+        }
+        if b - a < 1e-6 {
+            return if pixels >= b { 1.0 } else { 0.0 };
+        }
+        let t = ((pixels - a) / (b - a)).clamp(0.0, 1.0);
+        t * t * (3.0 - 2.0 * t)
     }
 
     /// Height of shell `k` (0-based) of `self.shells`, in 0..=1 of the fur length.
@@ -303,7 +376,7 @@ mod tests {
     #[test]
     fn the_table_lists_every_field_once_and_the_defaults_are_in_range() {
         let keys = keys();
-        assert_eq!(keys.len(), 28, "{keys:?}");
+        assert_eq!(keys.len(), 33, "{keys:?}");
         let problems = crate::field_table::audit(FurLook::FIELDS, &keys, &FurLook::default());
         assert!(problems.is_empty(), "{problems:#?}");
     }

@@ -333,6 +333,8 @@ pub struct FrameStats {
     pub shells: u32,
     /// Fin quads drawn.
     pub fins: u64,
+    /// Fur strands drawn.
+    pub strands: u64,
     /// The fur cast its shadows through the deep opacity map (false: through the shadow map's
     /// hashed casters, or not at all).
     pub deep_fur_shadows: bool,

@@ -45,6 +45,8 @@ pub struct FurToggles {
     pub shells: bool,
     /// The fins along silhouette edges.
     pub fins: bool,
+    /// The strands, of fur that has them (as each object's strand weight says).
+    pub strands: bool,
     /// The opaque surface under the fur.
     pub skin: bool,
     /// The fur casts shadows, so it shadows the ground, the skin and other fur; off = only
@@ -61,6 +63,7 @@ impl Default for FurToggles {
         FurToggles {
             shells: true,
             fins: true,
+            strands: true,
             skin: true,
             cast_shadows: true,
             deep_shadows: true,

@@ -179,6 +179,8 @@ pub struct GpuFur {
     /// [`GpuFurSim`](crate::passes::dynamics::GpuFurSim) writes it. The shells and fins bend
     /// toward it: a point at height h of the hair moves by `tip * h^2`.
     pub tips: wgpu::Buffer,
+    /// Strands grown on it ([`GpuFur::set_strands`]); none by default.
+    pub strands: Option<crate::passes::strands::GpuStrands>,
     base_color: Vec4,
     slices: u32,
     alpha: AlphaHistogram,
@@ -369,10 +371,32 @@ impl GpuFur {
             length,
             vertex_count,
             tips,
+            strands: None,
             base_color,
             slices: textures.slices,
             alpha: textures.alpha.clone(),
         }
+    }
+
+    /// Grows `strands` (made on `mesh`, this fur's mesh) on this fur, drawn as wide as its look's
+    /// `strand_width` says; `None` removes them.
+    pub fn set_strands(
+        &mut self,
+        device: &wgpu::Device,
+        layouts: &Layouts,
+        mesh: &Mesh,
+        strands: Option<&pelage_core::fur::strands::Strands>,
+    ) {
+        self.strands = strands.map(|s| {
+            crate::passes::strands::GpuStrands::new(
+                device,
+                layouts,
+                self,
+                mesh,
+                s,
+                self.look.strand_width,
+            )
+        });
     }
 
     /// Triangles of the mesh the fur grows on.
@@ -390,6 +414,9 @@ impl GpuFur {
     /// Changes the look (shell count, colours, ...) without rebuilding anything else.
     pub fn set_look(&mut self, queue: &wgpu::Queue, look: &FurLook, slices: u32, base_color: Vec4) {
         self.look = look.clone();
+        if let Some(s) = &self.strands {
+            s.set_width(queue, look.strand_width);
+        }
         queue.write_buffer(
             &self.uniforms,
             0,

@@ -36,6 +36,7 @@ use crate::layouts::ShadowMaps;
 use crate::object_slots::ObjectSlots;
 use crate::passes::deep_opacity::DeepOpacity;
 use crate::passes::fur::{FinPass, ShellPass};
+use crate::passes::strands::StrandPass;
 use crate::target::TargetFormat;
 use crate::uniforms::FrameUniforms;
 use glam::{Mat4, Vec3, Vec4};
@@ -143,6 +144,38 @@ pub struct FurInstance<'a> {
     pub fur: &'a GpuFur,
     /// Model to world.
     pub transform: Mat4,
+    /// How much of it is drawn as strands, 0..1 (its level of detail: the strands' opacity,
+    /// and how far the outer shells and the fins fade out); see
+    /// [`FurLook::strand_weight`](pelage_core::fur_look::FurLook::strand_weight) and
+    /// [`fur_pixels`].
+    pub strands: f32,
+}
+
+impl<'a> FurInstance<'a> {
+    /// `fur` placed by `transform`, with the strand weight of its look when it is `pixels`
+    /// long on screen ([`fur_pixels`]).
+    pub fn new(fur: &'a GpuFur, transform: Mat4, pixels: f32) -> FurInstance<'a> {
+        let strands = if fur.strands.is_some() {
+            fur.look.strand_weight(pixels)
+        } else {
+            0.0
+        };
+        FurInstance {
+            fur,
+            transform,
+            strands,
+        }
+    }
+}
+
+/// How long fur `length` world units long looks on screen, pixels, seen `distance` away through
+/// `view_proj` (its vertical scale) into a target `height` pixels high.
+pub fn fur_pixels(view_proj: &Mat4, view: &Mat4, length: f32, distance: f32, height: u32) -> f32 {
+    // The projection's vertical scale (1 / tan(fov / 2) for a perspective camera): view_proj
+    // = P V, so P = view_proj V^-1.
+    let p = *view_proj * view.inverse();
+    let scale = p.y_axis.y.abs();
+    length * scale * height as f32 * 0.5 / distance.max(1e-6)
 }
 
 /// What [`FurRenderer`] draws in one frame: every furry object (all of them cast shadows), the
@@ -157,6 +190,8 @@ pub struct FurDraws<'a> {
     pub shells: bool,
     /// Draw the fins.
     pub fins: bool,
+    /// Draw the strands (of instances that have them, as their strand weight says).
+    pub strands: bool,
     /// Draw shadow casters in [`FurRenderer::record_shadow_casters`] and
     /// [`FurRenderer::record_deep_opacity`].
     pub cast_shadows: bool,
@@ -174,6 +209,7 @@ impl<'a> FurDraws<'a> {
             visible,
             shells: true,
             fins: true,
+            strands: true,
             cast_shadows: true,
             deep_shadows: true,
         }
@@ -194,6 +230,7 @@ pub struct FurRenderer {
     target: TargetFormat,
     shells: ShellPass,
     fins: FinPass,
+    strands: StrandPass,
     frame_buffer: wgpu::Buffer,
     frame_bind_group: wgpu::BindGroup,
     /// The frame group with 1x1 stand-ins for the shadow maps, for drawing into a shadow map.
@@ -227,6 +264,7 @@ impl FurRenderer {
     ) -> FurRenderer {
         let shells = ShellPass::new(device, &layouts, &target);
         let fins = FinPass::new(device, &layouts, &target);
+        let strands = StrandPass::new(device, &layouts, &target);
         let frame_buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("FurRenderer::frame_uniforms"),
             size: size_of::<FrameUniforms>() as u64,
@@ -256,6 +294,7 @@ impl FurRenderer {
             target,
             shells,
             fins,
+            strands,
             frame_buffer,
             frame_bind_group,
             casting_bind_group,
@@ -455,21 +494,49 @@ impl FurRenderer {
     ) {
         queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(uniforms));
         self.deep_on = uniforms.fur_shadow.x > 0.5;
-        self.objects.write(
+        // An instance's strands are drawn only when the frame draws strands at all.
+        let strands = |d: &FurInstance<'_>| if draws.strands { d.strands } else { 0.0 };
+        self.objects.write_uniforms(
             device,
             queue,
             &self.layouts,
-            draws.instances.iter().map(|d| d.transform),
+            (draws.instances.iter())
+                .map(|d| crate::uniforms::ObjectUniforms::with_strands(d.transform, strands(d))),
         );
     }
 
-    /// Fins, then shells, of the visible instances, into `pass` (a pass of this renderer's
-    /// [`TargetFormat`], after the opaque geometry).
+    /// Strands, fins, then shells, of the visible instances, into `pass` (a pass of this
+    /// renderer's [`TargetFormat`], after the opaque geometry).
     pub fn record(&self, pass: &mut wgpu::RenderPass<'_>, draws: &FurDraws<'_>) -> FrameStats {
         let mut stats = FrameStats::default();
+        self.record_strands(pass, draws, &mut stats);
         self.record_fins(pass, draws, &mut stats);
         self.record_shells(pass, draws, &mut stats);
         stats
+    }
+
+    /// The strands alone (when `draws.strands`, of the instances with strands and a strand
+    /// weight above 0). Before the fins and shells: they write depth on multisampled targets.
+    pub fn record_strands(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        draws: &FurDraws<'_>,
+        stats: &mut FrameStats,
+    ) {
+        if !draws.strands {
+            return;
+        }
+        pass.set_bind_group(0, &self.frame_bind_group, &[]);
+        for &i in &draws.visible {
+            let Some(d) = draws.instances.get(i as usize) else {
+                continue;
+            };
+            if d.strands <= 0.0 {
+                continue;
+            }
+            self.objects.bind(pass, 2, i as usize);
+            self.strands.record(pass, d.fur, self.deep_on, stats);
+        }
     }
 
     /// The fins alone (when `draws.fins`).

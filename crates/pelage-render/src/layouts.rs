@@ -1,6 +1,7 @@
 //! Every bind group layout, made once in one place. Group 0 = frame/view, 1 = material,
 //! 2 = object (dynamic offset into one uniform buffer).
 
+use crate::passes::strands::StrandUniforms;
 use crate::uniforms::{FrameUniforms, FurUniforms, MaterialUniforms, ObjectUniforms};
 
 /// The bind group layouts every pipeline is made with (cloned handles share the same layouts).
@@ -17,6 +18,9 @@ pub struct Layouts {
     pub fur: wgpu::BindGroupLayout,
     /// Group 3 of the fin pass: skinned vertices, attributes and fin edges as storage.
     pub fin_geometry: wgpu::BindGroupLayout,
+    /// Group 3 of the strand pass: strand uniforms, roots, shapes, skinned vertices and
+    /// attributes (storage).
+    pub strands: wgpu::BindGroupLayout,
 }
 
 fn texture_entry(
@@ -193,12 +197,26 @@ impl Layouts {
                 vertex_storage_entry(2),
             ],
         });
+        let strands = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("Layouts::strands"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    visibility: wgpu::ShaderStages::VERTEX,
+                    ..uniform_entry(0, size_of::<StrandUniforms>(), false)
+                },
+                vertex_storage_entry(1),
+                vertex_storage_entry(2),
+                vertex_storage_entry(3),
+                vertex_storage_entry(4),
+            ],
+        });
         Layouts {
             frame,
             material,
             object,
             fur,
             fin_geometry,
+            strands,
         }
     }
 

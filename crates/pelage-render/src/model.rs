@@ -192,6 +192,52 @@ impl GpuModel {
         }
     }
 
+    /// Grows `count` strands of `segments` segments over the furry parts (shared among them by
+    /// area) with the hair shapes of `params` (the bake's), roots from `params.seed`; 0 removes
+    /// them. Refuses a count or segment count out of range, or parts with no fur to grow on.
+    pub fn grow_strands(
+        &mut self,
+        ctx: &GpuContext,
+        renderer: &Renderer,
+        model: &Model,
+        params: &pelage_core::fur::FurParams,
+        count: u32,
+        segments: u32,
+    ) -> Result<(), pelage_core::fur::strands::StrandError> {
+        let meshes: Vec<&Mesh> = (self.parts.iter())
+            .map(|p| &model.meshes[p.mesh_index].primitives[p.primitive].mesh)
+            .collect();
+        let area = |m: &Mesh| -> f32 {
+            (m.triangles())
+                .map(|[a, b, c]| {
+                    let (a, b, c) = (
+                        m.positions[a as usize],
+                        m.positions[b as usize],
+                        m.positions[c as usize],
+                    );
+                    0.5 * (b - a).cross(c - a).length()
+                })
+                .sum()
+        };
+        let total: f32 = meshes.iter().map(|m| area(m)).sum::<f32>().max(1e-12);
+        for (part, mesh) in self.parts.iter_mut().zip(meshes) {
+            let Some(fur) = part.fur.as_mut() else {
+                continue;
+            };
+            let n = (count as f32 * area(mesh) / total).round() as u32;
+            let strands = if n == 0 {
+                None
+            } else {
+                let seed = params.seed ^ ((part.node as u64) << 32);
+                Some(pelage_core::fur::strands::grow(
+                    mesh, params, n, segments, seed,
+                )?)
+            };
+            fur.set_strands(&ctx.device, &renderer.layouts, mesh, strands.as_ref());
+        }
+        Ok(())
+    }
+
     /// Makes every furry part's fur move with `params` (see [`GpuFurSim`]) in a world of
     /// `units_per_metre`; replaces earlier simulations. Refuses parameters out of range.
     pub fn enable_dynamics(

@@ -71,7 +71,18 @@ impl ObjectSlots {
         layouts: &Layouts,
         transforms: impl ExactSizeIterator<Item = Mat4>,
     ) {
-        let n = transforms.len() as u64;
+        self.write_uniforms(device, queue, layouts, transforms.map(ObjectUniforms::new));
+    }
+
+    /// Writes one slot per object, slot i for `objects[i]`, growing the buffer if needed.
+    pub fn write_uniforms(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        layouts: &Layouts,
+        objects: impl ExactSizeIterator<Item = ObjectUniforms>,
+    ) {
+        let n = objects.len() as u64;
         if n > self.capacity {
             self.capacity = n.next_power_of_two();
             (self.buffer, self.bind_group) =
@@ -81,10 +92,9 @@ impl ObjectSlots {
             return;
         }
         let mut staging = vec![0u8; (self.stride * n) as usize];
-        for (i, m) in transforms.enumerate() {
+        for (i, o) in objects.enumerate() {
             let at = i * self.stride as usize;
-            staging[at..at + size_of::<ObjectUniforms>()]
-                .copy_from_slice(bytemuck::bytes_of(&ObjectUniforms::new(m)));
+            staging[at..at + size_of::<ObjectUniforms>()].copy_from_slice(bytemuck::bytes_of(&o));
         }
         queue.write_buffer(&self.buffer, 0, &staging);
     }

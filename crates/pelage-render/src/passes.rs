@@ -9,3 +9,4 @@ pub mod mesh;
 pub mod probe;
 pub mod shadow;
 pub mod skin;
+pub mod strands;

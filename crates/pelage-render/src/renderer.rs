@@ -196,6 +196,7 @@ impl Renderer {
                 writes,
             );
             self.mesh_pass.record(&mut pass, &frame, &mut stats);
+            self.fur.record_strands(&mut pass, &fur, &mut stats);
             self.hooks.mark(&mut pass, Mark::BeforeFins);
             self.fur.record_fins(&mut pass, &fur, &mut stats);
             self.hooks.mark(&mut pass, Mark::BeforeShells);
@@ -261,15 +262,31 @@ impl Renderer {
 
         // The fur: every furry object casts, the visible ones are drawn back to front.
         // Object i's fur is instance slot_of[i]: one pass, no search per visible object.
+        // Its strand weight from how long its fur looks on screen at its bounds' centre.
         let mut instances = Vec::new();
         let mut slot_of = vec![u32::MAX; scene.objects.len()];
+        let (view, height) = (scene.camera.view(), buffers.height);
         for (i, o) in scene.objects.iter().enumerate() {
             if let Some(fur) = o.fur {
                 slot_of[i] = instances.len() as u32;
-                instances.push(FurInstance {
-                    fur,
-                    transform: o.transform,
-                });
+                let bounds =
+                    (o.bounds).unwrap_or_else(|| transform_aabb(&o.transform, &o.mesh.bounds));
+                let centre = bounds.center();
+                let at = if centre.is_finite() {
+                    centre
+                } else {
+                    o.transform.w_axis.truncate()
+                };
+                let scale = o.transform.x_axis.truncate().length();
+                let distance = scene.camera.eye.distance(at);
+                let pixels = crate::fur_renderer::fur_pixels(
+                    &view_proj,
+                    &view,
+                    fur.length * scale,
+                    distance,
+                    height,
+                );
+                instances.push(FurInstance::new(fur, o.transform, pixels));
             }
         }
         let fur = FurDraws {
@@ -280,6 +297,7 @@ impl Renderer {
                 .collect(),
             shells: scene.fur.shells,
             fins: scene.fur.fins,
+            strands: scene.fur.strands,
             cast_shadows: scene.fur.cast_shadows,
             deep_shadows: scene.fur.deep_shadows,
         };

@@ -51,6 +51,17 @@ pub fn fins() -> String {
     ])
 }
 
+/// StrandPass: single hairs as camera-facing ribbons.
+pub fn strands() -> String {
+    join(&[
+        COMMON,
+        OBJECT,
+        VERTEX,
+        FUR_COMMON,
+        include_str!("shaders/strands.wgsl"),
+    ])
+}
+
 /// The skinning arithmetic shared by compute skinning and the 2002-style passes.
 pub const SKIN_COMMON: &str = include_str!("shaders/skin_common.wgsl");
 const LEGACY: &str = include_str!("shaders/legacy.wgsl");
@@ -106,6 +117,7 @@ pub fn all() -> Vec<(&'static str, String)> {
         ("dynamics", dynamics()),
         ("shells", shells()),
         ("fins", fins()),
+        ("strands", strands()),
         ("legacy_mesh", legacy_mesh()),
         ("legacy_shells", legacy_shells()),
         ("probe", probe()),

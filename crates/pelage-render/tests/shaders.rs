@@ -153,7 +153,11 @@ fn uniform_structs_match_their_wgsl_layout() {
         "MaterialUniforms",
         [base_color, specular, params, pbr]
     );
-    same_names!(ObjectUniforms, "ObjectUniforms", [model, normal_matrix]);
+    same_names!(
+        ObjectUniforms,
+        "ObjectUniforms",
+        [model, normal_matrix, fur]
+    );
     same_names!(
         FurUniforms,
         "FurUniforms",

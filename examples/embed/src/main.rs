@@ -191,10 +191,8 @@ fn main() -> Result<(), Box<dyn Error>> {
     // One frame: upload the fur's view, then the host's pass with the fur recorded last.
     let mut view = FurView::new(&camera, SIZE, SIZE);
     view.light.direction = light;
-    let draws = FurDraws::new(vec![FurInstance {
-        fur: &fur,
-        transform: Mat4::IDENTITY,
-    }]);
+    // No strands on this fur: its on-screen length does not matter.
+    let draws = FurDraws::new(vec![FurInstance::new(&fur, Mat4::IDENTITY, 0.0)]);
     let mut fur_renderer = fur_renderer;
     fur_renderer.prepare(&device, &queue, &view, &draws);
     let texture = |format, usage| {

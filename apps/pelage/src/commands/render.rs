@@ -36,6 +36,21 @@ impl From<MeshArg> for Shape {
     }
 }
 
+/// How the fur is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum FurModeArg {
+    /// Shells and fins only.
+    Shells,
+    /// Strands everywhere (and the inner shells), whatever the fur's size on screen.
+    Strands,
+    /// Strands where the fur is large on screen, shells and fins where it is small, cross-faded
+    /// (the preset's `strand_fade_start` / `strand_fade_end`, fur length in pixels).
+    Hybrid,
+}
+
+/// Strands grown for `--fur-mode strands|hybrid` when the preset asks for none.
+pub const DEFAULT_STRANDS: u32 = 100_000;
+
 /// How the fur casts shadows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum FurShadowArg {
@@ -140,6 +155,13 @@ pub struct RenderArgs {
     /// -50..=50); turns the dynamics on unless --no-dynamics.
     #[arg(long, value_parser = parse_vector, allow_hyphen_values = true)]
     pub wind: Option<Vec3>,
+    /// How the fur is drawn: shells and fins, strands, or strands close up and shells far
+    /// away. Strands grow `--strands` (or the preset's `strands`, or 100,000) hairs.
+    #[arg(long, value_enum, default_value = "hybrid")]
+    pub fur_mode: FurModeArg,
+    /// Number of strands, overriding the preset (0 = none).
+    #[arg(long)]
+    pub strands: Option<u32>,
 }
 
 /// The street under the subject: a cobblestone square and its material.
@@ -272,6 +294,8 @@ pub fn render_shape(
         dynamics: false,
         no_dynamics: true,
         wind: None,
+        fur_mode: FurModeArg::Shells,
+        strands: None,
     };
     let mut renderer = Renderer::new(ctx, RendererSettings::default());
     let subject = shape_subject(ctx, &renderer, shape);
@@ -412,6 +436,21 @@ fn build_subject(
     if let Some(l) = args.fur_length {
         preset.look.length = l;
     }
+    let look = &mut preset.look;
+    match args.fur_mode {
+        FurModeArg::Shells => look.strands = 0,
+        FurModeArg::Strands => {
+            if look.strands == 0 {
+                look.strands = DEFAULT_STRANDS;
+            }
+            (look.strand_fade_start, look.strand_fade_end) = (0.0, 0.0);
+        }
+        FurModeArg::Hybrid if look.strands == 0 => look.strands = DEFAULT_STRANDS,
+        FurModeArg::Hybrid => {}
+    }
+    if let (Some(n), false) = (args.strands, args.fur_mode == FurModeArg::Shells) {
+        look.strands = n;
+    }
     preset.look.validate().context("fur options")?;
     let mut dynamics = preset.dynamics.clone();
     if let Some(w) = args.wind {
@@ -463,6 +502,18 @@ fn build_subject(
                 None,
                 tip.extend(1.0),
             ));
+            if let (Some(f), n) = (fur.as_mut(), preset.look.strands)
+                && n > 0
+            {
+                let s = pelage_core::fur::strands::grow(
+                    mesh,
+                    &bake.params,
+                    n,
+                    preset.look.strand_segments,
+                    bake.params.seed,
+                )?;
+                f.set_strands(&ctx.device, &renderer.layouts, mesh, Some(&s));
+            }
             if let Some(f) = fur.as_ref().filter(|_| dynamics.enabled) {
                 let pass = renderer.dynamics_pass();
                 *sim = Some(GpuFurSim::new(
@@ -476,6 +527,17 @@ fn build_subject(
         }
         Subject::Model { model, gpu, .. } => {
             gpu.add_fur(ctx, renderer, model, &textures, &preset.look, length);
+            let look = &preset.look;
+            if look.strands > 0 {
+                gpu.grow_strands(
+                    ctx,
+                    renderer,
+                    model,
+                    &bake.params,
+                    look.strands,
+                    look.strand_segments,
+                )?;
+            }
             if dynamics.enabled {
                 gpu.enable_dynamics(ctx, renderer, &dynamics, units_per_metre)?;
             }
@@ -587,7 +649,7 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
         None => {
             let (stats, _) = frame_to(args.time, &args.out)?;
             println!(
-                "wrote {} ({w}x{h}{}, {} triangles, {} shells, {} fins, {}{}; {})",
+                "wrote {} ({w}x{h}{}, {} triangles, {} shells, {} fins, {} strands, {}{}; {})",
                 args.out.display(),
                 if ss > 1 {
                     ", reference: 2x2 supersampled"
@@ -597,6 +659,7 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
                 stats.triangles,
                 stats.shells,
                 stats.fins,
+                stats.strands,
                 fur_shadow_text(&renderer, &args, &stats),
                 dynamics_text(simulated, preroll),
                 ctx.choice

@@ -109,6 +109,14 @@ pub fn generate(params: &FurParams) -> Hairs {
     }
 }
 
+/// Hair `index` of `params` alone (as [`generate`] grows it): its points (tile space) and radii.
+pub fn hair_at(params: &FurParams, index: u64) -> (Vec<Vec3>, Vec<f32>) {
+    let n = params.segments as usize + 1;
+    let (mut pts, mut rs) = (vec![Vec3::ZERO; n], vec![0.0; n]);
+    grow_hair(params, index, &mut pts, &mut rs);
+    (pts, rs)
+}
+
 /// Grows hair `index` (of `p.density`) into `pts` / `rs` (one entry per point).
 fn grow_hair(p: &FurParams, index: u64, pts: &mut [Vec3], rs: &mut [f32]) {
     let segs = pts.len() - 1;

@@ -89,13 +89,14 @@ impl Variants {
 /// A blended fur pipeline; `alpha_to_coverage` makes it write depth and resolve order by
 /// coverage instead of blending.
 #[allow(clippy::too_many_arguments)] // one descriptor's worth of choices, each named at the call
-fn blended_pipeline(
+pub(crate) fn blended_pipeline(
     device: &wgpu::Device,
     label: &str,
     layout: &wgpu::PipelineLayout,
     module: &wgpu::ShaderModule,
     buffers: &[Option<wgpu::VertexBufferLayout<'_>>],
     target: &TargetFormat,
+    topology: wgpu::PrimitiveTopology,
     cull_mode: Option<wgpu::Face>,
     alpha_to_coverage: bool,
     vs_entry: &str,
@@ -131,7 +132,7 @@ fn blended_pipeline(
             })],
         }),
         primitive: wgpu::PrimitiveState {
-            topology: wgpu::PrimitiveTopology::TriangleList,
+            topology,
             front_face: wgpu::FrontFace::Ccw,
             cull_mode,
             ..Default::default()
@@ -262,6 +263,7 @@ impl ShellPass {
             &module,
             &buffers,
             target,
+            wgpu::PrimitiveTopology::TriangleList,
             Some(wgpu::Face::Back),
             alpha_to_coverage,
             if skin_layout.is_some() {
@@ -347,6 +349,7 @@ impl FinPass {
                 &module,
                 &[],
                 &target,
+                wgpu::PrimitiveTopology::TriangleList,
                 None,
                 false,
                 "vs_main",

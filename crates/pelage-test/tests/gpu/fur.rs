@@ -103,6 +103,7 @@ const VIEW: Vec3 = Vec3::new(0.9, 0.55, 1.6);
 const FINS_ONLY: FurToggles = FurToggles {
     shells: false,
     fins: true,
+    strands: false,
     skin: true,
     cast_shadows: true,
     deep_shadows: true,
@@ -110,6 +111,7 @@ const FINS_ONLY: FurToggles = FurToggles {
 const SHELLS_ONLY: FurToggles = FurToggles {
     shells: true,
     fins: false,
+    strands: false,
     skin: true,
     cast_shadows: true,
     deep_shadows: true,
@@ -161,6 +163,7 @@ fn fins_appear_only_at_silhouettes() {
     let toggles = FurToggles {
         shells: false,
         fins: true,
+        strands: false,
         skin: false,
         cast_shadows: true,
         deep_shadows: true,

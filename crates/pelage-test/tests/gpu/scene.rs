@@ -183,6 +183,7 @@ fn fur_self_shadows() {
         scene.fur = FurToggles {
             shells: true,
             fins: false,
+            strands: false,
             skin: true,
             cast_shadows: fur_casts,
             deep_shadows: true,

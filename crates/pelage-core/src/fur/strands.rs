@@ -1,0 +1,320 @@
+//! Strand fur: the bake's hairs grown over a mesh as geometry, one strand a root.
+//!
+//! Roots are sampled by area, weighted by the fur's local length (vertex colour alpha: no
+//! strands where there is no fur), each at a triangle and barycentric coordinates, so it follows
+//! skinning exactly: the GPU places it from the skinned vertices every frame. Each strand takes
+//! the shape of one hair of the same particle system the shell volume is voxelized from
+//! ([`super::hairs::hair_at`], same [`FurParams`]: inclination, azimuth, spread, curl, length
+//! jitter, gravity bend, taper), so strands and shells show the same fur. Clumping is left out of
+//! the shapes: it pulls a hair toward its tile neighbours' clump centre, which means nothing for a
+//! strand rooted on its own.
+//!
+//! A shape is stored relative to its root in the hair's own frame, in fur lengths: x along the
+//! surface tangent, y along the bitangent, z up the (combed) normal, as the shells stack the
+//! volume; w is the radius. `z` is the height in the coat (0 root, about 1 tip), as the shells'
+//! height, so the dynamics bend a strand point by `tip * z^2` as they bend a shell.
+//! Deterministic: the same mesh, parameters, count and seed give the same strands.
+
+use super::hairs::hair_at;
+use super::params::FurParams;
+use super::rng::SplitMix64;
+use crate::mesh::Mesh;
+use bytemuck::{Pod, Zeroable};
+
+/// Stream id of root sampling (hairs use 1, clumps 2).
+const STREAM_ROOT: u64 = 3;
+/// Most distinct shapes a strand set holds; strands past it reuse them.
+pub const MAX_SHAPES: u32 = 4096;
+/// Most strands one fur may have.
+pub const MAX_STRANDS: u32 = 1_000_000;
+
+/// Where one strand grows: a triangle of the mesh and barycentric coordinates in it, and which
+/// shape it takes (the GPU's layout, 16 bytes).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct StrandRoot {
+    /// Triangle index (indices `3t .. 3t + 3` of the mesh).
+    pub triangle: u32,
+    /// Weights of the triangle's second and third vertices (the first's is 1 - both).
+    pub bary: [f32; 2],
+    /// Index into the shapes.
+    pub shape: u32,
+}
+
+/// Strands grown over a mesh.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Strands {
+    /// One per strand, sorted by nothing in particular (a strand's index is its random order:
+    /// the first n are a uniform sample of all, which LOD uses).
+    pub roots: Vec<StrandRoot>,
+    /// `shape_count * points` points: x, y, z in fur lengths in the hair's frame, w the radius
+    /// in fur lengths.
+    pub shapes: Vec<[f32; 4]>,
+    /// Points per strand (segments + 1).
+    pub points: u32,
+}
+
+/// Why no strands could be grown.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum StrandError {
+    /// The strand count is out of range.
+    #[error("strands: {0} strands is out of range 1..={MAX_STRANDS}")]
+    Count(u32),
+    /// The segment count is out of range.
+    #[error("strands: {0} segments is out of range 1..=32")]
+    Segments(u32),
+    /// The mesh has no triangle with fur on it.
+    #[error("strands: the mesh has no triangle with fur (area and vertex alpha)")]
+    NoFur,
+}
+
+/// The shape of hair `index` of `params`, cut where it leaves the top of the coat (z = 1: what
+/// the shell volume holds of it) and resampled to `segments` even segments, in fur lengths.
+fn shape(params: &FurParams, index: u64, segments: u32) -> Vec<[f32; 4]> {
+    let (pts, rs) = hair_at(params, index);
+    let root = pts[0];
+    // Tile space to fur lengths: x, y are tile widths and the fur is `shell_height` of them
+    // tall; z is already 0..1 of the fur's height.
+    let h = params.shell_height.max(1e-6);
+    let mut line: Vec<([f32; 3], f32)> = Vec::with_capacity(pts.len());
+    for (i, (p, r)) in pts.iter().zip(&rs).enumerate() {
+        let q = *p - root;
+        let here = ([q.x / h, q.y / h, q.z], r / h);
+        if q.z <= 1.0 || i == 0 {
+            line.push(here);
+            continue;
+        }
+        // The crossing of z = 1 between the last point kept and this one.
+        let (a, ra) = line[line.len() - 1];
+        let f = ((1.0 - a[2]) / (q.z - a[2]).max(1e-9)).clamp(0.0, 1.0);
+        let lerp = |x: f32, y: f32| x + (y - x) * f;
+        line.push((
+            [lerp(a[0], here.0[0]), lerp(a[1], here.0[1]), 1.0],
+            lerp(ra, here.1),
+        ));
+        break;
+    }
+    // Even arc-length steps along what is left.
+    let dist = |a: [f32; 3], b: [f32; 3]| {
+        ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+    };
+    let mut along = vec![0.0f32];
+    for w in line.windows(2) {
+        along.push(along[along.len() - 1] + dist(w[0].0, w[1].0));
+    }
+    let total = along[along.len() - 1];
+    (0..=segments)
+        .map(|k| {
+            let target = total * k as f32 / segments as f32;
+            let j = along
+                .partition_point(|&d| d < target)
+                .clamp(1, line.len().max(2) - 1);
+            let (i, j) = (j - 1, j.min(line.len() - 1));
+            let span = (along[j] - along[i]).max(1e-9);
+            let f = ((target - along[i]) / span).clamp(0.0, 1.0);
+            let (a, b) = (line[i], line[j]);
+            let lerp = |x: f32, y: f32| x + (y - x) * f;
+            [
+                lerp(a.0[0], b.0[0]),
+                lerp(a.0[1], b.0[1]),
+                lerp(a.0[2], b.0[2]),
+                lerp(a.1, b.1),
+            ]
+        })
+        .collect()
+}
+
+/// Grows `count` strands of `segments` segments over `mesh` (its triangles, vertex colour alpha
+/// as the local fur length) with the hair shapes of `params` and roots from `seed`.
+pub fn grow(
+    mesh: &Mesh,
+    params: &FurParams,
+    count: u32,
+    segments: u32,
+    seed: u64,
+) -> Result<Strands, StrandError> {
+    if !(1..=MAX_STRANDS).contains(&count) {
+        return Err(StrandError::Count(count));
+    }
+    if !(1..=32).contains(&segments) {
+        return Err(StrandError::Segments(segments));
+    }
+    let alpha = |i: u32| mesh.colors.get(i as usize).map_or(1.0, |c| c.w.max(0.0));
+    // Cumulative weight of the triangles: area x mean local length.
+    let mut cdf = Vec::with_capacity(mesh.triangle_count());
+    let mut total = 0.0f64;
+    for [a, b, c] in mesh.triangles() {
+        let (pa, pb, pc) = (
+            mesh.positions[a as usize],
+            mesh.positions[b as usize],
+            mesh.positions[c as usize],
+        );
+        let area = 0.5 * (pb - pa).cross(pc - pa).length();
+        let w = f64::from(area * (alpha(a) + alpha(b) + alpha(c)) / 3.0);
+        if w.is_finite() {
+            total += w;
+        }
+        cdf.push(total);
+    }
+    if total.is_nan() || total <= 0.0 {
+        return Err(StrandError::NoFur);
+    }
+    let unclumped = FurParams {
+        clumping: 0.0,
+        ..params.clone()
+    };
+    let shape_count = count.min(MAX_SHAPES).min(params.density.max(1));
+    let shapes: Vec<[f32; 4]> = (0..shape_count)
+        .flat_map(|k| shape(&unclumped, u64::from(k), segments))
+        .collect();
+    let roots = (0..count)
+        .map(|i| {
+            let mut rng = SplitMix64::for_item(seed, STREAM_ROOT, u64::from(i));
+            // Stratified over the strands' order would make the first n clustered in a band of
+            // the mesh; uniform keeps every prefix a uniform sample (for LOD).
+            let u = f64::from(rng.next_f32()) * total;
+            let t = cdf.partition_point(|&c| c <= u).min(cdf.len() - 1);
+            // Uniform in the triangle: the square-root warp.
+            let (r1, r2) = (rng.next_f32().sqrt(), rng.next_f32());
+            StrandRoot {
+                triangle: t as u32,
+                bary: [r1 * (1.0 - r2), r1 * r2],
+                shape: (rng.next_u64() % u64::from(shape_count)) as u32,
+            }
+        })
+        .collect();
+    Ok(Strands {
+        roots,
+        shapes,
+        points: segments + 1,
+    })
+}
+
+impl Strands {
+    /// Number of strands.
+    pub fn len(&self) -> usize {
+        self.roots.len()
+    }
+
+    /// True when there are none.
+    pub fn is_empty(&self) -> bool {
+        self.roots.is_empty()
+    }
+
+    /// The points of shape `s`.
+    pub fn shape(&self, s: u32) -> &[[f32; 4]] {
+        let n = self.points as usize;
+        &self.shapes[s as usize * n..(s as usize + 1) * n]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::procedural::uv_sphere;
+
+    #[test]
+    fn strands_are_deterministic_and_spread_by_area() {
+        let mesh = uv_sphere(1.0, 24, 12);
+        let p = FurParams::small();
+        let a = grow(&mesh, &p, 2000, 6, 7).unwrap();
+        assert_eq!(a, grow(&mesh, &p, 2000, 6, 7).unwrap());
+        assert_ne!(a.roots, grow(&mesh, &p, 2000, 6, 8).unwrap().roots);
+        assert_eq!(a.len(), 2000);
+        assert_eq!(a.points, 7);
+        // By area: as many roots in the upper as in the lower hemisphere, within noise.
+        let upper = (a.roots.iter())
+            .filter(|r| {
+                let t = r.triangle as usize;
+                let c: glam::Vec3 = (0..3)
+                    .map(|k| mesh.positions[mesh.indices[3 * t + k] as usize])
+                    .sum();
+                c.y > 0.0
+            })
+            .count();
+        assert!(
+            (900..1100).contains(&upper),
+            "{upper} of 2000 above the equator"
+        );
+        for r in &a.roots {
+            assert!(r.bary[0] >= 0.0 && r.bary[1] >= 0.0 && r.bary[0] + r.bary[1] <= 1.0);
+        }
+    }
+
+    #[test]
+    fn shapes_are_the_particle_systems_hairs_in_fur_lengths() {
+        let mesh = uv_sphere(1.0, 8, 4);
+        let p = FurParams {
+            length_jitter: 0.0,
+            spread: 0.0,
+            curl_radius: 0.0,
+            gravity: 0.0,
+            ..FurParams::small()
+        };
+        let s = grow(&mesh, &p, 50, 8, 1).unwrap();
+        let incl = p.inclination.to_radians();
+        for k in 0..s.shapes.len() as u32 / s.points {
+            let pts = s.shape(k);
+            assert_eq!(pts[0][..3], [0.0, 0.0, 0.0], "shapes start at the root");
+            let tip = glam::Vec3::from_slice(&pts[pts.len() - 1][..3]);
+            // A straight hair at the preset's inclination, `length` shell heights long (or cut
+            // where it leaves the coat's top).
+            let lean = (tip.x * tip.x + tip.y * tip.y).sqrt().atan2(tip.z);
+            assert!((lean - incl).abs() < 0.02, "lean {lean} vs {incl}");
+            let full = p.length.min(1.0 / incl.cos());
+            assert!((tip.length() - full).abs() < 0.02 * full, "{tip}");
+            assert!(tip.z <= 1.0 + 1e-5);
+            assert!(pts[0][3] > pts[pts.len() - 1][3], "tapered");
+        }
+    }
+
+    #[test]
+    fn long_hairs_are_cut_at_the_top_of_the_coat() {
+        let mesh = uv_sphere(1.0, 8, 4);
+        let p = FurParams {
+            length: 3.0,
+            ..FurParams::small()
+        };
+        let s = grow(&mesh, &p, 50, 8, 1).unwrap();
+        for k in 0..s.shapes.len() as u32 / s.points {
+            let pts = s.shape(k);
+            assert!(pts.iter().all(|q| q[2] <= 1.0 + 1e-5 && q[2] >= 0.0));
+            // Evenly spaced along the hair.
+            let seg = |i: usize| {
+                let (a, b) = (pts[i], pts[i + 1]);
+                ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+            };
+            let (first, last) = (seg(0), seg(pts.len() - 2));
+            assert!(
+                (first - last).abs() < 0.05 * first.max(1e-6),
+                "{first} vs {last}"
+            );
+        }
+    }
+
+    #[test]
+    fn no_fur_no_strands_and_bad_counts_are_refused() {
+        let mut mesh = uv_sphere(1.0, 8, 4);
+        mesh.colors = vec![glam::Vec4::new(1.0, 1.0, 1.0, 0.0); mesh.vertex_count()];
+        let p = FurParams::small();
+        assert_eq!(grow(&mesh, &p, 10, 4, 1), Err(StrandError::NoFur));
+        // Strands only where the fur is: half the sphere bald.
+        for (c, q) in mesh.colors.iter_mut().zip(&mesh.positions) {
+            c.w = if q.y > 0.3 { 1.0 } else { 0.0 };
+        }
+        let s = grow(&mesh, &p, 500, 4, 1).unwrap();
+        for r in &s.roots {
+            let t = r.triangle as usize;
+            let furry = (0..3).any(|k| mesh.positions[mesh.indices[3 * t + k] as usize].y > 0.3);
+            assert!(furry, "a strand on bald skin");
+        }
+        assert!(matches!(
+            grow(&mesh, &p, 0, 4, 1),
+            Err(StrandError::Count(0))
+        ));
+        assert!(matches!(
+            grow(&mesh, &p, 5, 0, 1),
+            Err(StrandError::Segments(0))
+        ));
+    }
+}
