@@ -85,8 +85,12 @@ pub struct FurLook {
     /// Fur length on screen, pixels, below which no strands are drawn.
     pub strand_fade_start: f32,
     /// Fur length on screen, pixels, from which the strands are fully drawn (and the outer
-    /// shells and fins fully faded). 0 for both = strands always.
+    /// shells and fins faded by `strand_replace`). 0 for both = strands always.
     pub strand_fade_end: f32,
+    /// How much of the outer shells and the fins the strands replace toward the silhouette when
+    /// fully drawn (1: all, enough strands to carry the coat's edge; less: sparse strands
+    /// added over the shells' coat).
+    pub strand_replace: f32,
 }
 
 impl Default for FurLook {
@@ -125,6 +129,7 @@ impl Default for FurLook {
             strand_width: 1.0,
             strand_fade_start: 3.0,
             strand_fade_end: 8.0,
+            strand_replace: 1.0,
         }
     }
 }
@@ -268,6 +273,12 @@ impl FurLook {
             10000.0,
         )
         .track(0.0, 64.0),
+        FieldSpec::float(
+            field!(FurLook: F32 strand_replace),
+            "strands replace shells",
+            0.0,
+            1.0,
+        ),
     ];
 
     /// Checks every field against [`FurLook::FIELDS`]; the error names the first bad field,
@@ -376,7 +387,7 @@ mod tests {
     #[test]
     fn the_table_lists_every_field_once_and_the_defaults_are_in_range() {
         let keys = keys();
-        assert_eq!(keys.len(), 33, "{keys:?}");
+        assert_eq!(keys.len(), 34, "{keys:?}");
         let problems = crate::field_table::audit(FurLook::FIELDS, &keys, &FurLook::default());
         assert!(problems.is_empty(), "{problems:#?}");
     }

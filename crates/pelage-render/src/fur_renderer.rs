@@ -500,8 +500,11 @@ impl FurRenderer {
             device,
             queue,
             &self.layouts,
-            (draws.instances.iter())
-                .map(|d| crate::uniforms::ObjectUniforms::with_strands(d.transform, strands(d))),
+            (draws.instances.iter()).map(|d| {
+                let w = strands(d);
+                let replace = w * d.fur.look.strand_replace.clamp(0.0, 1.0);
+                crate::uniforms::ObjectUniforms::with_strands(d.transform, w, replace)
+            }),
         );
     }
 
@@ -515,8 +518,37 @@ impl FurRenderer {
         stats
     }
 
+    /// The strands' compute step for this frame (their points and ribbons, from the skinned
+    /// vertices and tips), into `enc` after skinning and the dynamics and before the pass that
+    /// draws them ([`FurRenderer::record_strands`]).
+    pub fn record_strand_geometry(&self, enc: &mut wgpu::CommandEncoder, draws: &FurDraws<'_>) {
+        let drawn = |d: &&FurInstance<'_>| d.strands > 0.0 && d.fur.strands.is_some();
+        if !draws.strands
+            || !draws
+                .visible
+                .iter()
+                .filter_map(|&i| draws.instances.get(i as usize))
+                .any(|d| drawn(&d))
+        {
+            return;
+        }
+        let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some("FurRenderer::strand_geometry"),
+            timestamp_writes: None,
+        });
+        pass.set_bind_group(0, &self.frame_bind_group, &[]);
+        for &i in &draws.visible {
+            let Some(d) = draws.instances.get(i as usize).filter(drawn) else {
+                continue;
+            };
+            self.objects.bind_compute(&mut pass, 2, i as usize);
+            self.strands.record_expand(&mut pass, d.fur);
+        }
+    }
+
     /// The strands alone (when `draws.strands`, of the instances with strands and a strand
-    /// weight above 0). Before the fins and shells: they write depth on multisampled targets.
+    /// weight above 0; [`FurRenderer::record_strand_geometry`] first). Before the fins and
+    /// shells: they write depth on multisampled targets.
     pub fn record_strands(
         &self,
         pass: &mut wgpu::RenderPass<'_>,

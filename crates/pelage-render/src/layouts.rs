@@ -18,9 +18,12 @@ pub struct Layouts {
     pub fur: wgpu::BindGroupLayout,
     /// Group 3 of the fin pass: skinned vertices, attributes and fin edges as storage.
     pub fin_geometry: wgpu::BindGroupLayout,
-    /// Group 3 of the strand pass: strand uniforms, roots, shapes, skinned vertices and
-    /// attributes (storage).
+    /// Group 3 of the strand draw: strand uniforms, the points and per-strand shading the
+    /// compute step wrote (vertex storage).
     pub strands: wgpu::BindGroupLayout,
+    /// Group 3 of the strands' compute step: strand uniforms, roots, shapes, skinned vertices,
+    /// attributes (read), points and per-strand shading (written).
+    pub strand_expand: wgpu::BindGroupLayout,
 }
 
 fn texture_entry(
@@ -107,10 +110,12 @@ pub(crate) fn compute_pipeline(
     })
 }
 
+/// A uniform buffer every stage reads (the strands' compute step reads the frame, fur and
+/// object uniforms too).
 fn uniform_entry(binding: u32, size: usize, dynamic: bool) -> wgpu::BindGroupLayoutEntry {
     wgpu::BindGroupLayoutEntry {
         binding,
-        visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+        visibility: wgpu::ShaderStages::VERTEX_FRAGMENT.union(wgpu::ShaderStages::COMPUTE),
         ty: wgpu::BindingType::Buffer {
             ty: wgpu::BufferBindingType::Uniform,
             has_dynamic_offset: dynamic,
@@ -186,7 +191,11 @@ impl Layouts {
                     ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
                     count: None,
                 },
-                vertex_storage_entry(5),
+                // The tips: read by the vertex stages and by the strands' compute step.
+                wgpu::BindGroupLayoutEntry {
+                    visibility: wgpu::ShaderStages::VERTEX.union(wgpu::ShaderStages::COMPUTE),
+                    ..vertex_storage_entry(5)
+                },
             ],
         });
         let fin_geometry = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -197,17 +206,25 @@ impl Layouts {
                 vertex_storage_entry(2),
             ],
         });
+        let strand_uniforms = uniform_entry(0, size_of::<StrandUniforms>(), false);
         let strands = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("Layouts::strands"),
             entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    visibility: wgpu::ShaderStages::VERTEX,
-                    ..uniform_entry(0, size_of::<StrandUniforms>(), false)
-                },
+                strand_uniforms,
                 vertex_storage_entry(1),
                 vertex_storage_entry(2),
-                vertex_storage_entry(3),
-                vertex_storage_entry(4),
+            ],
+        });
+        let strand_expand = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("Layouts::strand_expand"),
+            entries: &[
+                strand_uniforms,
+                compute_storage_entry(1, true),
+                compute_storage_entry(2, true),
+                compute_storage_entry(3, true),
+                compute_storage_entry(4, true),
+                compute_storage_entry(5, false),
+                compute_storage_entry(6, false),
             ],
         });
         Layouts {
@@ -217,6 +234,7 @@ impl Layouts {
             fur,
             fin_geometry,
             strands,
+            strand_expand,
         }
     }
 

@@ -99,6 +99,11 @@ impl ObjectSlots {
         queue.write_buffer(&self.buffer, 0, &staging);
     }
 
+    /// Binds slot `i` at `group` of a compute pass.
+    pub fn bind_compute(&self, pass: &mut wgpu::ComputePass<'_>, group: u32, i: usize) {
+        pass.set_bind_group(group, &self.bind_group, &[(i as u64 * self.stride) as u32]);
+    }
+
     /// Binds slot `i` at `group`.
     pub fn bind(&self, pass: &mut wgpu::RenderPass<'_>, group: u32, i: usize) {
         pass.set_bind_group(group, &self.bind_group, &[(i as u64 * self.stride) as u32]);

@@ -185,8 +185,10 @@ impl Renderer {
         }
         // 2. Shadow maps: depth from the light, skinned vertices and fur casters included.
         (self.shadow_pass).record(&mut enc, &frame, &self.fur, self.hooks.as_mut(), &mut stats);
+        // 2b. The strands' points and ribbons for this view.
+        self.fur.record_strand_geometry(&mut enc, &fur);
         {
-            // 3-6. The colour pass: opaque, fins, shells (innermost first), overlays.
+            // 3-6. The colour pass: opaque, strands, fins, shells (innermost first), overlays.
             let writes = self.hooks.timestamps(PassKind::Main, true, true);
             let mut pass = (target.buffers).begin_pass(
                 &mut enc,

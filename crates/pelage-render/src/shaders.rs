@@ -62,6 +62,17 @@ pub fn strands() -> String {
     ])
 }
 
+/// StrandPass's compute step: strand roots, points and ribbon widths.
+pub fn strands_expand() -> String {
+    join(&[
+        COMMON,
+        OBJECT,
+        VERTEX,
+        FUR_COMMON,
+        include_str!("shaders/strands_expand.wgsl"),
+    ])
+}
+
 /// The skinning arithmetic shared by compute skinning and the 2002-style passes.
 pub const SKIN_COMMON: &str = include_str!("shaders/skin_common.wgsl");
 const LEGACY: &str = include_str!("shaders/legacy.wgsl");
@@ -118,6 +129,7 @@ pub fn all() -> Vec<(&'static str, String)> {
         ("shells", shells()),
         ("fins", fins()),
         ("strands", strands()),
+        ("strands_expand", strands_expand()),
         ("legacy_mesh", legacy_mesh()),
         ("legacy_shells", legacy_shells()),
         ("probe", probe()),

@@ -60,22 +60,23 @@ pub struct ObjectUniforms {
     /// Inverse transpose of `model` (only the upper 3x3 is used).
     pub normal_matrix: Mat4,
     /// The object's fur level of detail: x how much of it is drawn as strands (0..1: the
-    /// strands' opacity, and how far the outer shells and the fins fade out), yzw unused.
+    /// strands' opacity), y how far the outer shells and the fins fade out for them, zw unused.
     pub fur: Vec4,
 }
 
 impl ObjectUniforms {
     /// The uniforms of an object placed by `model`, its normal matrix computed, no strands.
     pub fn new(model: Mat4) -> ObjectUniforms {
-        Self::with_strands(model, 0.0)
+        Self::with_strands(model, 0.0, 0.0)
     }
 
-    /// [`ObjectUniforms::new`] with fur drawn `strands` (0..1) as strands.
-    pub fn with_strands(model: Mat4, strands: f32) -> ObjectUniforms {
+    /// [`ObjectUniforms::new`] with fur drawn `strands` (0..1) as strands, which replace
+    /// `replace` (0..1) of its outer shells and fins.
+    pub fn with_strands(model: Mat4, strands: f32, replace: f32) -> ObjectUniforms {
         ObjectUniforms {
             model,
             normal_matrix: model.inverse().transpose(),
-            fur: Vec4::new(strands, 0.0, 0.0, 0.0),
+            fur: Vec4::new(strands, replace, 0.0, 0.0),
         }
     }
 }

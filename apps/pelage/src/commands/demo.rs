@@ -3,6 +3,7 @@
 //! frames and an animated GIF. Everything is generated: nothing to download.
 
 use crate::cli::{self, Size, parse_size, parse_vector};
+use crate::commands::render::{FurModeArg, apply_fur_mode};
 use anyhow::{Context, bail};
 use glam::{Mat4, Vec3, Vec4};
 use pelage_asset::fur_preset;
@@ -54,6 +55,12 @@ pub struct DemoArgs {
     /// of 1.3 m/s across the street where the preset has none).
     #[arg(long, value_parser = parse_vector, allow_hyphen_values = true)]
     pub wind: Option<Vec3>,
+    /// How the fur is drawn (as `pelage render --fur-mode`).
+    #[arg(long, value_enum, default_value = "hybrid")]
+    pub fur_mode: FurModeArg,
+    /// Number of strands, overriding the preset (0 = none).
+    #[arg(long)]
+    pub strands: Option<u32>,
 }
 
 /// The breeze down the street when the preset has no wind, m/s.
@@ -119,6 +126,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
     if let Some(n) = args.shells {
         preset.look.shells = n;
     }
+    apply_fur_mode(&mut preset.look, args.fur_mode, args.strands);
     preset.look.validate().context("fur options")?;
     let mut dynamics = preset.dynamics.clone();
     dynamics.enabled = !args.no_dynamics;
@@ -148,6 +156,17 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         &preset.look,
         preset.look.length * size,
     );
+    let look = &preset.look;
+    if look.strands > 0 {
+        wolf.grow_strands(
+            &ctx,
+            &renderer,
+            &model,
+            &bake.params,
+            look.strands,
+            look.strand_segments,
+        )?;
+    }
     if dynamics.enabled {
         wolf.enable_dynamics(&ctx, &renderer, &dynamics, size / dynamics.body_size)?;
         // Start settled and in stride: the walk before the first frame (a loop, carried back a
@@ -182,6 +201,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
     let mut gif_frames = Vec::new();
     let started = std::time::Instant::now();
     let mut triangles = 0;
+    let mut strands = 0;
     let mut culled = 0;
     for f in 0..args.frames {
         let t = f as f32 / args.fps;
@@ -227,6 +247,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         wolf.add_to_with_bounds(&mut scene, true, Some(bounds));
         let stats = renderer.render(&ctx, &scene, (&target).into())?;
         triangles = stats.triangles;
+        strands = stats.strands;
         culled += stats.culled;
         let rgba = target.read_rgba8(&ctx)?;
         let path = args.out.join(format!("frame_{f:05}.png"));
@@ -251,11 +272,12 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         pelage_asset::output::write_atomic(&path, &bytes)?;
     }
     println!(
-        "wrote {} frames to {} ({w}x{h}, {:.0} ms a frame with the PNG, {} triangles a frame, {:.1} props culled a frame, fur {}, {})",
+        "wrote {} frames to {} ({w}x{h}, {:.0} ms a frame with the PNG, {} triangles a frame, {} strands, {:.1} props culled a frame, fur {}, {})",
         args.frames,
         args.out.display(),
         per_frame,
         triangles,
+        strands,
         culled as f64 / args.frames as f64,
         if dynamics.enabled {
             format!("moving (wind {:?} m/s)", dynamics.wind)

@@ -51,6 +51,28 @@ pub enum FurModeArg {
 /// Strands grown for `--fur-mode strands|hybrid` when the preset asks for none.
 pub const DEFAULT_STRANDS: u32 = 100_000;
 
+/// Sets `look`'s strands for `mode`: none for shells; `strands` (or the look's, or
+/// [`DEFAULT_STRANDS`]) for strands, drawn at every size; the same for hybrid, faded in and out
+/// by the look's `strand_fade_start` / `strand_fade_end`.
+pub fn apply_fur_mode(
+    look: &mut pelage_core::fur_look::FurLook,
+    mode: FurModeArg,
+    strands: Option<u32>,
+) {
+    if mode == FurModeArg::Shells {
+        look.strands = 0;
+        return;
+    }
+    look.strands = match (strands, look.strands) {
+        (Some(n), _) => n,
+        (None, 0) => DEFAULT_STRANDS,
+        (None, n) => n,
+    };
+    if mode == FurModeArg::Strands {
+        (look.strand_fade_start, look.strand_fade_end) = (0.0, 0.0);
+    }
+}
+
 /// How the fur casts shadows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum FurShadowArg {
@@ -436,21 +458,7 @@ fn build_subject(
     if let Some(l) = args.fur_length {
         preset.look.length = l;
     }
-    let look = &mut preset.look;
-    match args.fur_mode {
-        FurModeArg::Shells => look.strands = 0,
-        FurModeArg::Strands => {
-            if look.strands == 0 {
-                look.strands = DEFAULT_STRANDS;
-            }
-            (look.strand_fade_start, look.strand_fade_end) = (0.0, 0.0);
-        }
-        FurModeArg::Hybrid if look.strands == 0 => look.strands = DEFAULT_STRANDS,
-        FurModeArg::Hybrid => {}
-    }
-    if let (Some(n), false) = (args.strands, args.fur_mode == FurModeArg::Shells) {
-        look.strands = n;
-    }
+    apply_fur_mode(&mut preset.look, args.fur_mode, args.strands);
     preset.look.validate().context("fur options")?;
     let mut dynamics = preset.dynamics.clone();
     if let Some(w) = args.wind {

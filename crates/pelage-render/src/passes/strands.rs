@@ -1,8 +1,12 @@
-//! StrandPass: fur as single hairs. Drawn after the opaque surfaces and before the fins and
-//! shells: on multisampled targets the strands are alpha-to-coverage and write depth, so the
-//! blended shells and fins drawn after them are hidden where a strand is in front and blend over
-//! it where they are (the outer coat over the strands deeper in it). On single-sample targets
-//! they blend and write no depth.
+//! StrandPass: fur as single hairs. A compute step (strands_expand.wgsl, before the colour
+//! pass) places every strand on the skinned surface and computes its points and camera-facing
+//! ribbon once; the draw (strands.wgsl) reads them. Drawn after the opaque surfaces and before
+//! the fins and shells: on multisampled targets the strands are alpha-to-coverage and write
+//! depth, so the blended shells and fins drawn after them are hidden where a strand is in front
+//! and blend over it where they are (the outer coat over the strands deeper in it). On
+//! single-sample targets they blend and write no depth. Strands are drawn toward the
+//! silhouette only (`strand_silhouette` in fur_common.wgsl); where the surface faces the eye the
+//! shells are the coat, and those strands are culled whole.
 //!
 //! A [`GpuStrands`] holds one fur's strands ([`pelage_core::fur::strands`]): roots (the three
 //! vertices of their triangle, barycentric weights, shape, a random value) and shapes, and the
@@ -58,9 +62,17 @@ pub struct GpuStrands {
     /// Points per strand.
     pub points: u32,
     uniforms: wgpu::Buffer,
-    /// Group 3 of [`StrandPass`].
+    /// Group 3 of the draw: the points and shading the compute step writes.
     pub bind_group: wgpu::BindGroup,
+    /// Group 3 of the compute step.
+    pub expand_bind_group: wgpu::BindGroup,
+    point_buffer: wgpu::Buffer,
 }
+
+/// Bytes the compute step writes per point (WGSL `StrandPoint`) and per strand
+/// (`StrandShading`).
+const POINT_BYTES: u64 = 48;
+const SHADING_BYTES: u64 = 64;
 
 impl GpuStrands {
     /// Uploads `strands` grown on `mesh` (the fur's mesh, in its vertex order) for `fur`, drawn
@@ -96,24 +108,48 @@ impl GpuStrands {
         };
         let root_buffer = storage("GpuStrands::roots", bytemuck::cast_slice(&roots));
         let shapes = storage("GpuStrands::shapes", bytemuck::cast_slice(&strands.shapes));
-        let u = StrandUniforms {
-            params: Vec4::new(strands.points as f32, width, MIN_STRAND_PIXELS, 0.0),
-        };
+        let count = roots.len().max(1) as u64;
+        let u = Self::uniforms(strands.points, width, roots.len() as u32);
         let uniforms = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("GpuStrands::uniforms"),
             contents: bytemuck::bytes_of(&u),
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
+        let written = |label, size| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size,
+                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+                mapped_at_creation: false,
+            })
+        };
+        let points = written(
+            "GpuStrands::points",
+            count * u64::from(strands.points) * POINT_BYTES,
+        );
+        let shading = written("GpuStrands::shading", count * SHADING_BYTES);
         let bind_group = crate::layouts::bind_in_order(
             device,
             "GpuStrands::bind_group",
             &layouts.strands,
             &[
                 uniforms.as_entire_binding(),
+                points.as_entire_binding(),
+                shading.as_entire_binding(),
+            ],
+        );
+        let expand_bind_group = crate::layouts::bind_in_order(
+            device,
+            "GpuStrands::expand_bind_group",
+            &layouts.strand_expand,
+            &[
+                uniforms.as_entire_binding(),
                 root_buffer.as_entire_binding(),
                 shapes.as_entire_binding(),
                 fur.geometry.vertices.as_entire_binding(),
                 fur.geometry.attributes.as_entire_binding(),
+                points.as_entire_binding(),
+                shading.as_entire_binding(),
             ],
         );
         GpuStrands {
@@ -121,14 +157,38 @@ impl GpuStrands {
             points: strands.points,
             uniforms,
             bind_group,
+            expand_bind_group,
+            point_buffer: points,
+        }
+    }
+
+    /// Reads back the last frame's strand roots (world space), `None` for a strand culled
+    /// there (facing the eye, or drawn at weight 0); for tests and tools, waits for the GPU.
+    pub fn read_roots(
+        &self,
+        ctx: &crate::GpuContext,
+    ) -> Result<Vec<Option<glam::Vec3>>, crate::RenderError> {
+        let bytes =
+            crate::readback::read_buffer(ctx, &self.point_buffer, self.point_buffer.size())?;
+        let floats: &[f32] = bytemuck::cast_slice(&bytes);
+        let per_strand = self.points as usize * (POINT_BYTES as usize / 4);
+        Ok((0..self.count as usize)
+            .map(|i| {
+                let c = &floats[i * per_strand..i * per_strand + 4];
+                (c[3] > 0.0).then(|| glam::Vec3::new(c[0], c[1], c[2]))
+            })
+            .collect())
+    }
+
+    fn uniforms(points: u32, width: f32, count: u32) -> StrandUniforms {
+        StrandUniforms {
+            params: Vec4::new(points as f32, width, MIN_STRAND_PIXELS, count as f32),
         }
     }
 
     /// Draws the strands `width` times as wide as the bake's hairs.
     pub fn set_width(&self, queue: &wgpu::Queue, width: f32) {
-        let u = StrandUniforms {
-            params: Vec4::new(self.points as f32, width, MIN_STRAND_PIXELS, 0.0),
-        };
+        let u = Self::uniforms(self.points, width, self.count);
         queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&u));
     }
 }
@@ -138,6 +198,8 @@ impl GpuStrands {
 pub struct StrandPass {
     /// One per [`ShadeVariant`]: alpha-to-coverage on multisampled targets, else blended.
     pub pipelines: Variants,
+    /// The compute step (`cs_expand`), 64 strands a workgroup.
+    pub expand: wgpu::ComputePipeline,
 }
 
 impl StrandPass {
@@ -152,10 +214,11 @@ impl StrandPass {
         let (module, layout) =
             module_and_layout(device, "StrandPass", &crate::shaders::strands(), &groups);
         let (device, target) = (device.clone(), *target);
+        let draw_device = device.clone();
         // Ribbons turn to face the camera: both sides are drawn.
         let pipelines = Variants::new(move |v| {
             blended_pipeline(
-                &device,
+                &draw_device,
                 "StrandPass::pipeline",
                 &layout,
                 &module,
@@ -168,7 +231,38 @@ impl StrandPass {
                 v,
             )
         });
-        StrandPass { pipelines }
+        let (module, layout) = module_and_layout(
+            &device,
+            "StrandPass::expand",
+            &crate::shaders::strands_expand(),
+            &[
+                Some(&layouts.frame),
+                Some(&layouts.fur),
+                Some(&layouts.object),
+                Some(&layouts.strand_expand),
+            ],
+        );
+        let expand = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some("StrandPass::expand_pipeline"),
+            layout: Some(&layout),
+            module: &module,
+            entry_point: Some("cs_expand"),
+            compilation_options: Default::default(),
+            cache: None,
+        });
+        StrandPass { pipelines, expand }
+    }
+
+    /// Records `fur`'s compute step into a compute pass whose groups 0 (frame) and 2 (the
+    /// object) the caller bound: its strands' points for this frame.
+    pub fn record_expand(&self, pass: &mut wgpu::ComputePass<'_>, fur: &GpuFur) {
+        let Some(strands) = fur.strands.as_ref().filter(|s| s.count > 0) else {
+            return;
+        };
+        pass.set_pipeline(&self.expand);
+        pass.set_bind_group(1, &fur.bind_group, &[]);
+        pass.set_bind_group(3, &strands.expand_bind_group, &[]);
+        pass.dispatch_workgroups(strands.count.div_ceil(64), 1, 1);
     }
 
     /// Records `fur`'s strands, when it has some: one instanced strip per fur.

@@ -106,7 +106,7 @@ fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) ei: u32) -> 
 fn fs_main(in: FinOut) -> @location(0) vec4<f32> {
     let texel = textureSample(fin_texture, fur_sampler, in.fin_uv);
     // Strands draw the silhouette where they are drawn: the fins fade out as they fade in.
-    let alpha = clamp(texel.a * in.alpha * fur.color.a * (1.0 - object.fur.x), 0.0, 1.0);
+    let alpha = clamp(texel.a * in.alpha * fur.color.a * (1.0 - object.fur.y), 0.0, 1.0);
     if (alpha < 0.004) {
         discard;
     }

@@ -23,6 +23,14 @@ struct FurUniforms {
 // root + d L h + tip h^2 leaves the root along the rest direction d, so the root never moves.
 @group(1) @binding(5) var<storage, read> fur_tips: array<vec4<f32>>;
 
+// Where strands are drawn: toward the silhouette, where single hairs show against what is behind
+// them (1 where the surface is seen edge-on, 0 where it faces the eye, |N.V| from 0.65 up).
+// Inside that, the shells are the coat; the strand pass skips those strands whole.
+fn strand_silhouette(n: vec3<f32>, p: vec3<f32>) -> f32 {
+    let facing = abs(dot(n, normalize(frame.camera_pos.xyz - p)));
+    return 1.0 - smoothstep(0.35, 0.65, facing);
+}
+
 // The surface normal turned as the hair bends at height h (the curve's direction
 // d + 2 h tip / L, applied to the normal for small bends); `len` is the hair's length.
 fn bent_normal(n: vec3<f32>, tip: vec3<f32>, h: f32, len: f32) -> vec3<f32> {

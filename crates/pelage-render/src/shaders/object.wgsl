@@ -5,5 +5,5 @@
 struct ObjectUniforms {
     model: mat4x4<f32>,
     normal_matrix: mat4x4<f32>, // inverse transpose of model (upper 3x3 used)
-    fur: vec4<f32>,             // x how much of the fur is drawn as strands (0..1)
+    fur: vec4<f32>,             // x how much of the fur is drawn as strands (0..1), y how far they replace the outer shells and fins
 };

@@ -50,9 +50,13 @@ fn shell_vertex(v: VertexIn, k: u32, tip: vec3<f32>) -> ShellOut {
 @fragment
 fn fs_main(in: ShellOut) -> @location(0) vec4<f32> {
     let texel = textureSample(fur_volume, fur_sampler, in.uv * fur.shape.y, in.slice);
-    // Where strands are drawn (object.fur.x), they are the outer coat: the outer shells fade
-    // out, the inner ones stay for fullness (StrandPass).
-    let strands = 1.0 - object.fur.x * smoothstep(0.35, 0.85, in.height);
+    // Where strands are drawn (object.fur.x, toward the silhouette), they are the outer coat:
+    // the outer shells fade out, the inner ones stay for fullness (StrandPass).
+    var strands = 1.0;
+    if (object.fur.y > 0.0) {
+        let w = object.fur.y * strand_silhouette(normalize(in.normal), in.world_pos);
+        strands = 1.0 - w * smoothstep(0.35, 0.85, in.height);
+    }
     let alpha = clamp(texel.a * fur.color.a * strands, 0.0, 1.0);
     if (alpha < 0.004) {
         discard;

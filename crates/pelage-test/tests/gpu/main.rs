@@ -12,6 +12,7 @@ mod lines;
 mod profile;
 mod scene;
 mod skinning;
+mod strands;
 
 fn main() -> std::process::ExitCode {
     pelage_test::harness::run(
@@ -26,6 +27,7 @@ fn main() -> std::process::ExitCode {
             profile::TESTS,
             scene::TESTS,
             skinning::TESTS,
+            strands::TESTS,
         ],
     )
 }

@@ -1,0 +1,172 @@
+// strands_expand.wgsl: StrandPass's compute step, once a frame per fur with strands drawn, after
+// skinning and the dynamics. One invocation per strand: its root placed at a triangle and
+// barycentric coordinates of the skinned vertices, its frame (normal, tangent, combed
+// direction), its simulated tip offset; then each point of its shape (fur lengths in the tangent
+// frame, stacked up the combed normal as the shells are, bent by tip * h^2), and the
+// camera-facing half-width vector of the ribbon there (the hair's width, tapered; a ribbon
+// under a pixel wide is widened to a pixel, its coverage kept in alpha). Strands facing the eye
+// (away from the silhouette, where the shells are the coat) are marked culled. The draw
+// (strands.wgsl) only reads what this writes: each root and point is computed once, not once per
+// ribbon vertex. Needs common.wgsl, object.wgsl, vertex.wgsl (SkinVertex) + fur_common.wgsl.
+
+struct StrandRoot {
+    v0: u32,
+    v1: u32,
+    v2: u32,
+    shape: u32,
+    b1: f32,
+    b2: f32,
+    random: f32,
+    pad: f32,
+};
+
+struct StrandUniforms {
+    params: vec4<f32>, // x points per strand, y width scale, z narrowest drawn width (pixels), w strand count
+};
+
+// What the draw reads, per point: centre (xyz, w coverage 0..1; 0 = culled), the ribbon's
+// half-width vector (xyz, w height in the coat), the hair's direction (xyz).
+struct StrandPoint {
+    centre: vec4<f32>,
+    across: vec4<f32>,
+    dir: vec4<f32>,
+};
+
+// Per strand: normal (xyz, w random), tip offset (xyz, w fur length), uv, colour.
+struct StrandShading {
+    normal: vec4<f32>,
+    tip: vec4<f32>,
+    uv: vec4<f32>,
+    color: vec4<f32>,
+};
+
+@group(3) @binding(0) var<uniform> strand: StrandUniforms;
+@group(3) @binding(1) var<storage, read> roots: array<StrandRoot>;
+// x, y, z in fur lengths (tangent, bitangent, up the combed normal), w radius in fur lengths.
+@group(3) @binding(2) var<storage, read> shapes: array<vec4<f32>>;
+@group(3) @binding(3) var<storage, read> vertices: array<SkinVertex>;
+// uv.xy + colour.rgba, 6 floats a vertex (GpuAttributes).
+@group(3) @binding(4) var<storage, read> attributes: array<f32>;
+@group(3) @binding(5) var<storage, read_write> points: array<StrandPoint>;
+@group(3) @binding(6) var<storage, read_write> shading: array<StrandShading>;
+
+fn strand_attr(i: u32, k: u32) -> f32 {
+    return attributes[i * 6u + k];
+}
+
+// Where the root is and its frame, from the three vertices of its triangle.
+struct Root {
+    p: vec3<f32>,
+    n: vec3<f32>,
+    t: vec3<f32>,
+    b: vec3<f32>,
+    dir: vec3<f32>,
+    tip: vec3<f32>,
+    uv: vec2<f32>,
+    color: vec4<f32>,
+};
+
+fn strand_root(r: StrandRoot) -> Root {
+    let w = vec3<f32>(1.0 - r.b1 - r.b2, r.b1, r.b2);
+    let a = vertices[r.v0];
+    let b = vertices[r.v1];
+    let c = vertices[r.v2];
+    var out: Root;
+    let p = a.position.xyz * w.x + b.position.xyz * w.y + c.position.xyz * w.z;
+    out.p = (object.model * vec4<f32>(p, 1.0)).xyz;
+    let n = a.normal.xyz * w.x + b.normal.xyz * w.y + c.normal.xyz * w.z;
+    out.n = normalize((object.normal_matrix * vec4<f32>(n, 0.0)).xyz);
+    let t = a.tangent.xyz * w.x + b.tangent.xyz * w.y + c.tangent.xyz * w.z;
+    let tw = (object.model * vec4<f32>(t, 0.0)).xyz;
+    out.t = normalize(tw - out.n * dot(tw, out.n) + vec3<f32>(1e-7, 0.0, 0.0));
+    out.b = cross(out.n, out.t) * select(1.0, -1.0, a.tangent.w < 0.0);
+    out.dir = normalize(out.n + fur.comb.w * fur.comb.xyz);
+    out.tip = fur_tips[r.v0].xyz * w.x + fur_tips[r.v1].xyz * w.y + fur_tips[r.v2].xyz * w.z;
+    out.uv = vec2<f32>(
+        strand_attr(r.v0, 0u) * w.x + strand_attr(r.v1, 0u) * w.y + strand_attr(r.v2, 0u) * w.z,
+        strand_attr(r.v0, 1u) * w.x + strand_attr(r.v1, 1u) * w.y + strand_attr(r.v2, 1u) * w.z,
+    );
+    for (var k = 0u; k < 4u; k = k + 1u) {
+        out.color[k] = strand_attr(r.v0, 2u + k) * w.x + strand_attr(r.v1, 2u + k) * w.y
+            + strand_attr(r.v2, 2u + k) * w.z;
+    }
+    return out;
+}
+
+// Point `s` of a shape (fur lengths) placed on `root` with fur `len` long: the tangent-plane
+// offsets in the surface frame, the height up the combed normal, bent toward the tip.
+fn strand_point(root: Root, s: vec4<f32>, len: f32) -> vec3<f32> {
+    return root.p + (root.t * s.x + root.b * s.y) * len + root.dir * (s.z * len)
+        + root.tip * (s.z * s.z);
+}
+
+// Most points a strand may have (segments 1..=32).
+const MAX_POINTS: u32 = 33u;
+
+@compute @workgroup_size(64)
+fn cs_expand(@builtin(global_invocation_id) id: vec3<u32>) {
+    let si = id.x;
+    if (si >= u32(strand.params.w)) {
+        return;
+    }
+    let np = clamp(u32(strand.params.x), 2u, MAX_POINTS);
+    let r = roots[si];
+    let root = strand_root(r);
+    let len = fur.shape.x * root.color.a;
+    shading[si] = StrandShading(
+        vec4<f32>(root.n, r.random),
+        vec4<f32>(root.tip, len),
+        vec4<f32>(root.uv, 0.0, 0.0),
+        root.color,
+    );
+    let first = si * np;
+    // Only toward the silhouette (fur_common.wgsl), and only where there is fur.
+    let silhouette = strand_silhouette(root.n, root.p) * object.fur.x;
+    if (silhouette <= 0.0 || len <= 0.0) {
+        for (var k = 0u; k < np; k = k + 1u) {
+            points[first + k].centre = vec4<f32>(0.0);
+        }
+        return;
+    }
+    let base = r.shape * np;
+    var q_prev = root.p;
+    var q = root.p;
+    var q_next = strand_point(root, shapes[base], len);
+    let least = 0.5 * strand.params.z;
+    for (var k = 0u; k < np; k = k + 1u) {
+        q_prev = q;
+        q = q_next;
+        let s = shapes[base + k];
+        q_next = strand_point(root, shapes[base + min(k + 1u, np - 1u)], len);
+        var d = select(q_next - q_prev, q - q_prev, k + 1u == np);
+        if (k == 0u) {
+            d = q_next - q;
+        }
+        if (dot(d, d) < 1e-20) {
+            d = root.dir;
+        }
+        d = normalize(d);
+        let v = normalize(frame.camera_pos.xyz - q);
+        var across = cross(d, v);
+        if (dot(across, across) < 1e-12) {
+            across = root.t;
+        }
+        across = normalize(across);
+        // Half the hair's width, and what it covers on screen.
+        let half = s.w * len * strand.params.y;
+        let c0 = frame.view_proj * vec4<f32>(q, 1.0);
+        let c1 = frame.view_proj * vec4<f32>(q + across * half, 1.0);
+        let px = length((c1.xy / c1.w - c0.xy / c0.w) * frame.viewport.xy) * 0.5;
+        var grow = 1.0;
+        var coverage = silhouette;
+        if (px < least) {
+            grow = least / max(px, 1e-6);
+            coverage = silhouette * px / least;
+        }
+        points[first + k] = StrandPoint(
+            vec4<f32>(q, max(coverage, 1e-6)),
+            vec4<f32>(across * (half * grow), s.z),
+            vec4<f32>(d, 0.0),
+        );
+    }
+}
