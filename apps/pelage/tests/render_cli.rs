@@ -15,6 +15,7 @@ fn main() -> std::process::ExitCode {
                 the_reference_and_the_fur_shadow_method_are_reported,
                 wind_leans_the_fur_downwind,
                 frames_with_gif_write_an_animation,
+                fur_modes_draw_strands_or_not,
             ),
             pelage_test::tests!(Nothing:
                 an_out_of_range_lighting_field_names_it_and_its_range,
@@ -187,6 +188,56 @@ fn frames_with_gif_write_an_animation() {
         .unwrap();
     assert_eq!(o.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--gif needs --frames"));
+}
+
+/// `--fur-mode strands` draws the strands asked for (single hairs past the shells' silhouette:
+/// more pixels covered), `shells` none, and the default hybrid draws them only where the fur is
+/// large on screen.
+fn fur_modes_draw_strands_or_not() {
+    let dir = tempfile::tempdir().unwrap();
+    let preset = dir.path().join("fur.toml");
+    std::fs::write(
+        &preset,
+        "bake = \"guard\"\n[params]\ndensity = 3000\nslices = 8\nwidth = 64\nheight = 64\n\
+         [look]\nshells = 8\nlength = 0.08\n",
+    )
+    .unwrap();
+    let run = |extra: &[&str], name: &str| {
+        let args: Vec<&str> = ["--no-shadows"].iter().chain(extra).copied().collect();
+        furry_sphere(&preset, "96x96", &args, &dir.path().join(name))
+    };
+    let (strands, text) = run(
+        &["--fur-mode", "strands", "--strands", "3000"],
+        "strands.png",
+    );
+    assert!(text.contains("3000 strands"), "{text}");
+    let (shells, text) = run(&["--fur-mode", "shells", "--strands", "3000"], "shells.png");
+    assert!(text.contains(" 0 strands"), "{text}");
+    let covered = |img: &image::RgbaImage| {
+        let bg = img.get_pixel(0, 0).0;
+        (img.pixels())
+            .filter(|p| {
+                (0..3)
+                    .map(|c| (p[c] as i32 - bg[c] as i32).abs())
+                    .sum::<i32>()
+                    > 24
+            })
+            .count()
+    };
+    assert!(
+        covered(&strands) > covered(&shells),
+        "strands {} vs shells {} pixels",
+        covered(&strands),
+        covered(&shells)
+    );
+    // Far away (a small image), the hybrid draws none: the fur is a few pixels long.
+    let (_, text) = furry_sphere(
+        &preset,
+        "32x32",
+        &["--strands", "3000"],
+        &dir.path().join("far.png"),
+    );
+    assert!(text.contains(" 0 strands"), "{text}");
 }
 
 /// A wind component past its range is refused before any rendering, naming the range.

@@ -228,7 +228,11 @@ fn largest_jump(with: &[[f64; 3]], shells: &[[f64; 3]]) -> f64 {
         .map(|(a, b)| [a[0] - b[0], a[1] - b[1], a[2] - b[2]])
         .collect();
     (diff.windows(2))
-        .map(|w| (0..3).map(|c| (w[1][c] - w[0][c]).abs()).fold(0.0, f64::max))
+        .map(|w| {
+            (0..3)
+                .map(|c| (w[1][c] - w[0][c]).abs())
+                .fold(0.0, f64::max)
+        })
         .fold(0.0, f64::max)
 }
 
@@ -248,13 +252,22 @@ fn a_dolly_through_the_hybrid_band_does_not_pop() {
         let series: Vec<String> = (hybrid.iter().zip(&switch).zip(&shells))
             .map(|((h, w), s)| format!("{:+.2}/{:+.2}", h[1] - s[1], w[1] - s[1]))
             .collect();
-        eprintln!("green difference from shells, hybrid/switch, far to near: {}", series.join(" "));
-        let (h, s) = (largest_jump(&hybrid, &shells), largest_jump(&switch, &shells));
+        eprintln!(
+            "green difference from shells, hybrid/switch, far to near: {}",
+            series.join(" ")
+        );
+        let (h, s) = (
+            largest_jump(&hybrid, &shells),
+            largest_jump(&switch, &shells),
+        );
         eprintln!(
             "strands change the mean colour by {total:.3} in all; the largest step between frames: hybrid {h:.3}, hard switch {s:.3}"
         );
         assert!(total > 0.5, "the strands hardly show: {total}");
         assert!(h < 0.4 * total, "hybrid steps by {h} of {total}");
-        assert!(s > 0.7 * total, "the hard switch stepped by only {s} of {total}");
+        assert!(
+            s > 0.7 * total,
+            "the hard switch stepped by only {s} of {total}"
+        );
     });
 }

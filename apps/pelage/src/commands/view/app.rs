@@ -73,6 +73,7 @@ struct Toggles {
     fur: bool,
     shells: bool,
     fins: bool,
+    strands: bool,
     shadows: bool,
     /// Fur shadows through the deep opacity map (off: the hashed casters).
     deep_shadows: bool,
@@ -191,6 +192,7 @@ impl ViewerApp {
                 fur: true,
                 shells: true,
                 fins: true,
+                strands: true,
                 shadows: true,
                 deep_shadows: true,
                 fog: false,
@@ -250,7 +252,14 @@ impl ViewerApp {
         match Subject::new(&self.gpu, &self.renderer, loaded) {
             Ok(mut s) => {
                 if let Some(t) = &self.textures {
-                    s.grow_fur(&self.gpu, &self.renderer, t, &self.look, &self.dynamics);
+                    s.grow_fur(
+                        &self.gpu,
+                        &self.renderer,
+                        t,
+                        &self.params,
+                        &self.look,
+                        &self.dynamics,
+                    );
                 }
                 self.orbit = OrbitCamera::framing(&overlay::with_preview(&s.rest));
                 self.ground = Some(Ground::new(
@@ -324,6 +333,7 @@ impl ViewerApp {
                         &self.gpu,
                         &self.renderer,
                         &textures,
+                        &bake.params,
                         &self.look,
                         &self.dynamics,
                     );

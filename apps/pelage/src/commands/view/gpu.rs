@@ -4,6 +4,7 @@
 use super::load::{Loaded, clip_names};
 use super::overlay::EdgeLists;
 use pelage_core::dynamics::FurDynamics;
+use pelage_core::fur::FurParams;
 use pelage_core::fur_look::FurLook;
 use pelage_core::mesh::Aabb;
 use pelage_core::model::Model;
@@ -61,20 +62,44 @@ impl Subject {
 
     /// (Re)grows the fur from `textures` (after a bake or a model change), with its
     /// simulation (running or not as `dynamics` says).
+    #[allow(clippy::too_many_arguments)] // the fur's every input, each named at the call
     pub fn grow_fur(
         &mut self,
         ctx: &GpuContext,
         renderer: &Renderer,
         textures: &GpuFurTextures,
+        params: &FurParams,
         look: &FurLook,
         dynamics: &FurDynamics,
     ) {
         let length = self.fur_length(look);
         self.gpu
             .add_fur(ctx, renderer, &self.model, textures, look, length);
+        self.grow_strands(ctx, renderer, params, look);
         let upm = self.units_per_metre(dynamics);
         if let Err(e) = self.gpu.enable_dynamics(ctx, renderer, dynamics, upm) {
             log::warn!("fur dynamics: {e}");
+        }
+    }
+
+    /// (Re)grows the fur's strands as `look` asks (none for 0), with the hair shapes of `params`.
+    pub fn grow_strands(
+        &mut self,
+        ctx: &GpuContext,
+        renderer: &Renderer,
+        params: &FurParams,
+        look: &FurLook,
+    ) {
+        let r = self.gpu.grow_strands(
+            ctx,
+            renderer,
+            &self.model,
+            params,
+            look.strands,
+            look.strand_segments,
+        );
+        if let Err(e) = r {
+            log::warn!("{e}");
         }
     }
 

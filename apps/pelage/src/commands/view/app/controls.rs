@@ -26,6 +26,7 @@ impl ViewerApp {
                         (&mut t.fur, "fur"),
                         (&mut t.shells, "shells"),
                         (&mut t.fins, "fins"),
+                        (&mut t.strands, "strands"),
                         (&mut t.shadows, "shadows"),
                         (&mut t.deep_shadows, "deep fur shadows"),
                         (&mut t.fog, "fog"),
@@ -65,10 +66,15 @@ impl ViewerApp {
         egui::CollapsingHeader::new("Fur look")
             .default_open(false)
             .show(ui, |ui| {
+                let before = (self.look.strands, self.look.strand_segments);
                 if panel::look_ui(ui, &mut self.look)
                     && let Some(s) = self.subject.as_mut()
                 {
                     s.set_look(&self.gpu, &self.look);
+                    // A new strand count or segment count grows the strands again.
+                    if before != (self.look.strands, self.look.strand_segments) {
+                        s.grow_strands(&self.gpu, &self.renderer, &self.params, &self.look);
+                    }
                 }
             });
         egui::CollapsingHeader::new("Fur dynamics")

@@ -77,6 +77,7 @@ impl ViewerApp {
         stage.apply(&mut scene);
         scene.fur.shells = self.show.shells;
         scene.fur.fins = self.show.fins;
+        scene.fur.strands = self.show.strands;
         scene.fur.deep_shadows = self.show.deep_shadows;
         if let Some(g) = self.ground.as_ref().filter(|_| self.show.ground) {
             let mut o = SceneObject::new(&g.mesh, stage.ground_transform());
