@@ -31,7 +31,7 @@ fn bench_quick_json_reports_every_scene() {
     assert!(o.status.success(), "{stderr}");
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
     let scenes = v["scenes"].as_array().expect("scenes");
-    assert_eq!(scenes.len(), 12);
+    assert_eq!(scenes.len(), 18);
     for s in scenes {
         assert!(s["median_ms"].as_f64().unwrap() > 0.0, "{s}");
         assert!(s["min_ms"].as_f64().unwrap() <= s["median_ms"].as_f64().unwrap());
@@ -49,6 +49,9 @@ fn bench_quick_json_reports_every_scene() {
         "dynamics_ms",
         "dynamics_share",
         "dynamics_ns_per_vertex",
+        "strands_close_ratio",
+        "strands_mid_ratio",
+        "strands_far_ratio",
     ] {
         assert!(v[key].as_f64().is_some_and(f64::is_finite), "{key}: {v}");
     }
@@ -57,7 +60,7 @@ fn bench_quick_json_reports_every_scene() {
     for (i, s) in scenes.iter().enumerate() {
         let flip = s["flip_vs_reference"].as_f64();
         match i {
-            1 | 2 | 10 | 11 => assert!(flip.is_none(), "{s}"),
+            1 | 2 | 10..=17 => assert!(flip.is_none(), "{s}"),
             _ => assert!(flip.is_some_and(|f| (0.0..1.0).contains(&f)), "{s}"),
         }
     }
@@ -74,6 +77,8 @@ fn bench_quick_json_reports_every_scene() {
         let d = s["passes"]["dynamics_wall"].as_f64();
         assert_eq!(d.is_some(), i == 10, "{s}");
     }
+    // Far away the hybrid draws no strands: the same work as shells alone, apart from noise.
+    assert!(v["strand_count"].as_u64().is_some_and(|n| n > 0), "{v}");
     let scaling = v["dynamics_scaling"].as_array().expect("dynamics_scaling");
     assert_eq!(scaling.len(), 3, "{v}");
     let clock = v["clock"].as_str().expect("clock");

@@ -196,6 +196,12 @@ pub struct BenchReport {
     /// ms, and as a share of that scene's frame.
     pub dynamics_ms: Option<f64>,
     pub dynamics_share: Option<f64>,
+    /// Strands grown on the character for the strand scenes.
+    pub strand_count: u32,
+    /// (hybrid) / (shells and fins alone) at the same distance: close up, mid, far.
+    pub strands_close_ratio: f64,
+    pub strands_mid_ratio: f64,
+    pub strands_far_ratio: f64,
     /// The simulation alone on spheres of growing vertex count: (vertices, median ms), the
     /// least-squares time per vertex (ns) and the fit's R^2.
     pub dynamics_scaling: Vec<(u32, f64)>,
@@ -250,6 +256,8 @@ struct Bench<'a> {
     frames: usize,
     /// GPU timestamps are available (the clock is "gpu-timestamps").
     gpu_clock: bool,
+    /// Draw the fur's strands (where it has them).
+    strands: bool,
 }
 
 /// Median of the values present, `None` when some frame lacks one.
@@ -269,6 +277,7 @@ macro_rules! street_scene {
     ($b:expr, $fins:expr, $lighting:expr, $fur:expr) => {{
         let mut scene = FrameScene::new($b.camera);
         scene.fur.fins = $fins;
+        scene.fur.strands = $b.strands;
         scene.fur.deep_shadows = $lighting.deep;
         scene.shadows = Some($b.shadows);
         scene
@@ -516,9 +525,10 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         warmup,
         frames,
         gpu_clock,
+        strands: false,
     };
 
-    let progress = cli::progress(14, "benchmarking", "scenes");
+    let progress = cli::progress(20, "benchmarking", "scenes");
     let mut scenes = Vec::new();
     // The still of each fur scene at the reference time, scored once all are timed (the
     // reference's big frame is drawn last, so that it cannot slow the timing after it).
@@ -631,6 +641,44 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         ..moving.clone()
     };
     b.gpu.set_dynamics(&ctx, &still, units_per_metre)?;
+    // Strands: the same frame close up (strands everywhere they show), at the usual distance
+    // (hybrid: strands faded in as the fur's size says) and far away (shells: the hybrid draws
+    // none), each beside shells and fins alone at the same distance.
+    let strand_count = if look.strands > 0 {
+        look.strands
+    } else {
+        crate::commands::render::DEFAULT_STRANDS
+    };
+    b.gpu.grow_strands(
+        &ctx,
+        &b.renderer,
+        &model,
+        &bake.params,
+        strand_count,
+        look.strand_segments,
+    )?;
+    let base_camera = b.camera;
+    let mut strand_scenes = Vec::new();
+    for (label, zoom) in [
+        ("close up (zoom 3)", 3.0f32),
+        ("mid distance", 1.0),
+        ("far (zoom 0.3)", 0.3),
+    ] {
+        b.camera = base_camera.zoomed(zoom);
+        for strands in [true, false] {
+            b.strands = strands;
+            let what = if strands {
+                format!("fur: hybrid, {strand_count} strands, {label}")
+            } else {
+                format!("fur: shells + fins, {label}")
+            };
+            let s = b.scene(&what, true, false, true, full)?;
+            strand_scenes.push(s.median_ms);
+            step("strands", (s, None));
+        }
+    }
+    b.strands = false;
+    b.camera = base_camera;
     let dynamics_scaling =
         dynamics_scaling(&ctx, &mut b.renderer, &textures, &moving, warmup + frames)?;
     let (slope, dynamics_fit_r2) = fit(&(dynamics_scaling.iter())
@@ -745,6 +793,10 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         },
         dynamics_ms,
         dynamics_share,
+        strand_count,
+        strands_close_ratio: strand_scenes[0] / strand_scenes[1],
+        strands_mid_ratio: strand_scenes[2] / strand_scenes[3],
+        strands_far_ratio: strand_scenes[4] / strand_scenes[5],
         dynamics_scaling,
         dynamics_ns_per_vertex: slope * 1e6,
         dynamics_fit_r2,
@@ -843,6 +895,13 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         report.lighting_share * 100.0,
         report.lighting_cost_ms,
         report.deep_shadow_cost_ms
+    );
+    println!(
+        "strands (hybrid / shells at the same distance): close up {:.2}x, mid {:.2}x, far {:.2}x ({} strands)",
+        report.strands_close_ratio,
+        report.strands_mid_ratio,
+        report.strands_far_ratio,
+        report.strand_count
     );
     println!(
         "fur dynamics:                         {} ms a frame, {} of the moving fur frame; {:.1} ns a vertex (R^2 {:.3} over {})",
