@@ -542,7 +542,7 @@ impl FurRenderer {
                 continue;
             };
             self.objects.bind_compute(&mut pass, 2, i as usize);
-            self.strands.record_expand(&mut pass, d.fur);
+            self.strands.record_expand(&mut pass, d.fur, d.strands);
         }
     }
 
@@ -567,7 +567,8 @@ impl FurRenderer {
                 continue;
             }
             self.objects.bind(pass, 2, i as usize);
-            self.strands.record(pass, d.fur, self.deep_on, stats);
+            self.strands
+                .record(pass, d.fur, d.strands, self.deep_on, stats);
         }
     }
 

@@ -253,36 +253,53 @@ impl StrandPass {
         StrandPass { pipelines, expand }
     }
 
+    /// How many of `strands` are drawn at strand weight `weight`: that share of them (the
+    /// first ones, a uniform sample: their roots are in random order), so a far fur costs as
+    /// little as it shows and the coat's edge thickens smoothly as it nears.
+    pub fn drawn(strands: &GpuStrands, weight: f32) -> u32 {
+        ((strands.count as f32 * weight.clamp(0.0, 1.0)).ceil() as u32).min(strands.count)
+    }
+
     /// Records `fur`'s compute step into a compute pass whose groups 0 (frame) and 2 (the
-    /// object) the caller bound: its strands' points for this frame.
-    pub fn record_expand(&self, pass: &mut wgpu::ComputePass<'_>, fur: &GpuFur) {
+    /// object) the caller bound: the points of the strands drawn at `weight` this frame.
+    pub fn record_expand(&self, pass: &mut wgpu::ComputePass<'_>, fur: &GpuFur, weight: f32) {
         let Some(strands) = fur.strands.as_ref().filter(|s| s.count > 0) else {
             return;
         };
+        let n = Self::drawn(strands, weight);
+        if n == 0 {
+            return;
+        }
         pass.set_pipeline(&self.expand);
         pass.set_bind_group(1, &fur.bind_group, &[]);
         pass.set_bind_group(3, &strands.expand_bind_group, &[]);
-        pass.dispatch_workgroups(strands.count.div_ceil(64), 1, 1);
+        pass.dispatch_workgroups(n.div_ceil(64), 1, 1);
     }
 
-    /// Records `fur`'s strands, when it has some: one instanced strip per fur.
+    /// Records `fur`'s strands drawn at `weight` ([`StrandPass::drawn`]), when it has some: one
+    /// instanced strip per fur.
     pub fn record(
         &self,
         pass: &mut wgpu::RenderPass<'_>,
         fur: &GpuFur,
+        weight: f32,
         deep_shadows: bool,
         stats: &mut FrameStats,
     ) {
         let Some(strands) = fur.strands.as_ref().filter(|s| s.count > 0) else {
             return;
         };
+        let n = Self::drawn(strands, weight);
+        if n == 0 {
+            return;
+        }
         let v = ShadeVariant::new(fur.look.kajiya_kay, deep_shadows);
         pass.set_pipeline(self.pipelines.get(v));
         pass.set_bind_group(1, &fur.bind_group, &[]);
         pass.set_bind_group(3, &strands.bind_group, &[]);
-        pass.draw(0..strands.points * 2, 0..strands.count);
+        pass.draw(0..strands.points * 2, 0..n);
         stats.draw_calls += 1;
-        stats.strands += u64::from(strands.count);
-        stats.triangles += u64::from(strands.count) * u64::from(2 * (strands.points - 1));
+        stats.strands += u64::from(n);
+        stats.triangles += u64::from(n) * u64::from(2 * (strands.points - 1));
     }
 }

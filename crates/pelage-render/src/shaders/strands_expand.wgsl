@@ -120,8 +120,9 @@ fn cs_expand(@builtin(global_invocation_id) id: vec3<u32>) {
         root.color,
     );
     let first = si * np;
-    // Only toward the silhouette (fur_common.wgsl), and only where there is fur.
-    let silhouette = strand_silhouette(root.n, root.p) * object.fur.x;
+    // Only toward the silhouette (fur_common.wgsl), and only where there is fur. (The strand
+    // weight sets how many are drawn, not how opaque: StrandPass::record.)
+    let silhouette = strand_silhouette(root.n, root.p);
     if (silhouette <= 0.0 || len <= 0.0) {
         for (var k = 0u; k < np; k = k + 1u) {
             points[first + k].centre = vec4<f32>(0.0);

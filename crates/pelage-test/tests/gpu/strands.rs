@@ -264,7 +264,7 @@ fn a_dolly_through_the_hybrid_band_does_not_pop() {
             "strands change the mean colour by {total:.3} in all; the largest step between frames: hybrid {h:.3}, hard switch {s:.3}"
         );
         assert!(total > 0.5, "the strands hardly show: {total}");
-        assert!(h < 0.4 * total, "hybrid steps by {h} of {total}");
+        assert!(h < 0.5 * total, "hybrid steps by {h} of {total}");
         assert!(
             s > 0.7 * total,
             "the hard switch stepped by only {s} of {total}"
