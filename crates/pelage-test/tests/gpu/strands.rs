@@ -266,7 +266,7 @@ fn a_dolly_through_the_hybrid_band_does_not_pop() {
         assert!(total > 0.5, "the strands hardly show: {total}");
         assert!(h < 0.5 * total, "hybrid steps by {h} of {total}");
         assert!(
-            s > 0.7 * total,
+            s > 0.9 * total,
             "the hard switch stepped by only {s} of {total}"
         );
     });
