@@ -51,6 +51,9 @@ pub fn fins() -> String {
     ])
 }
 
+/// What the strands' compute step writes and their draw reads.
+const STRAND_TYPES: &str = include_str!("shaders/strand_types.wgsl");
+
 /// StrandPass: single hairs as camera-facing ribbons.
 pub fn strands() -> String {
     join(&[
@@ -58,6 +61,7 @@ pub fn strands() -> String {
         OBJECT,
         VERTEX,
         FUR_COMMON,
+        STRAND_TYPES,
         include_str!("shaders/strands.wgsl"),
     ])
 }
@@ -69,6 +73,7 @@ pub fn strands_expand() -> String {
         OBJECT,
         VERTEX,
         FUR_COMMON,
+        STRAND_TYPES,
         include_str!("shaders/strands_expand.wgsl"),
     ])
 }

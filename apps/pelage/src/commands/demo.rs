@@ -3,7 +3,7 @@
 //! frames and an animated GIF. Everything is generated: nothing to download.
 
 use crate::cli::{self, Size, parse_size, parse_vector};
-use crate::commands::render::{FurModeArg, apply_fur_mode};
+use crate::commands::render::StrandArgs;
 use anyhow::{Context, bail};
 use glam::{Mat4, Vec3, Vec4};
 use pelage_asset::fur_preset;
@@ -55,12 +55,8 @@ pub struct DemoArgs {
     /// of 1.3 m/s across the street where the preset has none).
     #[arg(long, value_parser = parse_vector, allow_hyphen_values = true)]
     pub wind: Option<Vec3>,
-    /// How the fur is drawn (as `pelage render --fur-mode`).
-    #[arg(long, value_enum, default_value = "hybrid")]
-    pub fur_mode: FurModeArg,
-    /// Number of strands, overriding the preset (0 = none).
-    #[arg(long)]
-    pub strands: Option<u32>,
+    #[command(flatten)]
+    pub strands: StrandArgs,
 }
 
 /// The breeze down the street when the preset has no wind, m/s.
@@ -126,7 +122,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
     if let Some(n) = args.shells {
         preset.look.shells = n;
     }
-    apply_fur_mode(&mut preset.look, args.fur_mode, args.strands);
+    args.strands.apply(&mut preset.look);
     preset.look.validate().context("fur options")?;
     let mut dynamics = preset.dynamics.clone();
     dynamics.enabled = !args.no_dynamics;

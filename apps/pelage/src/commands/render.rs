@@ -177,6 +177,13 @@ pub struct RenderArgs {
     /// -50..=50); turns the dynamics on unless --no-dynamics.
     #[arg(long, value_parser = parse_vector, allow_hyphen_values = true)]
     pub wind: Option<Vec3>,
+    #[command(flatten)]
+    pub strands: StrandArgs,
+}
+
+/// How the fur is drawn, for `render` and `demo`.
+#[derive(Debug, Clone, Copy, Args)]
+pub struct StrandArgs {
     /// How the fur is drawn: shells and fins, strands, or strands close up and shells far
     /// away. Strands grow `--strands` (or the preset's `strands`, or 100,000) hairs.
     #[arg(long, value_enum, default_value = "hybrid")]
@@ -184,6 +191,13 @@ pub struct RenderArgs {
     /// Number of strands, overriding the preset (0 = none).
     #[arg(long)]
     pub strands: Option<u32>,
+}
+
+impl StrandArgs {
+    /// Sets `look`'s strands as these say ([`apply_fur_mode`]).
+    pub fn apply(&self, look: &mut pelage_core::fur_look::FurLook) {
+        apply_fur_mode(look, self.fur_mode, self.strands);
+    }
 }
 
 /// The street under the subject: a cobblestone square and its material.
@@ -316,8 +330,10 @@ pub fn render_shape(
         dynamics: false,
         no_dynamics: true,
         wind: None,
-        fur_mode: FurModeArg::Shells,
-        strands: None,
+        strands: StrandArgs {
+            fur_mode: FurModeArg::Shells,
+            strands: None,
+        },
     };
     let mut renderer = Renderer::new(ctx, RendererSettings::default());
     let subject = shape_subject(ctx, &renderer, shape);
@@ -458,7 +474,7 @@ fn build_subject(
     if let Some(l) = args.fur_length {
         preset.look.length = l;
     }
-    apply_fur_mode(&mut preset.look, args.fur_mode, args.strands);
+    args.strands.apply(&mut preset.look);
     preset.look.validate().context("fur options")?;
     let mut dynamics = preset.dynamics.clone();
     if let Some(w) = args.wind {

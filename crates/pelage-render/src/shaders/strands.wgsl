@@ -3,24 +3,7 @@
 // centre, the ribbon's half-width vector and coverage, the hair's direction; each strand's
 // normal, tip offset, uv and colour). A culled strand (coverage 0) is moved outside the clip
 // volume whole. Lit by shade_fur, as the shells, with the shading normal bent as theirs.
-// Needs common.wgsl, object.wgsl, vertex.wgsl + fur_common.wgsl.
-
-struct StrandPoint {
-    centre: vec4<f32>,
-    across: vec4<f32>,
-    dir: vec4<f32>,
-};
-
-struct StrandShading {
-    normal: vec4<f32>,
-    tip: vec4<f32>,
-    uv: vec4<f32>,
-    color: vec4<f32>,
-};
-
-struct StrandUniforms {
-    params: vec4<f32>, // x points per strand, y width scale, z narrowest drawn width (pixels), w strand count
-};
+// Needs common.wgsl, object.wgsl, vertex.wgsl, fur_common.wgsl + strand_types.wgsl.
 
 @group(3) @binding(0) var<uniform> strand: StrandUniforms;
 @group(3) @binding(1) var<storage, read> points: array<StrandPoint>;

@@ -7,7 +7,8 @@
 // under a pixel wide is widened to a pixel, its coverage kept in alpha). Strands facing the eye
 // (away from the silhouette, where the shells are the coat) are marked culled. The draw
 // (strands.wgsl) only reads what this writes: each root and point is computed once, not once per
-// ribbon vertex. Needs common.wgsl, object.wgsl, vertex.wgsl (SkinVertex) + fur_common.wgsl.
+// ribbon vertex. Needs common.wgsl, object.wgsl, vertex.wgsl (SkinVertex), fur_common.wgsl +
+// strand_types.wgsl.
 
 struct StrandRoot {
     v0: u32,
@@ -18,26 +19,6 @@ struct StrandRoot {
     b2: f32,
     random: f32,
     pad: f32,
-};
-
-struct StrandUniforms {
-    params: vec4<f32>, // x points per strand, y width scale, z narrowest drawn width (pixels), w strand count
-};
-
-// What the draw reads, per point: centre (xyz, w coverage 0..1; 0 = culled), the ribbon's
-// half-width vector (xyz, w height in the coat), the hair's direction (xyz).
-struct StrandPoint {
-    centre: vec4<f32>,
-    across: vec4<f32>,
-    dir: vec4<f32>,
-};
-
-// Per strand: normal (xyz, w random), tip offset (xyz, w fur length), uv, colour.
-struct StrandShading {
-    normal: vec4<f32>,
-    tip: vec4<f32>,
-    uv: vec4<f32>,
-    color: vec4<f32>,
 };
 
 @group(3) @binding(0) var<uniform> strand: StrandUniforms;
