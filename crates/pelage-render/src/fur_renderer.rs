@@ -144,8 +144,9 @@ pub struct FurInstance<'a> {
     pub fur: &'a GpuFur,
     /// Model to world.
     pub transform: Mat4,
-    /// How much of it is drawn as strands, 0..1 (its level of detail: the strands' opacity,
-    /// and how far the outer shells and the fins fade out); see
+    /// How much of it is drawn as strands, 0..1 (its level of detail: that share of its
+    /// strands is drawn, and the outer shells and the fins fade by it times the look's
+    /// `strand_replace`); see
     /// [`FurLook::strand_weight`](pelage_core::fur_look::FurLook::strand_weight) and
     /// [`fur_pixels`].
     pub strands: f32,

@@ -59,8 +59,9 @@ pub struct ObjectUniforms {
     pub model: Mat4,
     /// Inverse transpose of `model` (only the upper 3x3 is used).
     pub normal_matrix: Mat4,
-    /// The object's fur level of detail: x how much of it is drawn as strands (0..1: the
-    /// strands' opacity), y how far the outer shells and the fins fade out for them, zw unused.
+    /// The object's fur level of detail: x how much of it is drawn as strands (0..1: the share
+    /// of its strands drawn), y how far the outer shells and the fins fade out for them, zw
+    /// unused.
     pub fur: Vec4,
 }
 
