@@ -4,3 +4,7 @@ if [ -z "${XDG_RUNTIME_DIR:-}" ] || [ ! -d "${XDG_RUNTIME_DIR}" ]; then
   chmod 700 "$XDG_RUNTIME_DIR"
   export XDG_RUNTIME_DIR
 fi
+# The glTF validator scripts/setup installs, for the scene-export test.
+if [ -d "$PWD/target/gltf-validator/node_modules/gltf-validator" ]; then
+  export PELAGE_GLTF_VALIDATOR_MODULE="$PWD/target/gltf-validator/node_modules/gltf-validator"
+fi

@@ -16,6 +16,7 @@ fn main() -> std::process::ExitCode {
                 wind_leans_the_fur_downwind,
                 frames_with_gif_write_an_animation,
                 fur_modes_draw_strands_or_not,
+                an_exported_scene_validates_and_reads_back,
             ),
             pelage_test::tests!(Nothing:
                 an_out_of_range_lighting_field_names_it_and_its_range,
@@ -238,6 +239,90 @@ fn fur_modes_draw_strands_or_not() {
         &dir.path().join("far.png"),
     );
     assert!(text.contains(" 0 strands"), "{text}");
+}
+
+/// `--export-scene` writes the frame as glTF: it reads back with the camera, the light, the
+/// mesh and as many line vertices as the strands drawn have segments (two a segment), and the
+/// Khronos validator finds no error and no warning in it (with CI=true the validator must be
+/// there: scripts/setup installs it).
+fn an_exported_scene_validates_and_reads_back() {
+    let dir = tempfile::tempdir().unwrap();
+    let glb = dir.path().join("frame.glb");
+    let o = pelage()
+        .args([
+            "render",
+            "--mesh",
+            "sphere",
+            "--fur",
+            "sphere",
+            "--fur-mode",
+            "strands",
+        ])
+        .args([
+            "--strands",
+            "3000",
+            "--size",
+            "96x96",
+            "--no-ground",
+            "--out",
+        ])
+        .arg(dir.path().join("frame.png"))
+        .arg("--export-scene")
+        .arg(&glb)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let drawn: usize = (stdout.lines())
+        .find_map(|l| {
+            l.split(" strands as lines")
+                .next()?
+                .rsplit(", ")
+                .next()?
+                .parse()
+                .ok()
+        })
+        .unwrap_or_else(|| panic!("no strand count in {stdout}"));
+    assert!(drawn > 100, "{stdout}");
+    let info = pelage().arg("info").arg(&glb).output().unwrap();
+    let info = String::from_utf8_lossy(&info.stdout).into_owned();
+    assert!(
+        info.contains("cameras    1") && info.contains("lights     1"),
+        "{info}"
+    );
+    let segments = pelage_core::fur_look::FurLook::default().strand_segments as usize;
+    assert!(
+        info.contains(&format!("{} vertices", drawn * segments * 2)),
+        "{drawn} strands of {segments} segments: {info}"
+    );
+    match std::env::var("PELAGE_GLTF_VALIDATOR_MODULE") {
+        Ok(module) => {
+            let script = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../../scripts/gltf-validate.js");
+            let v = Command::new("node")
+                .arg(script)
+                .arg(&glb)
+                .env("PELAGE_GLTF_VALIDATOR_MODULE", module)
+                .output()
+                .expect("node");
+            let report = String::from_utf8_lossy(&v.stdout);
+            assert!(
+                v.status.success(),
+                "the validator: {report}{}",
+                String::from_utf8_lossy(&v.stderr)
+            );
+            assert!(
+                report.contains("\"errors\":0") && report.contains("\"warnings\":0"),
+                "{report}"
+            );
+        }
+        Err(_) if pelage_test::in_ci() => {
+            panic!("no glTF validator (PELAGE_GLTF_VALIDATOR_MODULE; scripts/setup installs it)")
+        }
+        Err(_) => eprintln!(
+            "the exported scene was not validated: no gltf-validator here (scripts/setup installs it)"
+        ),
+    }
 }
 
 /// A wind component past its range is refused before any rendering, naming the range.

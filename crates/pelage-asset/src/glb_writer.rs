@@ -86,7 +86,7 @@ pub fn write_glb(path: &Path, model: &Model) -> Result<(), GlbError> {
 
 /// The GLB container (`gltf::Glb`: header, JSON chunk padded with spaces, BIN chunk padded
 /// with zeros), refused when it would not fit the header's 32-bit length.
-fn glb(json_bytes: &[u8], bin: &[u8]) -> Result<Vec<u8>, GlbError> {
+pub(crate) fn glb(json_bytes: &[u8], bin: &[u8]) -> Result<Vec<u8>, GlbError> {
     let pad = |n: usize| n.div_ceil(4) * 4;
     let total = 12
         + 8
@@ -112,10 +112,10 @@ fn glb(json_bytes: &[u8], bin: &[u8]) -> Result<Vec<u8>, GlbError> {
 }
 
 #[derive(Default)]
-struct Writer {
-    bin: Vec<u8>,
-    views: Vec<json::buffer::View>,
-    accessors: Vec<json::Accessor>,
+pub(crate) struct Writer {
+    pub(crate) bin: Vec<u8>,
+    pub(crate) views: Vec<json::buffer::View>,
+    pub(crate) accessors: Vec<json::Accessor>,
     /// Key-time arrays already written (their f32 bits) and their accessor.
     times: HashMap<Vec<u32>, Index<json::Accessor>>,
 }
@@ -144,7 +144,7 @@ fn min_max<const N: usize>(items: &[[f32; N]]) -> (Value, Value) {
     (Value::from(lo.to_vec()), Value::from(hi.to_vec()))
 }
 
-fn idx<T>(i: usize) -> Index<T> {
+pub(crate) fn idx<T>(i: usize) -> Index<T> {
     Index::new(i as u32)
 }
 
@@ -200,7 +200,7 @@ impl Writer {
         idx(self.accessors.len() - 1)
     }
 
-    fn floats<const N: usize>(
+    pub(crate) fn floats<const N: usize>(
         &mut self,
         items: &[[f32; N]],
         type_: Type,
@@ -212,7 +212,11 @@ impl Writer {
         self.accessor(&bytes, count, ComponentType::F32, type_, target, b)
     }
 
-    fn primitive(&mut self, mesh: &Mesh, material: Option<usize>) -> json::mesh::Primitive {
+    pub(crate) fn primitive(
+        &mut self,
+        mesh: &Mesh,
+        material: Option<usize>,
+    ) -> json::mesh::Primitive {
         use json::mesh::Semantic;
         let vertex = Some(Target::ArrayBuffer);
         let mut attributes = std::collections::BTreeMap::new();

@@ -12,3 +12,4 @@ pub mod glb_writer;
 pub mod gltf;
 pub mod ktx2_writer;
 pub mod output;
+pub mod scene_export;

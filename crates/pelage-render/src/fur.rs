@@ -399,6 +399,11 @@ impl GpuFur {
         });
     }
 
+    /// The linear RGBA factor on the colour map it was made with.
+    pub fn base_color(&self) -> Vec4 {
+        self.base_color
+    }
+
     /// Triangles of the mesh the fur grows on.
     pub fn triangle_count(&self) -> u64 {
         self.geometry.index_count as u64 / 3

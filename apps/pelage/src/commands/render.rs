@@ -179,6 +179,10 @@ pub struct RenderArgs {
     pub wind: Option<Vec3>,
     #[command(flatten)]
     pub strands: StrandArgs,
+    /// Also write what the frame drew as glTF 2.0 (a .glb): the posed meshes in world space,
+    /// the camera, the light (KHR_lights_punctual) and the strands as lines. A lone frame only.
+    #[arg(long)]
+    pub export_scene: Option<PathBuf>,
 }
 
 /// How the fur is drawn, for `render` and `demo`.
@@ -334,6 +338,7 @@ pub fn render_shape(
             fur_mode: FurModeArg::Shells,
             strands: None,
         },
+        export_scene: None,
     };
     let mut renderer = Renderer::new(ctx, RendererSettings::default());
     let subject = shape_subject(ctx, &renderer, shape);
@@ -590,6 +595,98 @@ pub fn fur_shadow_text(
     }
 }
 
+/// What the frame at `time` drew, for `--export-scene`: the subject's posed meshes in world
+/// space, the camera and light it was drawn with, and the strands as the last frame drew them
+/// (read back from the GPU).
+fn export_scene(
+    ctx: &GpuContext,
+    subject: &Subject,
+    args: &RenderArgs,
+    time: f32,
+    aspect: f32,
+) -> anyhow::Result<pelage_asset::scene_export::SceneExport> {
+    use pelage_asset::scene_export::{SceneCamera, SceneExport, SceneStrands};
+    let bounds = subject_bounds(subject, time);
+    let camera = Camera::framing(&bounds, args.view, 40f32.to_radians()).zoomed(args.zoom);
+    let mut meshes = Vec::new();
+    let mut furs: Vec<&GpuFur> = Vec::new();
+    match subject {
+        Subject::Shape { mesh, fur, .. } => {
+            meshes.push(("subject".to_owned(), mesh.clone()));
+            furs.extend(fur.iter());
+        }
+        Subject::Model {
+            model, gpu, clip, ..
+        } => {
+            let matrices = model.evaluate(&model.pose(*clip, time));
+            for part in &gpu.parts {
+                let p = &model.meshes[part.mesh_index].primitives[part.primitive];
+                let posed = &model.pose_node(part.node, &matrices)[part.primitive];
+                let mesh = pelage_core::mesh::Mesh {
+                    positions: posed.positions.clone(),
+                    normals: posed.normals.clone(),
+                    colors: p.mesh.colors.clone(),
+                    indices: p.mesh.indices.clone(),
+                    ..Default::default()
+                };
+                let name = model.hierarchy.nodes()[part.node]
+                    .name
+                    .clone()
+                    .unwrap_or_else(|| format!("node {}", part.node));
+                meshes.push((name, mesh));
+                furs.extend(part.fur.iter());
+            }
+        }
+    }
+    let mut strands = Vec::new();
+    for (i, fur) in furs.iter().enumerate() {
+        let Some(s) = &fur.strands else { continue };
+        let colour = glam::Vec3::from(fur.look.tint) * fur.base_color().truncate();
+        let tip = colour * glam::Vec3::from(fur.look.tip_color);
+        let (mut positions, mut colors) = (Vec::new(), Vec::new());
+        let (mut root_w, mut tip_w, mut n) = (0.0f64, 0.0f64, 0usize);
+        for strand in s.read_points(ctx)?.into_iter().flatten() {
+            let last = strand.len().saturating_sub(1).max(1) as f32;
+            for (k, (p, _)) in strand.iter().enumerate() {
+                positions.push(*p);
+                colors.push(colour.lerp(tip, k as f32 / last).extend(1.0).to_array());
+            }
+            root_w += f64::from(strand[0].1);
+            tip_w += f64::from(strand[strand.len() - 1].1);
+            n += 1;
+        }
+        let n = n.max(1) as f64;
+        strands.push(SceneStrands {
+            name: format!("strands {i}"),
+            positions,
+            points: s.points as usize,
+            colors,
+            root_width: (root_w / n) as f32,
+            tip_width: (tip_w / n) as f32,
+        });
+    }
+    let default = DirectionalLight::default();
+    Ok(SceneExport {
+        meshes,
+        camera: SceneCamera {
+            eye: camera.eye,
+            target: camera.target,
+            up: camera.up,
+            yfov: camera.fov_y,
+            aspect,
+            znear: camera.near,
+            zfar: camera.far,
+        },
+        light: (
+            args.light
+                .unwrap_or(default.direction)
+                .normalize_or(Vec3::Y),
+            args.light_color.unwrap_or(default.color),
+        ),
+        strands,
+    })
+}
+
 /// Whether the fur moved, in words (for the line `render` prints).
 fn dynamics_text(simulated: bool, preroll: f32) -> String {
     if simulated {
@@ -611,6 +708,9 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     }
     if !args.time.is_finite() {
         bail!("--time {} is not a number of seconds", args.time);
+    }
+    if args.export_scene.is_some() && args.frames.is_some() {
+        bail!("--export-scene writes one frame: give --time, not --frames");
     }
     if args.gif && args.frames.is_none() {
         bail!("--gif needs --frames (a GIF of one frame is a PNG)");
@@ -688,6 +788,19 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
                 dynamics_text(simulated, preroll),
                 ctx.choice
             );
+            if let Some(path) = &args.export_scene {
+                let scene = export_scene(&ctx, &subject, &args, args.time, w as f32 / h as f32)?;
+                pelage_asset::scene_export::write_glb(path, &scene)
+                    .with_context(|| format!("writing {}", path.display()))?;
+                println!(
+                    "wrote {} ({} meshes, {} strands as lines, camera, light)",
+                    path.display(),
+                    scene.meshes.len(),
+                    (scene.strands.iter())
+                        .map(|s| s.positions.len() / s.points.max(1))
+                        .sum::<usize>()
+                );
+            }
         }
         Some(range) => {
             std::fs::create_dir_all(&args.out)

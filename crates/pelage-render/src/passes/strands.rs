@@ -168,14 +168,38 @@ impl GpuStrands {
         &self,
         ctx: &crate::GpuContext,
     ) -> Result<Vec<Option<glam::Vec3>>, crate::RenderError> {
+        Ok((self.read_points(ctx)?.into_iter())
+            .map(|s| s.map(|p| p[0].0))
+            .collect())
+    }
+
+    /// Reads back the last frame's strands as drawn: each one's points (world space) with the
+    /// ribbon's drawn width there (its coverage taken in: a hair under a pixel wide counts as
+    /// its own width), `None` for a strand not drawn; waits for the GPU.
+    #[allow(clippy::type_complexity)] // a strand's points and widths, per strand
+    pub fn read_points(
+        &self,
+        ctx: &crate::GpuContext,
+    ) -> Result<Vec<Option<Vec<(glam::Vec3, f32)>>>, crate::RenderError> {
         let bytes =
             crate::readback::read_buffer(ctx, &self.point_buffer, self.point_buffer.size())?;
         let floats: &[f32] = bytemuck::cast_slice(&bytes);
-        let per_strand = self.points as usize * (POINT_BYTES as usize / 4);
+        let point = POINT_BYTES as usize / 4;
+        let per_strand = self.points as usize * point;
         Ok((0..self.count as usize)
             .map(|i| {
-                let c = &floats[i * per_strand..i * per_strand + 4];
-                (c[3] > 0.0).then(|| glam::Vec3::new(c[0], c[1], c[2]))
+                let s = &floats[i * per_strand..(i + 1) * per_strand];
+                (s[3] > 0.0).then(|| {
+                    (s.chunks(point))
+                        .map(|p| {
+                            let across = glam::Vec3::new(p[4], p[5], p[6]).length();
+                            (
+                                glam::Vec3::new(p[0], p[1], p[2]),
+                                2.0 * across * p[3].min(1.0),
+                            )
+                        })
+                        .collect()
+                })
             })
             .collect())
     }
