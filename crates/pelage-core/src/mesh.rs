@@ -144,6 +144,17 @@ impl Mesh {
         Aabb::from_points(&self.positions)
     }
 
+    /// Area of triangle `[a, b, c]` (indices into the positions).
+    pub fn triangle_area(&self, [a, b, c]: [u32; 3]) -> f32 {
+        let p = |i: u32| self.positions[i as usize];
+        0.5 * (p(b) - p(a)).cross(p(c) - p(a)).length()
+    }
+
+    /// Total area of the triangles.
+    pub fn area(&self) -> f32 {
+        self.triangles().map(|t| self.triangle_area(t)).sum()
+    }
+
     /// Iterator over triangles as index triples.
     pub fn triangles(&self) -> impl Iterator<Item = [u32; 3]> + '_ {
         self.indices.chunks_exact(3).map(|t| [t[0], t[1], t[2]])

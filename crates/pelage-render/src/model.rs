@@ -207,24 +207,12 @@ impl GpuModel {
         let meshes: Vec<&Mesh> = (self.parts.iter())
             .map(|p| &model.meshes[p.mesh_index].primitives[p.primitive].mesh)
             .collect();
-        let area = |m: &Mesh| -> f32 {
-            (m.triangles())
-                .map(|[a, b, c]| {
-                    let (a, b, c) = (
-                        m.positions[a as usize],
-                        m.positions[b as usize],
-                        m.positions[c as usize],
-                    );
-                    0.5 * (b - a).cross(c - a).length()
-                })
-                .sum()
-        };
-        let total: f32 = meshes.iter().map(|m| area(m)).sum::<f32>().max(1e-12);
+        let total: f32 = meshes.iter().map(|m| m.area()).sum::<f32>().max(1e-12);
         for (part, mesh) in self.parts.iter_mut().zip(meshes) {
             let Some(fur) = part.fur.as_mut() else {
                 continue;
             };
-            let n = (count as f32 * area(mesh) / total).round() as u32;
+            let n = (count as f32 * mesh.area() / total).round() as u32;
             let strands = if n == 0 {
                 None
             } else {

@@ -375,6 +375,20 @@ fn subject_bounds(subject: &Subject, time: f32) -> Aabb {
     }
 }
 
+/// The camera a frame of a subject with `bounds` is drawn with (and exported with).
+fn frame_camera(bounds: &Aabb, args: &RenderArgs) -> Camera {
+    Camera::framing(bounds, args.view, 40f32.to_radians()).zoomed(args.zoom)
+}
+
+/// The light a frame is drawn with (and exported with).
+fn frame_light(args: &RenderArgs) -> DirectionalLight {
+    let default = DirectionalLight::default();
+    DirectionalLight {
+        direction: args.light.unwrap_or(default.direction),
+        color: args.light_color.unwrap_or(default.color),
+    }
+}
+
 /// Draws `subject` at `time` and reads the image back; also returns the frame's stats.
 fn render_frame(
     ctx: &GpuContext,
@@ -386,16 +400,11 @@ fn render_frame(
     time: f32,
 ) -> anyhow::Result<(Vec<u8>, pelage_render::FrameStats)> {
     let bounds = subject_bounds(subject, time);
-    let camera = Camera::framing(&bounds, args.view, 40f32.to_radians()).zoomed(args.zoom);
-    let mut scene = FrameScene::new(camera);
-    let default = DirectionalLight::default();
+    let mut scene = FrameScene::new(frame_camera(&bounds, args));
     let stage = Stage::around(bounds)
         .shadows(!args.no_shadows)
         .fog(args.fog_color.unwrap_or(scene.clear), args.fog)
-        .light(DirectionalLight {
-            direction: args.light.unwrap_or(default.direction),
-            color: args.light_color.unwrap_or(default.color),
-        });
+        .light(frame_light(args));
     stage.apply(&mut scene);
     if let Some(g) = ground {
         // The ground sits under the subject's lowest point at this time.
@@ -606,8 +615,7 @@ fn export_scene(
     aspect: f32,
 ) -> anyhow::Result<pelage_asset::scene_export::SceneExport> {
     use pelage_asset::scene_export::{SceneCamera, SceneExport, SceneStrands};
-    let bounds = subject_bounds(subject, time);
-    let camera = Camera::framing(&bounds, args.view, 40f32.to_radians()).zoomed(args.zoom);
+    let camera = frame_camera(&subject_bounds(subject, time), args);
     let mut meshes = Vec::new();
     let mut furs: Vec<&GpuFur> = Vec::new();
     match subject {
@@ -665,7 +673,7 @@ fn export_scene(
             tip_width: (tip_w / n) as f32,
         });
     }
-    let default = DirectionalLight::default();
+    let light = frame_light(args);
     Ok(SceneExport {
         meshes,
         camera: SceneCamera {
@@ -677,12 +685,7 @@ fn export_scene(
             znear: camera.near,
             zfar: camera.far,
         },
-        light: (
-            args.light
-                .unwrap_or(default.direction)
-                .normalize_or(Vec3::Y),
-            args.light_color.unwrap_or(default.color),
-        ),
+        light: (light.direction.normalize_or(Vec3::Y), light.color),
         strands,
     })
 }

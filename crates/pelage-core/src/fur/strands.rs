@@ -144,12 +144,7 @@ pub fn grow(
     let mut cdf = Vec::with_capacity(mesh.triangle_count());
     let mut total = 0.0f64;
     for [a, b, c] in mesh.triangles() {
-        let (pa, pb, pc) = (
-            mesh.positions[a as usize],
-            mesh.positions[b as usize],
-            mesh.positions[c as usize],
-        );
-        let area = 0.5 * (pb - pa).cross(pc - pa).length();
+        let area = mesh.triangle_area([a, b, c]);
         let w = f64::from(area * (alpha(a) + alpha(b) + alpha(c)) / 3.0);
         if w.is_finite() {
             total += w;
