@@ -91,7 +91,46 @@ pub struct FurLook {
     /// fully drawn (1: all, enough strands to carry the coat's edge; less: sparse strands
     /// added over the shells' coat).
     pub strand_replace: f32,
+    /// Stochastic thinning of hairs thinner than a pixel (Cook, Halstead, Planck and Ryu 2007):
+    /// a strand under a pixel wide is drawn a pixel wide with its coverage in alpha; below this
+    /// coverage, only a share of the strands is drawn, each the more opaque (coverage / share,
+    /// reaching this value), so the coat covers as much for less work. 0 = every strand.
+    pub strand_thinning: f32,
+    /// Screen length of a strand segment, pixels: a strand small on screen is drawn with fewer
+    /// of its segments (at least 1, at most `strand_segments`). 0 = always all.
+    pub strand_segment_pixels: f32,
 }
+
+/// How a fur's strands are drawn at one size on screen ([`FurLook::strand_lod`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StrandLod {
+    /// The strand weight: how much of the fur is drawn as strands (the cross-fade with the
+    /// shells, [`FurLook::strand_weight`]).
+    pub weight: f32,
+    /// Share of the strands drawn, 0..=1: the weight times the thinning's share.
+    pub share: f32,
+    /// What the drawn strands' coverage is multiplied by (1 / the thinning's share).
+    pub coverage_scale: f32,
+    /// Segments drawn a strand.
+    pub segments: u32,
+}
+
+impl StrandLod {
+    /// No strands.
+    pub const NONE: StrandLod = StrandLod {
+        weight: 0.0,
+        share: 0.0,
+        coverage_scale: 1.0,
+        segments: 1,
+    };
+}
+
+/// The narrowest a strand is drawn, pixels: a thinner one is drawn this wide with its coverage
+/// in alpha.
+pub const MIN_STRAND_PIXELS: f32 = 1.0;
+
+/// The least share of strands [`FurLook::strand_thinning`] keeps.
+pub const MIN_STRAND_SHARE: f32 = 1.0 / 16.0;
 
 impl Default for FurLook {
     fn default() -> Self {
@@ -130,6 +169,8 @@ impl Default for FurLook {
             strand_fade_start: 3.0,
             strand_fade_end: 8.0,
             strand_replace: 1.0,
+            strand_thinning: 1.0,
+            strand_segment_pixels: 4.0,
         }
     }
 }
@@ -279,6 +320,19 @@ impl FurLook {
             0.0,
             1.0,
         ),
+        FieldSpec::float(
+            field!(FurLook: F32 strand_thinning),
+            "strand thinning",
+            0.0,
+            1.0,
+        ),
+        FieldSpec::float(
+            field!(FurLook: F32 strand_segment_pixels),
+            "strand segment (px)",
+            0.0,
+            1000.0,
+        )
+        .track(0.0, 32.0),
     ];
 
     /// Checks every field against [`FurLook::FIELDS`]; the error names the first bad field,
@@ -313,6 +367,41 @@ impl FurLook {
         }
         let t = ((pixels - a) / (b - a)).clamp(0.0, 1.0);
         t * t * (3.0 - 2.0 * t)
+    }
+
+    /// How the strands are drawn when the fur is `pixels` long on screen and a hair's root is
+    /// `hair_width` fur lengths wide (before `strand_width`): the weight
+    /// ([`FurLook::strand_weight`]), the thinning of sub-pixel hairs (`strand_thinning`) and
+    /// the segments (`strand_segment_pixels`).
+    pub fn strand_lod(&self, pixels: f32, hair_width: f32) -> StrandLod {
+        let weight = self.strand_weight(pixels);
+        if weight <= 0.0 {
+            return StrandLod::NONE;
+        }
+        let hair_px = pixels.max(0.0) * hair_width.max(0.0) * self.strand_width;
+        let coverage = hair_px / MIN_STRAND_PIXELS;
+        let keep = if self.strand_thinning > 0.0 && coverage < self.strand_thinning {
+            (coverage / self.strand_thinning).clamp(MIN_STRAND_SHARE, 1.0)
+        } else {
+            1.0
+        };
+        let all = self.strand_segments.max(1);
+        let segments = if self.strand_segment_pixels > 0.0 {
+            let s = (pixels / self.strand_segment_pixels).ceil();
+            if s.is_finite() {
+                (s.max(1.0) as u32).min(all)
+            } else {
+                all
+            }
+        } else {
+            all
+        };
+        StrandLod {
+            weight,
+            share: weight * keep,
+            coverage_scale: 1.0 / keep,
+            segments,
+        }
     }
 
     /// Height of shell `k` (0-based) of `self.shells`, in 0..=1 of the fur length.
@@ -387,7 +476,7 @@ mod tests {
     #[test]
     fn the_table_lists_every_field_once_and_the_defaults_are_in_range() {
         let keys = keys();
-        assert_eq!(keys.len(), 34, "{keys:?}");
+        assert_eq!(keys.len(), 36, "{keys:?}");
         let problems = crate::field_table::audit(FurLook::FIELDS, &keys, &FurLook::default());
         assert!(problems.is_empty(), "{problems:#?}");
     }
@@ -433,6 +522,41 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn strand_lod_thins_sub_pixel_hairs_keeping_their_coverage() {
+        let look = FurLook {
+            strands: 1000,
+            strand_segments: 6,
+            ..FurLook::default()
+        };
+        // Hairs 0.02 fur lengths wide: 20 px fur makes them 0.4 px, under the thinning's 1.
+        let lod = look.strand_lod(20.0, 0.02);
+        assert_eq!(lod.weight, 1.0);
+        assert!((lod.share - 0.4).abs() < 1e-6, "{lod:?}");
+        // The coverage drawn: share x coverage_scale x 0.4 px = 0.4 px of the full set.
+        assert!((lod.share * lod.coverage_scale - 1.0).abs() < 1e-6);
+        assert_eq!(lod.segments, 5);
+        // Wide hairs: all drawn, all segments.
+        let close = look.strand_lod(200.0, 0.02);
+        assert_eq!(
+            (close.share, close.coverage_scale, close.segments),
+            (1.0, 1.0, 6)
+        );
+        // Tiny on screen: the least share, one segment; below the fade: nothing.
+        let far = look.strand_lod(7.9, 0.0001);
+        assert_eq!(far.share, far.weight * MIN_STRAND_SHARE);
+        assert_eq!(far.segments, 2);
+        assert_eq!(look.strand_lod(2.0, 0.02), StrandLod::NONE);
+        // Off: every strand, every segment.
+        let off = FurLook {
+            strand_thinning: 0.0,
+            strand_segment_pixels: 0.0,
+            ..look
+        };
+        let lod = off.strand_lod(20.0, 0.02);
+        assert_eq!((lod.share, lod.coverage_scale, lod.segments), (1.0, 1.0, 6));
     }
 
     #[test]

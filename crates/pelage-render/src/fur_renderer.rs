@@ -41,6 +41,7 @@ use crate::target::TargetFormat;
 use crate::uniforms::FrameUniforms;
 use glam::{Mat4, Vec3, Vec4};
 use pelage_core::camera::{Camera, DirectionalLight};
+use pelage_core::fur_look::StrandLod;
 use pelage_core::scene_graph::FrameStats;
 use wgpu::util::DeviceExt;
 
@@ -144,22 +145,21 @@ pub struct FurInstance<'a> {
     pub fur: &'a GpuFur,
     /// Model to world.
     pub transform: Mat4,
-    /// How much of it is drawn as strands, 0..1 (its level of detail: that share of its
-    /// strands is drawn, and the outer shells and the fins fade by it times the look's
-    /// `strand_replace`); see
-    /// [`FurLook::strand_weight`](pelage_core::fur_look::FurLook::strand_weight) and
-    /// [`fur_pixels`].
-    pub strands: f32,
+    /// How its strands are drawn (its level of detail): the weight (0..1, the share of
+    /// strands drawn before thinning; the outer shells and the fins fade by it times the look's
+    /// `strand_replace`), the thinning of sub-pixel hairs and the segments; see
+    /// [`FurLook::strand_lod`](pelage_core::fur_look::FurLook::strand_lod) and [`fur_pixels`].
+    /// [`StrandLod::NONE`] draws none.
+    pub strands: StrandLod,
 }
 
 impl<'a> FurInstance<'a> {
-    /// `fur` placed by `transform`, with the strand weight of its look when it is `pixels`
+    /// `fur` placed by `transform`, its strands drawn as its look says when the fur is `pixels`
     /// long on screen ([`fur_pixels`]).
     pub fn new(fur: &'a GpuFur, transform: Mat4, pixels: f32) -> FurInstance<'a> {
-        let strands = if fur.strands.is_some() {
-            fur.look.strand_weight(pixels)
-        } else {
-            0.0
+        let strands = match fur.strands.as_ref() {
+            Some(s) => fur.look.strand_lod(pixels, s.hair_width),
+            None => StrandLod::NONE,
         };
         FurInstance {
             fur,
@@ -496,15 +496,21 @@ impl FurRenderer {
         queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(uniforms));
         self.deep_on = uniforms.fur_shadow.x > 0.5;
         // An instance's strands are drawn only when the frame draws strands at all.
-        let strands = |d: &FurInstance<'_>| if draws.strands { d.strands } else { 0.0 };
+        let strands = |d: &FurInstance<'_>| {
+            if draws.strands {
+                d.strands
+            } else {
+                StrandLod::NONE
+            }
+        };
         self.objects.write_uniforms(
             device,
             queue,
             &self.layouts,
             (draws.instances.iter()).map(|d| {
-                let w = strands(d);
-                let replace = w * d.fur.look.strand_replace.clamp(0.0, 1.0);
-                crate::uniforms::ObjectUniforms::with_strands(d.transform, w, replace)
+                let lod = strands(d);
+                let replace = lod.weight * d.fur.look.strand_replace.clamp(0.0, 1.0);
+                crate::uniforms::ObjectUniforms::with_strands(d.transform, &lod, replace)
             }),
         );
     }
@@ -523,7 +529,7 @@ impl FurRenderer {
     /// vertices and tips), into `enc` after skinning and the dynamics and before the pass that
     /// draws them ([`FurRenderer::record_strands`]).
     pub fn record_strand_geometry(&self, enc: &mut wgpu::CommandEncoder, draws: &FurDraws<'_>) {
-        let drawn = |d: &&FurInstance<'_>| d.strands > 0.0 && d.fur.strands.is_some();
+        let drawn = |d: &&FurInstance<'_>| d.strands.share > 0.0 && d.fur.strands.is_some();
         if !draws.strands
             || !draws
                 .visible
@@ -543,7 +549,7 @@ impl FurRenderer {
                 continue;
             };
             self.objects.bind_compute(&mut pass, 2, i as usize);
-            self.strands.record_expand(&mut pass, d.fur, d.strands);
+            (self.strands).record_expand(&mut pass, d.fur, &d.strands, self.deep_on);
         }
     }
 
@@ -564,12 +570,11 @@ impl FurRenderer {
             let Some(d) = draws.instances.get(i as usize) else {
                 continue;
             };
-            if d.strands <= 0.0 {
+            if d.strands.share <= 0.0 {
                 continue;
             }
             self.objects.bind(pass, 2, i as usize);
-            self.strands
-                .record(pass, d.fur, d.strands, self.deep_on, stats);
+            self.strands.record(pass, d.fur, &d.strands, stats);
         }
     }
 

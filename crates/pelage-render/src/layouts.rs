@@ -26,13 +26,17 @@ pub struct Layouts {
     pub strand_expand: wgpu::BindGroupLayout,
 }
 
+/// The stages that shade: the fragment stages, and the strands' compute step, which lights
+/// their points (the light's maps, the fur's colour map and their samplers).
+const SHADING: wgpu::ShaderStages = wgpu::ShaderStages::FRAGMENT.union(wgpu::ShaderStages::COMPUTE);
+
 fn texture_entry(
     binding: u32,
     view_dimension: wgpu::TextureViewDimension,
 ) -> wgpu::BindGroupLayoutEntry {
     wgpu::BindGroupLayoutEntry {
         binding,
-        visibility: wgpu::ShaderStages::FRAGMENT,
+        visibility: SHADING,
         ty: wgpu::BindingType::Texture {
             sample_type: wgpu::TextureSampleType::Float { filterable: true },
             view_dimension,
@@ -46,7 +50,7 @@ fn texture_entry(
 fn depth_texture_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
     wgpu::BindGroupLayoutEntry {
         binding,
-        visibility: wgpu::ShaderStages::FRAGMENT,
+        visibility: SHADING,
         ty: wgpu::BindingType::Texture {
             sample_type: wgpu::TextureSampleType::Depth,
             view_dimension: wgpu::TextureViewDimension::D2,
@@ -135,7 +139,7 @@ impl Layouts {
                 depth_texture_entry(1),
                 wgpu::BindGroupLayoutEntry {
                     binding: 2,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    visibility: SHADING,
                     ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
                     count: None,
                 },
@@ -143,7 +147,7 @@ impl Layouts {
                 texture_entry(4, wgpu::TextureViewDimension::D2),
                 wgpu::BindGroupLayoutEntry {
                     binding: 5,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    visibility: SHADING,
                     ty: wgpu::BindingType::Texture {
                         sample_type: wgpu::TextureSampleType::Float { filterable: false },
                         view_dimension: wgpu::TextureViewDimension::D2,
@@ -153,7 +157,7 @@ impl Layouts {
                 },
                 wgpu::BindGroupLayoutEntry {
                     binding: 6,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    visibility: SHADING,
                     ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
                     count: None,
                 },
@@ -166,7 +170,7 @@ impl Layouts {
                 texture_entry(1, wgpu::TextureViewDimension::D2),
                 wgpu::BindGroupLayoutEntry {
                     binding: 2,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    visibility: SHADING,
                     ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
                     count: None,
                 },
@@ -187,7 +191,7 @@ impl Layouts {
                 texture_entry(3, wgpu::TextureViewDimension::D2),
                 wgpu::BindGroupLayoutEntry {
                     binding: 4,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    visibility: SHADING,
                     ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
                     count: None,
                 },
@@ -209,11 +213,7 @@ impl Layouts {
         let strand_uniforms = uniform_entry(0, size_of::<StrandUniforms>(), false);
         let strands = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("Layouts::strands"),
-            entries: &[
-                strand_uniforms,
-                vertex_storage_entry(1),
-                vertex_storage_entry(2),
-            ],
+            entries: &[strand_uniforms, vertex_storage_entry(1)],
         });
         let strand_expand = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("Layouts::strand_expand"),
@@ -224,7 +224,6 @@ impl Layouts {
                 compute_storage_entry(3, true),
                 compute_storage_entry(4, true),
                 compute_storage_entry(5, false),
-                compute_storage_entry(6, false),
             ],
         });
         Layouts {

@@ -3,6 +3,7 @@
 
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec4};
+use pelage_core::fur_look::StrandLod;
 
 /// Group 0, binding 0: per-view data. Mirrors WGSL `FrameUniforms`.
 #[repr(C)]
@@ -59,25 +60,30 @@ pub struct ObjectUniforms {
     pub model: Mat4,
     /// Inverse transpose of `model` (only the upper 3x3 is used).
     pub normal_matrix: Mat4,
-    /// The object's fur level of detail: x how much of it is drawn as strands (0..1: the share
-    /// of its strands drawn), y how far the outer shells and the fins fade out for them, zw
-    /// unused.
+    /// The object's fur level of detail: x how much of it is drawn as strands (0..1, the strand
+    /// weight), y how far the outer shells and the fins fade out for them, z what the drawn
+    /// strands' coverage is multiplied by (thinning), w points drawn a strand.
     pub fur: Vec4,
 }
 
 impl ObjectUniforms {
     /// The uniforms of an object placed by `model`, its normal matrix computed, no strands.
     pub fn new(model: Mat4) -> ObjectUniforms {
-        Self::with_strands(model, 0.0, 0.0)
+        Self::with_strands(model, &StrandLod::NONE, 0.0)
     }
 
-    /// [`ObjectUniforms::new`] with fur drawn `strands` (0..1) as strands, which replace
-    /// `replace` (0..1) of its outer shells and fins.
-    pub fn with_strands(model: Mat4, strands: f32, replace: f32) -> ObjectUniforms {
+    /// [`ObjectUniforms::new`] with fur drawn as strands as `lod` says (its weight, coverage
+    /// scale and segments), which replace `replace` (0..1) of its outer shells and fins.
+    pub fn with_strands(model: Mat4, lod: &StrandLod, replace: f32) -> ObjectUniforms {
         ObjectUniforms {
             model,
             normal_matrix: model.inverse().transpose(),
-            fur: Vec4::new(strands, replace, 0.0, 0.0),
+            fur: Vec4::new(
+                lod.weight,
+                replace,
+                lod.coverage_scale,
+                (lod.segments + 1) as f32,
+            ),
         }
     }
 }

@@ -205,14 +205,19 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         wolf.update(&ctx, &model, &pose);
         wolf.advance_dynamics(&ctx, f64::from(t));
         let bounds = posed_bounds(&model, &pose);
-        // Follow the creature, orbiting slowly around it.
+        // Follow the creature, orbiting slowly around it; over the second half, a slow push-in
+        // to a close-up, where the fur is large on screen and single hairs (strands) show at
+        // its outline.
         let angle = 0.9 + t * 0.25;
-        let target_point = bounds.center();
+        let progress = f as f32 / (args.frames.max(2) - 1) as f32;
+        let push = smoothstep(0.45, 1.0, progress);
+        let distance = size * (1.5 - 0.6 * push);
+        let target_point = bounds.center() + Vec3::Y * (size * 0.08 * push);
         let eye = target_point
             + Vec3::new(
-                angle.sin() * size * 1.5,
-                size * 0.45,
-                angle.cos() * size * 1.5,
+                angle.sin() * distance,
+                size * (0.45 - 0.2 * push),
+                angle.cos() * distance,
             );
         let mut camera = Camera::look_at(eye, target_point);
         camera.far = size * 40.0;
@@ -283,4 +288,10 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         ctx.choice
     );
     Ok(())
+}
+
+/// Hermite smooth step of `x` from `a` to `b`.
+fn smoothstep(a: f32, b: f32, x: f32) -> f32 {
+    let t = ((x - a) / (b - a)).clamp(0.0, 1.0);
+    t * t * (3.0 - 2.0 * t)
 }

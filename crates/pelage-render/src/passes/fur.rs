@@ -55,12 +55,12 @@ impl ShadeVariant {
 /// A pipeline per [`ShadeVariant`], each made the first time a frame asks for it (a renderer
 /// that never draws the 2002 look never compiles it; the software drivers take a while per
 /// pipeline).
-pub struct Variants {
-    make: Box<dyn Fn(ShadeVariant) -> wgpu::RenderPipeline + Send + Sync>,
-    made: [OnceLock<wgpu::RenderPipeline>; 4],
+pub struct Variants<P = wgpu::RenderPipeline> {
+    make: Box<dyn Fn(ShadeVariant) -> P + Send + Sync>,
+    made: [OnceLock<P>; 4],
 }
 
-impl std::fmt::Debug for Variants {
+impl<P> std::fmt::Debug for Variants<P> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let made: Vec<_> = (ShadeVariant::ALL.iter())
             .filter(|v| self.made[v.index()].get().is_some())
@@ -69,11 +69,9 @@ impl std::fmt::Debug for Variants {
     }
 }
 
-impl Variants {
+impl<P> Variants<P> {
     /// Variants made by `make` when first asked for.
-    pub fn new(
-        make: impl Fn(ShadeVariant) -> wgpu::RenderPipeline + Send + Sync + 'static,
-    ) -> Variants {
+    pub fn new(make: impl Fn(ShadeVariant) -> P + Send + Sync + 'static) -> Variants<P> {
         Variants {
             make: Box::new(make),
             made: Default::default(),
@@ -81,7 +79,7 @@ impl Variants {
     }
 
     /// The pipeline of `variant`, made now if it was not yet.
-    pub fn get(&self, variant: ShadeVariant) -> &wgpu::RenderPipeline {
+    pub fn get(&self, variant: ShadeVariant) -> &P {
         self.made[variant.index()].get_or_init(|| (self.make)(variant))
     }
 }
@@ -128,7 +126,14 @@ pub(crate) fn blended_pipeline(
                 } else {
                     Some(wgpu::BlendState::ALPHA_BLENDING)
                 },
-                write_mask: wgpu::ColorWrites::ALL,
+                // The fragment's alpha is its coverage under alpha-to-coverage: the samples it
+                // covers are opaque, so it keeps the target's alpha (else a resolved image
+                // would have see-through hairs).
+                write_mask: if a2c {
+                    wgpu::ColorWrites::COLOR
+                } else {
+                    wgpu::ColorWrites::ALL
+                },
             })],
         }),
         primitive: wgpu::PrimitiveState {

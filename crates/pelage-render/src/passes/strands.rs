@@ -12,8 +12,9 @@
 //! vertices of their triangle, barycentric weights, shape, a random value) and shapes, and the
 //! bind group that reads them with the fur's skinned vertices and attributes, so the strands
 //! follow skinning and the simulated tips ([`crate::GpuFur::tips`]) exactly as the shells do.
-//! How many of them show is the object's strand weight (`ObjectUniforms::fur.x`, the level of
-//! detail: 0 draws nothing).
+//! How many of them show, how opaque and with how many segments is the object's strand level
+//! of detail ([`StrandLod`], in `ObjectUniforms::fur`): the first `share` of the strands (a
+//! uniform sample), their sub-pixel coverage scaled up by the thinning, every k-th point.
 
 use crate::fur::GpuFur;
 use crate::layouts::{Layouts, module_and_layout};
@@ -22,6 +23,7 @@ use crate::target::TargetFormat;
 use bytemuck::{Pod, Zeroable};
 use glam::Vec4;
 use pelage_core::fur::strands::Strands;
+use pelage_core::fur_look::StrandLod;
 use pelage_core::mesh::Mesh;
 use pelage_core::scene_graph::FrameStats;
 use wgpu::util::DeviceExt;
@@ -52,7 +54,7 @@ pub struct StrandUniforms {
 
 /// The narrowest a strand is drawn, pixels: thinner ones are drawn this wide with their
 /// coverage in alpha.
-pub const MIN_STRAND_PIXELS: f32 = 1.0;
+pub const MIN_STRAND_PIXELS: f32 = pelage_core::fur_look::MIN_STRAND_PIXELS;
 
 /// One fur's strands on the GPU.
 #[derive(Debug)]
@@ -61,18 +63,19 @@ pub struct GpuStrands {
     pub count: u32,
     /// Points per strand.
     pub points: u32,
+    /// The mean width of a hair at its root, fur lengths (before the look's `strand_width`):
+    /// what the level of detail takes for the strands' width on screen.
+    pub hair_width: f32,
     uniforms: wgpu::Buffer,
-    /// Group 3 of the draw: the points and shading the compute step writes.
+    /// Group 3 of the draw: the points the compute step writes.
     pub bind_group: wgpu::BindGroup,
     /// Group 3 of the compute step.
     pub expand_bind_group: wgpu::BindGroup,
     point_buffer: wgpu::Buffer,
 }
 
-/// Bytes the compute step writes per point (WGSL `StrandPoint`) and per strand
-/// (`StrandShading`).
-const POINT_BYTES: u64 = 48;
-const SHADING_BYTES: u64 = 64;
+/// Bytes the compute step writes per point (WGSL `StrandPoint`).
+const POINT_BYTES: u64 = 64;
 
 impl GpuStrands {
     /// Uploads `strands` grown on `mesh` (the fur's mesh, in its vertex order) for `fur`, drawn
@@ -127,16 +130,11 @@ impl GpuStrands {
             "GpuStrands::points",
             count * u64::from(strands.points) * POINT_BYTES,
         );
-        let shading = written("GpuStrands::shading", count * SHADING_BYTES);
         let bind_group = crate::layouts::bind_in_order(
             device,
             "GpuStrands::bind_group",
             &layouts.strands,
-            &[
-                uniforms.as_entire_binding(),
-                points.as_entire_binding(),
-                shading.as_entire_binding(),
-            ],
+            &[uniforms.as_entire_binding(), points.as_entire_binding()],
         );
         let expand_bind_group = crate::layouts::bind_in_order(
             device,
@@ -149,12 +147,18 @@ impl GpuStrands {
                 fur.geometry.vertices.as_entire_binding(),
                 fur.geometry.attributes.as_entire_binding(),
                 points.as_entire_binding(),
-                shading.as_entire_binding(),
             ],
         );
+        let root_radius = |r: &pelage_core::fur::strands::StrandRoot| {
+            let at = r.shape as usize * strands.points as usize;
+            strands.shapes.get(at).map_or(0.0, |p| f64::from(p[3]))
+        };
+        let radii: f64 = strands.roots.iter().map(root_radius).sum();
+        let hair_width = (2.0 * radii / strands.roots.len().max(1) as f64) as f32;
         GpuStrands {
             count: roots.len() as u32,
             points: strands.points,
+            hair_width,
             uniforms,
             bind_group,
             expand_bind_group,
@@ -222,8 +226,9 @@ impl GpuStrands {
 pub struct StrandPass {
     /// One per [`ShadeVariant`]: alpha-to-coverage on multisampled targets, else blended.
     pub pipelines: Variants,
-    /// The compute step (`cs_expand`), 64 strands a workgroup.
-    pub expand: wgpu::ComputePipeline,
+    /// The compute step (`cs_expand`), 64 strands a workgroup, one per [`ShadeVariant`] (it
+    /// lights the points).
+    pub expand: Variants<wgpu::ComputePipeline>,
 }
 
 impl StrandPass {
@@ -248,7 +253,7 @@ impl StrandPass {
                 &module,
                 &[],
                 &target,
-                wgpu::PrimitiveTopology::TriangleStrip,
+                wgpu::PrimitiveTopology::TriangleList,
                 None,
                 true,
                 "vs_main",
@@ -266,64 +271,82 @@ impl StrandPass {
                 Some(&layouts.strand_expand),
             ],
         );
-        let expand = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-            label: Some("StrandPass::expand_pipeline"),
-            layout: Some(&layout),
-            module: &module,
-            entry_point: Some("cs_expand"),
-            compilation_options: Default::default(),
-            cache: None,
+        let expand = Variants::new(move |v| {
+            device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some("StrandPass::expand_pipeline"),
+                layout: Some(&layout),
+                module: &module,
+                entry_point: Some("cs_expand"),
+                compilation_options: wgpu::PipelineCompilationOptions {
+                    constants: &v.constants(),
+                    ..Default::default()
+                },
+                cache: None,
+            })
         });
         StrandPass { pipelines, expand }
     }
 
-    /// How many of `strands` are drawn at strand weight `weight`: that share of them (the
-    /// first ones, a uniform sample: their roots are in random order), so a far fur costs as
-    /// little as it shows and the coat's edge thickens smoothly as it nears.
-    pub fn drawn(strands: &GpuStrands, weight: f32) -> u32 {
-        ((strands.count as f32 * weight.clamp(0.0, 1.0)).ceil() as u32).min(strands.count)
+    /// How many of `strands` are drawn at `lod`: its share of them (the first ones, a uniform
+    /// sample: their roots are in random order), so a far fur costs as little as it shows and
+    /// the coat's edge thickens smoothly as it nears.
+    pub fn drawn(strands: &GpuStrands, lod: &StrandLod) -> u32 {
+        ((strands.count as f32 * lod.share.clamp(0.0, 1.0)).ceil() as u32).min(strands.count)
+    }
+
+    /// Points drawn a strand at `lod`: its segments + 1, at most the strands' own.
+    pub fn drawn_points(strands: &GpuStrands, lod: &StrandLod) -> u32 {
+        (lod.segments + 1).clamp(2, strands.points.max(2))
     }
 
     /// Records `fur`'s compute step into a compute pass whose groups 0 (frame) and 2 (the
-    /// object) the caller bound: the points of the strands drawn at `weight` this frame.
-    pub fn record_expand(&self, pass: &mut wgpu::ComputePass<'_>, fur: &GpuFur, weight: f32) {
+    /// object, its uniforms made with `lod`) the caller bound: the points of the strands drawn
+    /// this frame.
+    pub fn record_expand(
+        &self,
+        pass: &mut wgpu::ComputePass<'_>,
+        fur: &GpuFur,
+        lod: &StrandLod,
+        deep_shadows: bool,
+    ) {
         let Some(strands) = fur.strands.as_ref().filter(|s| s.count > 0) else {
             return;
         };
-        let n = Self::drawn(strands, weight);
+        let n = Self::drawn(strands, lod);
         if n == 0 {
             return;
         }
-        pass.set_pipeline(&self.expand);
+        let v = ShadeVariant::new(fur.look.kajiya_kay, deep_shadows);
+        pass.set_pipeline(self.expand.get(v));
         pass.set_bind_group(1, &fur.bind_group, &[]);
         pass.set_bind_group(3, &strands.expand_bind_group, &[]);
         pass.dispatch_workgroups(n.div_ceil(64), 1, 1);
     }
 
-    /// Records `fur`'s strands drawn at `weight` ([`StrandPass::drawn`]), when it has some: one
-    /// instanced strip per fur.
+    /// Records `fur`'s strands drawn at `lod` ([`StrandPass::drawn`],
+    /// [`StrandPass::drawn_points`]), when it has some: one triangle list per fur.
     pub fn record(
         &self,
         pass: &mut wgpu::RenderPass<'_>,
         fur: &GpuFur,
-        weight: f32,
-        deep_shadows: bool,
+        lod: &StrandLod,
         stats: &mut FrameStats,
     ) {
         let Some(strands) = fur.strands.as_ref().filter(|s| s.count > 0) else {
             return;
         };
-        let n = Self::drawn(strands, weight);
+        let n = Self::drawn(strands, lod);
         if n == 0 {
             return;
         }
-        let v = ShadeVariant::new(fur.look.kajiya_kay, deep_shadows);
-        pass.set_pipeline(self.pipelines.get(v));
+        let points = Self::drawn_points(strands, lod);
+        // The points are lit already: one pipeline serves every shading variant.
+        pass.set_pipeline(self.pipelines.get(ShadeVariant::new(false, false)));
         pass.set_bind_group(1, &fur.bind_group, &[]);
         pass.set_bind_group(3, &strands.bind_group, &[]);
-        pass.draw(0..strands.points * 2, 0..n);
+        pass.draw(0..n * (points - 1) * 6, 0..1);
         stats.draw_calls += 1;
         stats.strands += u64::from(n);
-        stats.triangles += u64::from(n) * u64::from(2 * (strands.points - 1));
+        stats.triangles += u64::from(n) * u64::from(2 * (points - 1));
     }
 }

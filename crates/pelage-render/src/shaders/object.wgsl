@@ -5,5 +5,5 @@
 struct ObjectUniforms {
     model: mat4x4<f32>,
     normal_matrix: mat4x4<f32>, // inverse transpose of model (upper 3x3 used)
-    fur: vec4<f32>,             // x how much of the fur is drawn as strands (0..1), y how far they replace the outer shells and fins
+    fur: vec4<f32>,             // x strand weight (0..1), y how far strands replace the outer shells and fins, z strand coverage scale (thinning), w strand points drawn
 };

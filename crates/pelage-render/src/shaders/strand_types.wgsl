@@ -6,17 +6,10 @@ struct StrandUniforms {
 };
 
 // Per point: centre (xyz, w coverage 0..1; 0 = culled), the ribbon's half-width vector (xyz,
-// w height in the coat), the hair's direction (xyz).
+// w height in the coat), the hair's direction (xyz), its lit colour (rgb).
 struct StrandPoint {
     centre: vec4<f32>,
     across: vec4<f32>,
     dir: vec4<f32>,
-};
-
-// Per strand: normal (xyz, w random), tip offset (xyz, w fur length), uv, colour.
-struct StrandShading {
-    normal: vec4<f32>,
-    tip: vec4<f32>,
-    uv: vec4<f32>,
     color: vec4<f32>,
 };

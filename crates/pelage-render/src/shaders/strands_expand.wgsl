@@ -4,10 +4,13 @@
 // direction), its simulated tip offset; then each point of its shape (fur lengths in the tangent
 // frame, stacked up the combed normal as the shells are, bent by tip * h^2), and the
 // camera-facing half-width vector of the ribbon there (the hair's width, tapered; a ribbon
-// under a pixel wide is widened to a pixel, its coverage kept in alpha). Strands facing the eye
-// (away from the silhouette, where the shells are the coat) are marked culled. The draw
-// (strands.wgsl) only reads what this writes: each root and point is computed once, not once per
-// ribbon vertex. Needs common.wgsl, object.wgsl, vertex.wgsl (SkinVertex), fur_common.wgsl +
+// under a pixel wide is widened to a pixel, its coverage kept in alpha, times the thinning's
+// scale `object.fur.z` when only a share of the strands is drawn). Strands facing the eye
+// (away from the silhouette, where the shells are the coat) are marked culled. Each point is lit
+// here (shade_fur, the shells' hair model and shadows), once, not once per fragment: a strand's
+// fragments are few pixels per point and thin triangles shade whole pixel blocks on a CPU
+// rasteriser. The draw (strands.wgsl) only reads what this writes: each root and point is
+// computed once, not once per ribbon vertex. Needs common.wgsl, object.wgsl, vertex.wgsl (SkinVertex), fur_common.wgsl +
 // strand_types.wgsl.
 
 struct StrandRoot {
@@ -29,7 +32,6 @@ struct StrandRoot {
 // uv.xy + colour.rgba, 6 floats a vertex (GpuAttributes).
 @group(3) @binding(4) var<storage, read> attributes: array<f32>;
 @group(3) @binding(5) var<storage, read_write> points: array<StrandPoint>;
-@group(3) @binding(6) var<storage, read_write> shading: array<StrandShading>;
 
 fn strand_attr(i: u32, k: u32) -> f32 {
     return attributes[i * 6u + k];
@@ -94,12 +96,6 @@ fn cs_expand(@builtin(global_invocation_id) id: vec3<u32>) {
     let r = roots[si];
     let root = strand_root(r);
     let len = fur.shape.x * root.color.a;
-    shading[si] = StrandShading(
-        vec4<f32>(root.n, r.random),
-        vec4<f32>(root.tip, len),
-        vec4<f32>(root.uv, 0.0, 0.0),
-        root.color,
-    );
     let first = si * np;
     // Only toward the silhouette (fur_common.wgsl), and only where there is fur. (The strand
     // weight sets how many are drawn, not how opaque: StrandPass::record.)
@@ -115,6 +111,8 @@ fn cs_expand(@builtin(global_invocation_id) id: vec3<u32>) {
     var q = root.p;
     var q_next = strand_point(root, shapes[base], len);
     let least = 0.5 * strand.params.z;
+    let albedo = fur.color.rgb * root.color.rgb
+        * textureSampleLevel(fur_color_map, fur_sampler, root.uv, 0.0).rgb;
     for (var k = 0u; k < np; k = k + 1u) {
         q_prev = q;
         q = q_next;
@@ -143,12 +141,23 @@ fn cs_expand(@builtin(global_invocation_id) id: vec3<u32>) {
         var coverage = silhouette;
         if (px < least) {
             grow = least / max(px, 1e-6);
-            coverage = silhouette * px / least;
+            // Thinned (object.fur.z): fewer strands drawn, each the more opaque.
+            coverage = silhouette * min(px / least * max(object.fur.z, 1.0), 1.0);
         }
+        // Lit here, once a point (the draw interpolates along the ribbon): the hair model
+        // and shadows of the shells, the normal bent with the hair as theirs.
+        var hs: HairSample;
+        hs.t = d;
+        hs.albedo = albedo;
+        hs.n = bent_normal(root.n, root.tip, s.z, len);
+        hs.h = clamp(s.z, 0.0, 1.0);
+        hs.random = r.random;
+        let pixel = (c0.xy / c0.w * vec2<f32>(0.5, -0.5) + 0.5) * frame.viewport.xy;
         points[first + k] = StrandPoint(
             vec4<f32>(q, max(coverage, 1e-6)),
             vec4<f32>(across * (half * grow), s.z),
             vec4<f32>(d, 0.0),
+            vec4<f32>(shade_fur(hs, q, pixel), 1.0),
         );
     }
 }
