@@ -152,6 +152,9 @@ fn golden_strands_on_the_running_fox() {
         let mut f = fox(ctx, 0.6);
         draw_fox(ctx, &mut f, 0.6, 160)
     });
+    // Strands are alpha-to-coverage: the frame stays opaque where they are drawn.
+    let see_through = img.chunks(4).filter(|p| p[3] != 255).count();
+    assert_eq!(see_through, 0, "pixels with alpha under 1");
     assert_golden("strands-fox-run-0.6", 160, 160, &img, Tolerance::RENDER);
 }
 
