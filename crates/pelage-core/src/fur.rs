@@ -18,6 +18,7 @@ pub mod mips;
 pub mod params;
 pub mod presets;
 pub mod preview;
+pub mod raymarch;
 pub mod rng;
 mod splat;
 pub mod strands;

@@ -99,6 +99,12 @@ pub struct FurLook {
     /// Screen length of a strand segment, pixels: a strand small on screen is drawn with fewer
     /// of its segments (at least 1, at most `strand_segments`). 0 = always all.
     pub strand_segment_pixels: f32,
+    /// Ray-marched fur instead of shells: the fur layer's outer boundary is drawn once and each
+    /// pixel marches its view ray through the volume (fins as with shells).
+    pub raymarch: bool,
+    /// Steps of the ray march relative to the default (one per volume slice along a ray
+    /// straight down through the coat, more for longer paths, fewer for fur small on screen).
+    pub raymarch_quality: f32,
 }
 
 /// How a fur's strands are drawn at one size on screen ([`FurLook::strand_lod`]).
@@ -171,6 +177,8 @@ impl Default for FurLook {
             strand_replace: 1.0,
             strand_thinning: 1.0,
             strand_segment_pixels: 4.0,
+            raymarch: false,
+            raymarch_quality: 1.0,
         }
     }
 }
@@ -333,6 +341,13 @@ impl FurLook {
             1000.0,
         )
         .track(0.0, 32.0),
+        FieldSpec::flag(field!(FurLook: Bool raymarch), "ray-marched").section("Ray march"),
+        FieldSpec::float(
+            field!(FurLook: F32 raymarch_quality),
+            "march quality",
+            0.25,
+            4.0,
+        ),
     ];
 
     /// Checks every field against [`FurLook::FIELDS`]; the error names the first bad field,
@@ -476,7 +491,7 @@ mod tests {
     #[test]
     fn the_table_lists_every_field_once_and_the_defaults_are_in_range() {
         let keys = keys();
-        assert_eq!(keys.len(), 36, "{keys:?}");
+        assert_eq!(keys.len(), 38, "{keys:?}");
         let problems = crate::field_table::audit(FurLook::FIELDS, &keys, &FurLook::default());
         assert!(problems.is_empty(), "{problems:#?}");
     }

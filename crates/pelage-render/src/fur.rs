@@ -181,6 +181,9 @@ pub struct GpuFur {
     pub tips: wgpu::Buffer,
     /// Strands grown on it ([`GpuFur::set_strands`]); none by default.
     pub strands: Option<crate::passes::strands::GpuStrands>,
+    /// Group 3 of the ray-marched fur: each vertex's uv scales and curvature
+    /// ([`pelage_core::fur::raymarch::march_terms`] of the rest mesh).
+    pub march_bind_group: wgpu::BindGroup,
     base_color: Vec4,
     slices: u32,
     alpha: AlphaHistogram,
@@ -204,6 +207,17 @@ pub struct FurDesc<'a> {
     pub base_color: Vec4,
 }
 
+/// Shell layers a fur's density stands for: its shells, or for ray-marched fur the converged
+/// reference's [`FurLook::MAX_SHELLS`] (a ray sees the volume's opacity once per 1 / 64 of the
+/// coat's height it crosses, as through 64 shells).
+pub fn raymarch_layers(look: &FurLook) -> u32 {
+    if look.raymarch {
+        FurLook::MAX_SHELLS
+    } else {
+        look.shells
+    }
+}
+
 /// Fur uniforms for `look` with fur `length` in world units and a base colour factor;
 /// `coat_depth` is the mean optical depth of one shell ([`AlphaHistogram::coat_depth`]).
 pub fn fur_uniforms(
@@ -213,14 +227,21 @@ pub fn fur_uniforms(
     base_color: Vec4,
     coat_depth: f32,
 ) -> FurUniforms {
-    // The coat's optical depth along the normal: what every shell draws, through all of them.
-    let tau = coat_depth * look.shells as f32;
+    // The coat's optical depth along the normal: what every shell draws, through all of them
+    // (the ray march is as dense as the converged reference's shells).
+    let tau = coat_depth * raymarch_layers(look) as f32;
     let shift = look.highlight_shift.to_radians();
     let tint = Vec3::from(look.tint) * base_color.truncate();
     let comb = Vec3::from(look.comb).normalize_or_zero();
     FurUniforms {
         color: tint.extend(look.density),
-        shape: Vec4::new(length, look.tiling, look.shells as f32, slices as f32),
+        // Shadow casters and the deep opacity map stand for as many shells as the fur is dense.
+        shape: Vec4::new(
+            length,
+            look.tiling,
+            raymarch_layers(look) as f32,
+            slices as f32,
+        ),
         comb: comb.extend(look.comb_strength),
         shade: Vec4::new(
             look.root_darkening,
@@ -240,7 +261,7 @@ pub fn fur_uniforms(
             look.secondary_noise,
             look.hair_variation,
             // The lighting model is a pipeline constant (passes::fur::ShadeVariant).
-            0.0,
+            look.raymarch_quality,
         ),
         tip: Vec3::from(look.tip_color).extend(look.occlusion * tau),
         coat: Vec4::new(
@@ -361,7 +382,25 @@ impl GpuFur {
                 edge_buffer.as_entire_binding(),
             ],
         );
+        let mut terms: Vec<[f32; 4]> = (pelage_core::fur::raymarch::march_terms(mesh).iter())
+            .map(|t| [t.uv_scale[0], t.uv_scale[1], t.curvature, 0.0])
+            .collect();
+        if terms.is_empty() {
+            terms.push([1.0, 1.0, 0.0, 0.0]);
+        }
+        let terms = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("GpuFur::march_terms"),
+            contents: bytemuck::cast_slice(&terms),
+            usage: wgpu::BufferUsages::STORAGE,
+        });
+        let march_bind_group = crate::layouts::bind_in_order(
+            device,
+            "GpuFur::march_bind_group",
+            &layouts.raymarch,
+            &[terms.as_entire_binding()],
+        );
         GpuFur {
+            march_bind_group,
             look: look.clone(),
             geometry,
             uniforms,

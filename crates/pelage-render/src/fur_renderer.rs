@@ -36,6 +36,7 @@ use crate::layouts::ShadowMaps;
 use crate::object_slots::ObjectSlots;
 use crate::passes::deep_opacity::DeepOpacity;
 use crate::passes::fur::{FinPass, ShellPass};
+use crate::passes::raymarch::RaymarchPass;
 use crate::passes::strands::StrandPass;
 use crate::target::TargetFormat;
 use crate::uniforms::FrameUniforms;
@@ -232,6 +233,7 @@ pub struct FurRenderer {
     shells: ShellPass,
     fins: FinPass,
     strands: StrandPass,
+    raymarch: RaymarchPass,
     frame_buffer: wgpu::Buffer,
     frame_bind_group: wgpu::BindGroup,
     /// The frame group with 1x1 stand-ins for the shadow maps, for drawing into a shadow map.
@@ -266,6 +268,7 @@ impl FurRenderer {
         let shells = ShellPass::new(device, &layouts, &target);
         let fins = FinPass::new(device, &layouts, &target);
         let strands = StrandPass::new(device, &layouts, &target);
+        let raymarch = RaymarchPass::new(device, &layouts, &target);
         let frame_buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("FurRenderer::frame_uniforms"),
             size: size_of::<FrameUniforms>() as u64,
@@ -296,6 +299,7 @@ impl FurRenderer {
             shells,
             fins,
             strands,
+            raymarch,
             frame_buffer,
             frame_bind_group,
             casting_bind_group,
@@ -608,7 +612,11 @@ impl FurRenderer {
         pass.set_bind_group(0, &self.frame_bind_group, &[]);
         for (i, fur) in draws.each_visible() {
             self.objects.bind(pass, 2, i);
-            self.shells.record(pass, fur, self.deep_on, stats);
+            if fur.look.raymarch {
+                self.raymarch.record(pass, fur, self.deep_on, stats);
+            } else {
+                self.shells.record(pass, fur, self.deep_on, stats);
+            }
         }
     }
 

@@ -18,12 +18,15 @@ pub struct Layouts {
     pub fur: wgpu::BindGroupLayout,
     /// Group 3 of the fin pass: skinned vertices, attributes and fin edges as storage.
     pub fin_geometry: wgpu::BindGroupLayout,
-    /// Group 3 of the strand draw: strand uniforms, the points and per-strand shading the
-    /// compute step wrote (vertex storage).
+    /// Group 3 of the strand draw: strand uniforms, the points the compute step wrote (vertex
+    /// storage).
     pub strands: wgpu::BindGroupLayout,
     /// Group 3 of the strands' compute step: strand uniforms, roots, shapes, skinned vertices,
-    /// attributes (read), points and per-strand shading (written).
+    /// attributes (read), points (written).
     pub strand_expand: wgpu::BindGroupLayout,
+    /// Group 3 of the ray-marched fur: each vertex's march terms (uv scale, curvature; vertex
+    /// storage).
+    pub raymarch: wgpu::BindGroupLayout,
 }
 
 /// The stages that shade: the fragment stages, and the strands' compute step, which lights
@@ -226,7 +229,12 @@ impl Layouts {
                 compute_storage_entry(5, false),
             ],
         });
+        let raymarch = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("Layouts::raymarch"),
+            entries: &[vertex_storage_entry(0)],
+        });
         Layouts {
+            raymarch,
             frame,
             material,
             object,

@@ -7,6 +7,7 @@ pub mod fur;
 pub mod lines;
 pub mod mesh;
 pub mod probe;
+pub mod raymarch;
 pub mod shadow;
 pub mod skin;
 pub mod strands;

@@ -51,6 +51,17 @@ pub fn fins() -> String {
     ])
 }
 
+/// RaymarchPass: the fur volume traced per pixel through the fur layer.
+pub fn raymarch() -> String {
+    join(&[
+        COMMON,
+        OBJECT,
+        VERTEX,
+        FUR_COMMON,
+        include_str!("shaders/raymarch.wgsl"),
+    ])
+}
+
 /// What the strands' compute step writes and their draw reads.
 const STRAND_TYPES: &str = include_str!("shaders/strand_types.wgsl");
 
@@ -133,6 +144,7 @@ pub fn all() -> Vec<(&'static str, String)> {
         ("dynamics", dynamics()),
         ("shells", shells()),
         ("fins", fins()),
+        ("raymarch", raymarch()),
         ("strands", strands()),
         ("strands_expand", strands_expand()),
         ("legacy_mesh", legacy_mesh()),

@@ -105,8 +105,8 @@ pub struct FurUniforms {
     /// x sine of the primary highlight's shift, y its width (radians), z primary strength,
     /// w secondary strength.
     pub hair: Vec4,
-    /// x transmission strength, y secondary noise, z per-hair variation, w unused (the lighting
-    /// model is a pipeline constant, [`crate::passes::fur::ShadeVariant`]).
+    /// x transmission strength, y secondary noise, z per-hair variation, w ray-march quality
+    /// (the lighting model is a pipeline constant, [`crate::passes::fur::ShadeVariant`]).
     pub hair2: Vec4,
     /// rgb tip colour over root colour, w ambient occlusion depth of the whole coat.
     pub tip: Vec4,

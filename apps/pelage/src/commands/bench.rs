@@ -196,6 +196,9 @@ pub struct BenchReport {
     /// ms, and as a share of that scene's frame.
     pub dynamics_ms: Option<f64>,
     pub dynamics_share: Option<f64>,
+    /// The ray-marched fur's frame over the 16- and the 32-shell frame (each with fins).
+    pub raymarch_over_16_shells: f64,
+    pub raymarch_over_32_shells: f64,
     /// Strands grown on the character for the strand scenes.
     pub strand_count: u32,
     /// (hybrid) / (shells and fins alone) at the same distance: close up, mid, far.
@@ -528,7 +531,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         strands: false,
     };
 
-    let progress = cli::progress(20, "benchmarking", "scenes");
+    let progress = cli::progress(21, "benchmarking", "scenes");
     let mut scenes = Vec::new();
     // The still of each fur scene at the reference time, scored once all are timed (the
     // reference's big frame is drawn last, so that it cannot slow the timing after it).
@@ -616,6 +619,12 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         step("shells", s);
     }
     b.set_shells(16);
+    // Ray-marched fur (the fins kept), scored against the reference beside the shell sweep.
+    b.set_look(|l| l.raymarch = true);
+    let s = fur_scene(&mut b, "fur: ray-marched + fins", false, true, full)?;
+    let raymarch_ms = s.0.median_ms;
+    step("raymarch", s);
+    b.set_look(|l| l.raymarch = false);
     // The same frame with the fur moving: inertia from the walk, gravity and a gusty breeze.
     // Not scored against the reference, which is still.
     let units_per_metre = bounds.diagonal() / preset.dynamics.body_size;
@@ -793,6 +802,8 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         },
         dynamics_ms,
         dynamics_share,
+        raymarch_over_16_shells: raymarch_ms / shell_points[1].1,
+        raymarch_over_32_shells: raymarch_ms / shell_points[2].1,
         strand_count,
         strands_close_ratio: strand_scenes[0] / strand_scenes[1],
         strands_mid_ratio: strand_scenes[2] / strand_scenes[3],
@@ -895,6 +906,10 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         report.lighting_share * 100.0,
         report.lighting_cost_ms,
         report.deep_shadow_cost_ms
+    );
+    println!(
+        "ray-marched fur over 16 / 32 shells:  {:.2}x / {:.2}x of the frame",
+        report.raymarch_over_16_shells, report.raymarch_over_32_shells
     );
     println!(
         "strands (hybrid / shells at the same distance): close up {:.2}x, mid {:.2}x, far {:.2}x ({} strands)",

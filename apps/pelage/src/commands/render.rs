@@ -44,8 +44,12 @@ pub enum FurModeArg {
     /// Strands everywhere (and the inner shells), whatever the fur's size on screen.
     Strands,
     /// Strands where the fur is large on screen, shells and fins where it is small, cross-faded
-    /// (the preset's `strand_fade_start` / `strand_fade_end`, fur length in pixels).
+    /// (the preset's `strand_fade_start` / `strand_fade_end`, fur length in pixels); the coat
+    /// under them is shells, or ray-marched where the preset's `[look] raymarch` says so.
     Hybrid,
+    /// Ray-marched fur (the volume traced per pixel through the fur layer, no shell slicing)
+    /// and fins, no strands.
+    Raymarch,
 }
 
 /// Strands grown for `--fur-mode strands|hybrid` when the preset asks for none.
@@ -53,13 +57,19 @@ pub const DEFAULT_STRANDS: u32 = 100_000;
 
 /// Sets `look`'s strands for `mode`: none for shells; `strands` (or the look's, or
 /// [`DEFAULT_STRANDS`]) for strands, drawn at every size; the same for hybrid, faded in and out
-/// by the look's `strand_fade_start` / `strand_fade_end`.
+/// by the look's `strand_fade_start` / `strand_fade_end`; ray-marched fur without strands for
+/// raymarch (shells for shells and strands; hybrid keeps the look's choice).
 pub fn apply_fur_mode(
     look: &mut pelage_core::fur_look::FurLook,
     mode: FurModeArg,
     strands: Option<u32>,
 ) {
-    if mode == FurModeArg::Shells {
+    match mode {
+        FurModeArg::Shells | FurModeArg::Strands => look.raymarch = false,
+        FurModeArg::Raymarch => look.raymarch = true,
+        FurModeArg::Hybrid => {}
+    }
+    if matches!(mode, FurModeArg::Shells | FurModeArg::Raymarch) {
         look.strands = 0;
         return;
     }

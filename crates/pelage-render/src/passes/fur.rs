@@ -314,7 +314,7 @@ impl ShellPass {
     /// [`ShellPass::shadow_pipeline`](field@ShellPass::shadow_pipeline) must be set).
     pub fn record_casters(pass: &mut wgpu::RenderPass<'_>, fur: &GpuFur, stats: &mut FrameStats) {
         Self::bind_fur(pass, fur);
-        let layers = Self::shadow_layers(fur.look.shells);
+        let layers = Self::shadow_layers(crate::fur::raymarch_layers(&fur.look));
         pass.draw_indexed(0..fur.geometry.index_count, 0, 0..layers);
         stats.draw_calls += 1;
     }

@@ -8,7 +8,7 @@ struct FurUniforms {
     shade: vec4<f32>,    // x root darkening, y spacing exponent, z fin opacity, w fin fade |N.V|
     lighting: vec4<f32>, // ka, kd, ks, exponent
     hair: vec4<f32>,     // sin(R shift), R width (rad), primary (R), secondary (TRT)
-    hair2: vec4<f32>,    // transmission (TT), secondary noise, per-hair variation, w unused (KAJIYA_KAY is a pipeline constant)
+    hair2: vec4<f32>,    // transmission (TT), secondary noise, per-hair variation, w ray-march quality (KAJIYA_KAY is a pipeline constant)
     tip: vec4<f32>,      // rgb tip colour over root colour, w ambient occlusion depth of the coat
     coat: vec4<f32>,     // x optical depth of the coat along the normal, y shadow density, z sin(TT shift), w sin(TRT shift)
 };

@@ -55,7 +55,20 @@ fn furry_sphere(
     size: u32,
 ) -> Vec<u8> {
     let mesh = Shape::Sphere.build();
-    let gpu = GpuMesh::new(&ctx.device, &mesh);
+    let camera = mesh_camera(&mesh.bounds(), view, 1.1);
+    furry_mesh(ctx, &mesh, camera, toggles, look, size)
+}
+
+/// Renders furry `mesh` seen by `camera` with `toggles` and `look`.
+pub(crate) fn furry_mesh(
+    ctx: &GpuContext,
+    mesh: &pelage_core::mesh::Mesh,
+    camera: Camera,
+    toggles: FurToggles,
+    look: &FurLook,
+    size: u32,
+) -> Vec<u8> {
+    let gpu = GpuMesh::new(&ctx.device, mesh);
     let mut renderer = Renderer::new(ctx, RendererSettings::default());
     let textures = GpuFurTextures::new(&ctx.device, &ctx.queue, bake());
     let length = look.length * gpu.bounds.diagonal();
@@ -67,7 +80,7 @@ fn furry_sphere(
         &textures,
         look,
         length,
-        &mesh,
+        mesh,
         &gpu,
         None,
         tip,
@@ -83,8 +96,7 @@ fn furry_sphere(
         },
         None,
     );
-    let mut scene =
-        FrameScene::new(Camera::framing(&gpu.bounds, view, 40f32.to_radians()).zoomed(1.1));
+    let mut scene = FrameScene::new(camera);
     scene.fur = toggles;
     scene.objects.push(SceneObject {
         mesh: &gpu,
@@ -99,7 +111,12 @@ fn furry_sphere(
         .expect("render")
 }
 
-const VIEW: Vec3 = Vec3::new(0.9, 0.55, 1.6);
+/// `bounds` framed from `view`, `zoom` times closer.
+pub(crate) fn mesh_camera(bounds: &pelage_core::mesh::Aabb, view: Vec3, zoom: f32) -> Camera {
+    Camera::framing(bounds, view, 40f32.to_radians()).zoomed(zoom)
+}
+
+pub(crate) const VIEW: Vec3 = Vec3::new(0.9, 0.55, 1.6);
 const FINS_ONLY: FurToggles = FurToggles {
     shells: false,
     fins: true,
@@ -253,17 +270,28 @@ fn fox() -> &'static Model {
 }
 
 fn furry_fox(ctx: &GpuContext, clip: usize, time: f32) -> Vec<u8> {
+    furry_fox_with(ctx, clip, time, |_| {})
+}
+
+/// The Fox at `time` of `clip` with the fur look of [`furry_fox`] changed by `edit`.
+pub(crate) fn furry_fox_with(
+    ctx: &GpuContext,
+    clip: usize,
+    time: f32,
+    edit: impl Fn(&mut FurLook),
+) -> Vec<u8> {
     let model = fox();
     let mut renderer = Renderer::new(ctx, RendererSettings::default());
     let mut gpu = GpuModel::new(ctx, &renderer, model, true);
     let pose = model.pose(Some(clip), time);
     let bounds = posed_bounds(model, &pose);
     let textures = GpuFurTextures::new(&ctx.device, &ctx.queue, bake());
-    let l = FurLook {
+    let mut l = FurLook {
         length: 0.025,
         tiling: 3.0,
         ..look()
     };
+    edit(&mut l);
     gpu.add_fur(
         ctx,
         &renderer,

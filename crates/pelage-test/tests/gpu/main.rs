@@ -10,6 +10,7 @@ mod fur;
 mod lighting;
 mod lines;
 mod profile;
+mod raymarch;
 mod scene;
 mod skinning;
 mod strands;
@@ -25,6 +26,7 @@ fn main() -> std::process::ExitCode {
             lighting::TESTS,
             lines::TESTS,
             profile::TESTS,
+            raymarch::TESTS,
             scene::TESTS,
             skinning::TESTS,
             strands::TESTS,
