@@ -57,12 +57,20 @@ impl Camera {
     }
 
     /// The camera moved toward its target by `factor` (2 = half the distance), with near and
-    /// far planes scaled alike so that nothing in front of the target is clipped.
+    /// far planes scaled alike so that nothing in front of the target is clipped. Moving closer
+    /// than the framing distance, the near plane also comes to at most a tenth of the new
+    /// distance: what the framing took for empty space in front of the subject (its bounding
+    /// sphere's near side) may now hold the subject's nearest parts and their fur.
     pub fn zoomed(&self, factor: f32) -> Camera {
         let f = factor.max(1e-3);
+        let eye = self.target + (self.eye - self.target) / f;
+        let mut near = self.near / f;
+        if f > 1.0 {
+            near = near.min(0.1 * eye.distance(self.target)).max(1e-6);
+        }
         Camera {
-            eye: self.target + (self.eye - self.target) / f,
-            near: self.near / f,
+            eye,
+            near,
             far: self.far / f,
             ..*self
         }

@@ -184,6 +184,8 @@ pub struct GpuFur {
     /// Group 3 of the ray-marched fur: each vertex's uv scales and curvature
     /// ([`pelage_core::fur::raymarch::march_terms`] of the rest mesh).
     pub march_bind_group: wgpu::BindGroup,
+    /// The march terms (`vec4<f32>` a vertex: uv scales, curvature).
+    pub(crate) march_terms: wgpu::Buffer,
     base_color: Vec4,
     slices: u32,
     alpha: AlphaHistogram,
@@ -401,6 +403,7 @@ impl GpuFur {
         );
         GpuFur {
             march_bind_group,
+            march_terms: terms,
             look: look.clone(),
             geometry,
             uniforms,

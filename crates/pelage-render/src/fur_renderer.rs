@@ -36,7 +36,7 @@ use crate::layouts::ShadowMaps;
 use crate::object_slots::ObjectSlots;
 use crate::passes::deep_opacity::DeepOpacity;
 use crate::passes::fur::{FinPass, ShellPass};
-use crate::passes::raymarch::RaymarchPass;
+use crate::passes::raymarch::{RaymarchExits, RaymarchPass};
 use crate::passes::strands::StrandPass;
 use crate::target::TargetFormat;
 use crate::uniforms::FrameUniforms;
@@ -251,6 +251,10 @@ pub struct FurRenderer {
     /// The frame group of the opacity pass: the fur's nearest surface bound, the rest stand-ins.
     opacity_bind_group: wgpu::BindGroup,
     objects: ObjectSlots,
+    /// The ray march's exit distances, at the uploaded frame's size (while some fur is
+    /// ray-marched), and each instance's draw group reading them.
+    exits: Option<RaymarchExits>,
+    march_groups: Vec<Option<wgpu::BindGroup>>,
 }
 
 impl FurRenderer {
@@ -300,6 +304,8 @@ impl FurRenderer {
             fins,
             strands,
             raymarch,
+            exits: None,
+            march_groups: Vec::new(),
             frame_buffer,
             frame_bind_group,
             casting_bind_group,
@@ -517,6 +523,47 @@ impl FurRenderer {
                 crate::uniforms::ObjectUniforms::with_strands(d.transform, &lod, replace)
             }),
         );
+        // Ray-marched fur reads the exit distances at the frame's size.
+        let marched = draws.instances.iter().any(|d| d.fur.look.raymarch);
+        let size = (uniforms.viewport.x as u32, uniforms.viewport.y as u32);
+        if !marched {
+            self.exits = None;
+            self.march_groups.clear();
+            return;
+        }
+        if self.exits.as_ref().is_none_or(|e| e.size != size) {
+            self.exits = Some(RaymarchExits::new(device, size));
+        }
+        let exits = self.exits.as_ref().expect("made above");
+        self.march_groups = (draws.instances.iter())
+            .map(|d| {
+                (d.fur.look.raymarch)
+                    .then(|| RaymarchPass::draw_group(device, &self.layouts, d.fur, exits))
+            })
+            .collect();
+    }
+
+    /// The ray march's exit pass (the back faces of every ray-marched boundary in view, their
+    /// nearest distance per pixel), into `enc` before the pass that draws the fur, after
+    /// skinning and the dynamics; nothing when no fur is ray-marched.
+    pub fn record_raymarch_exits(
+        &self,
+        enc: &mut wgpu::CommandEncoder,
+        draws: &FurDraws<'_>,
+        stats: &mut FrameStats,
+    ) {
+        let Some(exits) = &self.exits else {
+            return;
+        };
+        let mut pass = exits.begin_pass(enc);
+        pass.set_pipeline(&self.raymarch.exit_pipeline);
+        pass.set_bind_group(0, &self.frame_bind_group, &[]);
+        for (i, fur) in draws.each_visible() {
+            if fur.look.raymarch && draws.shells {
+                self.objects.bind(&mut pass, 2, i);
+                RaymarchPass::record_exit(&mut pass, fur, stats);
+            }
+        }
     }
 
     /// Strands, fins, then shells, of the visible instances, into `pass` (a pass of this
@@ -613,7 +660,10 @@ impl FurRenderer {
         for (i, fur) in draws.each_visible() {
             self.objects.bind(pass, 2, i);
             if fur.look.raymarch {
-                self.raymarch.record(pass, fur, self.deep_on, stats);
+                // prepare_uniforms made the group of every ray-marched instance.
+                if let Some(Some(group)) = self.march_groups.get(i) {
+                    self.raymarch.record(pass, fur, group, self.deep_on, stats);
+                }
             } else {
                 self.shells.record(pass, fur, self.deep_on, stats);
             }

@@ -24,9 +24,12 @@ pub struct Layouts {
     /// Group 3 of the strands' compute step: strand uniforms, roots, shapes, skinned vertices,
     /// attributes (read), points (written).
     pub strand_expand: wgpu::BindGroupLayout,
-    /// Group 3 of the ray-marched fur: each vertex's march terms (uv scale, curvature; vertex
-    /// storage).
+    /// Group 3 of the ray-marched fur's exit pass: each vertex's march terms (uv scales,
+    /// curvature; vertex storage).
     pub raymarch: wgpu::BindGroupLayout,
+    /// Group 3 of the ray-marched fur's draw: the march terms and the exit distances (the
+    /// nearest back face of the fur's boundary per pixel, `R32Float`).
+    pub raymarch_draw: wgpu::BindGroupLayout,
 }
 
 /// The stages that shade: the fragment stages, and the strands' compute step, which lights
@@ -233,8 +236,25 @@ impl Layouts {
             label: Some("Layouts::raymarch"),
             entries: &[vertex_storage_entry(0)],
         });
+        let raymarch_draw = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("Layouts::raymarch_draw"),
+            entries: &[
+                vertex_storage_entry(0),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+            ],
+        });
         Layouts {
             raymarch,
+            raymarch_draw,
             frame,
             material,
             object,

@@ -187,6 +187,7 @@ impl Renderer {
         (self.shadow_pass).record(&mut enc, &frame, &self.fur, self.hooks.as_mut(), &mut stats);
         // 2b. The strands' points and ribbons for this view.
         self.fur.record_strand_geometry(&mut enc, &fur);
+        self.fur.record_raymarch_exits(&mut enc, &fur, &mut stats);
         {
             // 3-6. The colour pass: opaque, strands, fins, shells (innermost first), overlays.
             let writes = self.hooks.timestamps(PassKind::Main, true, true);

@@ -1,15 +1,21 @@
-//! RaymarchPass: ray-marched fur (`[look] raymarch`), drawn where the shells would be. One
-//! draw per fur: the fur layer's outer boundary, whose fragments march their view rays through
-//! the volume (raymarch.wgsl: how, and its sources). Blended (or alpha-to-coverage) as the
-//! shells are, with the same shading variants; the fins, shadow casters and deep opacity map
-//! stay the shells' own.
+//! RaymarchPass: ray-marched fur (`[look] raymarch`), drawn where the shells would be. Two
+//! steps a frame: the exit pass draws the back faces of every ray-marched fur's boundary (the
+//! surface at the hair tips) into a single-sample `R32Float` target, keeping per pixel the
+//! distance from the eye to the nearest one, where a ray that entered the fur leaves it again;
+//! then one draw per fur of the boundary's front faces, whose fragments march their view rays
+//! through the volume (raymarch.wgsl: how, and its sources) until the ray is opaque, reaches
+//! the skin or leaves the fur. Blended (or alpha-to-coverage) as the shells are, with the same
+//! shading variants; the fins, shadow casters and deep opacity map stay the shells' own.
 
 use crate::fur::GpuFur;
 use crate::gpu_mesh::{GpuAttributes, GpuVertex};
 use crate::layouts::{Layouts, module_and_layout};
 use crate::passes::fur::{ShadeVariant, ShellPass, Variants, blended_pipeline};
-use crate::target::TargetFormat;
+use crate::target::{DEPTH_FORMAT, TargetFormat};
 use pelage_core::scene_graph::FrameStats;
+
+/// The exit pass's colour format: distance from the eye, world units.
+pub const EXIT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
 
 /// The ray-march pipelines.
 #[derive(Debug)]
@@ -18,19 +24,95 @@ pub struct RaymarchPass {
     pub pipelines: Variants,
     /// Alpha-to-coverage (the look's `alpha_to_coverage` on multisampled targets).
     pub pipelines_a2c: Variants,
+    /// The exit pass: back faces of the boundary, nearest distance kept (depth test).
+    pub exit_pipeline: wgpu::RenderPipeline,
+}
+
+/// The exit pass's target: per pixel, the distance from the eye to the nearest back face of a
+/// ray-marched fur's boundary (cleared to 0: none).
+#[derive(Debug)]
+pub struct RaymarchExits {
+    /// Its size, pixels.
+    pub size: (u32, u32),
+    /// The distances (`EXIT_FORMAT`), read by the march.
+    pub view: wgpu::TextureView,
+    depth: wgpu::TextureView,
+}
+
+impl RaymarchExits {
+    /// An exit target of `size` pixels.
+    pub fn new(device: &wgpu::Device, size: (u32, u32)) -> RaymarchExits {
+        let extent = wgpu::Extent3d {
+            width: size.0.max(1),
+            height: size.1.max(1),
+            depth_or_array_layers: 1,
+        };
+        let texture = |label, format, usage| {
+            device
+                .create_texture(&wgpu::TextureDescriptor {
+                    label: Some(label),
+                    size: extent,
+                    mip_level_count: 1,
+                    sample_count: 1,
+                    dimension: wgpu::TextureDimension::D2,
+                    format,
+                    usage,
+                    view_formats: &[],
+                })
+                .create_view(&Default::default())
+        };
+        let attachment = wgpu::TextureUsages::RENDER_ATTACHMENT;
+        RaymarchExits {
+            size,
+            view: texture(
+                "RaymarchExits::distance",
+                EXIT_FORMAT,
+                attachment | wgpu::TextureUsages::TEXTURE_BINDING,
+            ),
+            depth: texture("RaymarchExits::depth", DEPTH_FORMAT, attachment),
+        }
+    }
+
+    /// Begins the exit pass on this target, cleared.
+    pub fn begin_pass<'e>(&self, enc: &'e mut wgpu::CommandEncoder) -> wgpu::RenderPass<'e> {
+        enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("RaymarchExits::pass"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &self.view,
+                resolve_target: None,
+                depth_slice: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &self.depth,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Discard,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        })
+    }
 }
 
 impl RaymarchPass {
     /// The ray-march pipelines for `target`.
     pub fn new(device: &wgpu::Device, layouts: &Layouts, target: &TargetFormat) -> RaymarchPass {
+        let source = crate::shaders::raymarch();
         let groups = [
             Some(&layouts.frame),
             Some(&layouts.fur),
             Some(&layouts.object),
-            Some(&layouts.raymarch),
+            Some(&layouts.raymarch_draw),
         ];
-        let (module, layout) =
-            module_and_layout(device, "RaymarchPass", &crate::shaders::raymarch(), &groups);
+        let (module, layout) = module_and_layout(device, "RaymarchPass", &source, &groups);
+        let buffers = [Some(GpuVertex::LAYOUT), Some(GpuAttributes::LAYOUT)];
         let each = |a2c: bool| {
             let (device, target) = (device.clone(), *target);
             let (module, layout) = (module.clone(), layout.clone());
@@ -50,18 +132,90 @@ impl RaymarchPass {
                 )
             })
         };
+        let (_, exit_layout) = module_and_layout(
+            device,
+            "RaymarchPass::exit",
+            &source,
+            &[
+                Some(&layouts.frame),
+                Some(&layouts.fur),
+                Some(&layouts.object),
+                Some(&layouts.raymarch),
+            ],
+        );
+        let exit_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("RaymarchPass::exit_pipeline"),
+            layout: Some(&exit_layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &buffers,
+            },
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some("fs_exit"),
+                compilation_options: Default::default(),
+                targets: &[Some(EXIT_FORMAT.into())],
+            }),
+            primitive: wgpu::PrimitiveState {
+                cull_mode: Some(wgpu::Face::Front),
+                ..Default::default()
+            },
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Less),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: Default::default(),
+            multiview_mask: None,
+            cache: None,
+        });
         RaymarchPass {
             pipelines: each(false),
             pipelines_a2c: each(true),
+            exit_pipeline,
         }
     }
 
-    /// Records `fur`'s ray-marched layer (groups 0 and 2 bound by the caller), lit as its look
-    /// says and shadowed by the deep opacity map when `deep_shadows`.
+    /// The draw's group 3 for `fur` reading `exits`.
+    pub fn draw_group(
+        device: &wgpu::Device,
+        layouts: &Layouts,
+        fur: &GpuFur,
+        exits: &RaymarchExits,
+    ) -> wgpu::BindGroup {
+        crate::layouts::bind_in_order(
+            device,
+            "RaymarchPass::draw_group",
+            &layouts.raymarch_draw,
+            &[
+                fur.march_terms.as_entire_binding(),
+                wgpu::BindingResource::TextureView(&exits.view),
+            ],
+        )
+    }
+
+    /// Records `fur`'s boundary into the exit pass (pipeline
+    /// [`RaymarchPass::exit_pipeline`](field@RaymarchPass::exit_pipeline) set, groups 0 and 2
+    /// bound by the caller).
+    pub fn record_exit(pass: &mut wgpu::RenderPass<'_>, fur: &GpuFur, stats: &mut FrameStats) {
+        ShellPass::bind_fur(pass, fur);
+        pass.set_bind_group(3, &fur.march_bind_group, &[]);
+        pass.draw_indexed(0..fur.geometry.index_count, 0, 0..1);
+        stats.draw_calls += 1;
+    }
+
+    /// Records `fur`'s ray-marched layer (groups 0 and 2 bound by the caller; `group` from
+    /// [`RaymarchPass::draw_group`]), lit as its look says and shadowed by the deep opacity map
+    /// when `deep_shadows`.
     pub fn record(
         &self,
         pass: &mut wgpu::RenderPass<'_>,
         fur: &GpuFur,
+        group: &wgpu::BindGroup,
         deep_shadows: bool,
         stats: &mut FrameStats,
     ) {
@@ -72,7 +226,7 @@ impl RaymarchPass {
             self.pipelines.get(v)
         });
         ShellPass::bind_fur(pass, fur);
-        pass.set_bind_group(3, &fur.march_bind_group, &[]);
+        pass.set_bind_group(3, group, &[]);
         pass.draw_indexed(0..fur.geometry.index_count, 0, 0..1);
         stats.draw_calls += 1;
         stats.shells += 1;

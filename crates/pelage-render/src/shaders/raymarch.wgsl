@@ -20,6 +20,9 @@
 
 // Per vertex: x, y world units per unit of u and of v, z curvature (1 / mesh units).
 @group(3) @binding(0) var<storage, read> march_terms: array<vec4<f32>>;
+// Per pixel: distance from the eye to the nearest back face of a ray-marched boundary (the exit
+// pass, fs_exit; 0 where there is none). Not bound in the exit pass itself.
+@group(3) @binding(1) var march_exit: texture_2d<f32>;
 
 struct MarchOut {
     @builtin(position) clip: vec4<f32>,
@@ -67,6 +70,12 @@ fn vs_main(v: VertexIn, @builtin(vertex_index) i: u32) -> MarchOut {
     let pixel = 2.0 * out.clip.w / max(p11 * frame.viewport.y, 1e-6);
     out.terms = vec4<f32>(terms.xy * scale, terms.z / max(scale, 1e-12), pixel);
     return out;
+}
+
+// The exit pass: the boundary's back faces, their distance from the eye.
+@fragment
+fn fs_exit(in: MarchOut) -> @location(0) vec4<f32> {
+    return vec4<f32>(distance(in.world_pos, frame.camera_pos.xyz), 0.0, 0.0, 0.0);
 }
 
 // Interleaved gradient noise (Jimenez 2014): a per-pixel offset of the first step, so that the
@@ -119,6 +128,8 @@ fn march_length(b: f32, c: f32, far: f32) -> vec2<f32> {
 @fragment
 fn fs_main(in: MarchOut) -> @location(0) vec4<f32> {
     let base = textureSample(fur_color_map, fur_sampler, in.uv).rgb;
+    // The boundary triangle's own normal (screen derivatives: flat across the triangle).
+    let facet = cross(dpdx(in.world_pos), dpdy(in.world_pos));
     let len = fur.shape.x * in.color.a;
     let n = normalize(in.normal);
     let tw = normalize(in.tangent.xyz - n * dot(in.tangent.xyz, n));
@@ -139,10 +150,32 @@ fn fs_main(in: MarchOut) -> @location(0) vec4<f32> {
     // Shell-space change per world unit along the ray.
     let d = vec3<f32>(dot(r0, rd), dot(r1, rd), dot(r2, rd));
     let height = max(dot(jh, n), 1e-9);
+    // The ray's descent through the coat, per world unit, from the interpolated frame; but the
+    // triangle the ray enters through has its own slope, and on a low-polygon mesh the two part
+    // far near the outline: the frame can say the ray climbs (through a triangle that faces the
+    // eye) or dives (through one seen edge-on, where only the hair tips should show). So the
+    // descent is kept within a factor of two of the triangle's own.
+    let nf = facet * inverseSqrt(max(dot(facet, facet), 1e-30));
+    let entering = -abs(dot(rd, nf)) / height;
+    let b = clamp(d.z, 2.0 * entering, 0.5 * entering);
     let slant = length(rd - n * dot(rd, n));
     let c = in.terms.z * slant * slant / (2.0 * height);
-    // At most 8 fur lengths of path, however grazing.
-    let path = march_length(d.z, c, 8.0 * len);
+    // At most 8 fur lengths of path, however grazing, and no further than the nearest back face
+    // of the boundary behind this point: there the ray leaves the fur (the curvature alone does
+    // not see a low-polygon limb's far side).
+    let exit = textureLoad(march_exit, vec2<i32>(in.clip.xy), 0).r
+        - distance(in.world_pos, frame.camera_pos.xyz);
+    var far = 8.0 * len;
+    var bend = c;
+    if (exit > 0.0) {
+        far = min(far, exit);
+        // The ray enters the coat at its top (h = 1) and, unless it meets the skin first,
+        // leaves it at the top again at the exit: the path's curve through the coat bends at
+        // least enough to come back up there. Near the fur's outline the exit is close, so the
+        // ray stays among the tips (a soft edge), as it does through the real layer.
+        bend = max(c, -b / exit);
+    }
+    let path = march_length(b, bend, far);
     // Steps: one per slice along a ray straight down, more for a longer path (up to 4 times),
     // fewer for fur small on screen (two per pixel of fur length), times the quality.
     let slices = fur.shape.w;
@@ -162,7 +195,7 @@ fn fs_main(in: MarchOut) -> @location(0) vec4<f32> {
     var transmit = 1.0;
     var color = vec3<f32>(0.0);
     for (var k = 0u; k < steps; k = k + 1u) {
-        let h = 1.0 + d.z * t + c * t * t;
+        let h = 1.0 + b * t + bend * t * t;
         let uv = in.uv + d.xy * t;
         let slice = u32(clamp(h, 0.0, 0.9999) * slices);
         let texel = textureSampleLevel(fur_volume, fur_sampler, uv * fur.shape.y, slice, level);
