@@ -16,6 +16,7 @@ fn main() -> std::process::ExitCode {
                 wind_leans_the_fur_downwind,
                 frames_with_gif_write_an_animation,
                 fur_modes_draw_strands_or_not,
+                raymarch_mode_draws_one_marched_layer,
                 an_exported_scene_validates_and_reads_back,
             ),
             pelage_test::tests!(Nothing:
@@ -189,6 +190,63 @@ fn frames_with_gif_write_an_animation() {
         .unwrap();
     assert_eq!(o.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--gif needs --frames"));
+}
+
+/// `--fur-mode raymarch` draws the fur as one ray-marched layer (the report says 1 shell), a
+/// coat at least as wide as the shells' (without fins: the march sees the outline's fur edge-on,
+/// the shells only as sheets) and a different picture from theirs.
+fn raymarch_mode_draws_one_marched_layer() {
+    let dir = tempfile::tempdir().unwrap();
+    let preset = dir.path().join("fur.toml");
+    std::fs::write(
+        &preset,
+        "bake = \"guard\"\n[params]\ndensity = 3000\nslices = 8\nwidth = 64\nheight = 64\n\
+         [look]\nshells = 8\nlength = 0.08\n",
+    )
+    .unwrap();
+    let run = |mode: &str| {
+        let out = dir.path().join(format!("{mode}.png"));
+        furry_sphere(&preset, "96x96", &["--no-fins", "--fur-mode", mode], &out)
+    };
+    let (marched, text) = run("raymarch");
+    assert!(
+        text.contains(" 1 shells") && text.contains(" 0 strands"),
+        "{text}"
+    );
+    let (shells, text) = run("shells");
+    assert!(text.contains(" 8 shells"), "{text}");
+    let bare = furry_sphere(
+        &preset,
+        "96x96",
+        &["--no-fur"],
+        &dir.path().join("bare.png"),
+    )
+    .0;
+    let covered = |img: &image::RgbaImage| {
+        let bg = img.get_pixel(0, 0).0;
+        (img.pixels())
+            .filter(|p| {
+                (0..3)
+                    .map(|c| (p[c] as i32 - bg[c] as i32).abs())
+                    .sum::<i32>()
+                    > 24
+            })
+            .count() as f64
+    };
+    let (m, s, b) = (covered(&marched), covered(&shells), covered(&bare));
+    assert!(
+        m > b * 1.05,
+        "no coat beyond the bare sphere: {m} vs {b} pixels"
+    );
+    assert!(
+        m >= 0.95 * s,
+        "a narrower coat than the shells': {m} vs {s}"
+    );
+    assert_ne!(
+        marched.as_raw(),
+        shells.as_raw(),
+        "the same picture as the shells"
+    );
 }
 
 /// `--fur-mode strands` draws the strands asked for (single hairs past the shells' silhouette:

@@ -28,7 +28,7 @@ pub struct Layouts {
     /// curvature; vertex storage).
     pub raymarch: wgpu::BindGroupLayout,
     /// Group 3 of the ray-marched fur's draw: the march terms and the exit distances (the
-    /// nearest back face of the fur's boundary per pixel, `R32Float`).
+    /// nearest back face of the fur's boundary per pixel).
     pub raymarch_draw: wgpu::BindGroupLayout,
 }
 

@@ -1,7 +1,9 @@
 //! RaymarchPass: ray-marched fur (`[look] raymarch`), drawn where the shells would be. Two
 //! steps a frame: the exit pass draws the back faces of every ray-marched fur's boundary (the
-//! surface at the hair tips) into a single-sample `R32Float` target, keeping per pixel the
-//! distance from the eye to the nearest one, where a ray that entered the fur leaves it again;
+//! surface at the hair tips) into a single-sample target, keeping per pixel the distance from
+//! the eye to the nearest one (depth-tested), where a ray that entered the fur leaves it again
+//! (`Rgba16Float`, renderable on GL too: the distance in two halves, a half-float and the
+//! remainder; GL can neither render `R32Float` here nor read a depth texture by texel);
 //! then one draw per fur of the boundary's front faces, whose fragments march their view rays
 //! through the volume (raymarch.wgsl: how, and its sources) until the ray is opaque, reaches
 //! the skin or leaves the fur. Blended (or alpha-to-coverage) as the shells are, with the same
@@ -14,9 +16,6 @@ use crate::passes::fur::{ShadeVariant, ShellPass, Variants, blended_pipeline};
 use crate::target::{DEPTH_FORMAT, TargetFormat};
 use pelage_core::scene_graph::FrameStats;
 
-/// The exit pass's colour format: distance from the eye, world units.
-pub const EXIT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
-
 /// The ray-march pipelines.
 #[derive(Debug)]
 pub struct RaymarchPass {
@@ -24,9 +23,12 @@ pub struct RaymarchPass {
     pub pipelines: Variants,
     /// Alpha-to-coverage (the look's `alpha_to_coverage` on multisampled targets).
     pub pipelines_a2c: Variants,
-    /// The exit pass: back faces of the boundary, nearest distance kept (depth test).
+    /// The exit pass: back faces of the boundary, the nearest kept (depth-tested).
     pub exit_pipeline: wgpu::RenderPipeline,
 }
+
+/// The exit pass's colour format: the distance as a half-float and the remainder.
+pub const EXIT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 
 /// The exit pass's target: per pixel, the distance from the eye to the nearest back face of a
 /// ray-marched fur's boundary (cleared to 0: none).

@@ -20,8 +20,9 @@
 
 // Per vertex: x, y world units per unit of u and of v, z curvature (1 / mesh units).
 @group(3) @binding(0) var<storage, read> march_terms: array<vec4<f32>>;
-// Per pixel: distance from the eye to the nearest back face of a ray-marched boundary (the exit
-// pass, fs_exit; 0 where there is none). Not bound in the exit pass itself.
+// Per pixel: distance from the eye to the nearest back face of a ray-marched boundary, in two
+// parts (r a half-float, g the remainder; the exit pass, fs_exit; 0 where there is none). Not
+// bound in the exit pass itself.
 @group(3) @binding(1) var march_exit: texture_2d<f32>;
 
 struct MarchOut {
@@ -72,10 +73,13 @@ fn vs_main(v: VertexIn, @builtin(vertex_index) i: u32) -> MarchOut {
     return out;
 }
 
-// The exit pass: the boundary's back faces, their distance from the eye.
+// The exit pass: the boundary's back faces, their distance from the eye, split so that a
+// half-float target keeps it to about 1e-7 of itself.
 @fragment
 fn fs_exit(in: MarchOut) -> @location(0) vec4<f32> {
-    return vec4<f32>(distance(in.world_pos, frame.camera_pos.xyz), 0.0, 0.0, 0.0);
+    let d = distance(in.world_pos, frame.camera_pos.xyz);
+    let hi = unpack2x16float(pack2x16float(vec2<f32>(d, 0.0))).x;
+    return vec4<f32>(hi, d - hi, 0.0, 0.0);
 }
 
 // Interleaved gradient noise (Jimenez 2014): a per-pixel offset of the first step, so that the
@@ -163,8 +167,11 @@ fn fs_main(in: MarchOut) -> @location(0) vec4<f32> {
     // At most 8 fur lengths of path, however grazing, and no further than the nearest back face
     // of the boundary behind this point: there the ray leaves the fur (the curvature alone does
     // not see a low-polygon limb's far side).
-    let exit = textureLoad(march_exit, vec2<i32>(in.clip.xy), 0).r
-        - distance(in.world_pos, frame.camera_pos.xyz);
+    let parts = textureLoad(march_exit, vec2<i32>(in.clip.xy), 0).rg;
+    var exit = -1.0;
+    if (parts.x > 0.0) {
+        exit = parts.x + parts.y - distance(in.world_pos, frame.camera_pos.xyz);
+    }
     var far = 8.0 * len;
     var bend = c;
     if (exit > 0.0) {
