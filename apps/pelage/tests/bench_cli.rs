@@ -31,7 +31,7 @@ fn bench_quick_json_reports_every_scene() {
     assert!(o.status.success(), "{stderr}");
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
     let scenes = v["scenes"].as_array().expect("scenes");
-    assert_eq!(scenes.len(), 18);
+    assert_eq!(scenes.len(), 19);
     for s in scenes {
         assert!(s["median_ms"].as_f64().unwrap() > 0.0, "{s}");
         assert!(s["min_ms"].as_f64().unwrap() <= s["median_ms"].as_f64().unwrap());
@@ -49,6 +49,8 @@ fn bench_quick_json_reports_every_scene() {
         "dynamics_ms",
         "dynamics_share",
         "dynamics_ns_per_vertex",
+        "raymarch_over_16_shells",
+        "raymarch_over_32_shells",
         "strands_close_ratio",
         "strands_mid_ratio",
         "strands_far_ratio",
@@ -60,7 +62,7 @@ fn bench_quick_json_reports_every_scene() {
     for (i, s) in scenes.iter().enumerate() {
         let flip = s["flip_vs_reference"].as_f64();
         match i {
-            1 | 2 | 10..=17 => assert!(flip.is_none(), "{s}"),
+            1 | 2 | 11..=18 => assert!(flip.is_none(), "{s}"),
             _ => assert!(flip.is_some_and(|f| (0.0..1.0).contains(&f)), "{s}"),
         }
     }
@@ -71,11 +73,24 @@ fn bench_quick_json_reports_every_scene() {
         flip(9),
         flip(6)
     );
+    // The ray march (10) is as dense as the reference's 64 shells: closer to it than 8 shells.
+    eprintln!(
+        "FLIP: 8 shells {}, 16 {}, ray march {}",
+        flip(6),
+        flip(7),
+        flip(10)
+    );
+    assert!(
+        flip(10) < flip(6),
+        "ray march {} vs 8 shells {}",
+        flip(10),
+        flip(6)
+    );
     assert_eq!(v["fur_shadows"].as_str(), Some("deep opacity map"), "{v}");
-    // The simulation runs in the dynamics scene (10) only, and on three sphere sizes.
+    // The simulation runs in the dynamics scene (11) only, and on three sphere sizes.
     for (i, s) in scenes.iter().enumerate() {
         let d = s["passes"]["dynamics_wall"].as_f64();
-        assert_eq!(d.is_some(), i == 10, "{s}");
+        assert_eq!(d.is_some(), i == 11, "{s}");
     }
     // Far away the hybrid draws no strands: the same work as shells alone, apart from noise.
     assert!(v["strand_count"].as_u64().is_some_and(|n| n > 0), "{v}");
