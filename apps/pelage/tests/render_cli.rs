@@ -269,7 +269,12 @@ fn fur_modes_draw_strands_or_not() {
         &["--fur-mode", "strands", "--strands", "3000"],
         "strands.png",
     );
-    assert!(text.contains("3000 strands"), "{text}");
+    // Of the 3000 grown, those the level of detail draws (hairs under a pixel wide are thinned:
+    // fewer, each the more opaque).
+    let drawn: u32 = (text.split(", "))
+        .find_map(|part| part.strip_suffix(" strands")?.parse().ok())
+        .unwrap_or_else(|| panic!("no strand count in {text}"));
+    assert!((1..=3000).contains(&drawn), "{text}");
     let (shells, text) = run(&["--fur-mode", "shells", "--strands", "3000"], "shells.png");
     assert!(text.contains(" 0 strands"), "{text}");
     let covered = |img: &image::RgbaImage| {
