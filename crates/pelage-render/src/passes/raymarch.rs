@@ -3,7 +3,8 @@
 //! surface at the hair tips) into a single-sample target, keeping per pixel the distance from
 //! the eye to the nearest one (depth-tested), where a ray that entered the fur leaves it again
 //! (`Rgba16Float`, renderable on GL too: the distance in two halves, a half-float and the
-//! remainder; GL can neither render `R32Float` here nor read a depth texture by texel);
+//! remainder, split by masking mantissa bits; GL can neither render `R32Float` here nor read a
+//! depth texture by texel);
 //! then one draw per fur of the boundary's front faces, whose fragments march their view rays
 //! through the volume (raymarch.wgsl: how, and its sources) until the ray is opaque, reaches
 //! the skin or leaves the fur. Blended (or alpha-to-coverage) as the shells are, with the same

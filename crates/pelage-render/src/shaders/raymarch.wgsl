@@ -77,8 +77,10 @@ fn vs_main(v: VertexIn, @builtin(vertex_index) i: u32) -> MarchOut {
 // half-float target keeps it to about 1e-7 of itself.
 @fragment
 fn fs_exit(in: MarchOut) -> @location(0) vec4<f32> {
-    let d = distance(in.world_pos, frame.camera_pos.xyz);
-    let hi = unpack2x16float(pack2x16float(vec2<f32>(d, 0.0))).x;
+    // Up to 60000 world units (a half-float's range); hi keeps the top 10 of the 23 mantissa
+    // bits, exact as a half-float, and the remainder is small enough to be one too.
+    let d = min(distance(in.world_pos, frame.camera_pos.xyz), 60000.0);
+    let hi = bitcast<f32>(bitcast<u32>(d) & 0xffffe000u);
     return vec4<f32>(hi, d - hi, 0.0, 0.0);
 }
 
