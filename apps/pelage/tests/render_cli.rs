@@ -192,18 +192,24 @@ fn frames_with_gif_write_an_animation() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("--gif needs --frames"));
 }
 
-/// `--fur-mode raymarch` draws the fur as one ray-marched layer (the report says 1 shell), a
-/// coat at least as wide as the shells' (without fins: the march sees the outline's fur edge-on,
-/// the shells only as sheets) and a different picture from theirs.
-fn raymarch_mode_draws_one_marched_layer() {
-    let dir = tempfile::tempdir().unwrap();
-    let preset = dir.path().join("fur.toml");
+/// A small, quick fur preset (8 shells over a 64 x 64 volume of 8 slices) in `dir`.
+fn small_fur_preset(dir: &std::path::Path) -> std::path::PathBuf {
+    let preset = dir.join("fur.toml");
     std::fs::write(
         &preset,
         "bake = \"guard\"\n[params]\ndensity = 3000\nslices = 8\nwidth = 64\nheight = 64\n\
          [look]\nshells = 8\nlength = 0.08\n",
     )
     .unwrap();
+    preset
+}
+
+/// `--fur-mode raymarch` draws the fur as one ray-marched layer (the report says 1 shell), a
+/// coat at least as wide as the shells' (without fins: the march sees the outline's fur edge-on,
+/// the shells only as sheets) and a different picture from theirs.
+fn raymarch_mode_draws_one_marched_layer() {
+    let dir = tempfile::tempdir().unwrap();
+    let preset = small_fur_preset(dir.path());
     let run = |mode: &str| {
         let out = dir.path().join(format!("{mode}.png"));
         furry_sphere(&preset, "96x96", &["--no-fins", "--fur-mode", mode], &out)
@@ -254,13 +260,7 @@ fn raymarch_mode_draws_one_marched_layer() {
 /// large on screen.
 fn fur_modes_draw_strands_or_not() {
     let dir = tempfile::tempdir().unwrap();
-    let preset = dir.path().join("fur.toml");
-    std::fs::write(
-        &preset,
-        "bake = \"guard\"\n[params]\ndensity = 3000\nslices = 8\nwidth = 64\nheight = 64\n\
-         [look]\nshells = 8\nlength = 0.08\n",
-    )
-    .unwrap();
+    let preset = small_fur_preset(dir.path());
     let run = |extra: &[&str], name: &str| {
         let args: Vec<&str> = ["--no-shadows"].iter().chain(extra).copied().collect();
         furry_sphere(&preset, "96x96", &args, &dir.path().join(name))

@@ -84,6 +84,22 @@ impl<P> Variants<P> {
     }
 }
 
+/// Of a pass's blended and alpha-to-coverage variants, the pipeline `fur`'s look asks for (its
+/// lighting model and `alpha_to_coverage`), shadowed by the deep opacity map when `deep`.
+pub(crate) fn fur_pipeline<'p>(
+    blended: &'p Variants,
+    a2c: &'p Variants,
+    fur: &GpuFur,
+    deep: bool,
+) -> &'p wgpu::RenderPipeline {
+    let v = ShadeVariant::new(fur.look.kajiya_kay, deep);
+    if fur.look.alpha_to_coverage {
+        a2c.get(v)
+    } else {
+        blended.get(v)
+    }
+}
+
 /// A blended fur pipeline; `alpha_to_coverage` makes it write depth and resolve order by
 /// coverage instead of blending.
 #[allow(clippy::too_many_arguments)] // one descriptor's worth of choices, each named at the call
@@ -297,12 +313,8 @@ impl ShellPass {
         deep_shadows: bool,
         stats: &mut FrameStats,
     ) {
-        let v = ShadeVariant::new(fur.look.kajiya_kay, deep_shadows);
-        pass.set_pipeline(if fur.look.alpha_to_coverage {
-            self.pipelines_a2c.get(v)
-        } else {
-            self.pipelines.get(v)
-        });
+        let pipeline = fur_pipeline(&self.pipelines, &self.pipelines_a2c, fur, deep_shadows);
+        pass.set_pipeline(pipeline);
         Self::bind_fur(pass, fur);
         pass.draw_indexed(0..fur.geometry.index_count, 0, 0..fur.look.shells);
         stats.draw_calls += 1;

@@ -13,7 +13,7 @@
 use crate::fur::GpuFur;
 use crate::gpu_mesh::{GpuAttributes, GpuVertex};
 use crate::layouts::{Layouts, module_and_layout};
-use crate::passes::fur::{ShadeVariant, ShellPass, Variants, blended_pipeline};
+use crate::passes::fur::{ShellPass, Variants, blended_pipeline, fur_pipeline};
 use crate::target::{DEPTH_FORMAT, TargetFormat};
 use pelage_core::scene_graph::FrameStats;
 
@@ -222,12 +222,8 @@ impl RaymarchPass {
         deep_shadows: bool,
         stats: &mut FrameStats,
     ) {
-        let v = ShadeVariant::new(fur.look.kajiya_kay, deep_shadows);
-        pass.set_pipeline(if fur.look.alpha_to_coverage {
-            self.pipelines_a2c.get(v)
-        } else {
-            self.pipelines.get(v)
-        });
+        let pipeline = fur_pipeline(&self.pipelines, &self.pipelines_a2c, fur, deep_shadows);
+        pass.set_pipeline(pipeline);
         ShellPass::bind_fur(pass, fur);
         pass.set_bind_group(3, group, &[]);
         pass.draw_indexed(0..fur.geometry.index_count, 0, 0..1);
