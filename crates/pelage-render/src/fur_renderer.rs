@@ -556,7 +556,7 @@ impl FurRenderer {
             return;
         };
         let mut pass = exits.begin_pass(enc);
-        pass.set_pipeline(&self.raymarch.exit_pipeline);
+        pass.set_pipeline(self.raymarch.exit_pipeline());
         pass.set_bind_group(0, &self.frame_bind_group, &[]);
         for (i, fur) in draws.each_visible() {
             if fur.look.raymarch && draws.shells {

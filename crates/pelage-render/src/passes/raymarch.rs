@@ -13,7 +13,7 @@
 use crate::fur::GpuFur;
 use crate::gpu_mesh::{GpuAttributes, GpuVertex};
 use crate::layouts::{Layouts, module_and_layout};
-use crate::passes::fur::{ShellPass, Variants, blended_pipeline, fur_pipeline};
+use crate::passes::fur::{ShadeVariant, ShellPass, Variants, blended_pipeline, fur_pipeline};
 use crate::target::{DEPTH_FORMAT, TargetFormat};
 use pelage_core::scene_graph::FrameStats;
 
@@ -24,8 +24,10 @@ pub struct RaymarchPass {
     pub pipelines: Variants,
     /// Alpha-to-coverage (the look's `alpha_to_coverage` on multisampled targets).
     pub pipelines_a2c: Variants,
-    /// The exit pass: back faces of the boundary, the nearest kept (depth-tested).
-    pub exit_pipeline: wgpu::RenderPipeline,
+    /// The exit pass: back faces of the boundary, the nearest kept (depth-tested); made the
+    /// first time a frame ray-marches (one pipeline whatever the shading variant), so that a
+    /// renderer that never does needs no float render target.
+    exit: Variants,
 }
 
 /// The exit pass's colour format: the distance as a half-float and the remainder.
@@ -115,7 +117,6 @@ impl RaymarchPass {
             Some(&layouts.raymarch_draw),
         ];
         let (module, layout) = module_and_layout(device, "RaymarchPass", &source, &groups);
-        let buffers = [Some(GpuVertex::LAYOUT), Some(GpuAttributes::LAYOUT)];
         let each = |a2c: bool| {
             let (device, target) = (device.clone(), *target);
             let (module, layout) = (module.clone(), layout.clone());
@@ -146,41 +147,49 @@ impl RaymarchPass {
                 Some(&layouts.raymarch),
             ],
         );
-        let exit_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("RaymarchPass::exit_pipeline"),
-            layout: Some(&exit_layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &buffers,
-            },
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("fs_exit"),
-                compilation_options: Default::default(),
-                targets: &[Some(EXIT_FORMAT.into())],
-            }),
-            primitive: wgpu::PrimitiveState {
-                cull_mode: Some(wgpu::Face::Front),
-                ..Default::default()
-            },
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Less),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
-            multisample: Default::default(),
-            multiview_mask: None,
-            cache: None,
+        let (device, module) = (device.clone(), module.clone());
+        let exit = Variants::new(move |_| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("RaymarchPass::exit_pipeline"),
+                layout: Some(&exit_layout),
+                vertex: wgpu::VertexState {
+                    module: &module,
+                    entry_point: Some("vs_main"),
+                    compilation_options: Default::default(),
+                    buffers: &[Some(GpuVertex::LAYOUT), Some(GpuAttributes::LAYOUT)],
+                },
+                fragment: Some(wgpu::FragmentState {
+                    module: &module,
+                    entry_point: Some("fs_exit"),
+                    compilation_options: Default::default(),
+                    targets: &[Some(EXIT_FORMAT.into())],
+                }),
+                primitive: wgpu::PrimitiveState {
+                    cull_mode: Some(wgpu::Face::Front),
+                    ..Default::default()
+                },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    depth_write_enabled: Some(true),
+                    depth_compare: Some(wgpu::CompareFunction::Less),
+                    stencil: Default::default(),
+                    bias: Default::default(),
+                }),
+                multisample: Default::default(),
+                multiview_mask: None,
+                cache: None,
+            })
         });
         RaymarchPass {
             pipelines: each(false),
             pipelines_a2c: each(true),
-            exit_pipeline,
+            exit,
         }
+    }
+
+    /// The exit pass's pipeline (made now if it was not yet).
+    pub fn exit_pipeline(&self) -> &wgpu::RenderPipeline {
+        self.exit.get(ShadeVariant::new(false, false))
     }
 
     /// The draw's group 3 for `fur` reading `exits`.
@@ -202,7 +211,7 @@ impl RaymarchPass {
     }
 
     /// Records `fur`'s boundary into the exit pass (pipeline
-    /// [`RaymarchPass::exit_pipeline`](field@RaymarchPass::exit_pipeline) set, groups 0 and 2
+    /// [`RaymarchPass::exit_pipeline`] set, groups 0 and 2
     /// bound by the caller).
     pub fn record_exit(pass: &mut wgpu::RenderPass<'_>, fur: &GpuFur, stats: &mut FrameStats) {
         ShellPass::bind_fur(pass, fur);
