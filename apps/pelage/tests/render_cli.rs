@@ -192,6 +192,19 @@ fn frames_with_gif_write_an_animation() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("--gif needs --frames"));
 }
 
+/// Pixels of `img` unlike its top-left pixel (the background) by more than a little.
+fn covered(img: &image::RgbaImage) -> usize {
+    let bg = img.get_pixel(0, 0).0;
+    (img.pixels())
+        .filter(|p| {
+            (0..3)
+                .map(|c| (p[c] as i32 - bg[c] as i32).abs())
+                .sum::<i32>()
+                > 24
+        })
+        .count()
+}
+
 /// A small, quick fur preset (8 shells over a 64 x 64 volume of 8 slices) in `dir`.
 fn small_fur_preset(dir: &std::path::Path) -> std::path::PathBuf {
     let preset = dir.join("fur.toml");
@@ -228,17 +241,7 @@ fn raymarch_mode_draws_one_marched_layer() {
         &dir.path().join("bare.png"),
     )
     .0;
-    let covered = |img: &image::RgbaImage| {
-        let bg = img.get_pixel(0, 0).0;
-        (img.pixels())
-            .filter(|p| {
-                (0..3)
-                    .map(|c| (p[c] as i32 - bg[c] as i32).abs())
-                    .sum::<i32>()
-                    > 24
-            })
-            .count() as f64
-    };
+    let covered = |img: &image::RgbaImage| covered(img) as f64;
     let (m, s, b) = (covered(&marched), covered(&shells), covered(&bare));
     assert!(
         m > b * 1.05,
@@ -277,17 +280,6 @@ fn fur_modes_draw_strands_or_not() {
     assert!((1..=3000).contains(&drawn), "{text}");
     let (shells, text) = run(&["--fur-mode", "shells", "--strands", "3000"], "shells.png");
     assert!(text.contains(" 0 strands"), "{text}");
-    let covered = |img: &image::RgbaImage| {
-        let bg = img.get_pixel(0, 0).0;
-        (img.pixels())
-            .filter(|p| {
-                (0..3)
-                    .map(|c| (p[c] as i32 - bg[c] as i32).abs())
-                    .sum::<i32>()
-                    > 24
-            })
-            .count()
-    };
     assert!(
         covered(&strands) > covered(&shells),
         "strands {} vs shells {} pixels",
