@@ -105,6 +105,24 @@ pub struct FurLook {
     /// Steps of the ray march relative to the default (one per volume slice along a ray
     /// straight down through the coat, more for longer paths, fewer for fur small on screen).
     pub raymarch_quality: f32,
+    /// Shell level of detail: shells drawn per pixel of fur length on screen, at most `shells`
+    /// (halved level by level, cross-faded, each drawn shell standing for the ones it replaces;
+    /// heights stay put). 0 = always `shells`.
+    pub shell_lod: f32,
+}
+
+/// Which of a fur's shells are drawn at one size on screen ([`FurLook::shell_lod`]): every
+/// `step`-th of the look's shells (the outermost always among them), `drawn` of them; the
+/// ones that the next coarser level keeps stand for `step * (2 - fine)` shells, the others for
+/// `step * fine`, so that the coat's optical depth never changes and nothing pops.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShellLod {
+    /// Shells drawn.
+    pub drawn: u32,
+    /// Every `step`-th shell of the look's.
+    pub step: u32,
+    /// How far toward this level (1) from the next coarser one (0) the cross-fade is.
+    pub fine: f32,
 }
 
 /// How a fur's strands are drawn at one size on screen ([`FurLook::strand_lod`]).
@@ -179,6 +197,7 @@ impl Default for FurLook {
             strand_segment_pixels: 4.0,
             raymarch: false,
             raymarch_quality: 1.0,
+            shell_lod: 0.0,
         }
     }
 }
@@ -341,6 +360,13 @@ impl FurLook {
             1000.0,
         )
         .track(0.0, 32.0),
+        FieldSpec::float(
+            field!(FurLook: F32 shell_lod),
+            "shells per fur px",
+            0.0,
+            64.0,
+        )
+        .section("Level of detail"),
         FieldSpec::flag(field!(FurLook: Bool raymarch), "ray-marched").section("Ray march"),
         FieldSpec::float(
             field!(FurLook: F32 raymarch_quality),
@@ -419,6 +445,44 @@ impl FurLook {
         }
     }
 
+    /// The shells drawn when the fur is `pixels` long on screen ([`ShellLod`]): about
+    /// `shell_lod * pixels` of them, in levels of halves of `shells` (as far as it divides by
+    /// two, down to 2 shells), cross-faded on a log scale.
+    pub fn shell_lod(&self, pixels: f32) -> ShellLod {
+        let all = ShellLod {
+            drawn: self.shells,
+            step: 1,
+            fine: 1.0,
+        };
+        if self.shell_lod <= 0.0 || self.shells < 4 {
+            return all;
+        }
+        // Levels: shells / 2^L while that divides and leaves at least 2.
+        let mut levels = 0u32;
+        while self.shells.is_multiple_of(2 << levels) && self.shells / (2 << levels) >= 2 {
+            levels += 1;
+        }
+        let wanted = (self.shell_lod * pixels.max(0.0)).max(1e-3);
+        let level = (self.shells as f32 / wanted)
+            .log2()
+            .clamp(0.0, levels as f32);
+        if !level.is_finite() {
+            return all;
+        }
+        let l = (level.floor() as u32).min(levels);
+        let step = 1u32 << l;
+        ShellLod {
+            drawn: self.shells / step,
+            step,
+            // The last level has no coarser one to fade to.
+            fine: if l == levels {
+                1.0
+            } else {
+                1.0 - level.fract()
+            },
+        }
+    }
+
     /// Height of shell `k` (0-based) of `self.shells`, in 0..=1 of the fur length.
     pub fn shell_height(&self, k: u32) -> f32 {
         ((k + 1) as f32 / self.shells as f32).powf(self.spacing)
@@ -491,7 +555,7 @@ mod tests {
     #[test]
     fn the_table_lists_every_field_once_and_the_defaults_are_in_range() {
         let keys = keys();
-        assert_eq!(keys.len(), 38, "{keys:?}");
+        assert_eq!(keys.len(), 39, "{keys:?}");
         let problems = crate::field_table::audit(FurLook::FIELDS, &keys, &FurLook::default());
         assert!(problems.is_empty(), "{problems:#?}");
     }
@@ -537,6 +601,55 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn shell_lod_halves_the_shells_and_keeps_the_coat_depth() {
+        let look = FurLook {
+            shells: 16,
+            shell_lod: 0.5,
+            ..FurLook::default()
+        };
+        // 32 px of fur want 16 shells: all, full weight.
+        assert_eq!(
+            look.shell_lod(32.0),
+            ShellLod {
+                drawn: 16,
+                step: 1,
+                fine: 1.0
+            }
+        );
+        // 12 px want 6: between 8 and 4 shells, drawn as 8 part-way to 4.
+        let lod = look.shell_lod(12.0);
+        assert_eq!((lod.drawn, lod.step), (8, 2));
+        assert!(
+            (lod.fine - (1.0 - (16.0f32 / 6.0).log2().fract())).abs() < 1e-6,
+            "{lod:?}"
+        );
+        // The drawn shells stand for all 16 at any fade: half of them step * (2 - fine), half
+        // step * fine.
+        let total = lod.drawn as f32 / 2.0 * lod.step as f32 * (2.0 - lod.fine)
+            + lod.drawn as f32 / 2.0 * lod.step as f32 * lod.fine;
+        assert!((total - 16.0).abs() < 1e-4, "{total}");
+        // Tiny fur: 2 shells, no further level to fade to.
+        assert_eq!(
+            look.shell_lod(0.5),
+            ShellLod {
+                drawn: 2,
+                step: 8,
+                fine: 1.0
+            }
+        );
+        // The fade is continuous across a level: just above and below 8 wanted shells.
+        let (a, b) = (look.shell_lod(16.01), look.shell_lod(15.99));
+        assert_eq!((a.drawn, b.drawn), (16, 8));
+        assert!(a.fine < 0.01 && b.fine > 0.99, "{a:?} {b:?}");
+        // Off: every shell.
+        let off = FurLook {
+            shell_lod: 0.0,
+            ..look
+        };
+        assert_eq!(off.shell_lod(1.0).drawn, 16);
     }
 
     #[test]

@@ -42,7 +42,7 @@ use crate::target::TargetFormat;
 use crate::uniforms::FrameUniforms;
 use glam::{Mat4, Vec3, Vec4};
 use pelage_core::camera::{Camera, DirectionalLight};
-use pelage_core::fur_look::StrandLod;
+use pelage_core::fur_look::{ShellLod, StrandLod};
 use pelage_core::scene_graph::FrameStats;
 use wgpu::util::DeviceExt;
 
@@ -152,6 +152,9 @@ pub struct FurInstance<'a> {
     /// [`FurLook::strand_lod`](pelage_core::fur_look::FurLook::strand_lod) and [`fur_pixels`].
     /// [`StrandLod::NONE`] draws none.
     pub strands: StrandLod,
+    /// Which of its shells are drawn (the look's `shell_lod`; every shell when it is 0); see
+    /// [`FurLook::shell_lod`](pelage_core::fur_look::FurLook::shell_lod).
+    pub shells: ShellLod,
 }
 
 impl<'a> FurInstance<'a> {
@@ -166,6 +169,7 @@ impl<'a> FurInstance<'a> {
             fur,
             transform,
             strands,
+            shells: fur.look.shell_lod(pixels),
         }
     }
 }
@@ -521,6 +525,7 @@ impl FurRenderer {
                 let lod = strands(d);
                 let replace = lod.weight * d.fur.look.strand_replace.clamp(0.0, 1.0);
                 crate::uniforms::ObjectUniforms::with_strands(d.transform, &lod, replace)
+                    .with_shells(&d.shells)
             }),
         );
         // Ray-marched fur reads the exit distances at the frame's size.
@@ -665,7 +670,8 @@ impl FurRenderer {
                     self.raymarch.record(pass, fur, group, self.deep_on, stats);
                 }
             } else {
-                self.shells.record(pass, fur, self.deep_on, stats);
+                let lod = draws.instances.get(i).map(|d| d.shells);
+                (self.shells).record(pass, fur, lod.as_ref(), self.deep_on, stats);
             }
         }
     }

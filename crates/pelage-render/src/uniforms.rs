@@ -3,7 +3,7 @@
 
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec4};
-use pelage_core::fur_look::StrandLod;
+use pelage_core::fur_look::{ShellLod, StrandLod};
 
 /// Group 0, binding 0: per-view data. Mirrors WGSL `FrameUniforms`.
 #[repr(C)]
@@ -64,6 +64,9 @@ pub struct ObjectUniforms {
     /// weight), y how far the outer shells and the fins fade out for them, z what the drawn
     /// strands' coverage is multiplied by (thinning), w points drawn a strand.
     pub fur: Vec4,
+    /// The shells' level of detail ([`ShellLod`]): x shells drawn, y every y-th of the look's,
+    /// z the cross-fade toward this level, w unused; x = 0: every shell.
+    pub shells: Vec4,
 }
 
 impl ObjectUniforms {
@@ -84,6 +87,15 @@ impl ObjectUniforms {
                 lod.coverage_scale,
                 (lod.segments + 1) as f32,
             ),
+            shells: Vec4::ZERO,
+        }
+    }
+
+    /// These uniforms with the shells drawn as `lod` says.
+    pub fn with_shells(self, lod: &ShellLod) -> ObjectUniforms {
+        ObjectUniforms {
+            shells: Vec4::new(lod.drawn as f32, lod.step as f32, lod.fine, 0.0),
+            ..self
         }
     }
 }

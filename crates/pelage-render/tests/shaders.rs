@@ -156,7 +156,7 @@ fn uniform_structs_match_their_wgsl_layout() {
     same_names!(
         ObjectUniforms,
         "ObjectUniforms",
-        [model, normal_matrix, fur]
+        [model, normal_matrix, fur, shells]
     );
     same_names!(
         FurUniforms,

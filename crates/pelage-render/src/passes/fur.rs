@@ -305,21 +305,24 @@ impl ShellPass {
     }
 
     /// Records `fur`'s shells: one instanced draw, innermost shell first, lit as its look says
-    /// and shadowed by the deep opacity map when `deep_shadows`.
+    /// and shadowed by the deep opacity map when `deep_shadows`; `lod.drawn` of them (the
+    /// object's uniforms carry the rest of `lod`), else every shell.
     pub fn record(
         &self,
         pass: &mut wgpu::RenderPass<'_>,
         fur: &GpuFur,
+        lod: Option<&pelage_core::fur_look::ShellLod>,
         deep_shadows: bool,
         stats: &mut FrameStats,
     ) {
+        let shells = lod.map_or(fur.look.shells, |l| l.drawn.min(fur.look.shells));
         let pipeline = fur_pipeline(&self.pipelines, &self.pipelines_a2c, fur, deep_shadows);
         pass.set_pipeline(pipeline);
         Self::bind_fur(pass, fur);
-        pass.draw_indexed(0..fur.geometry.index_count, 0, 0..fur.look.shells);
+        pass.draw_indexed(0..fur.geometry.index_count, 0, 0..shells);
         stats.draw_calls += 1;
-        stats.shells += fur.look.shells;
-        stats.triangles += fur.triangle_count() * fur.look.shells as u64;
+        stats.shells += shells;
+        stats.triangles += fur.triangle_count() * shells as u64;
     }
 
     /// Records `fur`'s shadow casters (pipeline

@@ -12,15 +12,28 @@ struct ShellOut {
     @location(4) @interpolate(flat) slice: u32,
     @location(5) height: f32,
     @location(6) color: vec4<f32>,
+    // How many of the look's shells this one stands for (its opacity is raised to it).
+    @location(7) @interpolate(flat) stands_for: f32,
 };
 
 fn shell_height(k: u32) -> f32 {
     return pow((f32(k) + 1.0) / fur.shape.z, fur.shade.y);
 }
 
+// The level of detail (object.shells): drawn shell j is shell (j + 1) * step - 1 of the look's,
+// standing for step * (2 - fine) shells where the next coarser level keeps it (j odd) and
+// step * fine where it does not: the coat's optical depth is the same at every level and
+// cross-fade, and the shells' heights never move.
 @vertex
-fn vs_main(v: VertexIn, @builtin(instance_index) k: u32, @builtin(vertex_index) i: u32) -> ShellOut {
-    return shell_vertex(v, k, fur_tips[i].xyz);
+fn vs_main(v: VertexIn, @builtin(instance_index) j: u32, @builtin(vertex_index) i: u32) -> ShellOut {
+    if (object.shells.x <= 0.0) {
+        return shell_vertex(v, j, fur_tips[i].xyz);
+    }
+    let step = max(u32(object.shells.y), 1u);
+    var out = shell_vertex(v, (j + 1u) * step - 1u, fur_tips[i].xyz);
+    let fine = clamp(object.shells.z, 0.0, 1.0);
+    out.stands_for = f32(step) * select(fine, 2.0 - fine, (j + 1u) % 2u == 0u);
+    return out;
 }
 
 // Shell k's vertex of `v`, bent toward the simulated `tip` offset (fur_common.wgsl).
@@ -44,6 +57,7 @@ fn shell_vertex(v: VertexIn, k: u32, tip: vec3<f32>) -> ShellOut {
     out.slice = min(u32(mid * f32(slices)), slices - 1u);
     out.height = h;
     out.color = v.color;
+    out.stands_for = 1.0;
     return out;
 }
 
@@ -57,7 +71,8 @@ fn fs_main(in: ShellOut) -> @location(0) vec4<f32> {
         let w = object.fur.y * strand_silhouette(normalize(in.normal), in.world_pos);
         strands = 1.0 - w * smoothstep(0.35, 0.85, in.height);
     }
-    let alpha = clamp(texel.a * fur.color.a * strands, 0.0, 1.0);
+    let a = clamp(texel.a * fur.color.a * strands, 0.0, 1.0);
+    let alpha = select(1.0 - pow(1.0 - min(a, 0.9999), in.stands_for), a, in.stands_for == 1.0);
     if (alpha < 0.004) {
         discard;
     }

@@ -21,6 +21,7 @@ pub(crate) const TESTS: &[pelage_test::harness::Test] = pelage_test::tests!(Adap
     golden_strands_on_the_running_fox,
     strand_roots_follow_the_skinned_surface,
     a_dolly_through_the_hybrid_band_does_not_pop,
+    a_dolly_with_the_shell_level_of_detail_stays_close_and_smooth,
 );
 
 const SIZE: u32 = 128;
@@ -273,4 +274,58 @@ fn a_dolly_through_the_hybrid_band_does_not_pop() {
             "the hard switch stepped by only {s} of {total}"
         );
     });
+}
+
+/// The shells' level of detail (`shell_lod`: half a shell per pixel of fur, 16 shells at most)
+/// on the same dolly: far away it draws 2 to 8 shells, each standing for those it replaces, and
+/// the mean colour stays near that of all 16 shells, with no step between frames beyond a
+/// share of that small difference.
+fn a_dolly_with_the_shell_level_of_detail_stays_close_and_smooth() {
+    let full = FurLook {
+        shells: 16,
+        ..look(0, (6.0, 18.0))
+    };
+    let lod = FurLook {
+        shell_lod: 0.5,
+        ..full.clone()
+    };
+    // The fur's length on screen over the dolly, as the renderer measures it, spans levels.
+    let (all, fewer) = with_gpu(|ctx| (dolly(ctx, &full), dolly(ctx, &lod)));
+    let diff: Vec<f64> = (all.iter().zip(&fewer))
+        .map(|(a, b)| (0..3).map(|c| (a[c] - b[c]).abs()).fold(0.0, f64::max))
+        .collect();
+    let jump = largest_jump(&fewer, &all);
+    let most = diff.iter().copied().fold(0.0, f64::max);
+    eprintln!(
+        "mean colour, LOD against 16 shells, far to near: {diff:.3?}; largest step {jump:.3}"
+    );
+    // The shells drawn over the dolly (the renderer's measure of the fur on screen).
+    let drawn: Vec<u32> = (0..16)
+        .map(|i| {
+            let d = 4.0 * 0.9f32.powi(i);
+            let mesh_bounds = Shape::Sphere.build().bounds();
+            let diag = mesh_bounds.diagonal();
+            let eye = mesh_bounds.center() + Vec3::new(0.9, 0.55, 1.6).normalize() * diag * d;
+            let camera = Camera::look_at(eye, mesh_bounds.center());
+            let px = pelage_render::fur_renderer::fur_pixels(
+                &camera.view_projection(1.0),
+                &camera.view(),
+                lod.length * diag,
+                diag * d,
+                SIZE,
+            );
+            lod.shell_lod(px).drawn
+        })
+        .collect();
+    eprintln!("shells drawn, far to near: {drawn:?}");
+    assert!(
+        drawn[0] <= 4 && drawn[15] >= 8,
+        "the dolly does not cross levels: {drawn:?}"
+    );
+    assert!(most > 0.0, "the level of detail changed nothing");
+    assert!(
+        most < 1.5,
+        "the level of detail moves the mean colour by {most}"
+    );
+    assert!(jump < 0.5, "a step of {jump} between frames");
 }
