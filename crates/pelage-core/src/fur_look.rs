@@ -406,8 +406,7 @@ impl FurLook {
         if b - a < 1e-6 {
             return if pixels >= b { 1.0 } else { 0.0 };
         }
-        let t = ((pixels - a) / (b - a)).clamp(0.0, 1.0);
-        t * t * (3.0 - 2.0 * t)
+        glam::FloatExt::smoothstep(pixels, a, b)
     }
 
     /// How the strands are drawn when the fur is `pixels` long on screen and a hair's root is

@@ -212,7 +212,7 @@ pub struct FurDesc<'a> {
 /// Shell layers a fur's density stands for: its shells, or for ray-marched fur the converged
 /// reference's [`FurLook::MAX_SHELLS`] (a ray sees the volume's opacity once per 1 / 64 of the
 /// coat's height it crosses, as through 64 shells).
-pub fn raymarch_layers(look: &FurLook) -> u32 {
+pub fn coat_layers(look: &FurLook) -> u32 {
     if look.raymarch {
         FurLook::MAX_SHELLS
     } else {
@@ -231,19 +231,14 @@ pub fn fur_uniforms(
 ) -> FurUniforms {
     // The coat's optical depth along the normal: what every shell draws, through all of them
     // (the ray march is as dense as the converged reference's shells).
-    let tau = coat_depth * raymarch_layers(look) as f32;
+    let tau = coat_depth * coat_layers(look) as f32;
     let shift = look.highlight_shift.to_radians();
     let tint = Vec3::from(look.tint) * base_color.truncate();
     let comb = Vec3::from(look.comb).normalize_or_zero();
     FurUniforms {
         color: tint.extend(look.density),
         // Shadow casters and the deep opacity map stand for as many shells as the fur is dense.
-        shape: Vec4::new(
-            length,
-            look.tiling,
-            raymarch_layers(look) as f32,
-            slices as f32,
-        ),
+        shape: Vec4::new(length, look.tiling, coat_layers(look) as f32, slices as f32),
         comb: comb.extend(look.comb_strength),
         shade: Vec4::new(
             look.root_darkening,

@@ -662,16 +662,19 @@ impl FurRenderer {
             return;
         }
         pass.set_bind_group(0, &self.frame_bind_group, &[]);
-        for (i, fur) in draws.each_visible() {
-            self.objects.bind(pass, 2, i);
-            if fur.look.raymarch {
+        for &i in &draws.visible {
+            let Some(d) = draws.instances.get(i as usize) else {
+                continue;
+            };
+            self.objects.bind(pass, 2, i as usize);
+            if d.fur.look.raymarch {
                 // prepare_uniforms made the group of every ray-marched instance.
-                if let Some(Some(group)) = self.march_groups.get(i) {
-                    self.raymarch.record(pass, fur, group, self.deep_on, stats);
+                if let Some(Some(group)) = self.march_groups.get(i as usize) {
+                    self.raymarch
+                        .record(pass, d.fur, group, self.deep_on, stats);
                 }
             } else {
-                let lod = draws.instances.get(i).map(|d| d.shells);
-                (self.shells).record(pass, fur, lod.as_ref(), self.deep_on, stats);
+                (self.shells).record(pass, d.fur, &d.shells, self.deep_on, stats);
             }
         }
     }

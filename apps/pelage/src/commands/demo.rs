@@ -5,7 +5,7 @@
 use crate::cli::{self, Size, parse_size, parse_vector};
 use crate::commands::render::StrandArgs;
 use anyhow::{Context, bail};
-use glam::{Mat4, Vec3, Vec4};
+use glam::{FloatExt, Mat4, Vec3, Vec4};
 use pelage_asset::fur_preset;
 use pelage_core::camera::{Camera, DirectionalLight};
 use pelage_core::creature::{self, CreatureParams};
@@ -210,7 +210,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         // its outline.
         let angle = 0.9 + t * 0.25;
         let progress = f as f32 / (args.frames.max(2) - 1) as f32;
-        let push = smoothstep(0.45, 1.0, progress);
+        let push = progress.smoothstep(0.45, 1.0);
         let distance = size * (1.5 - 0.6 * push);
         let target_point = bounds.center() + Vec3::Y * (size * 0.08 * push);
         let eye = target_point
@@ -288,10 +288,4 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         ctx.choice
     );
     Ok(())
-}
-
-/// Hermite smooth step of `x` from `a` to `b`.
-fn smoothstep(a: f32, b: f32, x: f32) -> f32 {
-    let t = ((x - a) / (b - a)).clamp(0.0, 1.0);
-    t * t * (3.0 - 2.0 * t)
 }

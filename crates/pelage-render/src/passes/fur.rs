@@ -306,16 +306,16 @@ impl ShellPass {
 
     /// Records `fur`'s shells: one instanced draw, innermost shell first, lit as its look says
     /// and shadowed by the deep opacity map when `deep_shadows`; `lod.drawn` of them (the
-    /// object's uniforms carry the rest of `lod`), else every shell.
+    /// object's uniforms carry the rest of `lod`).
     pub fn record(
         &self,
         pass: &mut wgpu::RenderPass<'_>,
         fur: &GpuFur,
-        lod: Option<&pelage_core::fur_look::ShellLod>,
+        lod: &pelage_core::fur_look::ShellLod,
         deep_shadows: bool,
         stats: &mut FrameStats,
     ) {
-        let shells = lod.map_or(fur.look.shells, |l| l.drawn.min(fur.look.shells));
+        let shells = lod.drawn.min(fur.look.shells);
         let pipeline = fur_pipeline(&self.pipelines, &self.pipelines_a2c, fur, deep_shadows);
         pass.set_pipeline(pipeline);
         Self::bind_fur(pass, fur);
@@ -329,7 +329,7 @@ impl ShellPass {
     /// [`ShellPass::shadow_pipeline`](field@ShellPass::shadow_pipeline) must be set).
     pub fn record_casters(pass: &mut wgpu::RenderPass<'_>, fur: &GpuFur, stats: &mut FrameStats) {
         Self::bind_fur(pass, fur);
-        let layers = Self::shadow_layers(crate::fur::raymarch_layers(&fur.look));
+        let layers = Self::shadow_layers(crate::fur::coat_layers(&fur.look));
         pass.draw_indexed(0..fur.geometry.index_count, 0, 0..layers);
         stats.draw_calls += 1;
     }

@@ -72,6 +72,7 @@ fn fs_main(in: ShellOut) -> @location(0) vec4<f32> {
         strands = 1.0 - w * smoothstep(0.35, 0.85, in.height);
     }
     let a = clamp(texel.a * fur.color.a * strands, 0.0, 1.0);
+    // A shell standing for itself keeps its alpha exactly (pow is exp2(log2) on GPUs).
     let alpha = select(1.0 - pow(1.0 - min(a, 0.9999), in.stands_for), a, in.stands_for == 1.0);
     if (alpha < 0.004) {
         discard;
