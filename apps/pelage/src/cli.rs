@@ -1,11 +1,30 @@
 //! What the subcommands share on the command line: the `WxH`, `X,Y,Z`, `R,G,B` and `A..B`
-//! parsers, one progress-bar style, and the fur bake behind a progress bar.
+//! parsers, the `--lod` switch, one progress-bar style, and the fur bake behind a progress bar.
 
 use anyhow::Context;
 use glam::Vec3;
 use indicatif::{ProgressBar, ProgressStyle};
 use pelage_asset::fur_preset::FurPreset;
 use pelage_core::fur::FurBake;
+
+/// The fur's level of detail (`--lod`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Lod {
+    /// As many shells as the fur's length on screen needs (the look's `shell_lod`), fins
+    /// dropped where the fur is under a pixel long.
+    On,
+    /// Every shell and fin at every size (for comparisons and benchmarks).
+    Off,
+}
+
+impl Lod {
+    /// Turns `look`'s level of detail off when `self` is [`Lod::Off`].
+    pub fn apply(self, look: &mut pelage_core::fur_look::FurLook) {
+        if self == Lod::Off {
+            look.shell_lod = 0.0;
+        }
+    }
+}
 
 /// An image size written WIDTHxHEIGHT.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

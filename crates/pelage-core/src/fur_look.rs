@@ -107,7 +107,8 @@ pub struct FurLook {
     pub raymarch_quality: f32,
     /// Shell level of detail: shells drawn per pixel of fur length on screen, at most `shells`
     /// (halved level by level, cross-faded, each drawn shell standing for the ones it replaces;
-    /// heights stay put). 0 = always `shells`.
+    /// heights stay put); with it on, fins under [`MIN_FIN_PIXELS`] are dropped. 0 = always
+    /// `shells` and fins.
     pub shell_lod: f32,
 }
 
@@ -153,6 +154,10 @@ impl StrandLod {
 /// in alpha.
 pub const MIN_STRAND_PIXELS: f32 = 1.0;
 
+/// With the level of detail on, fins whose fur is shorter on screen than this (pixels) are not
+/// drawn ([`FurLook::fins_at`]).
+pub const MIN_FIN_PIXELS: f32 = 1.0;
+
 /// The least share of strands [`FurLook::strand_thinning`] keeps.
 pub const MIN_STRAND_SHARE: f32 = 1.0 / 16.0;
 
@@ -197,7 +202,7 @@ impl Default for FurLook {
             strand_segment_pixels: 4.0,
             raymarch: false,
             raymarch_quality: 1.0,
-            shell_lod: 0.0,
+            shell_lod: 0.5,
         }
     }
 }
@@ -482,6 +487,23 @@ impl FurLook {
         }
     }
 
+    /// Whether the fins are drawn when the fur is `pixels` long on screen: as the look says,
+    /// except that with the level of detail on (`shell_lod` > 0) fins shorter than
+    /// [`MIN_FIN_PIXELS`] are dropped (a fin under a pixel high adds nothing the shells do not,
+    /// and costs its vertex work).
+    pub fn fins_at(&self, pixels: f32) -> bool {
+        self.fins && (self.shell_lod <= 0.0 || pixels >= MIN_FIN_PIXELS)
+    }
+
+    /// Whether the shells may evaluate their light terms (the body's soft shadow, the fur's
+    /// optical depth toward the light) once a vertex and interpolate them: with the two-lobe
+    /// model, whose body shadow is softened over a disc as wide as the fur, on a mesh whose
+    /// mean edge (`mean_edge`, a fraction of its bounding-box diagonal, as `length` is) is no
+    /// longer than the fur. The 2002 lighting's 3x3 PCF shadow stays per fragment.
+    pub fn light_per_vertex(&self, mean_edge: f32) -> bool {
+        !self.kajiya_kay && mean_edge <= self.length
+    }
+
     /// Height of shell `k` (0-based) of `self.shells`, in 0..=1 of the fur length.
     pub fn shell_height(&self, k: u32) -> f32 {
         ((k + 1) as f32 / self.shells as f32).powf(self.spacing)
@@ -508,6 +530,35 @@ mod tests {
             assert!(l.shell_shade(k) > l.shell_shade(k - 1));
         }
         assert!(l.shell_shade(0) < 0.82 && l.shell_shade(0) >= 0.8);
+    }
+
+    #[test]
+    fn light_per_vertex_needs_edges_no_longer_than_the_fur_and_the_two_lobe_model() {
+        let l = FurLook {
+            length: 0.04,
+            ..Default::default()
+        };
+        assert!(l.light_per_vertex(0.01) && l.light_per_vertex(0.04));
+        assert!(!l.light_per_vertex(0.05));
+        let y2002 = FurLook {
+            kajiya_kay: true,
+            ..l
+        };
+        assert!(!y2002.light_per_vertex(0.01));
+    }
+
+    #[test]
+    fn fins_drop_under_a_pixel_only_with_the_level_of_detail() {
+        let on = FurLook::default();
+        assert!(on.shell_lod > 0.0, "on by default");
+        assert!(on.fins_at(MIN_FIN_PIXELS) && !on.fins_at(0.5 * MIN_FIN_PIXELS));
+        let off = FurLook {
+            shell_lod: 0.0,
+            ..on.clone()
+        };
+        assert!(off.fins_at(0.0));
+        let none = FurLook { fins: false, ..on };
+        assert!(!none.fins_at(100.0));
     }
 
     #[test]

@@ -16,6 +16,7 @@ pub mod field_table;
 pub mod fur;
 pub mod fur_look;
 pub mod hair_lighting;
+pub mod herd;
 pub mod material;
 pub mod mesh;
 pub mod model;

@@ -144,6 +144,19 @@ impl Mesh {
         Aabb::from_points(&self.positions)
     }
 
+    /// Mean length of the triangles' edges (each triangle's three counted; 0 without
+    /// triangles).
+    pub fn mean_edge_length(&self) -> f32 {
+        let p = |i: u32| self.positions.get(i as usize).copied().unwrap_or_default();
+        let (mut sum, mut n) = (0.0f64, 0usize);
+        for [a, b, c] in self.triangles() {
+            let (a, b, c) = (p(a), p(b), p(c));
+            sum += f64::from(a.distance(b) + b.distance(c) + c.distance(a));
+            n += 3;
+        }
+        if n == 0 { 0.0 } else { (sum / n as f64) as f32 }
+    }
+
     /// Area of triangle `[a, b, c]` (indices into the positions).
     pub fn triangle_area(&self, [a, b, c]: [u32; 3]) -> f32 {
         let p = |i: u32| self.positions[i as usize];
@@ -234,6 +247,14 @@ mod tests {
             indices: vec![0, 1, 2, 0, 2, 3],
             ..Default::default()
         }
+    }
+
+    #[test]
+    fn mean_edge_length_of_a_unit_quad() {
+        // Two triangles, each with two unit sides and the diagonal.
+        let expect = (2.0 + 2f32.sqrt()) / 3.0;
+        assert!((quad().mean_edge_length() - expect).abs() < 1e-6);
+        assert_eq!(Mesh::default().mean_edge_length(), 0.0);
     }
 
     #[test]

@@ -189,6 +189,11 @@ pub struct GpuFur {
     base_color: Vec4,
     slices: u32,
     alpha: AlphaHistogram,
+    /// The colour map and the fin edges, kept for [`GpuFur::instance`].
+    color_view: wgpu::TextureView,
+    edges: wgpu::Buffer,
+    /// The mesh's mean edge over its bounding-box diagonal.
+    mean_edge: f32,
 }
 
 /// What fur is made from, besides its geometry: the baked textures, the look, the length, the
@@ -221,13 +226,16 @@ pub fn coat_layers(look: &FurLook) -> u32 {
 }
 
 /// Fur uniforms for `look` with fur `length` in world units and a base colour factor;
-/// `coat_depth` is the mean optical depth of one shell ([`AlphaHistogram::coat_depth`]).
+/// `coat_depth` is the mean optical depth of one shell ([`AlphaHistogram::coat_depth`]);
+/// `mean_edge` the mesh's mean edge over its bounding-box diagonal (for
+/// [`FurLook::light_per_vertex`]).
 pub fn fur_uniforms(
     look: &FurLook,
     length: f32,
     slices: u32,
     base_color: Vec4,
     coat_depth: f32,
+    mean_edge: f32,
 ) -> FurUniforms {
     // The coat's optical depth along the normal: what every shell draws, through all of them
     // (the ray march is as dense as the converged reference's shells).
@@ -266,6 +274,16 @@ pub fn fur_uniforms(
             look.shadow_density,
             (-0.5 * shift).sin(),
             (-1.5 * shift).sin(),
+        ),
+        options: Vec4::new(
+            if look.light_per_vertex(mean_edge) {
+                1.0
+            } else {
+                0.0
+            },
+            0.0,
+            0.0,
+            0.0,
         ),
     }
 }
@@ -313,6 +331,7 @@ impl GpuFur {
             base_color,
             ..
         } = *desc;
+        let mean_edge = mesh.mean_edge_length() / mesh.bounds().diagonal().max(1e-9);
         let uniforms = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("GpuFur::uniforms"),
             contents: bytemuck::bytes_of(&fur_uniforms(
@@ -321,6 +340,7 @@ impl GpuFur {
                 textures.slices,
                 base_color,
                 textures.alpha.coat_depth(look.density),
+                mean_edge,
             )),
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
@@ -412,6 +432,83 @@ impl GpuFur {
             base_color,
             slices: textures.slices,
             alpha: textures.alpha.clone(),
+            color_view,
+            edges: edge_buffer,
+            mean_edge,
+        }
+    }
+
+    /// The same fur on another copy of its mesh, `geometry` (same vertex order and indices;
+    /// `textures` the ones this fur was made with): the colour map, fin edges and march terms
+    /// are shared, the uniforms (the look), the simulated tips and the bind groups that name
+    /// the vertices are its own. No strands. For herds of one creature skinned apart.
+    pub fn instance(
+        &self,
+        device: &wgpu::Device,
+        layouts: &Layouts,
+        textures: &GpuFurTextures,
+        geometry: FurGeometry,
+    ) -> GpuFur {
+        let uniforms = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("GpuFur::uniforms"),
+            contents: bytemuck::bytes_of(&fur_uniforms(
+                &self.look,
+                self.length,
+                self.slices,
+                self.base_color,
+                self.alpha.coat_depth(self.look.density),
+                self.mean_edge,
+            )),
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        });
+        let tips = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("GpuFur::tips"),
+            size: self.tips.size(),
+            usage: self.tips.usage(),
+            mapped_at_creation: false,
+        });
+        let bind_group = crate::layouts::bind_in_order(
+            device,
+            "GpuFur::bind_group",
+            &layouts.fur,
+            &[
+                uniforms.as_entire_binding(),
+                wgpu::BindingResource::TextureView(&textures.volume_view),
+                wgpu::BindingResource::TextureView(&textures.fin_view),
+                wgpu::BindingResource::TextureView(&self.color_view),
+                wgpu::BindingResource::Sampler(&textures.sampler),
+                tips.as_entire_binding(),
+            ],
+        );
+        let fin_bind_group = crate::layouts::bind_in_order(
+            device,
+            "GpuFur::fin_bind_group",
+            &layouts.fin_geometry,
+            &[
+                geometry.vertices.as_entire_binding(),
+                geometry.attributes.as_entire_binding(),
+                self.edges.as_entire_binding(),
+            ],
+        );
+        GpuFur {
+            look: self.look.clone(),
+            geometry,
+            uniforms,
+            bind_group,
+            fin_bind_group,
+            fin_count: self.fin_count,
+            length: self.length,
+            vertex_count: self.vertex_count,
+            tips,
+            strands: None,
+            march_bind_group: self.march_bind_group.clone(),
+            march_terms: self.march_terms.clone(),
+            base_color: self.base_color,
+            slices: self.slices,
+            alpha: self.alpha.clone(),
+            color_view: self.color_view.clone(),
+            edges: self.edges.clone(),
+            mean_edge: self.mean_edge,
         }
     }
 
@@ -468,6 +565,7 @@ impl GpuFur {
                 slices,
                 base_color,
                 self.alpha.coat_depth(look.density),
+                self.mean_edge,
             )),
         );
     }

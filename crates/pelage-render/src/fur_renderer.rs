@@ -153,8 +153,11 @@ pub struct FurInstance<'a> {
     /// [`StrandLod::NONE`] draws none.
     pub strands: StrandLod,
     /// Which of its shells are drawn (the look's `shell_lod`; every shell when it is 0); see
-    /// [`FurLook::shell_lod`](pelage_core::fur_look::FurLook::shell_lod).
+    /// [`FurLook::shell_lod`](pelage_core::fur_look::FurLook::shell_lod). Its shadow casters
+    /// follow it: at most as many caster layers as shells drawn.
     pub shells: ShellLod,
+    /// Whether its fins are drawn ([`FurLook::fins_at`](pelage_core::fur_look::FurLook::fins_at)).
+    pub fins: bool,
 }
 
 impl<'a> FurInstance<'a> {
@@ -170,6 +173,7 @@ impl<'a> FurInstance<'a> {
             transform,
             strands,
             shells: fur.look.shell_lod(pixels),
+            fins: fur.look.fins_at(pixels),
         }
     }
 }
@@ -645,9 +649,12 @@ impl FurRenderer {
             return;
         }
         pass.set_bind_group(0, &self.frame_bind_group, &[]);
-        for (i, fur) in draws.each_visible() {
-            self.objects.bind(pass, 2, i);
-            self.fins.record(pass, fur, self.deep_on, stats);
+        for &i in &draws.visible {
+            let Some(d) = draws.instances.get(i as usize).filter(|d| d.fins) else {
+                continue;
+            };
+            self.objects.bind(pass, 2, i as usize);
+            self.fins.record(pass, d.fur, self.deep_on, stats);
         }
     }
 
@@ -695,7 +702,7 @@ impl FurRenderer {
         pass.set_bind_group(0, &self.casting_bind_group, &[]);
         for (i, d) in draws.instances.iter().enumerate() {
             self.objects.bind(pass, 2, i);
-            ShellPass::record_casters(pass, d.fur, stats);
+            ShellPass::record_casters(pass, d.fur, &d.shells, stats);
         }
     }
 
@@ -731,7 +738,7 @@ impl FurRenderer {
         pass.set_bind_group(0, &self.opacity_bind_group, &[]);
         for (i, d) in draws.instances.iter().enumerate() {
             self.objects.bind(&mut pass, 2, i);
-            ShellPass::record_casters(&mut pass, d.fur, stats);
+            ShellPass::record_casters(&mut pass, d.fur, &d.shells, stats);
         }
     }
 }

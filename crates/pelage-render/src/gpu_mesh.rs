@@ -136,6 +136,27 @@ impl GpuMesh {
         }
     }
 
+    /// A second copy of this mesh whose vertex buffer is its own (a copy of this one's, made
+    /// on the GPU by `encoder`), sharing the attributes and indices: for instances of one mesh
+    /// that are skinned apart.
+    pub fn instance(&self, device: &wgpu::Device, encoder: &mut wgpu::CommandEncoder) -> GpuMesh {
+        let vertices = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("GpuMesh::vertices"),
+            size: self.vertices.size(),
+            usage: self.vertices.usage(),
+            mapped_at_creation: false,
+        });
+        encoder.copy_buffer_to_buffer(&self.vertices, 0, &vertices, 0, self.vertices.size());
+        GpuMesh {
+            vertices,
+            attributes: self.attributes.clone(),
+            indices: self.indices.clone(),
+            index_count: self.index_count,
+            vertex_count: self.vertex_count,
+            bounds: self.bounds,
+        }
+    }
+
     /// Number of triangles drawn.
     pub fn triangle_count(&self) -> u32 {
         self.index_count / 3

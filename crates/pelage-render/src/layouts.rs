@@ -32,9 +32,12 @@ pub struct Layouts {
     pub raymarch_draw: wgpu::BindGroupLayout,
 }
 
-/// The stages that shade: the fragment stages, and the strands' compute step, which lights
-/// their points (the light's maps, the fur's colour map and their samplers).
-const SHADING: wgpu::ShaderStages = wgpu::ShaderStages::FRAGMENT.union(wgpu::ShaderStages::COMPUTE);
+/// The stages that shade: the fragment stages, the strands' compute step, which lights their
+/// points, and the shells' vertex stage, which evaluates the slowly varying light terms (the
+/// light's maps, the fur's colour map and their samplers).
+const SHADING: wgpu::ShaderStages = wgpu::ShaderStages::FRAGMENT
+    .union(wgpu::ShaderStages::COMPUTE)
+    .union(wgpu::ShaderStages::VERTEX);
 
 fn texture_entry(
     binding: u32,

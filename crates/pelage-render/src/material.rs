@@ -185,7 +185,8 @@ pub fn upload_image(
 }
 
 /// A material on the GPU: its uniform buffer and the bind group the opaque pass sets as group 1.
-#[derive(Debug)]
+/// A clone shares both.
+#[derive(Debug, Clone)]
 pub struct GpuMaterial {
     /// Group 1 ([`Layouts::material`]): binding 0 uniforms, 1 base colour map, 2 sampler
     /// (linear, repeat), 3 normal map, 4 specular map.

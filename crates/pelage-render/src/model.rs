@@ -291,9 +291,74 @@ impl GpuModel {
         renderer.simulate(ctx, &skins, &sims)
     }
 
+    /// Another copy of this model to pose and place apart (one of a herd): each part's vertex
+    /// buffer, joint matrices, fur uniforms and simulated tips are its own; the attributes,
+    /// indices, rest pose, skin weights, materials, fin edges and fur maps (`textures`, the
+    /// ones its fur was grown with) are shared. No strands, no dynamics (enable them on the
+    /// copy). Pose it with [`GpuModel::update_placed`].
+    pub fn instance(
+        &self,
+        ctx: &GpuContext,
+        renderer: &Renderer,
+        textures: &GpuFurTextures,
+    ) -> GpuModel {
+        let mut encoder = ctx
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("GpuModel::instance"),
+            });
+        let parts = (self.parts.iter())
+            .map(|p| {
+                let mesh = p.mesh.instance(&ctx.device, &mut encoder);
+                let skin = (p.skin.as_ref()).map(|(s, skin)| {
+                    let copy = skin.instance(&ctx.device, renderer.skin_pass(), &mesh.vertices);
+                    (*s, copy)
+                });
+                let fur = (p.fur.as_ref()).map(|f| {
+                    f.instance(
+                        &ctx.device,
+                        &renderer.layouts,
+                        textures,
+                        crate::fur::FurGeometry::of(&mesh),
+                    )
+                });
+                GpuModelPart {
+                    node: p.node,
+                    mesh_index: p.mesh_index,
+                    primitive: p.primitive,
+                    mesh,
+                    skin,
+                    material: p.material.clone(),
+                    fur,
+                    sim: None,
+                    transform: p.transform,
+                }
+            })
+            .collect();
+        ctx.queue.submit([encoder.finish()]);
+        GpuModel {
+            parts,
+            matrices: PoseMatrices::default(),
+        }
+    }
+
     /// Uploads `pose`: joint matrices of every skin and placements of rigid parts.
     pub fn update(&mut self, ctx: &GpuContext, model: &Model, pose: &Pose) {
+        self.update_placed(ctx, model, pose, Mat4::IDENTITY);
+    }
+
+    /// [`GpuModel::update`] with the whole model moved by `placement` (a rigid motion, or one
+    /// with a uniform scale): skinned vertices come out in world space already placed, so the
+    /// fur's simulation, bounds and shadows need nothing else.
+    pub fn update_placed(&mut self, ctx: &GpuContext, model: &Model, pose: &Pose, placement: Mat4) {
         model.evaluate_into(pose, &mut self.matrices);
+        if placement != Mat4::IDENTITY {
+            for m in
+                (self.matrices.world.iter_mut()).chain(self.matrices.joints.iter_mut().flatten())
+            {
+                *m = placement * *m;
+            }
+        }
         for part in &mut self.parts {
             match &part.skin {
                 Some((s, skin)) => {
@@ -338,6 +403,33 @@ impl GpuModel {
                     bounds
                 },
             });
+        }
+    }
+
+    /// Bounds of the last update's joints (of every skin; of every node when the model has no
+    /// skin), in world space, grown by `margin` on every side: with a margin as deep as the
+    /// body and its fur, cheap culling bounds for a posed creature (no CPU skinning).
+    pub fn skeleton_bounds(&self, model: &Model, margin: f32) -> Aabb {
+        let world = &self.matrices.world;
+        let mut b = Aabb::EMPTY;
+        for skin in &model.skins {
+            for &j in &skin.joints {
+                if let Some(m) = world.get(j) {
+                    b = b.including(m.w_axis.truncate());
+                }
+            }
+        }
+        if b.is_empty() {
+            for m in world {
+                b = b.including(m.w_axis.truncate());
+            }
+        }
+        if b.is_empty() {
+            return b;
+        }
+        Aabb {
+            min: b.min - Vec3::splat(margin),
+            max: b.max + Vec3::splat(margin),
         }
     }
 

@@ -27,6 +27,7 @@ use pelage_asset::fur_preset;
 use pelage_asset::gltf::ImportOptions;
 use pelage_core::camera::Camera;
 use pelage_core::dynamics::FurDynamics;
+use pelage_core::herd;
 use pelage_core::mesh::Aabb;
 use pelage_core::model::Model;
 use pelage_render::passes::probe::FillProbe;
@@ -70,7 +71,15 @@ pub struct BenchArgs {
     /// counts. For checking that the queries do not change the times.
     #[arg(long)]
     pub no_queries: bool,
+    /// Level of detail in the scenes that use it (the level-of-detail, herd and headline
+    /// scenes; the shell sweep and the 2002 comparison always draw every shell): `off` draws
+    /// every shell and fin at every size there too.
+    #[arg(long, value_enum, default_value = "on")]
+    pub lod: cli::Lod,
 }
+
+/// Creatures in the largest herd scene.
+pub const HERD: usize = 50;
 
 /// Timing of one scene: `median_ms`, `min_ms` and `max_ms` in the report's clock.
 #[derive(Debug, Clone, Serialize)]
@@ -82,6 +91,10 @@ pub struct SceneTiming {
     pub frames: usize,
     pub triangles: u64,
     pub draw_calls: u32,
+    /// Shells drawn in the last frame, summed over the furry objects (after the level of
+    /// detail), and objects culled.
+    pub shells: u32,
+    pub culled: u32,
     /// Median wall time of the whole frame (CPU work, submit, wait), ms.
     pub wall_median_ms: f64,
     /// Median per-pass times, ms, where measured (GPU timestamps; skinning by wall clock).
@@ -164,6 +177,20 @@ pub struct BenchReport {
     pub speedup_over_2002: f64,
     /// (2002 way, no fins) / (skin once + instanced with fins): the conservative ratio.
     pub speedup_over_2002_with_fins: f64,
+    /// FLIP mean of the 2002 way's frame against the reference.
+    pub flip_2002: Option<f64>,
+    /// The headline: (2002 way) / (the fastest full-featured scene at the usual distance, fins
+    /// and shadows on, whose FLIP is no worse than the 2002 way's), and that scene's name.
+    pub speedup_at_equal_quality: Option<f64>,
+    pub equal_quality_scene: Option<String>,
+    /// Shells a pixel of fur length of the level-of-detail scenes (0 with `--lod off`).
+    pub lod_shells_per_pixel: f32,
+    /// The level-of-detail scenes: (name, median ms, shells drawn, FLIP where scored).
+    pub lod: Vec<(String, f64, u32, Option<f64>)>,
+    /// The herd scenes (1, 10, 50 creatures) and the ratios of their frames to one creature's.
+    pub herd: Vec<HerdFigure>,
+    pub herd_10_over_1: f64,
+    pub herd_50_over_1: f64,
     /// Blended pixels per second of the fill probe.
     pub probe_pixels_per_second: f64,
     /// Fragment-shader invocations of the fill probe per covered pixel, as the driver counts
@@ -210,6 +237,17 @@ pub struct BenchReport {
     pub dynamics_scaling: Vec<(u32, f64)>,
     pub dynamics_ns_per_vertex: f64,
     pub dynamics_fit_r2: f64,
+}
+
+/// One herd scene's figures.
+#[derive(Debug, Clone, Serialize)]
+pub struct HerdFigure {
+    pub creatures: u32,
+    pub median_ms: f64,
+    /// Shells drawn in a frame, over every creature (after the level of detail).
+    pub shells: u32,
+    /// Objects culled in a frame.
+    pub culled: u32,
 }
 
 fn median(v: &mut [f64]) -> f64 {
@@ -261,6 +299,33 @@ struct Bench<'a> {
     gpu_clock: bool,
     /// Draw the fur's strands (where it has them).
     strands: bool,
+    /// The herd but its subject (which is `gpu`), as [`herd`] placed it.
+    herd: Vec<HerdCopy<'a>>,
+    /// Creatures drawn, the subject included, on the herd's street (`herd_ground`, shadows
+    /// over `herd_shadows`); 0 = the subject alone on the usual stage.
+    herd_drawn: usize,
+    herd_ground: GpuMesh,
+    herd_shadows: Aabb,
+}
+
+/// One creature of the herd scene besides the subject: a copy of one variant's model.
+struct HerdCopy<'a> {
+    model: &'a Model,
+    gpu: GpuModel,
+    member: herd::HerdMember,
+    /// The clip it plays and that clip's length, s.
+    clip: Option<usize>,
+    duration: f32,
+    /// Culling margin around its joints: as deep as its body and fur.
+    margin: f32,
+}
+
+/// The 2002 path's skin groups, in the scene's object order: the ground first (none), then
+/// the model's parts in order, as `add_to` put them.
+fn legacy_skins(skins: &[Option<(wgpu::BindGroup, u32)>]) -> Vec<Option<(&wgpu::BindGroup, u32)>> {
+    std::iter::once(None)
+        .chain(skins.iter().map(|s| s.as_ref().map(|(g, n)| (g, *n))))
+        .collect()
 }
 
 /// Median of the values present, `None` when some frame lacks one.
@@ -279,14 +344,29 @@ fn min_max(v: &[f64]) -> (f64, f64) {
 macro_rules! street_scene {
     ($b:expr, $fins:expr, $lighting:expr, $fur:expr) => {{
         let mut scene = FrameScene::new($b.camera);
+        if $b.herd_drawn > 0 {
+            // The herd reaches far past the subject's framing.
+            scene.camera.far = scene.camera.eye.length() + $b.herd_shadows.diagonal();
+        }
         scene.fur.fins = $fins;
         scene.fur.strands = $b.strands;
         scene.fur.deep_shadows = $lighting.deep;
-        scene.shadows = Some($b.shadows);
-        scene
-            .objects
-            .push(SceneObject::new(&$b.ground, $b.ground_at));
+        if $b.herd_drawn > 0 {
+            scene.shadows = Some($b.herd_shadows);
+            scene
+                .objects
+                .push(SceneObject::new(&$b.herd_ground, $b.ground_at));
+        } else {
+            scene.shadows = Some($b.shadows);
+            scene
+                .objects
+                .push(SceneObject::new(&$b.ground, $b.ground_at));
+        }
         $b.gpu.add_to(&mut scene, $fur);
+        for copy in $b.herd.iter().take($b.herd_drawn.saturating_sub(1)) {
+            let bounds = copy.gpu.skeleton_bounds(copy.model, copy.margin);
+            copy.gpu.add_to_with_bounds(&mut scene, $fur, Some(bounds));
+        }
         scene
     }};
 }
@@ -312,17 +392,11 @@ impl Bench<'_> {
             self.gpu
                 .update(self.ctx, self.model, &self.model.pose(self.clip, t));
             self.gpu.advance_dynamics(self.ctx, f64::from(t));
+            self.pose_herd(t);
             let scene = street_scene!(self, fins, lighting, fur);
             let target = (&self.target).into();
             let stats = if legacy {
-                // The ground first, then the model's parts in order, as `add_to` put them.
-                let skins: Vec<_> = std::iter::once(None)
-                    .chain(
-                        self.legacy_skins
-                            .iter()
-                            .map(|s| s.as_ref().map(|(g, n)| (g, *n))),
-                    )
-                    .collect();
+                let skins = legacy_skins(&self.legacy_skins);
                 (self.legacy).render(self.ctx, &mut self.renderer, &scene, &skins, target)?
             } else {
                 self.renderer.render(self.ctx, &scene, target)?
@@ -365,6 +439,8 @@ impl Bench<'_> {
             frames: self.frames,
             triangles: stats.triangles,
             draw_calls: stats.draw_calls,
+            shells: stats.shells,
+            culled: stats.culled,
             wall_median_ms: median(&mut walls),
             passes: PassTimes {
                 skin_wall: (!legacy).then(|| pick(|p| Some(p.skin_wall_ms))).flatten(),
@@ -379,9 +455,11 @@ impl Bench<'_> {
         })
     }
 
-    /// One frame at [`REFERENCE_TIME`] as the scene draws it, into `target`, read back.
+    /// One frame at [`REFERENCE_TIME`] as the scene draws it (the 2002 path where `legacy`),
+    /// into `target`, read back.
     fn still(
         &mut self,
+        legacy: bool,
         fins: bool,
         lighting: Lighting,
         target: &OffscreenTarget,
@@ -392,21 +470,45 @@ impl Bench<'_> {
             self.model,
             &self.model.pose(self.clip, REFERENCE_TIME),
         );
+        self.pose_herd(REFERENCE_TIME);
         let scene = street_scene!(self, fins, lighting, true);
-        self.renderer.render(self.ctx, &scene, target.into())?;
+        if legacy {
+            let skins = legacy_skins(&self.legacy_skins);
+            (self.legacy).render(self.ctx, &mut self.renderer, &scene, &skins, target.into())?;
+        } else {
+            self.renderer.render(self.ctx, &scene, target.into())?;
+        }
         // The profiler expects a read after every frame.
         self.renderer.read_profile(self.ctx)?;
         Ok(target.read_rgba8(self.ctx)?)
     }
 
-    /// The reference image of the reference frame: 64 shells, twice the size averaged down.
+    /// Poses the herd's copies drawn (see `herd_drawn`) at time `t` of their clips.
+    fn pose_herd(&mut self, t: f32) {
+        let n = self.herd_drawn.saturating_sub(1);
+        for copy in self.herd.iter_mut().take(n) {
+            let time = (t + copy.member.phase) % copy.duration.max(1e-3);
+            let pose = copy.model.pose(copy.clip, time);
+            copy.gpu
+                .update_placed(self.ctx, copy.model, &pose, copy.member.placement());
+        }
+    }
+
+    /// The reference image of the reference frame: 64 shells, no level of detail, twice the
+    /// size averaged down.
     fn reference(&mut self) -> anyhow::Result<Vec<u8>> {
         let (w, h) = (self.target.width(), self.target.height());
         let big = OffscreenTarget::new(self.ctx, w * 2, h * 2)?;
-        let shells = self.shells();
-        self.set_look(|l| l.shells = pelage_core::fur_look::FurLook::MAX_SHELLS);
-        let rgba = self.still(true, Lighting::FULL, &big)?;
-        self.set_look(|l| l.shells = shells);
+        let (shells, lod) = self.look(|l| (l.shells, l.shell_lod));
+        self.set_look(|l| {
+            l.shells = pelage_core::fur_look::FurLook::MAX_SHELLS;
+            l.shell_lod = 0.0;
+        });
+        let rgba = self.still(false, true, Lighting::FULL, &big)?;
+        self.set_look(|l| {
+            l.shells = shells;
+            l.shell_lod = lod;
+        });
         Ok(pelage_asset::output::downsample_2x_srgb(
             &rgba,
             w * 2,
@@ -415,20 +517,28 @@ impl Bench<'_> {
     }
 
     /// The scene's still at the reference time, at the benchmark's size.
-    fn snapshot(&mut self, fins: bool, lighting: Lighting) -> anyhow::Result<Vec<u8>> {
+    fn snapshot(
+        &mut self,
+        legacy: bool,
+        fins: bool,
+        lighting: Lighting,
+    ) -> anyhow::Result<Vec<u8>> {
         let target = OffscreenTarget::new(self.ctx, self.target.width(), self.target.height())?;
-        self.still(fins, lighting, &target)
+        self.still(legacy, fins, lighting, &target)
     }
 
-    fn shells(&self) -> u32 {
-        (self.gpu.parts.iter())
-            .find_map(|p| p.fur.as_ref().map(|f| f.look.shells))
-            .unwrap_or(16)
+    /// What `read` says of the subject's fur look (of its first furry part).
+    fn look<T>(&self, read: impl Fn(&pelage_core::fur_look::FurLook) -> T) -> T {
+        let look = (self.gpu.parts.iter())
+            .find_map(|p| p.fur.as_ref().map(|f| f.look.clone()))
+            .unwrap_or_default();
+        read(&look)
     }
 
-    /// Changes every part's fur look by `edit`.
+    /// Changes every part's fur look by `edit` (the subject's and the herd's).
     fn set_look(&mut self, edit: impl Fn(&mut pelage_core::fur_look::FurLook)) {
-        for part in &mut self.gpu.parts {
+        let models = std::iter::once(&mut self.gpu).chain(self.herd.iter_mut().map(|c| &mut c.gpu));
+        for part in models.flat_map(|m| m.parts.iter_mut()) {
             if let Some(fur) = &mut part.fur {
                 let mut look = fur.look.clone();
                 edit(&mut look);
@@ -487,6 +597,13 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     let bounds = posed_bounds(&model, &rest);
     let mut look = preset.look.clone();
     look.shells = 16;
+    // The level of detail of the scenes that use it; every other scene draws every shell.
+    let lod_rate = match args.lod {
+        cli::Lod::On if look.shell_lod > 0.0 => look.shell_lod,
+        cli::Lod::On => pelage_core::fur_look::FurLook::default().shell_lod,
+        cli::Lod::Off => 0.0,
+    };
+    look.shell_lod = 0.0;
     gpu.add_fur(
         &ctx,
         &renderer,
@@ -495,7 +612,8 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         &look,
         look.length * bounds.diagonal(),
     );
-    let camera = Camera::framing(&bounds, Vec3::new(1.0, 0.35, 0.8), 40f32.to_radians());
+    let camera_dir = Vec3::new(1.0, 0.35, 0.8);
+    let camera = Camera::framing(&bounds, camera_dir, 40f32.to_radians());
     let (warmup, frames) = if args.quick { (1, 4) } else { (5, 30) };
     let target = OffscreenTarget::new(&ctx, args.size.width, args.size.height)?;
     let size = bounds.diagonal();
@@ -512,6 +630,81 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
             (p.skin.as_ref()).map(|(_, s)| (legacy.skin_bind_group(&ctx.device, s), s.vertex_count))
         })
         .collect();
+    // The herd: the subject and two more variants of the built-in creature (other seeds: other
+    // proportions and coats), each built once and copied per creature; a glTF asset is its
+    // only variant. They stand from 1.5 to 25 subject sizes beyond the subject, seen past it.
+    let variants: Vec<Model> = match &args.asset {
+        Some(_) => Vec::new(),
+        None => (1..3u64)
+            .map(|seed| {
+                pelage_core::creature::build(&pelage_core::creature::CreatureParams {
+                    seed,
+                    detail: args.detail,
+                    ..Default::default()
+                })
+                .context("cannot build the creature")
+            })
+            .collect::<anyhow::Result<_>>()?,
+    };
+    let mut variant_gpu = Vec::new();
+    for m in &variants {
+        let mut g = GpuModel::new(&ctx, &renderer, m, true);
+        let b = posed_bounds(m, &m.pose(clip, 0.0));
+        g.add_fur(
+            &ctx,
+            &renderer,
+            m,
+            &textures,
+            &look,
+            look.length * b.diagonal(),
+        );
+        variant_gpu.push((m, g, b.diagonal()));
+    }
+    let away = -glam::Vec2::new(camera_dir.x, camera_dir.z);
+    let clips = model.clips.len().max(1);
+    let layout = herd::wedge(
+        HERD,
+        variants.len() + 1,
+        clips,
+        11,
+        (1.5 * size, 25.0 * size),
+        0.45,
+        away,
+    );
+    let herd: Vec<HerdCopy<'_>> = (layout.iter().skip(1))
+        .map(|member| {
+            let (m, g, diagonal) = match member.variant {
+                0 => (&model, &gpu, size),
+                v => {
+                    let (m, g, d) = &variant_gpu[v - 1];
+                    (*m, g, *d)
+                }
+            };
+            let clip = (!m.clips.is_empty()).then_some(member.clip % m.clips.len());
+            HerdCopy {
+                model: m,
+                gpu: g.instance(&ctx, &renderer, &textures),
+                member: *member,
+                clip,
+                duration: clip.map_or(1.0, |c| m.clips[c].duration()),
+                margin: 0.25 * diagonal,
+            }
+        })
+        .collect();
+    drop(variant_gpu);
+    let reach = layout
+        .iter()
+        .map(|m| m.position.length())
+        .fold(0.0f32, f32::max)
+        + size;
+    let herd_ground = GpuMesh::new(
+        &ctx.device,
+        &pelage_core::procedural::ground(reach * 2.5, 32, 64.0),
+    );
+    let herd_shadows = Aabb {
+        min: Vec3::new(-reach, shadows.min.y, -reach),
+        max: Vec3::new(reach, shadows.max.y, reach),
+    };
     let mut b = Bench {
         ctx: &ctx,
         ground,
@@ -529,9 +722,13 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         frames,
         gpu_clock,
         strands: false,
+        herd,
+        herd_drawn: 0,
+        herd_ground,
+        herd_shadows,
     };
 
-    let progress = cli::progress(21, "benchmarking", "scenes");
+    let progress = cli::progress(29, "benchmarking", "scenes");
     let mut scenes = Vec::new();
     // The still of each fur scene at the reference time, scored once all are timed (the
     // reference's big frame is drawn last, so that it cannot slow the timing after it).
@@ -546,11 +743,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     let old = Lighting::Y2002;
     let fur_scene = |b: &mut Bench<'_>, name: &str, legacy: bool, fins: bool, l: Lighting| {
         let s = b.scene(name, true, legacy, fins, l)?;
-        let still = if legacy {
-            None
-        } else {
-            Some(b.snapshot(fins, l)?)
-        };
+        let still = Some(b.snapshot(legacy, fins, l)?);
         anyhow::Ok((s, still))
     };
     step(
@@ -625,6 +818,66 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     let raymarch_ms = s.0.median_ms;
     step("raymarch", s);
     b.set_look(|l| l.raymarch = false);
+    // Level of detail at the usual distance (scored): the wolf's look with 16 and with 64
+    // shells, each drawing as many as the fur's length on screen asks for (`lod_rate` shells a
+    // pixel), and the 64-shell look at half that rate; then the 64-shell look close up and far
+    // away (timed only). With `--lod off` they draw every shell.
+    let lod_shells = if lod_rate > 0.0 { 64 } else { 16 };
+    let set_lod = |b: &mut Bench<'_>, shells: u32, rate: f32| {
+        b.set_look(|l| {
+            l.shells = shells;
+            l.shell_lod = rate;
+        })
+    };
+    let lod_name = |shells: u32, rate: f32| {
+        if rate > 0.0 {
+            format!("fur: {shells}-shell look, LOD {rate} shells/px + fins")
+        } else {
+            format!("fur: {shells}-shell look, LOD off + fins")
+        }
+    };
+    let mut candidates = vec![
+        "fur: 8 shells + fins".to_owned(),
+        "fur: 16 shells + fins".to_owned(),
+        "fur: 32 shells + fins".to_owned(),
+        "fur: ray-marched + fins".to_owned(),
+    ];
+    for (shells, rate) in [
+        (16, lod_rate),
+        (lod_shells, lod_rate),
+        (lod_shells, 0.5 * lod_rate),
+    ] {
+        set_lod(&mut b, shells, rate);
+        let name = lod_name(shells, rate);
+        step("lod", fur_scene(&mut b, &name, false, true, full)?);
+        candidates.push(name);
+    }
+    set_lod(&mut b, lod_shells, lod_rate);
+    let base_camera = b.camera;
+    for (label, zoom) in [("close up (zoom 3)", 3.0f32), ("far (zoom 0.3)", 0.3)] {
+        b.camera = base_camera.zoomed(zoom);
+        let name = format!("{}, {label}", lod_name(lod_shells, lod_rate));
+        step("lod", (b.scene(&name, true, false, true, full)?, None));
+    }
+    b.camera = base_camera;
+    // The herd: the same look on 1, 10 and 50 creatures (the subject and the nearest of the
+    // others), culled and level-of-detailed, on one street with one shadow box for all three.
+    let mut herd_scenes = Vec::new();
+    for n in [1usize, 10, HERD] {
+        b.herd_drawn = n;
+        let what = if n == 1 { "creature" } else { "creatures" };
+        let name = format!("herd: {n} {what}, {}", &lod_name(lod_shells, lod_rate)[5..]);
+        let s = b.scene(&name, true, false, true, full)?;
+        herd_scenes.push(HerdFigure {
+            creatures: n as u32,
+            median_ms: s.median_ms,
+            shells: s.shells,
+            culled: s.culled,
+        });
+        step("herd", (s, None));
+    }
+    b.herd_drawn = 0;
+    set_lod(&mut b, 16, 0.0);
     // The same frame with the fur moving: inertia from the walk, gravity and a gusty breeze.
     // Not scored against the reference, which is still.
     let units_per_metre = bounds.diagonal() / preset.dynamics.body_size;
@@ -666,7 +919,6 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         strand_count,
         look.strand_segments,
     )?;
-    let base_camera = b.camera;
     let mut strand_scenes = Vec::new();
     for (label, zoom) in [
         ("close up (zoom 3)", 3.0f32),
@@ -729,6 +981,8 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
                 frames,
                 triangles: layers as u64,
                 draw_calls: 1,
+                shells: 0,
+                culled: 0,
                 wall_median_ms: median(&mut walls),
                 passes: PassTimes::default(),
                 fur_fragments: None,
@@ -752,6 +1006,20 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         }
     }
 
+    // The headline: the fastest of the full-featured scenes at the usual distance whose
+    // picture is no further from the reference than the 2002 way's.
+    let flip_2002 = scenes[2].flip_vs_reference;
+    let equal = flip_2002.and_then(|limit| {
+        (scenes.iter())
+            .filter(|s| candidates.contains(&s.name))
+            .filter(|s| s.flip_vs_reference.is_some_and(|f| f <= limit))
+            .min_by(|a, b| a.median_ms.total_cmp(&b.median_ms))
+    });
+    let lod = (scenes.iter())
+        .filter(|s| s.name.contains("-shell look"))
+        .filter(|s| !s.name.starts_with("herd"))
+        .map(|s| (s.name.clone(), s.median_ms, s.shells, s.flip_vs_reference))
+        .collect();
     let pixels = args.size.width as f64 * args.size.height as f64;
     let (ms_per_shell, shell_fit_r2) = fit(&shell_points);
     let probe_rate = pixels * layers as f64 / (probe_ms / 1e3);
@@ -787,6 +1055,14 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         fur_overhead: scenes[0].median_ms / scenes[1].median_ms,
         speedup_over_2002: scenes[2].median_ms / scenes[3].median_ms,
         speedup_over_2002_with_fins: scenes[2].median_ms / scenes[0].median_ms,
+        flip_2002,
+        speedup_at_equal_quality: equal.map(|s| scenes[2].median_ms / s.median_ms),
+        equal_quality_scene: equal.map(|s| s.name.clone()),
+        lod_shells_per_pixel: lod_rate,
+        lod,
+        herd_50_over_1: herd_scenes[2].median_ms / herd_scenes[0].median_ms,
+        herd_10_over_1: herd_scenes[1].median_ms / herd_scenes[0].median_ms,
+        herd: herd_scenes,
         probe_pixels_per_second: probe_rate,
         ms_per_shell,
         shell_fit_r2,
@@ -878,6 +1154,31 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     println!(
         "speed-up over the 2002 way:           {:.2}x (same work; {:.2}x with our fins on top)",
         report.speedup_over_2002, report.speedup_over_2002_with_fins
+    );
+    match (&report.equal_quality_scene, report.speedup_at_equal_quality) {
+        (Some(name), Some(x)) => println!(
+            "speed-up over the 2002 way at equal quality: {x:.2}x ({name}; FLIP no worse than the 2002 way's {:.4})",
+            report.flip_2002.unwrap_or_default()
+        ),
+        _ => println!(
+            "speed-up over the 2002 way at equal quality: - (no scene as close to the reference as the 2002 way's {})",
+            report
+                .flip_2002
+                .map_or_else(|| "-".to_owned(), |f| format!("{f:.4}"))
+        ),
+    }
+    println!(
+        "herd (culled, LOD {} shells/px): {}; 10 / 1 = {:.2}x, 50 / 1 = {:.2}x",
+        report.lod_shells_per_pixel,
+        (report.herd.iter())
+            .map(|h| format!(
+                "{} {:.1} ms ({} shells, {} culled)",
+                h.creatures, h.median_ms, h.shells, h.culled
+            ))
+            .collect::<Vec<_>>()
+            .join(", "),
+        report.herd_10_over_1,
+        report.herd_50_over_1
     );
     println!(
         "fill probe:                           {:.0} Mpixel/s blended",

@@ -173,7 +173,8 @@ pub struct RenderArgs {
     #[arg(long)]
     pub kajiya_kay: bool,
     /// The converged reference: 64 shells (unless --shells says otherwise), drawn at twice the
-    /// width and height and averaged down (16 samples a pixel with the 4x MSAA), deep shadows.
+    /// width and height and averaged down (16 samples a pixel with the 4x MSAA), deep shadows,
+    /// no level of detail.
     #[arg(long)]
     pub reference: bool,
     /// Simulate the fur's motion (inertia, gravity, wind), whatever the preset's
@@ -205,12 +206,17 @@ pub struct StrandArgs {
     /// Number of strands, overriding the preset (0 = none).
     #[arg(long)]
     pub strands: Option<u32>,
+    /// Level of detail: `on` draws as many shells as the fur's length on screen needs (the
+    /// preset's `shell_lod`), `off` every shell at every size.
+    #[arg(long, value_enum, default_value = "on")]
+    pub lod: crate::cli::Lod,
 }
 
 impl StrandArgs {
-    /// Sets `look`'s strands as these say ([`apply_fur_mode`]).
+    /// Sets `look`'s strands and level of detail as these say ([`apply_fur_mode`]).
     pub fn apply(&self, look: &mut pelage_core::fur_look::FurLook) {
         apply_fur_mode(look, self.fur_mode, self.strands);
+        self.lod.apply(look);
     }
 }
 
@@ -347,6 +353,7 @@ pub fn render_shape(
         strands: StrandArgs {
             fur_mode: FurModeArg::Shells,
             strands: None,
+            lod: crate::cli::Lod::On,
         },
         export_scene: None,
     };
@@ -499,6 +506,10 @@ fn build_subject(
         preset.look.length = l;
     }
     args.strands.apply(&mut preset.look);
+    if args.reference {
+        // The reference draws every shell at every size.
+        preset.look.shell_lod = 0.0;
+    }
     preset.look.validate().context("fur options")?;
     let mut dynamics = preset.dynamics.clone();
     if let Some(w) = args.wind {

@@ -20,7 +20,7 @@ use crate::layouts::Layouts;
 use crate::target::DEPTH_FORMAT;
 
 /// Side of the deep opacity map in texels (at most the device's limit).
-pub const DEEP_OPACITY_SIZE: u32 = 1024;
+pub const DEEP_OPACITY_SIZE: u32 = 512;
 
 /// Format of the opacity layers.
 pub const OPACITY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;

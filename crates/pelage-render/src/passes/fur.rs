@@ -326,10 +326,17 @@ impl ShellPass {
     }
 
     /// Records `fur`'s shadow casters (pipeline
-    /// [`ShellPass::shadow_pipeline`](field@ShellPass::shadow_pipeline) must be set).
-    pub fn record_casters(pass: &mut wgpu::RenderPass<'_>, fur: &GpuFur, stats: &mut FrameStats) {
+    /// [`ShellPass::shadow_pipeline`](field@ShellPass::shadow_pipeline) must be set): at most
+    /// as many layers as `lod` draws shells (the shader reads the same count from the object's
+    /// uniforms), each standing for its share of the coat.
+    pub fn record_casters(
+        pass: &mut wgpu::RenderPass<'_>,
+        fur: &GpuFur,
+        lod: &pelage_core::fur_look::ShellLod,
+        stats: &mut FrameStats,
+    ) {
         Self::bind_fur(pass, fur);
-        let layers = Self::shadow_layers(crate::fur::coat_layers(&fur.look));
+        let layers = Self::shadow_layers(crate::fur::coat_layers(&fur.look)).min(lod.drawn.max(1));
         pass.draw_indexed(0..fur.geometry.index_count, 0, 0..layers);
         stats.draw_calls += 1;
     }

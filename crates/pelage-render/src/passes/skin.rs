@@ -173,6 +173,43 @@ impl GpuSkin {
         }
     }
 
+    /// A second skin of the same mesh into `target`: the rest pose, influences and parameters
+    /// are shared, the joint matrices are its own.
+    pub fn instance(
+        &self,
+        device: &wgpu::Device,
+        pass: &SkinPass,
+        target: &wgpu::Buffer,
+    ) -> GpuSkin {
+        let identity = vec![Mat4::IDENTITY; self.joint_count as usize];
+        let joints = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("GpuSkin::joints"),
+            contents: bytemuck::cast_slice(&identity),
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+        });
+        let bind_group = crate::layouts::bind_in_order(
+            device,
+            "GpuSkin::bind_group",
+            &pass.layout,
+            &[
+                self.params.as_entire_binding(),
+                self.rest.as_entire_binding(),
+                self.influences.as_entire_binding(),
+                joints.as_entire_binding(),
+                target.as_entire_binding(),
+            ],
+        );
+        GpuSkin {
+            rest: self.rest.clone(),
+            influences: self.influences.clone(),
+            joints,
+            params: self.params.clone(),
+            bind_group,
+            vertex_count: self.vertex_count,
+            joint_count: self.joint_count,
+        }
+    }
+
     /// Uploads this frame's joint matrices (J_j = jointWorld_j * inverseBind_j). Extra matrices
     /// are ignored; missing ones keep their previous value.
     pub fn update_joints(&self, queue: &wgpu::Queue, joints: &[Mat4]) {

@@ -11,6 +11,7 @@ struct FurUniforms {
     hair2: vec4<f32>,    // transmission (TT), secondary noise, per-hair variation, w ray-march quality (KAJIYA_KAY is a pipeline constant)
     tip: vec4<f32>,      // rgb tip colour over root colour, w ambient occlusion depth of the coat
     coat: vec4<f32>,     // x optical depth of the coat along the normal, y shadow density, z sin(TT shift), w sin(TRT shift)
+    options: vec4<f32>,  // x 1 where the shells evaluate the light terms per vertex (fine meshes, two-lobe model)
 };
 
 @group(1) @binding(0) var<uniform> fur: FurUniforms;
@@ -133,9 +134,36 @@ fn fur_light(world_pos: vec3<f32>, n: vec3<f32>, l: vec3<f32>, h: f32, rotation:
     return vec2<f32>(mix(0.15, 1.0, body), tau);
 }
 
+// The light terms of shade_fur at a point of the coat (normal `n`, height `h`): x the light
+// that reaches it past the body (its soft shadow; with Kajiya-Kay the 3x3 PCF shadow), y the
+// optical depth of the fur toward the light (0 with Kajiya-Kay and no deep opacity map). Both
+// vary slowly over the coat (the body's shadow is softened over a disc as wide as the fur, the
+// deep opacity map is coarse and filtered), so shells evaluate them per vertex and interpolate.
+// `seed` turns the soft shadow's taps (a pixel position, or any per-vertex value).
+fn fur_light_terms(world_pos: vec3<f32>, n: vec3<f32>, h: f32, seed: vec2<f32>) -> vec2<f32> {
+    let l = normalize(frame.light_dir.xyz);
+    if (KAJIYA_KAY) {
+        var tau = 0.0;
+        if (DEEP_SHADOWS) {
+            tau = fur_optical_depth(world_pos);
+        }
+        return vec2<f32>(mix(0.2, 1.0, body_shadow_factor(world_pos, n)), tau);
+    }
+    // A rotation of the soft shadow's taps from a hash (its cosine, and the sine from it: one
+    // sin() in the hash, none per tap).
+    let hx = fract(sin(dot(seed, vec2<f32>(12.9898, 78.233)) + h * 7.0) * 43758.547) * 2.0 - 1.0;
+    let rotation = vec2<f32>(hx, sqrt(max(1.0 - hx * hx, 0.0)));
+    return fur_light(world_pos, n, l, h, rotation);
+}
+
 // Shaded fur colour at a fragment. The two-lobe model (default) or Kajiya-Kay (the 2002 look,
 // which does none of the newer work). `pixel` seeds the rotation of the soft-shadow taps.
 fn shade_fur(s: HairSample, world_pos: vec3<f32>, pixel: vec2<f32>) -> vec3<f32> {
+    return shade_fur_lit(s, world_pos, fur_light_terms(world_pos, s.n, s.h, pixel));
+}
+
+// shade_fur with its light terms (fur_light_terms) given.
+fn shade_fur_lit(s: HairSample, world_pos: vec3<f32>, shadow: vec2<f32>) -> vec3<f32> {
     let l = normalize(frame.light_dir.xyz);
     let v = normalize(frame.camera_pos.xyz - world_pos);
     let n = s.n;
@@ -143,10 +171,7 @@ fn shade_fur(s: HairSample, world_pos: vec3<f32>, pixel: vec2<f32>) -> vec3<f32>
     // Hair lit from behind the surface is dimmed by a wrapped N.L (Scheuermann 2004).
     let wrap = mix(0.25, 1.0, clamp(nl, 0.0, 1.0));
     if (KAJIYA_KAY) {
-        var light = mix(0.2, 1.0, body_shadow_factor(world_pos, n)) * frame.light_color.rgb;
-        if (DEEP_SHADOWS) {
-            light = light * exp(-fur_optical_depth(world_pos));
-        }
+        let light = shadow.x * exp(-shadow.y) * frame.light_color.rgb;
         let kk = kajiya_kay(s.t, l, v, fur.lighting.w);
         let dark = fur_darkening(s.h);
         let ambient = fur.lighting.x * hemisphere_ambient(n);
@@ -154,11 +179,6 @@ fn shade_fur(s: HairSample, world_pos: vec3<f32>, pixel: vec2<f32>) -> vec3<f32>
         let specular = fur.lighting.z * kk.y * wrap * light;
         return apply_fog(s.albedo * dark * (ambient + diffuse) + specular * dark, world_pos);
     }
-    // A rotation of the soft shadow's taps per pixel and shell, from a hash (its cosine, and the
-    // sine from it: one sin() in the hash, none per tap).
-    let hx = fract(sin(dot(pixel, vec2<f32>(12.9898, 78.233)) + s.h * 7.0) * 43758.547) * 2.0 - 1.0;
-    let rotation = vec2<f32>(hx, sqrt(max(1.0 - hx * hx, 0.0)));
-    let shadow = fur_light(world_pos, n, l, s.h, rotation);
     // Per-hair colour: a random brightness per hair, and the root-to-tip colour.
     let variation = 1.0 + fur.hair2.z * (s.random * 2.0 - 1.0) * 0.5;
     let albedo = s.albedo * variation * mix(vec3<f32>(1.0), fur.tip.rgb, s.h);

@@ -14,6 +14,8 @@ struct ShellOut {
     @location(6) color: vec4<f32>,
     // How many of the look's shells this one stands for (its opacity is raised to it).
     @location(7) @interpolate(flat) stands_for: f32,
+    // The light terms of shade_fur (fur_light_terms), per vertex.
+    @location(8) light: vec2<f32>,
 };
 
 fn shell_height(k: u32) -> f32 {
@@ -23,17 +25,41 @@ fn shell_height(k: u32) -> f32 {
 // The level of detail (object.shells): drawn shell j is shell (j + 1) * step - 1 of the look's,
 // standing for step * (2 - fine) shells where the next coarser level keeps it (j odd) and
 // step * fine where it does not: the coat's optical depth is the same at every level and
-// cross-fade, and the shells' heights never move.
+// cross-fade, and the shells' heights never move. `height` is the shading height.
 @vertex
 fn vs_main(v: VertexIn, @builtin(instance_index) j: u32, @builtin(vertex_index) i: u32) -> ShellOut {
     if (object.shells.x <= 0.0) {
-        return shell_vertex(v, j, fur_tips[i].xyz);
+        return lit_shell_vertex(shell_vertex(v, j, fur_tips[i].xyz), i, j);
     }
     let step = max(u32(object.shells.y), 1u);
     var out = shell_vertex(v, (j + 1u) * step - 1u, fur_tips[i].xyz);
     let fine = clamp(object.shells.z, 0.0, 1.0);
     out.stands_for = f32(step) * select(fine, 2.0 - fine, (j + 1u) % 2u == 0u);
-    return out;
+    // Lit as the middle of the shells it stands for (the top one is shell k, the others lie
+    // under it): a drawn shell keeps its height, but its darkening, tip colour and occlusion
+    // are those of the layers it replaces, so that dropping the inner shells does not
+    // brighten the coat.
+    let top = f32((j + 1u) * step);
+    out.height = pow(max(top - 0.5 * (out.stands_for - 1.0), 0.5) / fur.shape.z, fur.shade.y);
+    return lit_shell_vertex(out, i, j);
+}
+
+// `out` with its light terms: the body's soft shadow and the fur's optical depth toward the
+// light vary slowly over the coat, so they are evaluated once a vertex instead of once a
+// fragment where the mesh is fine enough (they cost 8 shadow-map taps and the deep opacity
+// map's two reads).
+fn lit_shell_vertex(out: ShellOut, i: u32, k: u32) -> ShellOut {
+    var lit = out;
+    if (light_per_vertex()) {
+        lit.light = fur_light_terms(out.world_pos, normalize(out.normal), out.height, vec2<f32>(f32(i), f32(k) * 17.0));
+    }
+    return lit;
+}
+
+// Per vertex on meshes whose edges are no longer than the fur, with the two-lobe model (its
+// body shadow is as soft as the fur is long); per fragment otherwise (fur.options.x).
+fn light_per_vertex() -> bool {
+    return !KAJIYA_KAY && fur.options.x > 0.5;
 }
 
 // Shell k's vertex of `v`, bent toward the simulated `tip` offset (fur_common.wgsl).
@@ -86,7 +112,11 @@ fn fs_main(in: ShellOut) -> @location(0) vec4<f32> {
     s.n = n;
     s.h = in.height;
     s.random = decode_random(texel.rgb);
-    return vec4<f32>(shade_fur(s, in.world_pos, in.clip.xy), alpha);
+    var light = in.light;
+    if (!light_per_vertex()) {
+        light = fur_light_terms(in.world_pos, n, in.height, in.clip.xy);
+    }
+    return vec4<f32>(shade_fur_lit(s, in.world_pos, light), alpha);
 }
 
 // Shadow casting (ShellPass::shadow_pipeline): `shadow_layers` of the shells are drawn into the
@@ -111,7 +141,13 @@ fn vs_shadow(
     @builtin(vertex_index) i: u32,
 ) -> ShellShadowOut {
     let n = max(u32(fur.shape.z), 1u);
-    let m = clamp(shadow_layers, 1u, n);
+    // No more caster layers than the level of detail draws shells (object.shells.x; 0 when
+    // the object has no level of detail: ShellPass::record_casters draws the same count).
+    var layers = shadow_layers;
+    if (object.shells.x > 0.0) {
+        layers = min(layers, max(u32(object.shells.x), 1u));
+    }
+    let m = clamp(layers, 1u, n);
     let k = ((j + 1u) * n) / m - 1u;
     let s = shell_vertex(v, k, fur_tips[i].xyz);
     var out: ShellShadowOut;

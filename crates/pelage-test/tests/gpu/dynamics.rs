@@ -54,6 +54,8 @@ fn furry_fox(ctx: &GpuContext, params: &FurDynamics) -> Furry {
     let diagonal = posed_bounds(&model, &model.pose(Some(2), 0.0)).diagonal();
     let textures = GpuFurTextures::new(&ctx.device, &ctx.queue, shared_fur_bake());
     let look = FurLook {
+        // Every shell: these images test the technique; the level of detail has its own tests.
+        shell_lod: 0.0,
         shells: 8,
         comb: [0.0, -1.0, -0.5],
         comb_strength: 0.35,

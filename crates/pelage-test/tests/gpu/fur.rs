@@ -39,6 +39,8 @@ fn bake() -> &'static FurBake {
 
 fn look() -> FurLook {
     FurLook {
+        // Every shell: these images test the technique; the level of detail has its own tests.
+        shell_lod: 0.0,
         shells: 8,
         tiling: 2.0,
         length: 0.06,

@@ -34,6 +34,8 @@ fn bake() -> &'static FurBake {
 
 fn look() -> FurLook {
     FurLook {
+        // Every shell: these images test the technique; the level of detail has its own tests.
+        shell_lod: 0.0,
         shells: 8,
         tiling: 2.0,
         length: 0.08,
@@ -364,6 +366,8 @@ fn wolf_shoulder(ctx: &GpuContext, y2002: bool, shadows: bool) -> Vec<u8> {
     let textures = GpuFurTextures::new(&ctx.device, &ctx.queue, bake());
     let preset = pelage_asset::fur_preset::load("wolf").expect("the wolf preset");
     let l = FurLook {
+        // Every shell: these images test the technique; the level of detail has its own tests.
+        shell_lod: 0.0,
         shells: 8,
         kajiya_kay: y2002,
         ..preset.look

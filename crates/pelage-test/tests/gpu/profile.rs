@@ -38,6 +38,8 @@ fn profiled_fox(
     let bake = small_fur_bake();
     let textures = GpuFurTextures::new(&ctx.device, &ctx.queue, &bake);
     let look = FurLook {
+        // Every shell: these images test the technique; the level of detail has its own tests.
+        shell_lod: 0.0,
         shells: 16,
         length: 0.03,
         tiling: 3.0,

@@ -21,6 +21,8 @@ const SIZE: u32 = 128;
 
 fn look(shells: u32, raymarch: bool) -> FurLook {
     FurLook {
+        // Every shell: these images test the technique; the level of detail has its own tests.
+        shell_lod: 0.0,
         shells,
         tiling: 2.0,
         length: 0.06,

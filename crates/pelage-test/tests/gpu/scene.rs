@@ -146,6 +146,8 @@ fn furry_sphere(ctx: &GpuContext, renderer: &Renderer, length: f32) -> (GpuMesh,
     let gpu = GpuMesh::new(&ctx.device, &mesh);
     let textures = GpuFurTextures::new(&ctx.device, &ctx.queue, &small_fur_bake());
     let look = FurLook {
+        // Every shell: these images test the technique; the level of detail has its own tests.
+        shell_lod: 0.0,
         shells: 8,
         tiling: 2.0,
         length,

@@ -28,6 +28,8 @@ const SIZE: u32 = 128;
 
 fn look(strands: u32, fade: (f32, f32)) -> FurLook {
     FurLook {
+        // Every shell: these images test the technique; the level of detail has its own tests.
+        shell_lod: 0.0,
         shells: 8,
         tiling: 2.0,
         length: 0.06,
