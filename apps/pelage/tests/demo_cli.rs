@@ -8,7 +8,7 @@ fn main() -> std::process::ExitCode {
     pelage_test::harness::run(
         || pelage_test::harness::cli_probe(env!("CARGO_BIN_EXE_pelage")),
         &[
-            pelage_test::tests!(Adapter: demo_writes_frames_and_a_gif),
+            pelage_test::tests!(Adapter: demo_writes_frames_and_a_gif, demo_draws_a_herd),
             pelage_test::tests!(Nothing: demo_rejects_bad_options),
         ],
     )
@@ -49,10 +49,62 @@ fn demo_writes_frames_and_a_gif() {
     assert_ne!(frames[0].buffer().as_raw(), frames[2].buffer().as_raw());
 }
 
+fn demo_draws_a_herd() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |herd: &str| {
+        let o = pelage()
+            .args([
+                "demo",
+                "--frames",
+                "1",
+                "--size",
+                "96x54",
+                "--detail",
+                "0.25",
+                "--no-gif",
+                "--fur-mode",
+                "shells",
+                "--herd",
+                herd,
+                "--out",
+            ])
+            .arg(dir.path())
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let img = image::open(dir.path().join("frame_00000.png"))
+            .unwrap()
+            .to_rgba8();
+        (
+            String::from_utf8_lossy(&o.stdout).into_owned(),
+            img.into_raw(),
+        )
+    };
+    let (alone, one) = run("1");
+    let (herd, many) = run("6");
+    assert!(herd.contains("a herd of 6"), "{herd}");
+    assert!(!alone.contains("herd"), "{alone}");
+    // The others stand in lanes beside and ahead: the frame differs from the creature alone.
+    let differ = one
+        .chunks_exact(4)
+        .zip(many.chunks_exact(4))
+        .filter(|(a, b)| a != b)
+        .count();
+    assert!(differ > one.len() / 4 / 50, "{differ} pixels differ");
+}
+
 fn demo_rejects_bad_options() {
     let o = pelage().args(["demo", "--frames", "0"]).output().unwrap();
     assert_eq!(o.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--frames 0"));
+    let o = pelage().args(["demo", "--herd", "0"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--herd 0 is out of range 1..=200"));
+    let o = pelage()
+        .args(["demo", "--lod", "sometimes"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "a usage error");
     let dir = tempfile::tempdir().unwrap();
     let o = pelage()
         .args(["demo", "--clip", "gallop", "--out"])

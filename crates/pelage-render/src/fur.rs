@@ -226,16 +226,13 @@ pub fn coat_layers(look: &FurLook) -> u32 {
 }
 
 /// Fur uniforms for `look` with fur `length` in world units and a base colour factor;
-/// `coat_depth` is the mean optical depth of one shell ([`AlphaHistogram::coat_depth`]);
-/// `mean_edge` the mesh's mean edge over its bounding-box diagonal (for
-/// [`FurLook::light_per_vertex`]).
+/// `coat_depth` is the mean optical depth of one shell ([`AlphaHistogram::coat_depth`]).
 pub fn fur_uniforms(
     look: &FurLook,
     length: f32,
     slices: u32,
     base_color: Vec4,
     coat_depth: f32,
-    mean_edge: f32,
 ) -> FurUniforms {
     // The coat's optical depth along the normal: what every shell draws, through all of them
     // (the ray march is as dense as the converged reference's shells).
@@ -274,16 +271,6 @@ pub fn fur_uniforms(
             look.shadow_density,
             (-0.5 * shift).sin(),
             (-1.5 * shift).sin(),
-        ),
-        options: Vec4::new(
-            if look.light_per_vertex(mean_edge) {
-                1.0
-            } else {
-                0.0
-            },
-            0.0,
-            0.0,
-            0.0,
         ),
     }
 }
@@ -340,7 +327,6 @@ impl GpuFur {
                 textures.slices,
                 base_color,
                 textures.alpha.coat_depth(look.density),
-                mean_edge,
             )),
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
@@ -457,7 +443,6 @@ impl GpuFur {
                 self.slices,
                 self.base_color,
                 self.alpha.coat_depth(self.look.density),
-                self.mean_edge,
             )),
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
@@ -538,6 +523,12 @@ impl GpuFur {
         self.base_color
     }
 
+    /// Whether its shells evaluate their light terms once a vertex
+    /// ([`FurLook::light_per_vertex`] of its look and mesh).
+    pub fn light_per_vertex(&self) -> bool {
+        self.look.light_per_vertex(self.mean_edge)
+    }
+
     /// Triangles of the mesh the fur grows on.
     pub fn triangle_count(&self) -> u64 {
         self.geometry.index_count as u64 / 3
@@ -565,7 +556,6 @@ impl GpuFur {
                 slices,
                 base_color,
                 self.alpha.coat_depth(look.density),
-                self.mean_edge,
             )),
         );
     }

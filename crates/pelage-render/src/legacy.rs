@@ -45,7 +45,16 @@ impl LegacyRenderer {
         let (d, l, s) = (device.clone(), layouts.clone(), skin_layout.clone());
         let shells = Variants::new(move |v| {
             let label = "LegacyRenderer::shells";
-            ShellPass::pipeline(&d, &l, &target, label, &shells_source, false, Some(&s), v)
+            ShellPass::pipeline(
+                &d,
+                &l,
+                &target,
+                label,
+                &shells_source,
+                false,
+                Some(&s),
+                &v.constants(),
+            )
         });
         LegacyRenderer {
             mesh,

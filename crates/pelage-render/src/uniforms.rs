@@ -126,10 +126,6 @@ pub struct FurUniforms {
     /// map), y shadow density, z and w the sines of the transmission's and the secondary's
     /// shifts (-1/2 and -3/2 of the primary's).
     pub coat: Vec4,
-    /// x 1 where the shells evaluate the light terms (the body's soft shadow, the fur's optical
-    /// depth toward the light) once a vertex instead of once a fragment: meshes whose edges
-    /// are no longer than the fur ([`FurLook::light_per_vertex`](pelage_core::fur_look::FurLook::light_per_vertex)).
-    pub options: Vec4,
 }
 
 /// Group 0 of ShadowPass. Mirrors WGSL `ShadowUniforms` (shadow.wgsl).

@@ -32,8 +32,8 @@ use pelage_core::mesh::Aabb;
 use pelage_core::model::Model;
 use pelage_render::passes::probe::FillProbe;
 use pelage_render::{
-    FrameScene, GpuContext, GpuFurTextures, GpuMesh, GpuModel, LegacyRenderer, OffscreenTarget,
-    Renderer, RendererSettings, SceneObject, Stage, posed_bounds,
+    FrameScene, GpuContext, GpuFurTextures, GpuHerd, GpuMesh, GpuModel, HerdVariant,
+    LegacyRenderer, OffscreenTarget, Renderer, RendererSettings, SceneObject, Stage, posed_bounds,
 };
 use serde::Serialize;
 use std::path::PathBuf;
@@ -179,8 +179,9 @@ pub struct BenchReport {
     pub speedup_over_2002_with_fins: f64,
     /// FLIP mean of the 2002 way's frame against the reference.
     pub flip_2002: Option<f64>,
-    /// The headline: (2002 way) / (the fastest full-featured scene at the usual distance, fins
-    /// and shadows on, whose FLIP is no worse than the 2002 way's), and that scene's name.
+    /// The headline: (2002 way) / (the fastest of our scenes at the usual distance, the shell
+    /// sweep's, the ray march and the level-of-detail ones, whose FLIP is no worse than the 2002
+    /// way's), and that scene's name.
     pub speedup_at_equal_quality: Option<f64>,
     pub equal_quality_scene: Option<String>,
     /// Shells a pixel of fur length of the level-of-detail scenes (0 with `--lod off`).
@@ -299,25 +300,13 @@ struct Bench<'a> {
     gpu_clock: bool,
     /// Draw the fur's strands (where it has them).
     strands: bool,
-    /// The herd but its subject (which is `gpu`), as [`herd`] placed it.
-    herd: Vec<HerdCopy<'a>>,
+    /// The herd but its subject (which is `gpu`), as [`herd::wedge`] placed it.
+    herd: GpuHerd<'a>,
     /// Creatures drawn, the subject included, on the herd's street (`herd_ground`, shadows
     /// over `herd_shadows`); 0 = the subject alone on the usual stage.
     herd_drawn: usize,
     herd_ground: GpuMesh,
     herd_shadows: Aabb,
-}
-
-/// One creature of the herd scene besides the subject: a copy of one variant's model.
-struct HerdCopy<'a> {
-    model: &'a Model,
-    gpu: GpuModel,
-    member: herd::HerdMember,
-    /// The clip it plays and that clip's length, s.
-    clip: Option<usize>,
-    duration: f32,
-    /// Culling margin around its joints: as deep as its body and fur.
-    margin: f32,
 }
 
 /// The 2002 path's skin groups, in the scene's object order: the ground first (none), then
@@ -363,10 +352,8 @@ macro_rules! street_scene {
                 .push(SceneObject::new(&$b.ground, $b.ground_at));
         }
         $b.gpu.add_to(&mut scene, $fur);
-        for copy in $b.herd.iter().take($b.herd_drawn.saturating_sub(1)) {
-            let bounds = copy.gpu.skeleton_bounds(copy.model, copy.margin);
-            copy.gpu.add_to_with_bounds(&mut scene, $fur, Some(bounds));
-        }
+        $b.herd
+            .add_to(&mut scene, $fur, $b.herd_drawn.saturating_sub(1));
         scene
     }};
 }
@@ -483,14 +470,12 @@ impl Bench<'_> {
         Ok(target.read_rgba8(self.ctx)?)
     }
 
-    /// Poses the herd's copies drawn (see `herd_drawn`) at time `t` of their clips.
+    /// Poses the herd's members drawn (see `herd_drawn`) at time `t` of their clips.
     fn pose_herd(&mut self, t: f32) {
         let n = self.herd_drawn.saturating_sub(1);
-        for copy in self.herd.iter_mut().take(n) {
-            let time = (t + copy.member.phase) % copy.duration.max(1e-3);
-            let pose = copy.model.pose(copy.clip, time);
-            copy.gpu
-                .update_placed(self.ctx, copy.model, &pose, copy.member.placement());
+        if n > 0 {
+            let height = self.target.height();
+            self.herd.update(self.ctx, &self.camera, height, t, n);
         }
     }
 
@@ -537,8 +522,8 @@ impl Bench<'_> {
 
     /// Changes every part's fur look by `edit` (the subject's and the herd's).
     fn set_look(&mut self, edit: impl Fn(&mut pelage_core::fur_look::FurLook)) {
-        let models = std::iter::once(&mut self.gpu).chain(self.herd.iter_mut().map(|c| &mut c.gpu));
-        for part in models.flat_map(|m| m.parts.iter_mut()) {
+        self.herd.set_look(&self.ctx.queue, &edit);
+        for part in &mut self.gpu.parts {
             if let Some(fur) = &mut part.fur {
                 let mut look = fur.look.clone();
                 edit(&mut look);
@@ -631,67 +616,46 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         })
         .collect();
     // The herd: the subject and two more variants of the built-in creature (other seeds: other
-    // proportions and coats), each built once and copied per creature; a glTF asset is its
-    // only variant. They stand from 1.5 to 25 subject sizes beyond the subject, seen past it.
-    let variants: Vec<Model> = match &args.asset {
+    // proportions and coats), each built once at two mesh details and copied per creature; a
+    // glTF asset is its only variant, at one detail. They stand from 1.5 to 25 subject sizes
+    // beyond the subject, seen past it.
+    let creature = |seed: u64, detail: f32| {
+        pelage_core::creature::build(&pelage_core::creature::CreatureParams {
+            seed,
+            detail,
+            ..Default::default()
+        })
+        .context("cannot build the creature")
+    };
+    let coarse_detail = (0.3 * args.detail).max(0.25);
+    let built: Vec<(Model, Model)> = match &args.asset {
         Some(_) => Vec::new(),
-        None => (1..3u64)
-            .map(|seed| {
-                pelage_core::creature::build(&pelage_core::creature::CreatureParams {
-                    seed,
-                    detail: args.detail,
-                    ..Default::default()
-                })
-                .context("cannot build the creature")
-            })
+        None => (0..3u64)
+            .map(|seed| anyhow::Ok((creature(seed, args.detail)?, creature(seed, coarse_detail)?)))
             .collect::<anyhow::Result<_>>()?,
     };
-    let mut variant_gpu = Vec::new();
-    for m in &variants {
-        let mut g = GpuModel::new(&ctx, &renderer, m, true);
-        let b = posed_bounds(m, &m.pose(clip, 0.0));
-        g.add_fur(
-            &ctx,
-            &renderer,
-            m,
-            &textures,
-            &look,
-            look.length * b.diagonal(),
-        );
-        variant_gpu.push((m, g, b.diagonal()));
-    }
+    let variants: Vec<HerdVariant<'_>> = if built.is_empty() {
+        vec![HerdVariant {
+            full: &model,
+            coarse: &model,
+        }]
+    } else {
+        (built.iter())
+            .map(|(full, coarse)| HerdVariant { full, coarse })
+            .collect()
+    };
     let away = -glam::Vec2::new(camera_dir.x, camera_dir.z);
     let clips = model.clips.len().max(1);
     let layout = herd::wedge(
         HERD,
-        variants.len() + 1,
+        variants.len(),
         clips,
         11,
         (1.5 * size, 25.0 * size),
         0.45,
         away,
     );
-    let herd: Vec<HerdCopy<'_>> = (layout.iter().skip(1))
-        .map(|member| {
-            let (m, g, diagonal) = match member.variant {
-                0 => (&model, &gpu, size),
-                v => {
-                    let (m, g, d) = &variant_gpu[v - 1];
-                    (*m, g, *d)
-                }
-            };
-            let clip = (!m.clips.is_empty()).then_some(member.clip % m.clips.len());
-            HerdCopy {
-                model: m,
-                gpu: g.instance(&ctx, &renderer, &textures),
-                member: *member,
-                clip,
-                duration: clip.map_or(1.0, |c| m.clips[c].duration()),
-                margin: 0.25 * diagonal,
-            }
-        })
-        .collect();
-    drop(variant_gpu);
+    let herd = GpuHerd::new(&ctx, &renderer, &textures, &look, &variants, &layout[1..]);
     let reach = layout
         .iter()
         .map(|m| m.position.length())
@@ -728,7 +692,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         herd_shadows,
     };
 
-    let progress = cli::progress(29, "benchmarking", "scenes");
+    let progress = cli::progress(31, "benchmarking", "scenes");
     let mut scenes = Vec::new();
     // The still of each fur scene at the reference time, scored once all are timed (the
     // reference's big frame is drawn last, so that it cannot slow the timing after it).
@@ -842,14 +806,22 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         "fur: 32 shells + fins".to_owned(),
         "fur: ray-marched + fins".to_owned(),
     ];
-    for (shells, rate) in [
-        (16, lod_rate),
-        (lod_shells, lod_rate),
-        (lod_shells, 0.5 * lod_rate),
+    // The cheaper end: the 64-shell look at a quarter of the rate (two shells at the usual
+    // distance), and both coarser levels without fins, as the 2002 way draws.
+    for (shells, rate, fins) in [
+        (16, lod_rate, true),
+        (lod_shells, lod_rate, true),
+        (lod_shells, 0.5 * lod_rate, true),
+        (lod_shells, 0.25 * lod_rate, true),
+        (lod_shells, 0.5 * lod_rate, false),
+        (lod_shells, 0.25 * lod_rate, false),
     ] {
         set_lod(&mut b, shells, rate);
-        let name = lod_name(shells, rate);
-        step("lod", fur_scene(&mut b, &name, false, true, full)?);
+        let mut name = lod_name(shells, rate);
+        if !fins {
+            name = name.replace(" + fins", ", no fins");
+        }
+        step("lod", fur_scene(&mut b, &name, false, fins, full)?);
         candidates.push(name);
     }
     set_lod(&mut b, lod_shells, lod_rate);
@@ -1006,8 +978,8 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         }
     }
 
-    // The headline: the fastest of the full-featured scenes at the usual distance whose
-    // picture is no further from the reference than the 2002 way's.
+    // The headline: the fastest of our scenes at the usual distance (shadows and our lighting
+    // on) whose picture is no further from the reference than the 2002 way's.
     let flip_2002 = scenes[2].flip_vs_reference;
     let equal = flip_2002.and_then(|limit| {
         (scenes.iter())

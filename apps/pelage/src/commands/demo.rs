@@ -9,10 +9,11 @@ use glam::{FloatExt, Mat4, Vec3, Vec4};
 use pelage_asset::fur_preset;
 use pelage_core::camera::{Camera, DirectionalLight};
 use pelage_core::creature::{self, CreatureParams};
+use pelage_core::herd;
 use pelage_core::procedural::{cube, ground};
 use pelage_render::{
-    FrameScene, GpuContext, GpuFurTextures, GpuMesh, GpuModel, MaterialDesc, OffscreenTarget,
-    Renderer, RendererSettings, SceneObject, Stage, posed_bounds,
+    FrameScene, GpuContext, GpuFurTextures, GpuHerd, GpuMesh, GpuModel, HerdVariant, MaterialDesc,
+    OffscreenTarget, Renderer, RendererSettings, SceneObject, Stage, posed_bounds,
 };
 use std::path::PathBuf;
 
@@ -57,7 +58,15 @@ pub struct DemoArgs {
     pub wind: Option<Vec3>,
     #[command(flatten)]
     pub strands: StrandArgs,
+    /// Creatures on the street, the one followed included (1..=200): the others walk, trot or
+    /// stand in lanes ahead and behind it, three variants (seeds) at two mesh details, their
+    /// fur level-of-detailed and frozen to the skin.
+    #[arg(long, default_value_t = 1)]
+    pub herd: usize,
 }
+
+/// Most creatures `--herd` takes.
+const MAX_HERD: usize = 200;
 
 /// The breeze down the street when the preset has no wind, m/s.
 const BREEZE: [f32; 3] = [1.2, 0.0, 0.5];
@@ -107,6 +116,9 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
     }
     if !(args.fps.is_finite() && (1.0..=240.0).contains(&args.fps)) {
         bail!("--fps {} is out of range 1..=240", args.fps);
+    }
+    if !(1..=MAX_HERD).contains(&args.herd) {
+        bail!("--herd {} is out of range 1..={MAX_HERD}", args.herd);
     }
     let params = CreatureParams {
         seed: args.seed,
@@ -178,6 +190,56 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
             wolf.simulate(&ctx, &mut renderer)?;
         }
     }
+    // The herd: two more seeds beside the creature's, each at its detail and a coarse one.
+    let others = args.herd - 1;
+    let built: Vec<(pelage_core::model::Model, pelage_core::model::Model)> = if others == 0 {
+        Vec::new()
+    } else {
+        (0..3u64)
+            .map(|k| {
+                let p = CreatureParams {
+                    seed: args.seed.wrapping_add(k),
+                    ..params
+                };
+                let coarse = CreatureParams {
+                    detail: (0.3 * args.detail).max(0.25),
+                    ..p
+                };
+                let build =
+                    |p: &CreatureParams| creature::build(p).context("cannot build the creature");
+                anyhow::Ok((build(&p)?, build(&coarse)?))
+            })
+            .collect::<anyhow::Result<_>>()?
+    };
+    let variants: Vec<HerdVariant<'_>> = (built.iter())
+        .map(|(full, coarse)| HerdVariant { full, coarse })
+        .collect();
+    // Lane 0 (the creature's) plays its clip; the others trot and stand.
+    let order: Vec<usize> = std::iter::once(clip)
+        .chain((0..model.clips.len()).filter(|&c| c != clip))
+        .collect();
+    let layout: Vec<_> = herd::street(
+        args.herd,
+        variants.len().max(1),
+        order.len().max(1),
+        args.seed,
+        size * 1.3,
+        &[0.0, -0.8 * size, 0.8 * size],
+    )
+    .into_iter()
+    .map(|m| herd::HerdMember {
+        clip: order.get(m.clip).copied().unwrap_or(clip),
+        ..m
+    })
+    .collect();
+    let mut crowd = GpuHerd::new(
+        &ctx,
+        &renderer,
+        &textures,
+        &preset.look,
+        &variants,
+        layout.get(1..).unwrap_or_default(),
+    );
     let street = street(&ctx, size);
     let stone = renderer.cobblestone_material(&ctx, 256, 8, 5);
     let wood = renderer.material(
@@ -199,6 +261,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
     let mut triangles = 0;
     let mut strands = 0;
     let mut culled = 0;
+    let mut coarse = 0;
     for f in 0..args.frames {
         let t = f as f32 / args.fps;
         let pose = model.pose(Some(clip), t);
@@ -246,6 +309,9 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
             scene.objects.push(o);
         }
         wolf.add_to_with_bounds(&mut scene, true, Some(bounds));
+        let posed = crowd.update(&ctx, &camera, h, t, others);
+        coarse += posed.coarse;
+        crowd.add_to(&mut scene, true, others);
         let stats = renderer.render(&ctx, &scene, (&target).into())?;
         triangles = stats.triangles;
         strands = stats.strands;
@@ -272,8 +338,17 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         .with_context(|| format!("encoding {}", path.display()))?;
         pelage_asset::output::write_atomic(&path, &bytes)?;
     }
+    let herd = if others > 0 {
+        format!(
+            ", a herd of {} ({:.1} drawn coarse a frame)",
+            args.herd,
+            coarse as f64 / args.frames as f64
+        )
+    } else {
+        String::new()
+    };
     println!(
-        "wrote {} frames to {} ({w}x{h}, {:.0} ms a frame with the PNG, {} triangles a frame, {} strands, {:.1} props culled a frame, fur {}, {})",
+        "wrote {} frames to {} ({w}x{h}, {:.0} ms a frame with the PNG, {} triangles a frame, {} strands, {:.1} objects culled a frame{herd}, fur {}, {})",
         args.frames,
         args.out.display(),
         per_frame,

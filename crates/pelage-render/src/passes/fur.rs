@@ -114,12 +114,11 @@ pub(crate) fn blended_pipeline(
     cull_mode: Option<wgpu::Face>,
     alpha_to_coverage: bool,
     vs_entry: &str,
-    variant: ShadeVariant,
+    constants: &[(&str, f64)],
 ) -> wgpu::RenderPipeline {
     let a2c = alpha_to_coverage && target.samples > 1;
-    let constants = variant.constants();
     let options = wgpu::PipelineCompilationOptions {
-        constants: &constants,
+        constants,
         ..Default::default()
     };
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
@@ -179,6 +178,10 @@ pub struct ShellPass {
     /// Alpha-to-coverage shells (depth written; the blended pipeline on single-sample targets),
     /// one per [`ShadeVariant`].
     pub pipelines_a2c: Variants,
+    /// Blended shells with the light terms evaluated per vertex ([`GpuFur::light_per_vertex`]).
+    pub vertex_lit: Variants,
+    /// Alpha-to-coverage shells with the light terms evaluated per vertex.
+    pub vertex_lit_a2c: Variants,
     /// Depth only, into a `Depth32Float` shadow map: shells as hashed alpha-tested casters
     /// (`vs_shadow`, `fs_shadow` in shells.wgsl).
     pub shadow_pipeline: wgpu::RenderPipeline,
@@ -188,16 +191,22 @@ impl ShellPass {
     /// The shell pipelines for `target`.
     pub fn new(device: &wgpu::Device, layouts: &Layouts, target: &TargetFormat) -> ShellPass {
         let source = crate::shaders::shells();
-        let each = |label: &'static str, a2c: bool| {
+        let each = |label: &'static str, a2c: bool, vertex_lit: bool| {
             let (device, layouts, target) = (device.clone(), layouts.clone(), *target);
             let source = source.clone();
             Variants::new(move |v| {
-                Self::pipeline(&device, &layouts, &target, label, &source, a2c, None, v)
+                let [a, b] = v.constants();
+                let constants = [a, b, ("LIGHT_PER_VERTEX", f64::from(u8::from(vertex_lit)))];
+                Self::pipeline(
+                    &device, &layouts, &target, label, &source, a2c, None, &constants,
+                )
             })
         };
         ShellPass {
-            pipelines: each("ShellPass", false),
-            pipelines_a2c: each("ShellPass::a2c", true),
+            pipelines: each("ShellPass", false, false),
+            pipelines_a2c: each("ShellPass::a2c", true, false),
+            vertex_lit: each("ShellPass::vertex_lit", false, true),
+            vertex_lit_a2c: each("ShellPass::vertex_lit_a2c", true, true),
             shadow_pipeline: Self::shadow_pipeline(device, layouts, &source),
         }
     }
@@ -267,7 +276,7 @@ impl ShellPass {
         source: &str,
         alpha_to_coverage: bool,
         skin_layout: Option<&wgpu::BindGroupLayout>,
-        variant: ShadeVariant,
+        constants: &[(&str, f64)],
     ) -> wgpu::RenderPipeline {
         let groups = [
             Some(&layouts.frame),
@@ -292,7 +301,7 @@ impl ShellPass {
             } else {
                 "vs_main"
             },
-            variant,
+            constants,
         )
     }
 
@@ -316,7 +325,11 @@ impl ShellPass {
         stats: &mut FrameStats,
     ) {
         let shells = lod.drawn.min(fur.look.shells);
-        let pipeline = fur_pipeline(&self.pipelines, &self.pipelines_a2c, fur, deep_shadows);
+        let pipeline = if fur.light_per_vertex() {
+            fur_pipeline(&self.vertex_lit, &self.vertex_lit_a2c, fur, deep_shadows)
+        } else {
+            fur_pipeline(&self.pipelines, &self.pipelines_a2c, fur, deep_shadows)
+        };
         pass.set_pipeline(pipeline);
         Self::bind_fur(pass, fur);
         pass.draw_indexed(0..fur.geometry.index_count, 0, 0..shells);
@@ -380,7 +393,7 @@ impl FinPass {
                 None,
                 false,
                 "vs_main",
-                v,
+                &v.constants(),
             )
         });
         FinPass { pipelines }

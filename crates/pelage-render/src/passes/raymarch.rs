@@ -132,7 +132,7 @@ impl RaymarchPass {
                     Some(wgpu::Face::Back),
                     a2c,
                     "vs_main",
-                    v,
+                    &v.constants(),
                 )
             })
         };

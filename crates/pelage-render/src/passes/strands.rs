@@ -259,7 +259,7 @@ impl StrandPass {
                 None,
                 true,
                 "vs_main",
-                v,
+                &v.constants(),
             )
         });
         let (module, layout) = module_and_layout(

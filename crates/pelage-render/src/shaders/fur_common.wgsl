@@ -11,7 +11,6 @@ struct FurUniforms {
     hair2: vec4<f32>,    // transmission (TT), secondary noise, per-hair variation, w ray-march quality (KAJIYA_KAY is a pipeline constant)
     tip: vec4<f32>,      // rgb tip colour over root colour, w ambient occlusion depth of the coat
     coat: vec4<f32>,     // x optical depth of the coat along the normal, y shadow density, z sin(TT shift), w sin(TRT shift)
-    options: vec4<f32>,  // x 1 where the shells evaluate the light terms per vertex (fine meshes, two-lobe model)
 };
 
 @group(1) @binding(0) var<uniform> fur: FurUniforms;

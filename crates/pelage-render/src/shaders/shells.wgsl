@@ -57,9 +57,13 @@ fn lit_shell_vertex(out: ShellOut, i: u32, k: u32) -> ShellOut {
 }
 
 // Per vertex on meshes whose edges are no longer than the fur, with the two-lobe model (its
-// body shadow is as soft as the fur is long); per fragment otherwise (fur.options.x).
+// body shadow is as soft as the fur is long); per fragment otherwise. A pipeline constant
+// (ShellPass's vertex-lit pipelines): the software rasteriser runs both sides of a branch on a
+// uniform, which cost more than the per-vertex terms save.
+override LIGHT_PER_VERTEX: bool = false;
+
 fn light_per_vertex() -> bool {
-    return !KAJIYA_KAY && fur.options.x > 0.5;
+    return LIGHT_PER_VERTEX;
 }
 
 // Shell k's vertex of `v`, bent toward the simulated `tip` offset (fur_common.wgsl).

@@ -7,6 +7,7 @@ mod basic;
 mod characters;
 mod dynamics;
 mod fur;
+mod herd;
 mod lighting;
 mod lines;
 mod profile;
@@ -23,6 +24,7 @@ fn main() -> std::process::ExitCode {
             characters::TESTS,
             dynamics::TESTS,
             fur::TESTS,
+            herd::TESTS,
             lighting::TESTS,
             lines::TESTS,
             profile::TESTS,
