@@ -84,7 +84,8 @@ fn furry_sphere(
 }
 
 /// `--reference` draws 64 shells at twice the size and averages down to the size asked for;
-/// `--fur-shadows hashed` and the default say which method the fur's shadows used.
+/// `--fur-shadows hashed` and the default say which method the fur's shadows used; by default
+/// the level of detail draws fewer shells of fur this short on screen, `--lod off` all.
 fn the_reference_and_the_fur_shadow_method_are_reported() {
     let dir = tempfile::tempdir().unwrap();
     let preset = dir.path().join("fur.toml");
@@ -100,7 +101,10 @@ fn the_reference_and_the_fur_shadow_method_are_reported() {
         "{reference}"
     );
     assert!(reference.contains("64 shells"), "{reference}");
-    let hashed = run(&["--fur-shadows", "hashed", "--kajiya-kay"], "hashed.png");
+    let hashed = run(
+        &["--fur-shadows", "hashed", "--kajiya-kay", "--lod", "off"],
+        "hashed.png",
+    );
     assert!(
         hashed.contains("4 shells") && hashed.contains("hashed fur shadows"),
         "{hashed}"
@@ -111,6 +115,7 @@ fn the_reference_and_the_fur_shadow_method_are_reported() {
             || default.contains("hashed fur shadows (no deep opacity map:"),
         "{default}"
     );
+    assert!(default.contains(" 2 shells"), "{default}");
 }
 
 /// `--wind 4,0,0` and `--wind -4,0,0` on a furry sphere seen from the front lean its
@@ -225,7 +230,12 @@ fn raymarch_mode_draws_one_marched_layer() {
     let preset = small_fur_preset(dir.path());
     let run = |mode: &str| {
         let out = dir.path().join(format!("{mode}.png"));
-        furry_sphere(&preset, "96x96", &["--no-fins", "--fur-mode", mode], &out)
+        furry_sphere(
+            &preset,
+            "96x96",
+            &["--no-fins", "--fur-mode", mode, "--lod", "off"],
+            &out,
+        )
     };
     let (marched, text) = run("raymarch");
     assert!(

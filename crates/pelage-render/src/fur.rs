@@ -275,6 +275,49 @@ pub fn fur_uniforms(
     }
 }
 
+/// Group 1 of the shell and fin passes.
+fn fur_bind_group(
+    device: &wgpu::Device,
+    layouts: &Layouts,
+    uniforms: &wgpu::Buffer,
+    textures: &GpuFurTextures,
+    color_view: &wgpu::TextureView,
+    tips: &wgpu::Buffer,
+) -> wgpu::BindGroup {
+    crate::layouts::bind_in_order(
+        device,
+        "GpuFur::bind_group",
+        &layouts.fur,
+        &[
+            uniforms.as_entire_binding(),
+            wgpu::BindingResource::TextureView(&textures.volume_view),
+            wgpu::BindingResource::TextureView(&textures.fin_view),
+            wgpu::BindingResource::TextureView(color_view),
+            wgpu::BindingResource::Sampler(&textures.sampler),
+            tips.as_entire_binding(),
+        ],
+    )
+}
+
+/// Group 3 of the fin pass: the vertices, attributes and fin edges as storage.
+fn fin_bind_group(
+    device: &wgpu::Device,
+    layouts: &Layouts,
+    geometry: &FurGeometry,
+    edges: &wgpu::Buffer,
+) -> wgpu::BindGroup {
+    crate::layouts::bind_in_order(
+        device,
+        "GpuFur::fin_bind_group",
+        &layouts.fin_geometry,
+        &[
+            geometry.vertices.as_entire_binding(),
+            geometry.attributes.as_entire_binding(),
+            edges.as_entire_binding(),
+        ],
+    )
+}
+
 impl GpuFur {
     /// Fur for `gpu_mesh` (uploaded from `mesh`, whose edges become fins), `length` in world
     /// units, coloured by `color_map` (sRGB; white when None) times `base_color`.
@@ -342,19 +385,7 @@ impl GpuFur {
         });
         let color = upload_srgb_image(device, queue, "GpuFur::color_map", desc.color_map);
         let color_view = color.create_view(&Default::default());
-        let bind_group = crate::layouts::bind_in_order(
-            device,
-            "GpuFur::bind_group",
-            &layouts.fur,
-            &[
-                uniforms.as_entire_binding(),
-                wgpu::BindingResource::TextureView(&textures.volume_view),
-                wgpu::BindingResource::TextureView(&textures.fin_view),
-                wgpu::BindingResource::TextureView(&color_view),
-                wgpu::BindingResource::Sampler(&textures.sampler),
-                tips.as_entire_binding(),
-            ],
-        );
+        let bind_group = fur_bind_group(device, layouts, &uniforms, textures, &color_view, &tips);
         let mut edges = fin_edges(mesh);
         if edges.is_empty() {
             // A storage binding may not be empty; one degenerate edge is never visible.
@@ -375,16 +406,7 @@ impl GpuFur {
             contents: bytemuck::cast_slice(&edges),
             usage: wgpu::BufferUsages::STORAGE,
         });
-        let fin_bind_group = crate::layouts::bind_in_order(
-            device,
-            "GpuFur::fin_bind_group",
-            &layouts.fin_geometry,
-            &[
-                geometry.vertices.as_entire_binding(),
-                geometry.attributes.as_entire_binding(),
-                edge_buffer.as_entire_binding(),
-            ],
-        );
+        let fin_bind_group = fin_bind_group(device, layouts, &geometry, &edge_buffer);
         let mut terms: Vec<[f32; 4]> = (pelage_core::fur::raymarch::march_terms(mesh).iter())
             .map(|t| [t.uv_scale[0], t.uv_scale[1], t.curvature, 0.0])
             .collect();
@@ -452,29 +474,15 @@ impl GpuFur {
             usage: self.tips.usage(),
             mapped_at_creation: false,
         });
-        let bind_group = crate::layouts::bind_in_order(
+        let bind_group = fur_bind_group(
             device,
-            "GpuFur::bind_group",
-            &layouts.fur,
-            &[
-                uniforms.as_entire_binding(),
-                wgpu::BindingResource::TextureView(&textures.volume_view),
-                wgpu::BindingResource::TextureView(&textures.fin_view),
-                wgpu::BindingResource::TextureView(&self.color_view),
-                wgpu::BindingResource::Sampler(&textures.sampler),
-                tips.as_entire_binding(),
-            ],
+            layouts,
+            &uniforms,
+            textures,
+            &self.color_view,
+            &tips,
         );
-        let fin_bind_group = crate::layouts::bind_in_order(
-            device,
-            "GpuFur::fin_bind_group",
-            &layouts.fin_geometry,
-            &[
-                geometry.vertices.as_entire_binding(),
-                geometry.attributes.as_entire_binding(),
-                self.edges.as_entire_binding(),
-            ],
-        );
+        let fin_bind_group = fin_bind_group(device, layouts, &geometry, &self.edges);
         GpuFur {
             look: self.look.clone(),
             geometry,
