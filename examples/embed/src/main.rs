@@ -191,8 +191,16 @@ fn main() -> Result<(), Box<dyn Error>> {
     // One frame: upload the fur's view, then the host's pass with the fur recorded last.
     let mut view = FurView::new(&camera, SIZE, SIZE);
     view.light.direction = light;
-    // No strands on this fur: its on-screen length does not matter.
-    let draws = FurDraws::new(vec![FurInstance::new(&fur, Mat4::IDENTITY, 0.0)]);
+    // How long the fur is on screen (its level of detail: how many shells to draw, whether
+    // fins): its length seen from the camera's distance to the sphere.
+    let pixels = pelage_render::fur_renderer::fur_pixels(
+        &view.view_proj,
+        &view.view,
+        desc.length,
+        camera.eye.length(),
+        SIZE,
+    );
+    let draws = FurDraws::new(vec![FurInstance::new(&fur, Mat4::IDENTITY, pixels)]);
     let mut fur_renderer = fur_renderer;
     fur_renderer.prepare(&device, &queue, &view, &draws);
     let texture = |format, usage| {
