@@ -13,11 +13,9 @@ use crate::frame::FrameScene;
 use crate::fur::GpuFurTextures;
 use crate::model::{GpuModel, posed_bounds};
 use crate::renderer::Renderer;
-use glam::Mat4;
 use pelage_core::camera::Camera;
 use pelage_core::fur_look::FurLook;
 use pelage_core::herd::HerdMember;
-use pelage_core::mesh::Aabb;
 use pelage_core::model::{ClipCycle, Model};
 
 /// One kind of creature in a herd: the same creature built at two mesh details (the same
@@ -188,25 +186,5 @@ impl<'m> GpuHerd<'m> {
                 fur.set_shells(queue, &look);
             }
         }
-    }
-
-    /// The world bounds of the first `count` members' placements, grown by their size (for a
-    /// stage or shadow box around the herd).
-    pub fn extent(&self, count: usize) -> Aabb {
-        let mut b = Aabb::EMPTY;
-        for m in self.members.iter().take(count) {
-            let p = m.member.placement().w_axis.truncate();
-            let r = glam::Vec3::splat(m.size);
-            b = b.union(Aabb {
-                min: p - r,
-                max: p + r,
-            });
-        }
-        b
-    }
-
-    /// Each member's placement (for tests and tools).
-    pub fn placements(&self) -> impl Iterator<Item = Mat4> + '_ {
-        self.members.iter().map(|m| m.member.placement())
     }
 }

@@ -627,21 +627,30 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         })
         .context("cannot build the creature")
     };
+    // Seed 0 at the full detail is the subject itself.
     let coarse_detail = (0.3 * args.detail).max(0.25);
-    let built: Vec<(Model, Model)> = match &args.asset {
-        Some(_) => Vec::new(),
-        None => (0..3u64)
-            .map(|seed| anyhow::Ok((creature(seed, args.detail)?, creature(seed, coarse_detail)?)))
-            .collect::<anyhow::Result<_>>()?,
+    let (fulls, coarses): (Vec<Model>, Vec<Model>) = match &args.asset {
+        Some(_) => (Vec::new(), Vec::new()),
+        None => (
+            (1..3u64)
+                .map(|seed| creature(seed, args.detail))
+                .collect::<anyhow::Result<_>>()?,
+            (0..3u64)
+                .map(|seed| creature(seed, coarse_detail))
+                .collect::<anyhow::Result<_>>()?,
+        ),
     };
-    let variants: Vec<HerdVariant<'_>> = if built.is_empty() {
+    let variants: Vec<HerdVariant<'_>> = if coarses.is_empty() {
         vec![HerdVariant {
             full: &model,
             coarse: &model,
         }]
     } else {
-        (built.iter())
-            .map(|(full, coarse)| HerdVariant { full, coarse })
+        (coarses.iter().enumerate())
+            .map(|(k, coarse)| HerdVariant {
+                full: if k == 0 { &model } else { &fulls[k - 1] },
+                coarse,
+            })
             .collect()
     };
     let away = -glam::Vec2::new(camera_dir.x, camera_dir.z);
@@ -763,24 +772,27 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         )?,
     );
     let mut shell_points = Vec::new();
+    // The scenes at the usual distance, with our lighting and shadows, that the headline picks
+    // from (the 64-shell one is the reference's own count).
+    let mut candidates = Vec::new();
     for n in [8u32, 16, 32, 64] {
         b.set_shells(n);
-        let s = fur_scene(
-            &mut b,
-            &format!("fur: {n} shells + fins"),
-            false,
-            true,
-            full,
-        )?;
+        let name = format!("fur: {n} shells + fins");
+        let s = fur_scene(&mut b, &name, false, true, full)?;
         shell_points.push((n as f64, s.0.median_ms));
         step("shells", s);
+        if n < 64 {
+            candidates.push(name);
+        }
     }
     b.set_shells(16);
     // Ray-marched fur (the fins kept), scored against the reference beside the shell sweep.
     b.set_look(|l| l.raymarch = true);
-    let s = fur_scene(&mut b, "fur: ray-marched + fins", false, true, full)?;
+    let name = "fur: ray-marched + fins".to_owned();
+    let s = fur_scene(&mut b, &name, false, true, full)?;
     let raymarch_ms = s.0.median_ms;
     step("raymarch", s);
+    candidates.push(name);
     b.set_look(|l| l.raymarch = false);
     // Level of detail at the usual distance (scored): the wolf's look with 16 and with 64
     // shells, each drawing as many as the fur's length on screen asks for (`lod_rate` shells a
@@ -800,12 +812,6 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
             format!("fur: {shells}-shell look, LOD off + fins")
         }
     };
-    let mut candidates = vec![
-        "fur: 8 shells + fins".to_owned(),
-        "fur: 16 shells + fins".to_owned(),
-        "fur: 32 shells + fins".to_owned(),
-        "fur: ray-marched + fins".to_owned(),
-    ];
     // The cheaper end: the 64-shell look at a quarter of the rate (two shells at the usual
     // distance), and both coarser levels without fins, as the 2002 way draws.
     for (shells, rate, fins) in [

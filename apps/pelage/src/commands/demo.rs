@@ -190,29 +190,29 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
             wolf.simulate(&ctx, &mut renderer)?;
         }
     }
-    // The herd: two more seeds beside the creature's, each at its detail and a coarse one.
+    // The herd: two more seeds beside the creature's (which is the first variant's full
+    // detail), each also at a coarse detail.
     let others = args.herd - 1;
-    let built: Vec<(pelage_core::model::Model, pelage_core::model::Model)> = if others == 0 {
-        Vec::new()
-    } else {
-        (0..3u64)
-            .map(|k| {
-                let p = CreatureParams {
-                    seed: args.seed.wrapping_add(k),
-                    ..params
-                };
-                let coarse = CreatureParams {
-                    detail: (0.3 * args.detail).max(0.25),
-                    ..p
-                };
-                let build =
-                    |p: &CreatureParams| creature::build(p).context("cannot build the creature");
-                anyhow::Ok((build(&p)?, build(&coarse)?))
-            })
-            .collect::<anyhow::Result<_>>()?
+    let variant = |k: u64, detail: f32| {
+        creature::build(&CreatureParams {
+            seed: args.seed.wrapping_add(k),
+            detail,
+            ..params
+        })
+        .context("cannot build the creature")
     };
-    let variants: Vec<HerdVariant<'_>> = (built.iter())
-        .map(|(full, coarse)| HerdVariant { full, coarse })
+    let kinds = if others == 0 { 0 } else { 3u64 };
+    let fulls: Vec<_> = (1..kinds)
+        .map(|k| variant(k, args.detail))
+        .collect::<anyhow::Result<_>>()?;
+    let coarses: Vec<_> = (0..kinds)
+        .map(|k| variant(k, (0.3 * args.detail).max(0.25)))
+        .collect::<anyhow::Result<_>>()?;
+    let variants: Vec<HerdVariant<'_>> = (coarses.iter().enumerate())
+        .map(|(k, coarse)| HerdVariant {
+            full: if k == 0 { &model } else { &fulls[k - 1] },
+            coarse,
+        })
         .collect();
     // Lane 0 (the creature's) plays its clip; the others trot and stand.
     let order: Vec<usize> = std::iter::once(clip)

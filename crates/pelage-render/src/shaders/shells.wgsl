@@ -50,7 +50,7 @@ fn vs_main(v: VertexIn, @builtin(instance_index) j: u32, @builtin(vertex_index) 
 // map's two reads).
 fn lit_shell_vertex(out: ShellOut, i: u32, k: u32) -> ShellOut {
     var lit = out;
-    if (light_per_vertex()) {
+    if (LIGHT_PER_VERTEX) {
         lit.light = fur_light_terms(out.world_pos, normalize(out.normal), out.height, vec2<f32>(f32(i), f32(k) * 17.0));
     }
     return lit;
@@ -61,10 +61,6 @@ fn lit_shell_vertex(out: ShellOut, i: u32, k: u32) -> ShellOut {
 // (ShellPass's vertex-lit pipelines): the software rasteriser runs both sides of a branch on a
 // uniform, which cost more than the per-vertex terms save.
 override LIGHT_PER_VERTEX: bool = false;
-
-fn light_per_vertex() -> bool {
-    return LIGHT_PER_VERTEX;
-}
 
 // Shell k's vertex of `v`, bent toward the simulated `tip` offset (fur_common.wgsl).
 fn shell_vertex(v: VertexIn, k: u32, tip: vec3<f32>) -> ShellOut {
@@ -117,7 +113,7 @@ fn fs_main(in: ShellOut) -> @location(0) vec4<f32> {
     s.h = in.height;
     s.random = decode_random(texel.rgb);
     var light = in.light;
-    if (!light_per_vertex()) {
+    if (!LIGHT_PER_VERTEX) {
         light = fur_light_terms(in.world_pos, n, in.height, in.clip.xy);
     }
     return vec4<f32>(shade_fur_lit(s, in.world_pos, light), alpha);
