@@ -20,6 +20,7 @@ pub mod herd;
 pub mod material;
 pub mod mesh;
 pub mod model;
+pub mod orbit;
 pub mod procedural;
 pub mod scene;
 pub mod scene_graph;

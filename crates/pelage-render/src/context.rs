@@ -73,7 +73,9 @@ struct ErrorSink {
     lost: Option<String>,
 }
 
-/// Instance, adapter, device and queue, shared by every target and pass.
+/// Instance, adapter, device and queue, shared by every target and pass. A clone is another
+/// handle to the same device (and the same error sink), not a second device.
+#[derive(Clone)]
 pub struct GpuContext {
     /// The instance the adapter came from (and window surfaces are made with).
     pub instance: wgpu::Instance,

@@ -22,6 +22,9 @@ pub enum Needs {
     Adapter,
     /// An adapter and an X display (the viewer's window).
     Display,
+    /// An adapter and a browser to drive: Chromium, Node.js with Playwright, and the built
+    /// web page (see [`crate::browser_missing`]).
+    Browser,
 }
 
 /// One test: its name (`module::function`, as libtest names them), what it needs, its body.
@@ -113,6 +116,9 @@ fn missing(probe: &Probe, needs: Needs) -> Option<String> {
     }
     if let Adapter::Missing(why) = probe.adapter() {
         return Some(why.clone());
+    }
+    if needs == Needs::Browser {
+        return crate::browser_missing();
     }
     let display = std::env::var_os("DISPLAY").is_some_and(|d| !d.is_empty());
     (needs == Needs::Display && !display)

@@ -13,10 +13,12 @@
 
 #![warn(missing_docs)]
 
+mod browser;
 pub mod harness;
 mod test_env;
 
-pub use test_env::{gltf_assets, in_ci};
+pub use browser::{browser_missing, chromium};
+pub use test_env::{gltf_assets, in_ci, workspace_root};
 
 use pelage_render::{GpuContext, RenderError};
 use std::path::{Path, PathBuf};

@@ -1,7 +1,8 @@
 //! What the tests read from their environment: whether they run under CI, and where the glTF
 //! sample models are. Only `std`, so that pelage-asset's tests can include this file by
 //! `#[path]` (they cannot depend on pelage-test, which depends on pelage-asset); everything
-//! else reaches it as `pelage_test::in_ci` and `pelage_test::gltf_assets`.
+//! else reaches it as `pelage_test::in_ci`, `pelage_test::gltf_assets` and
+//! `pelage_test::workspace_root`.
 
 use std::path::{Path, PathBuf};
 
@@ -23,7 +24,7 @@ pub fn gltf_assets() -> PathBuf {
 
 /// The workspace root: the nearest folder above the including crate's manifest that holds
 /// `Cargo.lock` (the same for every crate of the workspace).
-fn workspace_root() -> PathBuf {
+pub fn workspace_root() -> PathBuf {
     let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
     manifest
         .ancestors()

@@ -9,7 +9,6 @@
 mod app;
 mod gpu;
 pub mod load;
-pub mod orbit;
 pub mod overlay;
 pub mod panel;
 pub mod rebake;

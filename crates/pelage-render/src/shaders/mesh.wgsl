@@ -43,7 +43,10 @@ fn mesh_vertex(v: VertexIn) -> VertexOut {
 // The shading normal: the interpolated normal tilted by the tangent-space normal map (glTF 2.0
 // section 3.9.3: B = cross(N, T) * w; the map's X and Y scaled by `scale`). With no usable
 // tangent (a mesh without UVs) or a scale of 0 the geometric normal is kept.
+// The map is sampled before any branch: an implicit-derivative sample must stay in uniform
+// control flow (WGSL's uniformity rule, which browsers' compilers enforce).
 fn perturbed_normal(n: vec3<f32>, t: vec4<f32>, uv: vec2<f32>) -> vec3<f32> {
+    let sampled = textureSample(normal_tex, base_color_sampler, uv).xyz;
     let scale = material.params.x;
     let tn = t.xyz - n * dot(n, t.xyz); // Gram-Schmidt against the interpolated normal
     if (scale == 0.0 || dot(tn, tn) < 1e-10) {
@@ -51,7 +54,7 @@ fn perturbed_normal(n: vec3<f32>, t: vec4<f32>, uv: vec2<f32>) -> vec3<f32> {
     }
     let tt = normalize(tn);
     let b = cross(n, tt) * select(1.0, -1.0, t.w < 0.0);
-    var m = textureSample(normal_tex, base_color_sampler, uv).xyz * 2.0 - 1.0;
+    var m = sampled * 2.0 - 1.0;
     m = vec3<f32>(m.xy * scale, m.z);
     return normalize(tt * m.x + b * m.y + n * m.z);
 }

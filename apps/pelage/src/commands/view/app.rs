@@ -4,11 +4,11 @@
 
 use super::gpu::{Ground, Subject, ViewTarget};
 use super::load::{self, Loaded};
-use super::orbit::OrbitCamera;
 use super::overlay::{self, PreviewPlacement};
 use super::rebake::{Debounce, Rebaker};
 use super::script::{self, Observed, Request, Runner};
 use pelage_asset::fur_preset;
+use pelage_core::orbit::OrbitCamera;
 
 mod controls;
 mod scene;

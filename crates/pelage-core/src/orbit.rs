@@ -1,20 +1,24 @@
-//! The viewer's orbit camera: yaw and pitch around a target point at a distance, moved by
-//! mouse drags (orbit), right- or shift-drags (pan) and the wheel (zoom).
+//! The viewers' orbit camera (`pelage view` and the web page): yaw and pitch around a target
+//! point at a distance, moved by mouse or touch drags (orbit), right- or shift-drags (pan) and
+//! the wheel or a pinch (zoom).
 
+use crate::camera::Camera;
+use crate::mesh::Aabb;
 use glam::Vec3;
-use pelage_core::camera::Camera;
-use pelage_core::mesh::Aabb;
 
 /// Pitch stays short of the poles so that "up" is always defined.
 const MAX_PITCH: f32 = 1.5;
 
+/// A camera turning about a target point.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OrbitCamera {
+    /// The point looked at and turned about.
     pub target: Vec3,
     /// Radians about +Y; 0 looks along -Z.
     pub yaw: f32,
     /// Radians above the horizon.
     pub pitch: f32,
+    /// From the target to the eye.
     pub distance: f32,
     /// Size of the subject (bounding-box diagonal): scales pan speed and the clip planes.
     pub scale: f32,
@@ -40,6 +44,7 @@ impl OrbitCamera {
         Vec3::new(sy * cp, sp, cy * cp)
     }
 
+    /// Where the camera is.
     pub fn eye(&self) -> Vec3 {
         self.target + self.backward() * self.distance
     }
@@ -66,6 +71,8 @@ impl OrbitCamera {
             (self.distance * 0.9f32.powf(steps)).clamp(self.scale * 0.02, self.scale * 50.0);
     }
 
+    /// The camera, with a vertical field of view of `fov_y` radians and clip planes that fit
+    /// the subject's size.
     pub fn camera(&self, fov_y: f32) -> Camera {
         let mut c = Camera::look_at(self.eye(), self.target);
         c.fov_y = fov_y;

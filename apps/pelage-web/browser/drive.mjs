@@ -1,0 +1,171 @@
+// Drives the built page (out/web) in headless Chromium and writes what it saw to OUT:
+//   node apps/pelage-web/browser/drive.mjs --dir out/web --out DIR [--glb FILE] [--chromium PATH]
+// It serves DIR on 127.0.0.1, loads the page with WebGPU (SwiftShader where there is no GPU),
+// pauses the clip at 0 s, waits for frames, and takes the canvas: with fur (fur.png), without
+// (nofur.png), after a density/curl re-bake through the sliders (rebaked.png), with a .glb
+// opened through the file picker (glb.png), and the page without WebGPU (nowebgpu.png). The
+// checks are made by the Rust test that runs this (apps/pelage-web/tests/browser.rs), from
+// OUT/report.json and the PNGs. Exits non-zero when the page could not be driven.
+
+import { chromium } from "playwright-core";
+import http from "node:http";
+import fs from "node:fs";
+import path from "node:path";
+
+const args = Object.fromEntries(
+  process.argv.slice(2).reduce((acc, a, i, all) => {
+    if (a.startsWith("--")) acc.push([a.slice(2), all[i + 1]]);
+    return acc;
+  }, []),
+);
+const dir = path.resolve(args.dir ?? "out/web");
+const out = path.resolve(args.out ?? "out/web-test");
+const executablePath = args.chromium ?? "/usr/bin/chromium";
+// Frames to wait for after each change (the first frames after a change compile pipelines).
+const SETTLE_FRAMES = 3;
+const TIMEOUT_MS = Number(args.timeout ?? 300000);
+fs.mkdirSync(out, { recursive: true });
+
+const types = { ".html": "text/html", ".js": "text/javascript", ".css": "text/css", ".wasm": "application/wasm" };
+const server = http.createServer((req, res) => {
+  const url = new URL(req.url, "http://localhost");
+  const file = path.join(dir, url.pathname === "/" ? "index.html" : decodeURIComponent(url.pathname));
+  if (!file.startsWith(dir) || !fs.existsSync(file) || !fs.statSync(file).isFile()) {
+    res.writeHead(404).end();
+    return;
+  }
+  res.writeHead(200, { "content-type": types[path.extname(file)] ?? "application/octet-stream" });
+  fs.createReadStream(file).pipe(res);
+});
+await new Promise((r) => server.listen(0, "127.0.0.1", r));
+const base = `http://127.0.0.1:${server.address().port}/`;
+
+const browser = await chromium.launch({
+  executablePath,
+  headless: true,
+  args: [
+    // WebGPU on SwiftShader's Vulkan where there is no GPU; without the Vulkan feature the
+    // canvas never presents (it stays white).
+    "--enable-features=Vulkan", "--use-vulkan=swiftshader", "--use-angle=swiftshader",
+    "--enable-unsafe-webgpu", "--no-sandbox", "--no-first-run", "--disable-background-networking",
+    "--disable-component-update", "--disable-sync", "--disable-quic",
+  ],
+});
+const report = { console: [] };
+const log = (m) => console.log(`drive: ${m}`);
+
+async function open(context) {
+  const page = await context.newPage();
+  page.on("console", (m) => report.console.push(`${m.type()}: ${m.text()}`));
+  page.on("pageerror", (e) => report.console.push(`pageerror: ${e.message}`));
+  const started = Date.now();
+  await page.goto(base);
+  await page.waitForFunction(() => window.pelage && window.pelage.state !== "loading", null, { timeout: TIMEOUT_MS });
+  return { page, started };
+}
+
+// Waits until `n` more frames were drawn than now, then a screenshot of the canvas to `name`.
+async function settle(page, n = SETTLE_FRAMES) {
+  const from = await page.evaluate(() => window.pelage.frames);
+  await page.waitForFunction(
+    (f) => window.pelage.frames >= f || window.pelage.state !== "running",
+    from + n,
+    { timeout: TIMEOUT_MS, polling: 100 },
+  );
+}
+async function shot(page, name) {
+  await page.locator("#canvas").screenshot({ path: path.join(out, name) });
+}
+async function setControl(page, id, value) {
+  await page.evaluate(([id, value]) => {
+    const el = document.getElementById(id);
+    if (el.type === "checkbox") el.checked = value;
+    else el.value = String(value);
+    el.dispatchEvent(new Event("input"));
+    el.dispatchEvent(new Event("change"));
+  }, [id, value]);
+}
+
+let failed = null;
+try {
+  // 1. The page with WebGPU: the creature walking, then paused at 0 s.
+  const context = await browser.newContext({ viewport: { width: 800, height: 450 }, deviceScaleFactor: 1 });
+  const { page, started } = await open(context);
+  const state = await page.evaluate(() => window.pelage.state);
+  report.state = state;
+  if (state !== "running") throw new Error(`the page did not start: ${await page.evaluate(() => window.pelage.error)}`);
+  await page.waitForFunction(() => window.pelage.firstFrameMs !== null, null, { timeout: TIMEOUT_MS });
+  report.firstFrameMs = await page.evaluate(() => window.pelage.firstFrameMs);
+  report.wallToFirstFrameMs = Date.now() - started;
+  log(`first frame ${report.firstFrameMs.toFixed(0)} ms after the script started`);
+  await settle(page, 10);
+  report.walking = await page.evaluate(() => JSON.parse(window.pelage.page.report()));
+  await page.screenshot({ path: path.join(out, "page.png") });
+  await page.evaluate(() => {
+    document.getElementById("scale").value = "1";
+    document.getElementById("scale").dispatchEvent(new Event("change"));
+    document.getElementById("play").click();
+    window.pelage.page.seek(0);
+  });
+  await settle(page);
+  report.canvas = await page.evaluate(() => [document.getElementById("canvas").width, document.getElementById("canvas").height]);
+  report.paused = await page.evaluate(() => JSON.parse(window.pelage.page.report()));
+  await shot(page, "fur.png");
+
+  // 2. The fur switched off through the panel's checkboxes.
+  for (const id of ["shells", "fins", "strands"]) await setControl(page, id, false);
+  await settle(page);
+  report.nofur = await page.evaluate(() => JSON.parse(window.pelage.page.report()));
+  await shot(page, "nofur.png");
+  for (const id of ["shells", "fins", "strands"]) await setControl(page, id, true);
+
+  // 3. A re-bake through the sliders (density and curl are bake parameters).
+  const bakes = await page.evaluate(() => window.pelage.bakes);
+  await setControl(page, "density", 4000);
+  await setControl(page, "curl", 3);
+  await page.waitForFunction((b) => window.pelage.bakes >= b + 1, bakes, { timeout: TIMEOUT_MS });
+  await settle(page);
+  report.rebaked = await page.evaluate(() => JSON.parse(window.pelage.page.report()));
+  report.bakeMs = await page.evaluate(() => window.pelage.lastBakeMs);
+  log(`re-bake ${report.bakeMs.toFixed(0)} ms`);
+  await shot(page, "rebaked.png");
+
+  // 4. A .glb through the file picker.
+  if (args.glb) {
+    await page.locator("#file").setInputFiles(args.glb);
+    const name = path.basename(args.glb);
+    await page.waitForFunction((n) => JSON.parse(window.pelage.page.report()).subject === n, name, { timeout: TIMEOUT_MS });
+    await settle(page);
+    report.glb = await page.evaluate(() => JSON.parse(window.pelage.page.report()));
+    await shot(page, "glb.png");
+  }
+  report.errors = await page.evaluate(() => window.pelage.error);
+  await context.close();
+
+  // 5. The page where the browser has no WebGPU.
+  const bare = await browser.newContext({ viewport: { width: 800, height: 450 } });
+  await bare.addInitScript(() => {
+    Object.defineProperty(Navigator.prototype, "gpu", { get: () => undefined, configurable: true });
+  });
+  const { page: nogpu } = await open(bare);
+  report.nowebgpu = await nogpu.evaluate(() => ({
+    state: window.pelage.state,
+    message: document.getElementById("message").textContent,
+    visible: !document.getElementById("message").hidden,
+  }));
+  await nogpu.screenshot({ path: path.join(out, "nowebgpu.png") });
+  await bare.close();
+} catch (e) {
+  failed = e;
+  report.failure = String(e.stack ?? e);
+} finally {
+  fs.writeFileSync(path.join(out, "report.json"), JSON.stringify(report, null, 2));
+  await browser.close();
+  server.close();
+}
+if (failed) {
+  console.error(`drive: ${failed.stack ?? failed}`);
+  console.error(report.console.slice(-20).join("\n"));
+  process.exit(1);
+}
+log(`wrote ${out}`);

@@ -1,0 +1,262 @@
+//! The web page's tests, run by `pelage_test::harness` (a test whose need the machine lacks is
+//! reported as ignored, never passed; with `CI=true` it fails).
+//!
+//! - The page's scene and controls on a native device ([`Viewer`] offscreen), no browser.
+//! - The built page (`out/web`, from `scripts/web`) in headless Chromium, driven by
+//!   `browser/drive.mjs` through Playwright: it must start, draw the creature with its fur
+//!   (the canvas matches the same view drawn natively, by FLIP), re-bake from the sliders,
+//!   open a .glb from the file picker, and say in words when the browser has no WebGPU.
+
+use pelage_render::COLOR_FORMAT;
+use pelage_test::harness;
+use pelage_test::{flip_compare, gltf_assets, output_dir, tests, with_gpu, workspace_root};
+use pelage_web::viewer::{Controls, Viewer};
+use std::path::Path;
+use std::process::{Command, ExitCode};
+
+fn main() -> ExitCode {
+    harness::run(
+        harness::gpu_probe,
+        &[
+            tests!(Adapter: viewer_draws_fur_and_its_controls_change_it, viewer_opens_gltf_bytes),
+            tests!(Browser: page_in_chromium_draws_what_the_engine_draws),
+        ],
+    )
+}
+
+/// The subject's share of the picture: pixels that differ from `other` by more than a few
+/// levels in any channel, as a fraction.
+fn changed(a: &[u8], b: &[u8]) -> f64 {
+    let n = a
+        .chunks_exact(4)
+        .zip(b.chunks_exact(4))
+        .filter(|(p, q)| (0..3).any(|c| p[c].abs_diff(q[c]) > 12))
+        .count();
+    n as f64 / (a.len() / 4) as f64
+}
+
+/// A paused viewer at the start of its clip: the view every comparison uses.
+fn paused_viewer() -> Viewer {
+    let ctx = with_gpu(|ctx| ctx.clone());
+    let mut v = Viewer::new(ctx, COLOR_FORMAT).expect("the viewer starts");
+    v.set_playing(false);
+    v.seek(0.0);
+    v
+}
+
+/// Two frames (the first makes the pipelines), the second read back.
+fn picture(v: &mut Viewer, w: u32, h: u32) -> Vec<u8> {
+    v.frame_rgba8(1.0 / 60.0, w, h).expect("a frame");
+    v.frame_rgba8(1.0 / 60.0, w, h).expect("a frame")
+}
+
+fn viewer_draws_fur_and_its_controls_change_it() {
+    let (w, h) = (160, 120);
+    let mut v = paused_viewer();
+    let start = v.controls();
+    let fur = picture(&mut v, w, h);
+    let r = v.report();
+    assert!(r.shells >= 2 && r.fins > 0, "{r:?}");
+
+    let bare = Controls {
+        shells: false,
+        fins: false,
+        strands: false,
+        ..start
+    };
+    assert!(
+        !v.set_controls(bare).unwrap(),
+        "switching fur off needs no bake"
+    );
+    let nofur = picture(&mut v, w, h);
+    assert_eq!((v.report().shells, v.report().fins), (0, 0));
+    let fur_share = changed(&fur, &nofur);
+    assert!(
+        fur_share > 0.02,
+        "the fur changes {fur_share:.3} of the picture"
+    );
+
+    let longer = Controls {
+        length: start.length * 2.0,
+        ..start
+    };
+    assert!(
+        !v.set_controls(longer).unwrap(),
+        "length is a look, not a bake"
+    );
+    assert_eq!(v.report().bakes, 1);
+    let long = picture(&mut v, w, h);
+    assert!(
+        changed(&fur, &long) > 0.01,
+        "longer fur changes the picture"
+    );
+
+    let curly = Controls {
+        density: start.density / 4,
+        curl: 3.0,
+        ..longer
+    };
+    assert!(v.set_controls(curly).unwrap(), "density and curl re-bake");
+    assert_eq!(v.report().bakes, 2);
+    let rebaked = picture(&mut v, w, h);
+    assert!(
+        changed(&long, &rebaked) > 0.005,
+        "the re-bake changes the picture"
+    );
+    assert_eq!(v.controls(), curly);
+}
+
+fn viewer_opens_gltf_bytes() {
+    let mut v = paused_viewer();
+    let e = v
+        .load_gltf("broken.glb", b"glTF\x02\0\0\0not a glb")
+        .unwrap_err();
+    assert!(e.contains("broken.glb"), "{e}");
+    assert_eq!(
+        v.report().subject,
+        "built-in creature",
+        "a bad file keeps the subject"
+    );
+    let fox = gltf_assets().join("Fox/Fox.glb");
+    let bytes = std::fs::read(&fox).unwrap_or_else(|e| panic!("{}: {e}", fox.display()));
+    v.load_gltf("Fox.glb", &bytes).expect("the Fox opens");
+    let r = v.report();
+    assert_eq!((r.subject.as_str(), r.triangles), ("Fox.glb", 576));
+    assert!(r.duration > 0.0, "its clips play");
+    let img = picture(&mut v, 96, 72);
+    assert!(r.bakes == 2 && img.len() == 96 * 72 * 4);
+    assert!(v.report().fins > 0, "the Fox has fur");
+}
+
+/// Reads a PNG the browser wrote as RGBA8.
+fn png(path: &Path) -> (u32, u32, Vec<u8>) {
+    let img = image::open(path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+        .to_rgba8();
+    (img.width(), img.height(), img.into_raw())
+}
+
+/// FLIP of the browser's `name` against the native `reference`; the error map and the native
+/// picture are left beside the browser's for a look.
+fn against_native(dir: &Path, name: &str, reference: &[u8], w: u32, h: u32) -> f32 {
+    let (bw, bh, browser) = png(&dir.join(name));
+    assert_eq!((bw, bh), (w, h), "{name}: the canvas size");
+    let (stats, map) = flip_compare(w, h, reference, &browser, 0.99);
+    let native = dir.join(name.replace(".png", "-native.png"));
+    let _ = pelage_asset::output::write_png_rgba8(&native, w, h, reference);
+    let rgba: Vec<u8> = map
+        .chunks_exact(3)
+        .flat_map(|p| [p[0], p[1], p[2], 255])
+        .collect();
+    let diff = dir.join(name.replace(".png", "-flip.png"));
+    let _ = pelage_asset::output::write_png_rgba8(&diff, w, h, &rgba);
+    eprintln!(
+        "{name}: FLIP against the native render: mean {:.4}, 99th percentile {:.3}",
+        stats.mean, stats.percentile_value
+    );
+    stats.mean
+}
+
+fn page_in_chromium_draws_what_the_engine_draws() {
+    let root = workspace_root();
+    let dir = output_dir().join("web");
+    let _ = std::fs::remove_dir_all(&dir);
+    let fox = gltf_assets().join("Fox/Fox.glb");
+    let o = Command::new("node")
+        .arg(root.join("apps/pelage-web/browser/drive.mjs"))
+        .args(["--dir".as_ref(), root.join("out/web").as_os_str()])
+        .args(["--out".as_ref(), dir.as_os_str()])
+        .args(["--glb".as_ref(), fox.as_os_str()])
+        .args(["--chromium".as_ref(), pelage_test::chromium().as_os_str()])
+        .output()
+        .expect("node runs");
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    eprintln!("{stdout}");
+    assert!(
+        o.status.success(),
+        "driving the page failed:\n{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let report: serde_json::Value = serde_json::from_slice(
+        &std::fs::read(dir.join("report.json")).expect("drive.mjs writes report.json"),
+    )
+    .expect("report.json is JSON");
+    let num = |v: &serde_json::Value| v.as_f64().unwrap_or(f64::NAN);
+    assert_eq!(report["state"], "running", "{report:#}");
+    assert!(
+        report["errors"].is_null(),
+        "the page reported {}",
+        report["errors"]
+    );
+    let console = report["console"].as_array().cloned().unwrap_or_default();
+    let problems: Vec<_> = console
+        .iter()
+        .filter_map(|l| l.as_str())
+        .filter(|l| l.contains("panicked") || l.contains("wgpu:") || l.starts_with("pageerror"))
+        .collect();
+    assert!(problems.is_empty(), "the page logged errors: {problems:#?}");
+    eprintln!(
+        "first furry frame {:.0} ms after the page's script started; a re-bake {:.0} ms",
+        num(&report["firstFrameMs"]),
+        num(&report["bakeMs"])
+    );
+    assert!(num(&report["walking"]["time"]) > 0.0, "the clip plays");
+    let paused = &report["paused"];
+    assert!(
+        num(&paused["shells"]) >= 2.0 && num(&paused["fins"]) > 0.0,
+        "{paused}"
+    );
+    assert_eq!(report["nofur"]["shells"], 0);
+    assert_eq!(
+        num(&report["rebaked"]["bakes"]),
+        num(&paused["bakes"]) + 2.0
+    );
+    assert_eq!(report["glb"]["subject"], "Fox.glb");
+
+    // The canvas, paused at 0 s, against the same view drawn natively.
+    let (w, h) = (
+        num(&report["canvas"][0]) as u32,
+        num(&report["canvas"][1]) as u32,
+    );
+    let mut v = paused_viewer();
+    let start = v.controls();
+    let native = picture(&mut v, w, h);
+    let flip = against_native(&dir, "fur.png", &native, w, h);
+    assert!(
+        flip < 0.03,
+        "the page's fur differs from the engine's: FLIP {flip:.4}"
+    );
+    let (_, _, fur) = png(&dir.join("fur.png"));
+    let (_, _, nofur) = png(&dir.join("nofur.png"));
+    let (_, _, rebaked) = png(&dir.join("rebaked.png"));
+    let fur_share = changed(&fur, &nofur);
+    assert!(
+        fur_share > 0.02,
+        "the fur changes {fur_share:.3} of the canvas"
+    );
+    assert!(
+        changed(&fur, &rebaked) > 0.005,
+        "the re-bake changes the canvas"
+    );
+
+    // The re-bake through the sliders, natively.
+    let curly = Controls {
+        density: 4000,
+        curl: 3.0,
+        ..start
+    };
+    v.set_controls(curly).expect("the same controls natively");
+    let native = picture(&mut v, w, h);
+    let flip = against_native(&dir, "rebaked.png", &native, w, h);
+    assert!(
+        flip < 0.03,
+        "the page's re-baked fur differs: FLIP {flip:.4}"
+    );
+
+    // Without WebGPU the page says so.
+    let nowebgpu = &report["nowebgpu"];
+    assert_eq!(nowebgpu["state"], "unsupported");
+    assert_eq!(nowebgpu["visible"], true);
+    let message = nowebgpu["message"].as_str().unwrap_or_default();
+    assert!(message.contains("WebGPU"), "{message}");
+}

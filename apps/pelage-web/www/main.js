@@ -1,0 +1,229 @@
+// The page's script: checks for WebGPU, starts the wasm viewer on the canvas, runs the frame
+// loop and connects the pointer, the panel and the timeline to it. State for scripts and tests
+// is on window.pelage: {state, frames, firstFrameMs, bakes, lastBakeMs, error, report}.
+
+import init, { start } from "./pelage_web.js";
+
+const $ = (id) => document.getElementById(id);
+const canvas = $("canvas");
+const pelage = (window.pelage = {
+  state: "loading", // loading | running | unsupported | failed
+  frames: 0,
+  firstFrameMs: null,
+  bakes: 0,
+  lastBakeMs: null,
+  error: null,
+  report: null,
+});
+
+function show(text, state) {
+  pelage.state = state;
+  pelage.error = text;
+  const m = $("message");
+  m.textContent = text;
+  m.hidden = false;
+  $("status").textContent = text;
+}
+
+function status(text) {
+  $("status").textContent = text;
+}
+
+// The canvas's backing size: its CSS size times the device pixel ratio and the chosen scale.
+function sizeCanvas() {
+  const scale = Number($("scale").value) * (window.devicePixelRatio || 1);
+  const w = Math.max(1, Math.round(canvas.clientWidth * scale));
+  const h = Math.max(1, Math.round(canvas.clientHeight * scale));
+  if (canvas.width !== w || canvas.height !== h) {
+    canvas.width = w;
+    canvas.height = h;
+  }
+}
+
+async function main() {
+  const t0 = performance.now();
+  if (!("gpu" in navigator) || !navigator.gpu) {
+    show(
+      "This browser does not offer WebGPU, which pelage draws with.\n" +
+        "Use a current Chrome, Edge or Safari, or Firefox 141 or later; " +
+        "on Linux, Chrome needs chrome://flags/#enable-unsafe-webgpu.",
+      "unsupported",
+    );
+    return;
+  }
+  const adapter = await navigator.gpu.requestAdapter().catch(() => null);
+  if (!adapter) {
+    show(
+      "This browser has WebGPU but no adapter for it (the GPU is blocked, disabled or " +
+        "missing).\nTry enabling hardware acceleration, or another browser.",
+      "unsupported",
+    );
+    return;
+  }
+  status("loading the engine…");
+  await init();
+  sizeCanvas();
+  status("baking the fur and building the pipelines…");
+  // Let the status paint before the long synchronous start.
+  await new Promise((r) => requestAnimationFrame(() => setTimeout(r, 0)));
+  let page;
+  try {
+    page = await start(canvas);
+  } catch (e) {
+    show(`pelage could not start: ${e.message ?? e}`, "failed");
+    return;
+  }
+  pelage.state = "running";
+  pelage.page = page;
+  const startMs = performance.now() - t0;
+  connect(page);
+
+  let last = performance.now();
+  let playing = true;
+  const frame = (now) => {
+    sizeCanvas();
+    const dt = Math.min((now - last) / 1000, 0.25);
+    last = now;
+    try {
+      page.frame(dt);
+    } catch (e) {
+      show(`rendering failed: ${e.message ?? e}`, "failed");
+      return;
+    }
+    pelage.frames += 1;
+    if (pelage.firstFrameMs === null) {
+      pelage.firstFrameMs = performance.now() - t0;
+      console.log(`pelage: started in ${startMs.toFixed(0)} ms, first frame at ${pelage.firstFrameMs.toFixed(0)} ms`);
+    }
+    if (pelage.frames % 10 === 1) {
+      const r = JSON.parse(page.report());
+      pelage.report = r;
+      pelage.bakes = r.bakes;
+      const bake = pelage.lastBakeMs === null ? "" : `, last bake ${pelage.lastBakeMs.toFixed(0)} ms`;
+      status(
+        `${r.subject}: ${r.triangles} triangles, ${r.shells} shells, ${r.fins} fins, ` +
+          `${r.strands} strands\nfirst frame ${pelage.firstFrameMs.toFixed(0)} ms${bake}\n${r.adapter}`,
+      );
+    }
+    const r = pelage.report;
+    if (r && r.duration > 0) {
+      const time = $("time");
+      time.max = r.duration;
+      if (playing && document.activeElement !== time) {
+        time.value = (Number(time.value) + dt) % r.duration;
+      }
+      $("clock").textContent = `${Number(time.value).toFixed(2)} s`;
+    }
+    requestAnimationFrame(frame);
+  };
+  requestAnimationFrame(frame);
+
+  $("play").addEventListener("click", () => {
+    playing = !playing;
+    page.set_playing(playing);
+    $("play").textContent = playing ? "❚❚" : "▶";
+    $("play").setAttribute("aria-label", playing ? "pause" : "play");
+  });
+  $("time").addEventListener("input", () => page.seek(Number($("time").value)));
+}
+
+// The panel's controls, the pointer and the file picker.
+function connect(page) {
+  const controls = JSON.parse(page.controls());
+  const fields = {
+    shells: "checked", fins: "checked", strands: "checked",
+    shell_count: "value", length: "value", density: "value", curl: "value",
+  };
+  const label = (id) => {
+    const out = document.querySelector(`output[for=${id}]`);
+    if (out) out.textContent = $(id).value;
+  };
+  for (const [id, prop] of Object.entries(fields)) {
+    $(id)[prop] = controls[id];
+    label(id);
+    $(id).addEventListener("input", () => label(id));
+    // Sliders apply when let go ("change"); checkboxes at once.
+    $(id).addEventListener("change", () => apply(page, fields));
+  }
+  $("scale").addEventListener("change", sizeCanvas);
+  window.addEventListener("resize", sizeCanvas);
+
+  // Orbit (drag), pan (right- or shift-drag), zoom (wheel, two-finger pinch).
+  const pointers = new Map();
+  let pinch = null;
+  canvas.addEventListener("contextmenu", (e) => e.preventDefault());
+  canvas.addEventListener("pointerdown", (e) => {
+    canvas.setPointerCapture(e.pointerId);
+    pointers.set(e.pointerId, { x: e.clientX, y: e.clientY, button: e.button, shift: e.shiftKey });
+    pinch = null;
+  });
+  canvas.addEventListener("pointermove", (e) => {
+    const p = pointers.get(e.pointerId);
+    if (!p) return;
+    const dx = e.clientX - p.x, dy = e.clientY - p.y;
+    p.x = e.clientX;
+    p.y = e.clientY;
+    if (pointers.size === 2) {
+      const [a, b] = [...pointers.values()];
+      const d = Math.hypot(a.x - b.x, a.y - b.y);
+      if (pinch !== null && d > 0) page.zoom(Math.log(d / pinch) / Math.log(1 / 0.9));
+      pinch = d;
+    } else if (p.button === 2 || p.button === 1 || p.shift) {
+      page.pan(dx, dy, canvas.clientHeight);
+    } else {
+      page.orbit(dx, dy);
+    }
+  });
+  const up = (e) => { pointers.delete(e.pointerId); pinch = null; };
+  canvas.addEventListener("pointerup", up);
+  canvas.addEventListener("pointercancel", up);
+  canvas.addEventListener("wheel", (e) => {
+    e.preventDefault();
+    page.zoom(-e.deltaY / 100);
+  }, { passive: false });
+
+  const open = async (file) => {
+    status(`opening ${file.name}…`);
+    try {
+      const bytes = new Uint8Array(await file.arrayBuffer());
+      const t = performance.now();
+      page.load_gltf(file.name, bytes);
+      pelage.lastBakeMs = performance.now() - t;
+      $("message").hidden = true;
+    } catch (e) {
+      show(`${e.message ?? e}`, "running");
+      setTimeout(() => { $("message").hidden = true; }, 4000);
+    }
+  };
+  $("file").addEventListener("change", () => $("file").files[0] && open($("file").files[0]));
+  const view = $("view");
+  view.addEventListener("dragover", (e) => { e.preventDefault(); $("drop").hidden = false; });
+  view.addEventListener("dragleave", () => { $("drop").hidden = true; });
+  view.addEventListener("drop", (e) => {
+    e.preventDefault();
+    $("drop").hidden = true;
+    const file = e.dataTransfer.files[0];
+    if (file) open(file);
+  });
+}
+
+function apply(page, fields) {
+  const c = {};
+  for (const [id, prop] of Object.entries(fields)) {
+    c[id] = prop === "checked" ? $(id).checked : Number($(id).value);
+  }
+  c.shell_count = Math.round(c.shell_count);
+  c.density = Math.round(c.density);
+  const t = performance.now();
+  try {
+    if (page.set_controls(JSON.stringify(c))) {
+      pelage.lastBakeMs = performance.now() - t;
+      console.log(`pelage: re-baked in ${pelage.lastBakeMs.toFixed(0)} ms`);
+    }
+    pelage.bakes = JSON.parse(page.report()).bakes;
+  } catch (e) {
+    status(`${e.message ?? e}`);
+  }
+}
+
+main().catch((e) => show(`pelage could not start: ${e.message ?? e}`, "failed"));
