@@ -1,9 +1,13 @@
 // Drives the built page (out/web) in headless Chromium and writes what it saw to OUT:
-//   node apps/pelage-web/browser/drive.mjs --dir out/web --out DIR [--glb FILE] [--chromium PATH]
+//   node apps/pelage-web/browser/drive.mjs --dir out/web --out DIR [--glb FILE] [--docs PNG]
+//       [--chromium PATH]
 // It serves DIR on 127.0.0.1, loads the page with WebGPU (SwiftShader where there is no GPU),
 // pauses the clip at 0 s, waits for frames, and takes the canvas: with fur (fur.png), without
-// (nofur.png), after a density/curl re-bake through the sliders (rebaked.png), with a .glb
-// opened through the file picker (glb.png), and the page without WebGPU (nowebgpu.png). The
+// (nofur.png), after a density/curl re-bake through the sliders (rebaked.png), scrubbed to
+// 0.5 s (scrubbed.png), dragged (orbited.png) and wheeled (zoomed.png), with a .glb
+// opened through the file picker (glb.png), the page without WebGPU (nowebgpu.png), and
+// compiles every shader on shaders.html (report.shaders). With --docs, first a picture of the
+// whole page walking. The
 // checks are made by the Rust test that runs this (apps/pelage-web/tests/browser.rs), from
 // OUT/report.json and the PNGs. Exits non-zero when the page could not be driven.
 
@@ -74,7 +78,7 @@ async function settle(page, n = SETTLE_FRAMES) {
   );
 }
 async function shot(page, name) {
-  await page.locator("#canvas").screenshot({ path: path.join(out, name) });
+  await page.locator("#canvas").screenshot({ path: path.join(out, name), timeout: TIMEOUT_MS });
 }
 async function setControl(page, id, value) {
   await page.evaluate(([id, value]) => {
@@ -88,6 +92,20 @@ async function setControl(page, id, value) {
 
 let failed = null;
 try {
+  // 0. A picture of the page for the docs (--docs FILE): larger, full resolution, walking.
+  if (args.docs) {
+    const docs = await browser.newContext({ viewport: { width: 1200, height: 640 }, deviceScaleFactor: 1 });
+    const { page } = await open(docs);
+    await page.evaluate(() => {
+      document.getElementById("scale").value = "1";
+      document.getElementById("scale").dispatchEvent(new Event("change"));
+    });
+    await settle(page, 20);
+    await page.screenshot({ path: args.docs, timeout: TIMEOUT_MS });
+    log(`wrote ${args.docs}`);
+    await docs.close();
+  }
+
   // 1. The page with WebGPU: the creature walking, then paused at 0 s.
   const context = await browser.newContext({ viewport: { width: 800, height: 450 }, deviceScaleFactor: 1 });
   const { page, started } = await open(context);
@@ -97,10 +115,16 @@ try {
   await page.waitForFunction(() => window.pelage.firstFrameMs !== null, null, { timeout: TIMEOUT_MS });
   report.firstFrameMs = await page.evaluate(() => window.pelage.firstFrameMs);
   report.wallToFirstFrameMs = Date.now() - started;
-  log(`first frame ${report.firstFrameMs.toFixed(0)} ms after the script started`);
+  log(`first frame drawn ${report.firstFrameMs.toFixed(0)} ms after the page was opened`);
   await settle(page, 10);
+  // Frame time walking, after the first frames (which compile the pipelines).
+  const [f0, t0] = await page.evaluate(() => [window.pelage.frames, performance.now()]);
+  await settle(page, 10);
+  const [f1, t1] = await page.evaluate(() => [window.pelage.frames, performance.now()]);
+  report.walkingFrameMs = (t1 - t0) / (f1 - f0);
   report.walking = await page.evaluate(() => JSON.parse(window.pelage.page.report()));
-  await page.screenshot({ path: path.join(out, "page.png") });
+  log(`walking at 50% resolution: ${report.walkingFrameMs.toFixed(0)} ms a frame`);
+  await page.screenshot({ path: path.join(out, "page.png"), timeout: TIMEOUT_MS });
   await page.evaluate(() => {
     document.getElementById("scale").value = "1";
     document.getElementById("scale").dispatchEvent(new Event("change"));
@@ -130,7 +154,25 @@ try {
   log(`re-bake ${report.bakeMs.toFixed(0)} ms`);
   await shot(page, "rebaked.png");
 
-  // 4. A .glb through the file picker.
+  // 4. A person's hands: scrub the timeline, drag to orbit, wheel to zoom.
+  await setControl(page, "time", 0.5);
+  await settle(page);
+  report.scrubbed = await page.evaluate(() => JSON.parse(window.pelage.page.report()));
+  await shot(page, "scrubbed.png");
+  const box = await page.locator("#canvas").boundingBox();
+  const [cx, cy] = [box.x + box.width / 2, box.y + box.height / 2];
+  await page.mouse.move(cx, cy);
+  await page.mouse.down();
+  for (let i = 1; i <= 10; i++) await page.mouse.move(cx + 16 * i, cy + 3 * i);
+  await page.mouse.up();
+  await settle(page);
+  await shot(page, "orbited.png");
+  await page.mouse.move(cx, cy);
+  await page.mouse.wheel(0, -400);
+  await settle(page);
+  await shot(page, "zoomed.png");
+
+  // 5. A .glb through the file picker.
   if (args.glb) {
     await page.locator("#file").setInputFiles(args.glb);
     const name = path.basename(args.glb);
@@ -140,9 +182,17 @@ try {
     await shot(page, "glb.png");
   }
   report.errors = await page.evaluate(() => window.pelage.error);
+  await page.close();
+
+  // 6. Every shader pelage composes, compiled by the browser's WGSL compiler.
+  const shaders = await context.newPage();
+  await shaders.goto(`${base}shaders.html`);
+  await shaders.waitForFunction(() => window.shaderCheck && window.shaderCheck.done, null, { timeout: TIMEOUT_MS });
+  report.shaders = await shaders.evaluate(() => window.shaderCheck);
+  log(`shaders: ${report.shaders.modules} modules, ${report.shaders.failures.length} failed`);
   await context.close();
 
-  // 5. The page where the browser has no WebGPU.
+  // 7. The page where the browser has no WebGPU.
   const bare = await browser.newContext({ viewport: { width: 800, height: 450 } });
   await bare.addInitScript(() => {
     Object.defineProperty(Navigator.prototype, "gpu", { get: () => undefined, configurable: true });
@@ -153,7 +203,7 @@ try {
     message: document.getElementById("message").textContent,
     visible: !document.getElementById("message").hidden,
   }));
-  await nogpu.screenshot({ path: path.join(out, "nowebgpu.png") });
+  await nogpu.screenshot({ path: path.join(out, "nowebgpu.png"), timeout: TIMEOUT_MS });
   await bare.close();
 } catch (e) {
   failed = e;

@@ -5,6 +5,8 @@
 
 use crate::viewer::{Controls, Viewer};
 use pelage_render::GpuContext;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
@@ -52,6 +54,8 @@ pub struct Page {
     canvas: HtmlCanvasElement,
     /// The frame's resolve target, copied to the canvas: see [`Frame`].
     frame: Option<Frame>,
+    /// Set when the GPU has finished the work watched by [`Page::watch_gpu`].
+    gpu_done: Arc<AtomicBool>,
 }
 
 /// A real sRGB texture the frame resolves into before it is copied to the canvas. Resolving
@@ -127,6 +131,7 @@ pub async fn start(canvas: HtmlCanvasElement) -> Result<Page, JsError> {
         config,
         canvas,
         frame: None,
+        gpu_done: Arc::new(AtomicBool::new(false)),
     })
 }
 
@@ -173,6 +178,20 @@ impl Page {
         ctx.queue.submit([enc.finish()]);
         ctx.queue.present(texture);
         Ok(())
+    }
+
+    /// Watches the work submitted so far: [`Page::gpu_caught_up`] turns true once the GPU has
+    /// finished it (how the page times its first frame as drawn, not merely submitted).
+    pub fn watch_gpu(&mut self) {
+        let done = Arc::new(AtomicBool::new(false));
+        self.gpu_done = done.clone();
+        (self.viewer.context().queue)
+            .on_submitted_work_done(move || done.store(true, Ordering::Relaxed));
+    }
+
+    /// Whether the GPU has finished the work [`Page::watch_gpu`] watched.
+    pub fn gpu_caught_up(&self) -> bool {
+        self.gpu_done.load(Ordering::Relaxed)
     }
 
     /// Turns the camera by a drag of `dx`, `dy` CSS pixels.

@@ -5,7 +5,9 @@
 //! - The built page (`out/web`, from `scripts/web`) in headless Chromium, driven by
 //!   `browser/drive.mjs` through Playwright: it must start, draw the creature with its fur
 //!   (the canvas matches the same view drawn natively, by FLIP), re-bake from the sliders,
-//!   open a .glb from the file picker, and say in words when the browser has no WebGPU.
+//!   scrub, orbit and zoom,
+//!   open a .glb from the file picker, compile every shader pelage has, and say in words when
+//!   the browser has no WebGPU.
 
 use pelage_render::COLOR_FORMAT;
 use pelage_test::harness;
@@ -196,7 +198,7 @@ fn page_in_chromium_draws_what_the_engine_draws() {
         .collect();
     assert!(problems.is_empty(), "the page logged errors: {problems:#?}");
     eprintln!(
-        "first furry frame {:.0} ms after the page's script started; a re-bake {:.0} ms",
+        "first furry frame drawn {:.0} ms after the page was opened; a re-bake {:.0} ms",
         num(&report["firstFrameMs"]),
         num(&report["bakeMs"])
     );
@@ -239,6 +241,19 @@ fn page_in_chromium_draws_what_the_engine_draws() {
         "the re-bake changes the canvas"
     );
 
+    // Scrubbing, orbiting and zooming each move the picture.
+    let scrubbed = num(&report["scrubbed"]["time"]);
+    assert!((scrubbed - 0.5).abs() < 0.01, "scrubbed to {scrubbed} s");
+    let (_, _, scrub) = png(&dir.join("scrubbed.png"));
+    let (_, _, orbit) = png(&dir.join("orbited.png"));
+    let (_, _, zoom) = png(&dir.join("zoomed.png"));
+    assert!(
+        changed(&rebaked, &scrub) > 0.005,
+        "the timeline moves the creature"
+    );
+    assert!(changed(&scrub, &orbit) > 0.05, "a drag turns the camera");
+    assert!(changed(&orbit, &zoom) > 0.05, "the wheel zooms");
+
     // The re-bake through the sliders, natively.
     let curly = Controls {
         density: 4000,
@@ -252,6 +267,16 @@ fn page_in_chromium_draws_what_the_engine_draws() {
         flip < 0.03,
         "the page's re-baked fur differs: FLIP {flip:.4}"
     );
+
+    // Every shader compiles in the browser (its WGSL compiler is stricter than naga).
+    let shaders = &report["shaders"];
+    assert_eq!(
+        num(&shaders["modules"]) as usize,
+        pelage_render::shaders::all().len(),
+        "{shaders}"
+    );
+    let failures = shaders["failures"].as_array().map_or(1, Vec::len);
+    assert_eq!(failures, 0, "shaders the browser refuses: {shaders:#}");
 
     // Without WebGPU the page says so.
     let nowebgpu = &report["nowebgpu"];

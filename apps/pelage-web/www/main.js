@@ -1,6 +1,7 @@
 // The page's script: checks for WebGPU, starts the wasm viewer on the canvas, runs the frame
 // loop and connects the pointer, the panel and the timeline to it. State for scripts and tests
-// is on window.pelage: {state, frames, firstFrameMs, bakes, lastBakeMs, error, report}.
+// is on window.pelage: {state, frames, firstFrameMs, meanFrameMs, bakes, lastBakeMs, error,
+// report, adapter}.
 
 import init, { start } from "./pelage_web.js";
 
@@ -9,7 +10,9 @@ const canvas = $("canvas");
 const pelage = (window.pelage = {
   state: "loading", // loading | running | unsupported | failed
   frames: 0,
-  firstFrameMs: null,
+  firstFrameMs: null, // since the page was opened, once the GPU has drawn the first frame
+  adapter: null,
+  meanFrameMs: null, // over the last 30 frames
   bakes: 0,
   lastBakeMs: null,
   error: null,
@@ -60,6 +63,8 @@ async function main() {
     );
     return;
   }
+  const info = adapter.info ?? {};
+  pelage.adapter = ["WebGPU:", info.vendor, info.architecture, info.description].filter(Boolean).join(" ");
   status("loading the engine…");
   await init();
   sizeCanvas();
@@ -80,9 +85,13 @@ async function main() {
 
   let last = performance.now();
   let playing = true;
+  const intervals = [];
   const frame = (now) => {
     sizeCanvas();
     const dt = Math.min((now - last) / 1000, 0.25);
+    intervals.push(now - last);
+    if (intervals.length > 30) intervals.shift();
+    pelage.meanFrameMs = intervals.reduce((a, b) => a + b, 0) / intervals.length;
     last = now;
     try {
       page.frame(dt);
@@ -91,18 +100,29 @@ async function main() {
       return;
     }
     pelage.frames += 1;
-    if (pelage.firstFrameMs === null) {
-      pelage.firstFrameMs = performance.now() - t0;
-      console.log(`pelage: started in ${startMs.toFixed(0)} ms, first frame at ${pelage.firstFrameMs.toFixed(0)} ms`);
+    if (pelage.frames === 1) {
+      // The first frame counts once the GPU has drawn it, not when it was submitted.
+      page.watch_gpu();
+      const waited = () => {
+        if (!page.gpu_caught_up()) return setTimeout(waited, 2);
+        pelage.firstFrameMs = performance.now();
+        console.log(
+          `pelage: script at ${t0.toFixed(0)} ms, engine started ${startMs.toFixed(0)} ms later, ` +
+            `first frame drawn ${pelage.firstFrameMs.toFixed(0)} ms after the page was opened`,
+        );
+      };
+      waited();
     }
     if (pelage.frames % 10 === 1) {
       const r = JSON.parse(page.report());
       pelage.report = r;
       pelage.bakes = r.bakes;
       const bake = pelage.lastBakeMs === null ? "" : `, last bake ${pelage.lastBakeMs.toFixed(0)} ms`;
+      const first = pelage.firstFrameMs === null ? "…" : pelage.firstFrameMs.toFixed(0);
       status(
         `${r.subject}: ${r.triangles} triangles, ${r.shells} shells, ${r.fins} fins, ` +
-          `${r.strands} strands\nfirst frame ${pelage.firstFrameMs.toFixed(0)} ms${bake}\n${r.adapter}`,
+          `${r.strands} strands\n${pelage.meanFrameMs.toFixed(0)} ms a frame, first frame ${first} ms` +
+          `${bake}\n${pelage.adapter}`,
       );
     }
     const r = pelage.report;
