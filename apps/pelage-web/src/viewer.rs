@@ -1,6 +1,6 @@
 //! The page's scene, with nothing of the browser in it: the built-in creature (or a dropped
 //! glTF file) with its fur, on the cobbled ground, under the viewer's light, drawn by pelage's
-//! [`Renderer`] into whatever view it is given. The browser glue ([`crate::web`]) gives it the
+//! [`Renderer`] into whatever view it is given. The browser glue (the `web` module) gives it the
 //! canvas's texture each frame; the native tests give it an offscreen one, so every control of
 //! the page is tested without a browser as well as in one.
 //!
@@ -10,7 +10,7 @@
 use glam::Vec3;
 use pelage_asset::fur_preset::{self, FurPreset};
 use pelage_asset::gltf::ImportOptions;
-use pelage_core::camera::{Camera, DirectionalLight};
+use pelage_core::camera::DirectionalLight;
 use pelage_core::creature::{self, CreatureParams};
 use pelage_core::fur::{self, FurParams};
 use pelage_core::mesh::Aabb;
@@ -199,33 +199,22 @@ impl Viewer {
         width: u32,
         height: u32,
     ) -> Result<FrameStats, Error> {
-        let mut buffers = self.buffers.take();
-        if buffers
-            .as_ref()
-            .is_none_or(|b| (b.width, b.height) != (width, height))
-        {
-            let format = self.renderer.settings.color_format;
-            let made = FrameBuffers::new(&self.ctx, width, height, format);
-            buffers = Some(made.map_err(|e| e.to_string())?);
-        }
-        let buffers = self.buffers.insert(buffers.ok_or("no frame buffers")?);
-        let buffers = &*buffers;
-        // The buffers are the viewer's own; drawing borrows the rest of it.
-        let views = TargetViews { buffers, resolve };
-        let stats = Self::draw(
-            &self.ctx,
-            &mut self.renderer,
-            &mut self.subject,
-            &self.ground,
-            &self.controls,
-            &mut self.clock,
-            self.orbit.camera(FOV_Y),
+        let buffers = match self.buffers.take() {
+            Some(b) if (b.width, b.height) == (width, height) => b,
+            _ => {
+                let format = self.renderer.settings.color_format;
+                FrameBuffers::new(&self.ctx, width, height, format).map_err(|e| e.to_string())?
+            }
+        };
+        let drawn = self.draw(
             dt,
-            views,
-        )?;
-        self.stats = stats;
-        self.frames += 1;
-        Ok(stats)
+            TargetViews {
+                buffers: &buffers,
+                resolve,
+            },
+        );
+        self.buffers = Some(buffers);
+        drawn
     }
 
     /// Draws a frame `dt` seconds after the last into an offscreen image and reads it back
@@ -235,43 +224,20 @@ impl Viewer {
     pub fn frame_rgba8(&mut self, dt: f32, width: u32, height: u32) -> Result<Vec<u8>, Error> {
         let target = pelage_render::OffscreenTarget::new(&self.ctx, width, height)
             .map_err(|e| e.to_string())?;
-        let stats = Self::draw(
-            &self.ctx,
-            &mut self.renderer,
-            &mut self.subject,
-            &self.ground,
-            &self.controls,
-            &mut self.clock,
-            self.orbit.camera(FOV_Y),
-            dt,
-            (&target).into(),
-        )?;
-        self.stats = stats;
-        self.frames += 1;
+        self.draw(dt, (&target).into())?;
         target.read_rgba8(&self.ctx).map_err(|e| e.to_string())
     }
 
-    #[allow(clippy::too_many_arguments)] // the viewer's fields, borrowed apart
-    fn draw(
-        ctx: &GpuContext,
-        renderer: &mut Renderer,
-        s: &mut Subject,
-        ground: &(GpuMesh, GpuMaterial),
-        controls: &Controls,
-        clock: &mut Clock,
-        camera: Camera,
-        dt: f32,
-        views: TargetViews<'_>,
-    ) -> Result<FrameStats, Error> {
-        let duration = s.duration();
-        clock.advance(dt.clamp(0.0, 1.0), duration);
-        let pose = s.model.pose(s.clip, clock.time);
-        s.gpu.update(ctx, &s.model, &pose);
-        s.gpu.advance_dynamics(ctx, clock.sim_time);
+    fn draw(&mut self, dt: f32, views: TargetViews<'_>) -> Result<FrameStats, Error> {
+        let s = &mut self.subject;
+        self.clock.advance(dt.clamp(0.0, 1.0), s.duration());
+        let pose = s.model.pose(s.clip, self.clock.time);
+        s.gpu.update(&self.ctx, &s.model, &pose);
+        s.gpu.advance_dynamics(&self.ctx, self.clock.sim_time);
 
-        let mut scene = FrameScene::new(camera);
+        let mut scene = FrameScene::new(self.orbit.camera(FOV_Y));
         scene.clear = CLEAR;
-        scene.time = clock.time;
+        scene.time = self.clock.time;
         let stage = Stage::around(s.rest)
             .fog(CLEAR, 0.3)
             .light(DirectionalLight {
@@ -279,16 +245,19 @@ impl Viewer {
                 color: Vec3::splat(LIGHT_COLOR),
             });
         stage.apply(&mut scene);
-        scene.fur.shells = controls.shells;
-        scene.fur.fins = controls.fins;
-        scene.fur.strands = controls.strands;
-        let mut floor = SceneObject::new(&ground.0, stage.ground_transform());
-        floor.material = Some(&ground.1);
+        scene.fur.shells = self.controls.shells;
+        scene.fur.fins = self.controls.fins;
+        scene.fur.strands = self.controls.strands;
+        let mut floor = SceneObject::new(&self.ground.0, stage.ground_transform());
+        floor.material = Some(&self.ground.1);
         scene.objects.push(floor);
         s.gpu.add_to(&mut scene, true);
-        (renderer.render(ctx, &scene, views))
-            .and_then(|stats| ctx.check().map(|()| stats))
-            .map_err(|e| format!("rendering: {e}"))
+        let stats = (self.renderer.render(&self.ctx, &scene, views))
+            .and_then(|stats| self.ctx.check().map(|()| stats))
+            .map_err(|e| format!("rendering: {e}"))?;
+        self.stats = stats;
+        self.frames += 1;
+        Ok(stats)
     }
 
     /// Where the clip is, in seconds.
