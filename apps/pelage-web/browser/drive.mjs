@@ -4,8 +4,9 @@
 // It serves DIR on 127.0.0.1, loads the page with WebGPU (SwiftShader where there is no GPU),
 // pauses the clip at 0 s, waits for frames, and takes the canvas: with fur (fur.png), without
 // (nofur.png), after a density/curl re-bake through the sliders (rebaked.png), scrubbed to
-// 0.5 s (scrubbed.png), dragged (orbited.png) and wheeled (zoomed.png), with a .glb
-// opened through the file picker (glb.png), the page without WebGPU (nowebgpu.png), and
+// 0.5 s (scrubbed.png), dragged (orbited.png), wheeled (zoomed.png) and pinched
+// (pinched.png), with a .glb opened through the file picker (glb.png), a broken file dropped
+// on it (report.brokenDrop), the page without WebGPU (nowebgpu.png) or without an adapter, and
 // compiles every shader on shaders.html (report.shaders). With --docs, first a picture of the
 // whole page walking. The
 // checks are made by the Rust test that runs this (apps/pelage-web/tests/browser.rs), from
@@ -107,7 +108,7 @@ try {
   }
 
   // 1. The page with WebGPU: the creature walking, then paused at 0 s.
-  const context = await browser.newContext({ viewport: { width: 800, height: 450 }, deviceScaleFactor: 1 });
+  const context = await browser.newContext({ viewport: { width: 800, height: 450 }, deviceScaleFactor: 1, hasTouch: true });
   const { page, started } = await open(context);
   const state = await page.evaluate(() => window.pelage.state);
   report.state = state;
@@ -154,7 +155,10 @@ try {
   log(`re-bake ${report.bakeMs.toFixed(0)} ms`);
   await shot(page, "rebaked.png");
 
-  // 4. A person's hands: scrub the timeline, drag to orbit, wheel to zoom.
+  // 4. A person's hands: scrub the timeline, drag to orbit, wheel to zoom. At a quarter of
+  // the resolution (the element's screenshots keep their size): close up, full-size frames
+  // take seconds each on a software GPU.
+  await setControl(page, "scale", "0.25");
   await setControl(page, "time", 0.5);
   await settle(page);
   report.scrubbed = await page.evaluate(() => JSON.parse(window.pelage.page.report()));
@@ -171,6 +175,20 @@ try {
   await page.mouse.wheel(0, -400);
   await settle(page);
   await shot(page, "zoomed.png");
+  // Two fingers spreading apart (touch events through the DevTools protocol): a pinch zoom.
+  const cdp = await context.newCDPSession(page);
+  const touch = (type, spread) => cdp.send("Input.dispatchTouchEvent", {
+    type,
+    touchPoints: type === "touchEnd" ? [] : [
+      { x: cx - spread, y: cy, id: 1 },
+      { x: cx + spread, y: cy, id: 2 },
+    ],
+  });
+  await touch("touchStart", 20);
+  for (let i = 1; i <= 8; i++) await touch("touchMove", 20 + 12 * i);
+  await touch("touchEnd", 0);
+  await settle(page);
+  await shot(page, "pinched.png");
 
   // 5. A .glb through the file picker.
   if (args.glb) {
@@ -182,6 +200,19 @@ try {
     await shot(page, "glb.png");
   }
   report.errors = await page.evaluate(() => window.pelage.error);
+  // A broken file dropped on the view: the page names it and keeps the subject.
+  const dropped = await page.evaluateHandle(() => {
+    const t = new DataTransfer();
+    t.items.add(new File([new TextEncoder().encode("glTF not really a binary glTF")], "broken.glb"));
+    return t;
+  });
+  await page.dispatchEvent("#view", "drop", { dataTransfer: dropped });
+  await page.waitForFunction(() => !document.getElementById("message").hidden, null, { timeout: TIMEOUT_MS });
+  report.brokenDrop = await page.evaluate(() => ({
+    message: document.getElementById("message").textContent,
+    subject: JSON.parse(window.pelage.page.report()).subject,
+    state: window.pelage.state,
+  }));
   await page.close();
 
   // 6. Every shader pelage composes, compiled by the browser's WGSL compiler.
@@ -205,6 +236,19 @@ try {
   }));
   await nogpu.screenshot({ path: path.join(out, "nowebgpu.png"), timeout: TIMEOUT_MS });
   await bare.close();
+
+  // 8. WebGPU there, but no adapter for it (a blocked or missing GPU).
+  const blocked = await browser.newContext({ viewport: { width: 800, height: 450 } });
+  await blocked.addInitScript(() => {
+    if (navigator.gpu) navigator.gpu.requestAdapter = async () => null;
+  });
+  const { page: noadapter } = await open(blocked);
+  report.noadapter = await noadapter.evaluate(() => ({
+    state: window.pelage.state,
+    message: document.getElementById("message").textContent,
+    visible: !document.getElementById("message").hidden,
+  }));
+  await blocked.close();
 } catch (e) {
   failed = e;
   report.failure = String(e.stack ?? e);

@@ -5,9 +5,9 @@
 //! - The built page (`out/web`, from `scripts/web`) in headless Chromium, driven by
 //!   `browser/drive.mjs` through Playwright: it must start, draw the creature with its fur
 //!   (the canvas matches the same view drawn natively, by FLIP), re-bake from the sliders,
-//!   scrub, orbit and zoom,
+//!   scrub, orbit, zoom and pinch, name a broken file dropped on it,
 //!   open a .glb from the file picker, compile every shader pelage has, and say in words when
-//!   the browser has no WebGPU.
+//!   the browser has no WebGPU or no adapter for it.
 
 use pelage_render::COLOR_FORMAT;
 use pelage_test::harness;
@@ -253,6 +253,8 @@ fn page_in_chromium_draws_what_the_engine_draws() {
     );
     assert!(changed(&scrub, &orbit) > 0.05, "a drag turns the camera");
     assert!(changed(&orbit, &zoom) > 0.05, "the wheel zooms");
+    let (_, _, pinch) = png(&dir.join("pinched.png"));
+    assert!(changed(&zoom, &pinch) > 0.05, "a two-finger pinch zooms");
 
     // The re-bake through the sliders, natively.
     let curly = Controls {
@@ -278,10 +280,26 @@ fn page_in_chromium_draws_what_the_engine_draws() {
     let failures = shaders["failures"].as_array().map_or(1, Vec::len);
     assert_eq!(failures, 0, "shaders the browser refuses: {shaders:#}");
 
-    // Without WebGPU the page says so.
-    let nowebgpu = &report["nowebgpu"];
-    assert_eq!(nowebgpu["state"], "unsupported");
-    assert_eq!(nowebgpu["visible"], true);
-    let message = nowebgpu["message"].as_str().unwrap_or_default();
-    assert!(message.contains("WebGPU"), "{message}");
+    // A broken file dropped on the view is named, and the Fox stays.
+    let broken = &report["brokenDrop"];
+    let message = broken["message"].as_str().unwrap_or_default();
+    assert!(message.contains("broken.glb"), "{broken}");
+    assert_eq!(
+        (&broken["subject"], &broken["state"]),
+        (&"Fox.glb".into(), &"running".into())
+    );
+
+    // Without WebGPU, or without an adapter for it, the page says so.
+    for case in ["nowebgpu", "noadapter"] {
+        let r = &report[case];
+        assert_eq!(
+            (&r["state"], &r["visible"]),
+            (&"unsupported".into(), &true.into()),
+            "{case}: {r}"
+        );
+        let message = r["message"].as_str().unwrap_or_default();
+        assert!(message.contains("WebGPU"), "{case}: {message}");
+    }
+    let message = report["noadapter"]["message"].as_str().unwrap_or_default();
+    assert!(message.contains("no adapter"), "{message}");
 }
