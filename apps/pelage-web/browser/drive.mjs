@@ -6,7 +6,8 @@
 // (nofur.png), after a density/curl re-bake through the sliders (rebaked.png), scrubbed to
 // 0.5 s (scrubbed.png), dragged (orbited.png), wheeled (zoomed.png) and pinched
 // (pinched.png), with a .glb opened through the file picker (glb.png), a broken file dropped
-// on it (report.brokenDrop), the page without WebGPU (nowebgpu.png) or without an adapter, and
+// on it (report.brokenDrop), the same .glb from a link (?model=, report.linked) and a link to
+// nothing, the page without WebGPU (nowebgpu.png) or without an adapter, and
 // compiles every shader on shaders.html (report.shaders). With --docs, first a picture of the
 // whole page walking. The
 // checks are made by the Rust test that runs this (apps/pelage-web/tests/browser.rs), from
@@ -34,8 +35,12 @@ fs.mkdirSync(out, { recursive: true });
 const types = { ".html": "text/html", ".js": "text/javascript", ".css": "text/css", ".wasm": "application/wasm" };
 const server = http.createServer((req, res) => {
   const url = new URL(req.url, "http://localhost");
-  const file = path.join(dir, url.pathname === "/" ? "index.html" : decodeURIComponent(url.pathname));
-  if (!file.startsWith(dir) || !fs.existsSync(file) || !fs.statSync(file).isFile()) {
+  // The --glb file is also served as /model/NAME (for the page's ?model=URL).
+  const model = args.glb && url.pathname === `/model/${path.basename(args.glb)}`;
+  const file = model
+    ? path.resolve(args.glb)
+    : path.join(dir, url.pathname === "/" ? "index.html" : decodeURIComponent(url.pathname));
+  if ((!model && !file.startsWith(dir)) || !fs.existsSync(file) || !fs.statSync(file).isFile()) {
     res.writeHead(404).end();
     return;
   }
@@ -59,12 +64,12 @@ const browser = await chromium.launch({
 const report = { console: [] };
 const log = (m) => console.log(`drive: ${m}`);
 
-async function open(context) {
+async function open(context, query = "") {
   const page = await context.newPage();
   page.on("console", (m) => report.console.push(`${m.type()}: ${m.text()}`));
   page.on("pageerror", (e) => report.console.push(`pageerror: ${e.message}`));
   const started = Date.now();
-  await page.goto(base);
+  await page.goto(`${base}${query}`);
   await page.waitForFunction(() => window.pelage && window.pelage.state !== "loading", null, { timeout: TIMEOUT_MS });
   return { page, started };
 }
@@ -124,7 +129,8 @@ try {
   const [f1, t1] = await page.evaluate(() => [window.pelage.frames, performance.now()]);
   report.walkingFrameMs = (t1 - t0) / (f1 - f0);
   report.walking = await page.evaluate(() => JSON.parse(window.pelage.page.report()));
-  log(`walking at 50% resolution: ${report.walkingFrameMs.toFixed(0)} ms a frame`);
+  report.defaultScale = await page.evaluate(() => document.getElementById("scale").value);
+  log(`walking at ${report.defaultScale * 100}% resolution: ${report.walkingFrameMs.toFixed(0)} ms a frame`);
   await page.screenshot({ path: path.join(out, "page.png"), timeout: TIMEOUT_MS });
   await page.evaluate(() => {
     document.getElementById("scale").value = "1";
@@ -215,7 +221,25 @@ try {
   }));
   await page.close();
 
-  // 6. Every shader pelage composes, compiled by the browser's WGSL compiler.
+  // 6. A model from a link (?model=URL), and a link to nothing.
+  if (args.glb) {
+    const name = path.basename(args.glb);
+    const linked = await context.newPage();
+    linked.on("console", (m) => report.console.push(`${m.type()}: ${m.text()}`));
+    await linked.goto(`${base}?model=model/${name}`);
+    await linked.waitForFunction(
+      (n) => window.pelage && window.pelage.page && JSON.parse(window.pelage.page.report()).subject === n,
+      name,
+      { timeout: TIMEOUT_MS },
+    );
+    report.linked = await linked.evaluate(() => JSON.parse(window.pelage.page.report()));
+    await linked.goto(`${base}?model=model/missing.glb`);
+    await linked.waitForFunction(() => window.pelage && window.pelage.error, null, { timeout: TIMEOUT_MS });
+    report.linkedMissing = await linked.evaluate(() => ({ message: window.pelage.error, state: window.pelage.state }));
+    await linked.close();
+  }
+
+  // 7. Every shader pelage composes, compiled by the browser's WGSL compiler.
   const shaders = await context.newPage();
   await shaders.goto(`${base}shaders.html`);
   await shaders.waitForFunction(() => window.shaderCheck && window.shaderCheck.done, null, { timeout: TIMEOUT_MS });
@@ -223,7 +247,7 @@ try {
   log(`shaders: ${report.shaders.modules} modules, ${report.shaders.failures.length} failed`);
   await context.close();
 
-  // 7. The page where the browser has no WebGPU.
+  // 8. The page where the browser has no WebGPU.
   const bare = await browser.newContext({ viewport: { width: 800, height: 450 } });
   await bare.addInitScript(() => {
     Object.defineProperty(Navigator.prototype, "gpu", { get: () => undefined, configurable: true });
@@ -237,7 +261,7 @@ try {
   await nogpu.screenshot({ path: path.join(out, "nowebgpu.png"), timeout: TIMEOUT_MS });
   await bare.close();
 
-  // 8. WebGPU there, but no adapter for it (a blocked or missing GPU).
+  // 9. WebGPU there, but no adapter for it (a blocked or missing GPU).
   const blocked = await browser.newContext({ viewport: { width: 800, height: 450 } });
   await blocked.addInitScript(() => {
     if (navigator.gpu) navigator.gpu.requestAdapter = async () => null;

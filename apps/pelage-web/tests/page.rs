@@ -5,7 +5,7 @@
 //! - The built page (`out/web`, from `scripts/web`) in headless Chromium, driven by
 //!   `browser/drive.mjs` through Playwright: it must start, draw the creature with its fur
 //!   (the canvas matches the same view drawn natively, by FLIP), re-bake from the sliders,
-//!   scrub, orbit, zoom and pinch, name a broken file dropped on it,
+//!   scrub, orbit, zoom and pinch, name a broken file dropped on it, open a .glb from a link,
 //!   open a .glb from the file picker, compile every shader pelage has, and say in words when
 //!   the browser has no WebGPU or no adapter for it.
 
@@ -287,6 +287,20 @@ fn page_in_chromium_draws_what_the_engine_draws() {
     assert_eq!(
         (&broken["subject"], &broken["state"]),
         (&"Fox.glb".into(), &"running".into())
+    );
+
+    // A model from a link, and a link to nothing.
+    assert_eq!(
+        report["linked"]["subject"], "Fox.glb",
+        "{}",
+        report["linked"]
+    );
+    let missing = report["linkedMissing"]["message"]
+        .as_str()
+        .unwrap_or_default();
+    assert!(
+        missing.contains("missing.glb") && missing.contains("404"),
+        "{missing}"
     );
 
     // Without WebGPU, or without an adapter for it, the page says so.

@@ -22,6 +22,13 @@ const pelage = (window.pelage = {
 function show(text, state) {
   pelage.state = state;
   pelage.error = text;
+  loading(null);
+  if (state !== "running") {
+    // Nothing to drive: the panel and the timeline are switched off with the canvas.
+    for (const el of document.querySelectorAll("#panel fieldset, #timeline button, #timeline input")) {
+      el.disabled = true;
+    }
+  }
   const m = $("message");
   m.textContent = text;
   m.hidden = false;
@@ -31,6 +38,15 @@ function show(text, state) {
 function status(text) {
   $("status").textContent = text;
 }
+
+// The line over the canvas while the page gets ready (null hides it).
+function loading(text) {
+  const l = $("loading");
+  l.hidden = text === null;
+  if (text !== null) l.textContent = text;
+}
+
+const params = new URLSearchParams(location.search);
 
 // The canvas's backing size: its CSS size times the device pixel ratio and the chosen scale.
 function sizeCanvas() {
@@ -65,9 +81,15 @@ async function main() {
   }
   const info = adapter.info ?? {};
   pelage.adapter = ["WebGPU:", info.vendor, info.architecture, info.description].filter(Boolean).join(" ");
+  // A software adapter (no GPU) draws a quarter of the pixels unless asked otherwise.
+  const software = info.isFallbackAdapter || /swiftshader|llvmpipe|lavapipe/i.test(pelage.adapter);
+  if (software && !params.has("scale")) $("scale").value = "0.25";
+  if (params.has("scale")) $("scale").value = params.get("scale");
+  loading("loading the engine…");
   status("loading the engine…");
   await init();
   sizeCanvas();
+  loading("baking the fur and building the pipelines…");
   status("baking the fur and building the pipelines…");
   // Let the status paint before the long synchronous start.
   await new Promise((r) => requestAnimationFrame(() => setTimeout(r, 0)));
@@ -103,9 +125,11 @@ async function main() {
     if (pelage.frames === 1) {
       // The first frame counts once the GPU has drawn it, not when it was submitted.
       page.watch_gpu();
+      loading("compiling the shaders for this GPU…");
       const waited = () => {
         if (!page.gpu_caught_up()) return setTimeout(waited, 2);
         pelage.firstFrameMs = performance.now();
+        loading(null);
         console.log(
           `pelage: script at ${t0.toFixed(0)} ms, engine started ${startMs.toFixed(0)} ms later, ` +
             `first frame drawn ${pelage.firstFrameMs.toFixed(0)} ms after the page was opened`,
@@ -145,6 +169,27 @@ async function main() {
     $("play").setAttribute("aria-label", playing ? "pause" : "play");
   });
   $("time").addEventListener("input", () => page.seek(Number($("time").value)));
+  window.addEventListener("keydown", (e) => {
+    if (e.code === "Space" && e.target === document.body) {
+      e.preventDefault();
+      $("play").click();
+    }
+  });
+  // ?model=URL: a .glb to show instead of the creature (a link to send someone).
+  if (params.has("model")) openUrl(page, params.get("model"));
+}
+
+// Fetches the .glb at `url` (relative to the page) and shows it.
+async function openUrl(page, url) {
+  const name = decodeURIComponent(url.split("/").pop() || url);
+  status(`fetching ${name}…`);
+  try {
+    const response = await fetch(url);
+    if (!response.ok) throw new Error(`${name}: ${response.status} ${response.statusText}`);
+    page.load_gltf(name, new Uint8Array(await response.arrayBuffer()));
+  } catch (e) {
+    show(`${e.message ?? e}`, "running");
+  }
 }
 
 // The panel's controls, the pointer and the file picker.
