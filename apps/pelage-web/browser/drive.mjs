@@ -224,9 +224,7 @@ try {
   // 6. A model from a link (?model=URL), and a link to nothing.
   if (args.glb) {
     const name = path.basename(args.glb);
-    const linked = await context.newPage();
-    linked.on("console", (m) => report.console.push(`${m.type()}: ${m.text()}`));
-    await linked.goto(`${base}?model=model/${name}`);
+    const { page: linked } = await open(context, `?model=model/${name}`);
     await linked.waitForFunction(
       (n) => window.pelage && window.pelage.page && JSON.parse(window.pelage.page.report()).subject === n,
       name,

@@ -157,17 +157,12 @@ impl Viewer {
         controls.apply(&mut preset);
         let rebake = preset.params != self.preset.params;
         if rebake {
-            for part in &mut self.subject.gpu.parts {
-                part.fur = None;
-                part.sim = None;
-            }
             self.textures = bake_textures(&self.ctx, &preset.params)?;
             self.bakes += 1;
         }
-        let regrow = rebake || preset.look.strands != self.preset.look.strands;
         self.preset = preset;
         self.controls = controls;
-        if regrow {
+        if rebake {
             self.grow_fur();
         } else {
             let length = self.fur_length();
@@ -308,9 +303,10 @@ impl Viewer {
     }
 
     /// Grows the preset's fur (shells, fins, strands, dynamics) on every part of the subject.
+    /// The strands are grown whether or not they are switched on: the switch is a draw flag.
     fn grow_fur(&mut self) {
+        let length = self.fur_length();
         let (look, s) = (&self.preset.look, &mut self.subject);
-        let length = look.length * s.rest.diagonal();
         (s.gpu).add_fur(
             &self.ctx,
             &self.renderer,
@@ -319,13 +315,8 @@ impl Viewer {
             look,
             length,
         );
-        let strands = if self.controls.strands {
-            look.strands
-        } else {
-            0
-        };
-        let (p, seg) = (&self.preset.params, look.strand_segments);
-        if let Err(e) = (s.gpu).grow_strands(&self.ctx, &self.renderer, &s.model, p, strands, seg) {
+        let (p, n, seg) = (&self.preset.params, look.strands, look.strand_segments);
+        if let Err(e) = (s.gpu).grow_strands(&self.ctx, &self.renderer, &s.model, p, n, seg) {
             log::warn!("strands: {e}");
         }
         let units_per_metre = s.rest.diagonal() / self.preset.dynamics.body_size;
