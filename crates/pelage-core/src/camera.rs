@@ -97,6 +97,64 @@ impl Camera {
     }
 }
 
+/// A light at a point: a street lamp, a torch. A spot when `outer` is below pi (its cone's
+/// half-angle about `direction`, fading in from `outer` to `inner`), else a point light.
+/// Irradiance falls off with the inverse square of the distance, windowed to zero at `range`
+/// (the smooth window (1 - (d/range)^4)^2 of Karis 2013, "Real Shading in Unreal Engine 4").
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpotLight {
+    /// Position, world space.
+    pub position: Vec3,
+    /// The direction the lamp shines along (unit; a point light ignores it).
+    pub direction: Vec3,
+    /// Linear RGB irradiance at one world unit from the lamp, on its axis.
+    pub color: Vec3,
+    /// Distance beyond which the lamp lights nothing (0 = no limit).
+    pub range: f32,
+    /// Half-angle (radians) inside which the cone is at full strength.
+    pub inner: f32,
+    /// Half-angle (radians) outside which the cone lights nothing; pi or more = a point light.
+    pub outer: f32,
+}
+
+impl SpotLight {
+    /// A point light: every direction, no cone.
+    pub fn point(position: Vec3, color: Vec3, range: f32) -> SpotLight {
+        SpotLight {
+            position,
+            direction: Vec3::NEG_Y,
+            color,
+            range,
+            inner: std::f32::consts::PI,
+            outer: std::f32::consts::PI,
+        }
+    }
+
+    /// Whether the lamp has a cone (else it lights every direction).
+    pub fn is_spot(&self) -> bool {
+        self.outer < std::f32::consts::PI
+    }
+
+    /// Irradiance factor at `p` (no shadow): inverse square, range window and cone.
+    pub fn reach(&self, p: Vec3) -> f32 {
+        let d = self.position - p;
+        let dist2 = d.length_squared().max(1e-8);
+        let mut k = 1.0 / dist2;
+        if self.range > 0.0 {
+            let x = dist2 / (self.range * self.range);
+            let w = (1.0 - x * x).clamp(0.0, 1.0);
+            k *= w * w;
+        }
+        if self.is_spot() {
+            let c = (-d / dist2.sqrt()).dot(self.direction.normalize_or(Vec3::NEG_Y));
+            let (lo, hi) = (self.outer.cos(), self.inner.min(self.outer).cos());
+            let t = ((c - lo) / (hi - lo).max(1e-6)).clamp(0.0, 1.0);
+            k *= t * t * (3.0 - 2.0 * t);
+        }
+        k
+    }
+}
+
 /// A directional light: `direction` points from the scene toward the light.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DirectionalLight {

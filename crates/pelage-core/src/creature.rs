@@ -17,14 +17,13 @@
 //! orders, the seed feeding only SplitMix64; the same parameters give the same model bit for
 //! bit.
 
-use glam::{Mat4, Vec4};
+use glam::{Mat4, Vec3, Vec4};
 
 use crate::material::Material;
 use crate::mesh::{Mesh, MeshError};
 use crate::model::{Model, ModelError, ModelMesh, Primitive};
 use crate::scene::{Hierarchy, HierarchyError, Node, Scene};
 use crate::skeleton::Skin;
-use crate::tangents::{TangentError, generate_tangents};
 use crate::transform::{LocalTransform, Transform};
 
 mod field;
@@ -38,7 +37,7 @@ mod uv;
 #[cfg(test)]
 mod tests;
 
-pub use params::{CreatureParams, ParamError};
+pub use params::{Coat, CreatureParams, ParamError};
 
 /// Why no creature could be built.
 #[derive(Debug, thiserror::Error, PartialEq)]
@@ -49,9 +48,6 @@ pub enum CreatureError {
     /// The generated mesh is invalid.
     #[error("creature mesh: {0}")]
     Mesh(#[from] MeshError),
-    /// Tangents could not be generated.
-    #[error("creature tangents: {0}")]
-    Tangents(#[from] TangentError),
     /// The generated skeleton is not a valid hierarchy.
     #[error("creature skeleton: {0}")]
     Hierarchy(#[from] HierarchyError),
@@ -80,7 +76,8 @@ fn skin_mesh(p: &CreatureParams, rig: &rig::Rig) -> Result<Skinned, CreatureErro
     let margin = |step: f32| (3.0 * step).max(0.1 * size);
     // Calibrate the grid: marching tetrahedra give a triangle count close to proportional to
     // area / step^2, so one coarse pass predicts the step for the budget.
-    let coarse = 0.05 * size / p.detail;
+    // (Never coarser than at detail 1: thin parts such as the ears vanish from a coarser grid.)
+    let coarse = 0.05 * size / p.detail.max(1.0);
     let field = field::Field::new(rig.prims.clone(), margin(coarse));
     let trial = polygonize::marching_tetrahedra(&field.sample(coarse));
     let t0 = trial.indices.len() as f32 / 3.0;
@@ -94,27 +91,113 @@ fn skin_mesh(p: &CreatureParams, rig: &rig::Rig) -> Result<Skinned, CreatureErro
         return Err(CreatureError::Empty { step });
     }
     polygonize::relax(&mut surface, &field, 3, step);
-    let info = surface::attributes(&surface.positions, &field, rig, p.seed, step);
+    let info = surface::attributes(&surface.positions, &field, rig, p.seed, step, &p.coat);
     let parts: Vec<[f32; 10]> = info.iter().map(|v| v.parts).collect();
     let charted = uv::chart(&surface.positions, &surface.indices, &parts, rig);
     let src = |i: &u32| &info[*i as usize];
-    let mut mesh = Mesh {
+    // The tangent frame is the groom's: B = cross(N, T) is the way the hair lies, T across it
+    // (the same for every copy of a welded vertex, so the shells bent along B open no crack at
+    // a chart seam); UVs are in metres along and around the charts, so the tiling fur does not
+    // care which way T turns.
+    let mesh = Mesh {
         positions: charted
             .source
             .iter()
             .map(|&i| surface.positions[i as usize])
             .collect(),
         normals: charted.source.iter().map(|i| src(i).normal).collect(),
-        tangents: Vec::new(),
+        tangents: (charted.source.iter())
+            .map(|i| {
+                let v = src(i);
+                v.groom
+                    .cross(v.normal)
+                    .normalize_or(v.normal.any_orthonormal_vector())
+                    .extend(1.0)
+            })
+            .collect(),
         uvs: charted.uvs,
         colors: charted.source.iter().map(|i| src(i).color).collect(),
         joints: charted.source.iter().map(|i| src(i).joints).collect(),
         weights: charted.source.iter().map(|i| src(i).weights).collect(),
         indices: charted.indices,
     };
-    generate_tangents(&mut mesh)?;
     mesh.validate()?;
     Ok(Skinned { mesh, step })
+}
+
+/// Where a ray from `from` along `dir` leaves the body (the field's zero), by bisection over a
+/// step of `reach`; `from` itself where it is already outside.
+fn surface_along(field: &field::Field, from: Vec3, dir: Vec3, reach: f32) -> Vec3 {
+    let (mut lo, mut hi) = (0.0f32, reach);
+    if field.eval(from) >= 0.0 {
+        return from;
+    }
+    for _ in 0..32 {
+        let mid = 0.5 * (lo + hi);
+        if field.eval(from + dir * mid) < 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    from + dir * hi
+}
+
+/// The bare, glossy parts the fur does not cover: the eyes (an amber iris round a black pupil,
+/// looking along `dir`) and the nose pad, each set into the skin where its socket's ray leaves
+/// the body, bound rigidly to the head. Vertex alpha 0 (no fur length): the renderer grows no
+/// fur on a primitive whose fur length is zero everywhere.
+fn bare_mesh(rig: &rig::Rig, detail: f32) -> Result<Mesh, CreatureError> {
+    // As fine as the skin: 16 x 10 quads an eye at detail 1.
+    let segments = (16.0 * detail).round().max(8.0) as u32;
+    let rings = (10.0 * detail).round().max(6.0) as u32;
+    let field = field::Field::new(rig.prims.clone(), 0.1 * rig.size);
+    let face = &rig.face;
+    let mut mesh = Mesh::default();
+    let mut add = |centre: Vec3, look: Vec3, radius: Vec3, colour: &dyn Fn(f32) -> Vec3| {
+        let sphere = crate::procedural::uv_sphere(1.0, segments, rings);
+        let base = mesh.positions.len() as u32;
+        let rot = glam::Quat::from_rotation_arc(Vec3::Z, look);
+        for ((p, n), (t, uv)) in (sphere.positions.iter().zip(&sphere.normals))
+            .zip(sphere.tangents.iter().zip(&sphere.uvs))
+        {
+            let q = centre + rot * (*p * radius);
+            let normal = (rot * (*n / radius)).normalize();
+            mesh.positions.push(q);
+            mesh.normals.push(normal);
+            mesh.tangents.push((rot * t.truncate()).extend(t.w));
+            mesh.uvs.push(*uv);
+            mesh.colors.push(colour(normal.dot(look)).extend(0.0));
+            mesh.joints.push([rig.head as u16, 0, 0, 0]);
+            mesh.weights.push([1.0, 0.0, 0.0, 0.0]);
+        }
+        mesh.indices.extend(sphere.indices.iter().map(|i| base + i));
+    };
+    let iris = |facing: f32| {
+        if facing > 0.93 {
+            Vec3::splat(0.01)
+        } else if facing > 0.72 {
+            Vec3::new(0.55, 0.33, 0.06)
+        } else {
+            Vec3::new(0.05, 0.03, 0.02)
+        }
+    };
+    for &(socket, look) in &face.eye_sockets {
+        let r = face.eye_radius;
+        let at = surface_along(&field, socket, look, 0.2 * rig.size);
+        add(at - look * (0.35 * r), look, Vec3::splat(r), &iris);
+    }
+    let (socket, look) = face.nose_socket;
+    let r = face.nose_radius;
+    let at = surface_along(&field, socket, look, 0.2 * rig.size);
+    add(
+        at - look * (0.6 * r),
+        look,
+        Vec3::new(1.15, 0.8, 1.0) * r,
+        &|_| Vec3::splat(0.015),
+    );
+    mesh.validate()?;
+    Ok(mesh)
 }
 
 /// Builds the creature for `params`.
@@ -122,6 +205,7 @@ pub fn build(params: &CreatureParams) -> Result<Model, CreatureError> {
     params.validate()?;
     let rig = rig::build(params);
     let skinned = skin_mesh(params, &rig)?;
+    let bare = bare_mesh(&rig, params.detail)?;
     let n = rig.bones.len();
     let mut nodes: Vec<Node> = rig
         .bones
@@ -163,10 +247,17 @@ pub fn build(params: &CreatureParams) -> Result<Model, CreatureError> {
         .collect();
     let material = Material {
         name: Some("coat".to_owned()),
-        // The coat colour is in the vertex colours; the factor is a neutral skin tone.
-        base_color_factor: Vec4::new(0.55, 0.5, 0.45, 1.0),
+        // The coat colour is in the vertex colours (the skin under the fur takes them too).
+        base_color_factor: Vec4::ONE,
         metallic_factor: 0.0,
         roughness_factor: 0.85,
+        ..Default::default()
+    };
+    let glossy = Material {
+        name: Some("eyes_and_nose".to_owned()),
+        base_color_factor: Vec4::ONE,
+        metallic_factor: 0.0,
+        roughness_factor: 0.22,
         ..Default::default()
     };
     let model = Model {
@@ -179,14 +270,20 @@ pub fn build(params: &CreatureParams) -> Result<Model, CreatureError> {
         default_scene: Some(0),
         meshes: vec![ModelMesh {
             name: Some("wolf_skin".to_owned()),
-            primitives: vec![Primitive {
-                mesh: skinned.mesh,
-                material: Some(0),
-            }],
+            primitives: vec![
+                Primitive {
+                    mesh: skinned.mesh,
+                    material: Some(0),
+                },
+                Primitive {
+                    mesh: bare,
+                    material: Some(1),
+                },
+            ],
         }],
         skins: vec![skin],
         clips,
-        materials: vec![material],
+        materials: vec![material, glossy],
         warnings: Vec::new(),
         ..Default::default()
     };

@@ -20,6 +20,12 @@ pub struct FurLook {
     pub comb: [f32; 3],
     /// How strongly `comb` bends the shells; 0 = straight along the normal.
     pub comb_strength: f32,
+    /// Grooming: how strongly the hairs lie along the surface's own direction, the bitangent
+    /// (the UV v direction: glTF's B = cross(N, T) x handedness), added to the comb's bend:
+    /// normalize(N + comb_strength x comb + groom x B). A mesh whose UVs run along the hair
+    /// (the built-in creature's run from head to tail, down the legs and out along the ears
+    /// and tail) is groomed per vertex by it; 0 = not at all.
+    pub groom: f32,
     /// Shell spacing exponent: shell k of N sits at height ((k+1)/N)^spacing; 1 = even,
     /// below 1 packs shells toward the tips.
     pub spacing: f32,
@@ -169,6 +175,7 @@ impl Default for FurLook {
             tiling: 10.0,
             comb: [0.0, -1.0, 0.0],
             comb_strength: 0.0,
+            groom: 0.0,
             spacing: 1.0,
             root_darkening: 0.8,
             density: 1.0,
@@ -252,6 +259,12 @@ impl FurLook {
             field!(FurLook: F32 comb_strength),
             "comb strength",
             0.0,
+            10.0,
+        ),
+        FieldSpec::float(
+            field!(FurLook: F32 groom),
+            "groom (along UV v)",
+            -10.0,
             10.0,
         ),
         FieldSpec::float(field!(FurLook: Vec3 tint), "tint", 0.0, 10.0)

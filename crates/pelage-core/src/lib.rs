@@ -26,5 +26,6 @@ pub mod scene;
 pub mod scene_graph;
 pub mod skeleton;
 pub mod skinning;
+pub mod street;
 pub mod tangents;
 pub mod transform;

@@ -7,7 +7,7 @@ use crate::material::GpuMaterial;
 use crate::passes::dynamics::GpuFurSim;
 use crate::passes::skin::GpuSkin;
 use glam::{Mat4, Vec3};
-use pelage_core::camera::{Camera, DirectionalLight};
+use pelage_core::camera::{Camera, DirectionalLight, SpotLight};
 
 /// One mesh instance to draw.
 #[derive(Debug, Clone, Copy)]
@@ -82,8 +82,15 @@ pub struct FrameScene<'a> {
     /// The view: eye, target, up, vertical field of view and near/far planes; projected to
     /// WebGPU depth 0..1.
     pub camera: Camera,
-    /// The one directional light, which casts the shadows.
+    /// The directional light (sun, moon): the key light, which casts the shadows, unless
+    /// `key_lamp` takes that part; then it lights unshadowed.
     pub light: DirectionalLight,
+    /// A lamp as the key light: it casts the shadows (a perspective shadow map fitted around
+    /// `shadows`' bounds, the fur's deep opacity map with it) in place of `light`.
+    pub key_lamp: Option<SpotLight>,
+    /// Unshadowed lamps besides the key light: at most [`crate::uniforms::MAX_LAMPS`] lights
+    /// in all with `light` when a key lamp displaces it; the rest are not drawn.
+    pub lamps: Vec<SpotLight>,
     /// Ambient light from above and below (hemisphere), linear RGB.
     pub sky: Vec3,
     /// Ambient light from below (hemisphere), linear RGB.
@@ -120,6 +127,8 @@ impl<'a> FrameScene<'a> {
         FrameScene {
             camera,
             light: DirectionalLight::default(),
+            key_lamp: None,
+            lamps: Vec::new(),
             sky: DEFAULT_SKY,
             ground: DEFAULT_GROUND,
             clear: Vec3::new(0.045, 0.05, 0.06),

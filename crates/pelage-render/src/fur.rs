@@ -272,6 +272,7 @@ pub fn fur_uniforms(
             (-0.5 * shift).sin(),
             (-1.5 * shift).sin(),
         ),
+        groom: Vec4::new(look.groom, 0.0, 0.0, 0.0),
     }
 }
 

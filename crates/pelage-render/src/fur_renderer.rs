@@ -129,6 +129,15 @@ impl FurView {
             fog: self.fog,
             viewport: Vec4::new(w, h, 1.0 / w, 1.0 / h),
             fur_shadow: Vec4::ZERO,
+            key_spot: Vec4::new(0.0, -1.0, 0.0, -2.0),
+            key_range: Vec4::new(
+                0.0,
+                0.0,
+                0.0,
+                self.shadow
+                    .map_or(0.0, |s| s.light_view_proj.row(2).truncate().length()),
+            ),
+            lamps: [bytemuck::Zeroable::zeroed(); crate::uniforms::MAX_LAMPS],
         }
     }
 }
@@ -403,7 +412,7 @@ impl FurRenderer {
                 d.fur.length * scale
             })
             .fold(0.0f32, f32::max);
-        let z_per_world = uniforms.light_view_proj.row(2).truncate().length();
+        let z_per_world = uniforms.key_range.w;
         let layer = (longest * z_per_world).max(1e-6);
         Vec4::new(1.0, layer, 1.0 / deep.size as f32, 0.0)
     }

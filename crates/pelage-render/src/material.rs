@@ -43,6 +43,9 @@ pub struct MaterialDesc {
     pub gloss_in_alpha: bool,
     /// How the specular map and factors are read.
     pub model: SpecularModel,
+    /// Light the surface gives off (linear RGB), added to what it reflects: lit windows, a
+    /// lamp's glass. glTF's `emissiveFactor` where the material has no emissive texture.
+    pub emissive: Vec3,
 }
 
 impl Default for MaterialDesc {
@@ -54,6 +57,7 @@ impl Default for MaterialDesc {
             normal_scale: 1.0,
             gloss_in_alpha: false,
             model: SpecularModel::Phong,
+            emissive: Vec3::ZERO,
         }
     }
 }
@@ -91,6 +95,7 @@ impl MaterialDesc {
                 0.0,
             ),
             pbr,
+            emissive: self.emissive.extend(0.0),
         }
     }
 }
@@ -293,6 +298,7 @@ pub fn cobblestone_material(
             normal_scale: 1.0,
             gloss_in_alpha: true,
             model: SpecularModel::Phong,
+            emissive: Vec3::ZERO,
         },
         &MaterialMaps {
             base_color: Some(image(&color)),

@@ -85,6 +85,12 @@ pub fn material_of(model: &Model, material: Option<usize>) -> (MaterialDesc, Mat
             metallic: m.metallic_factor,
             roughness: m.roughness_factor,
         },
+        // The emissive texture is not drawn: its factor alone would light the whole surface.
+        emissive: if m.emissive_texture.is_none() {
+            m.emissive_factor
+        } else {
+            Vec3::ZERO
+        },
     };
     let maps = MaterialMaps {
         base_color: texture_image(model, m.base_color_texture),
@@ -165,7 +171,8 @@ impl GpuModel {
         }
     }
 
-    /// Grows fur on every part: `length` world units at full length.
+    /// Grows fur on every part but the bare ones ([`bare`]): `length` world units at full
+    /// length.
     pub fn add_fur(
         &mut self,
         ctx: &GpuContext,
@@ -177,6 +184,9 @@ impl GpuModel {
     ) {
         for part in &mut self.parts {
             let p = &model.meshes[part.mesh_index].primitives[part.primitive];
+            if bare(&p.mesh) {
+                continue;
+            }
             part.fur = Some(GpuFur::new(
                 &ctx.device,
                 &ctx.queue,
@@ -458,4 +468,10 @@ pub fn posed_bounds(model: &Model, pose: &Pose) -> Aabb {
         }
     }
     b
+}
+
+/// Whether `mesh` asks for no fur: it has vertex colours and their alpha (the local fur
+/// length) is zero everywhere (eyes, a nose, claws on a furry character).
+pub fn bare(mesh: &pelage_core::mesh::Mesh) -> bool {
+    !mesh.colors.is_empty() && mesh.colors.iter().all(|c| c.w <= 0.0)
 }

@@ -18,7 +18,8 @@ use crate::passes::shadow::{ShadowFit, ShadowPass, ShadowView, fit_shadow};
 use crate::passes::skin::SkinPass;
 use crate::profile::{FrameProfile, Profiler};
 use crate::target::{FrameBuffers, OffscreenTarget, TargetFormat};
-use crate::uniforms::{FrameUniforms, ShadowUniforms};
+use crate::uniforms::{FrameLights, FrameUniforms, LampUniform, MAX_LAMPS, ShadowUniforms};
+use bytemuck::Zeroable;
 use glam::Vec4;
 use pelage_core::mesh::Aabb;
 use pelage_core::scene_graph::{
@@ -314,6 +315,9 @@ impl Renderer {
 
     /// The frame's shadow map fit (see [`fit_shadow`]).
     fn shadow_fit(scene: &FrameScene<'_>, bounds: &Aabb, aspect: f32, size: u32) -> ShadowFit {
+        if let Some(lamp) = &scene.key_lamp {
+            return crate::passes::shadow::fit_spot_shadow(lamp.position, bounds, size);
+        }
         fit_shadow(
             scene.light.direction,
             bounds,
@@ -341,12 +345,20 @@ impl Renderer {
                     1.0,
                     1.0 / shadow_size as f32,
                     1.5 * fit.texel,
-                    crate::fur_renderer::uv_per_world(&fit.light_view_proj),
+                    fit.uv_per_world,
                 ),
             ),
             None => (glam::Mat4::IDENTITY, Vec4::ZERO),
         };
-        FrameUniforms {
+        // With a lamp for the key light, the directional light shines on unshadowed.
+        let lamps: Vec<LampUniform> = (scene
+            .key_lamp
+            .map(|_| LampUniform::directional(&scene.light)))
+        .into_iter()
+        .chain(scene.lamps.iter().map(LampUniform::spot))
+        .collect();
+        let lights = FrameLights::new(&scene.light, scene.key_lamp.as_ref(), &lamps);
+        let mut u = FrameUniforms {
             light_view_proj,
             shadow,
             view_proj: scene.camera.view_projection(buffers.aspect()),
@@ -363,7 +375,12 @@ impl Renderer {
             fog: scene.fog,
             viewport: Vec4::new(w, h, 1.0 / w, 1.0 / h),
             fur_shadow: Vec4::ZERO,
-        }
+            key_spot: Vec4::ZERO,
+            key_range: Vec4::ZERO,
+            lamps: [LampUniform::zeroed(); MAX_LAMPS],
+        };
+        lights.apply(&mut u, fit.map_or(0.0, |f| f.depth_per_world));
+        u
     }
 
     /// Turns frame profiling on or off (off by default): per-pass GPU times from timestamp

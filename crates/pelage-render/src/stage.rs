@@ -4,7 +4,7 @@
 
 use crate::frame::FrameScene;
 use glam::{Mat4, Vec3};
-use pelage_core::camera::DirectionalLight;
+use pelage_core::camera::{DirectionalLight, SpotLight};
 use pelage_core::mesh::Aabb;
 
 /// The stage around a subject's bounds; see the module docs. Build with [`Stage::around`] and
@@ -23,6 +23,9 @@ pub struct Stage {
     pub fog: Option<(Vec3, f32)>,
     /// The light, when not the scene's default.
     pub light: Option<DirectionalLight>,
+    /// A lamp as the key light (it casts the shadows; the directional light then shines
+    /// unshadowed).
+    pub key_lamp: Option<SpotLight>,
 }
 
 impl Stage {
@@ -39,6 +42,7 @@ impl Stage {
             shadows: true,
             fog: None,
             light: None,
+            key_lamp: None,
         }
     }
 
@@ -83,6 +87,15 @@ impl Stage {
         }
     }
 
+    /// A lamp as the key light, which casts the shadows (a perspective map around
+    /// [`Stage::shadow_bounds`]) in place of the directional light.
+    pub fn key_lamp(self, lamp: SpotLight) -> Stage {
+        Stage {
+            key_lamp: Some(lamp),
+            ..self
+        }
+    }
+
     /// Where a ground plane goes: centred under the subject, at its lowest point.
     pub fn ground_transform(&self) -> Mat4 {
         let c = self.subject.center();
@@ -108,6 +121,9 @@ impl Stage {
         };
         if let Some(l) = self.light {
             scene.light = l;
+        }
+        if let Some(l) = self.key_lamp {
+            scene.key_lamp = Some(l);
         }
     }
 }

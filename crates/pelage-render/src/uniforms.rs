@@ -35,6 +35,132 @@ pub struct FrameUniforms {
     /// x 1 = the deep opacity map is on, y its layer spacing (light clip depth of the longest
     /// fur), z one texel of it in uv, w 0.
     pub fur_shadow: Vec4,
+    /// The key light as a lamp (`light_dir.w` = 1, `light_dir.xyz` its position): xyz the
+    /// axis its cone points along, w the cosine of the cone's outer half-angle (-2 = no cone).
+    pub key_spot: Vec4,
+    /// x the key lamp's range (0 = none), y the cosine of its cone's inner half-angle, z the
+    /// number of [`FrameUniforms::lamps`] in use, w the shadow map's light clip depth per world
+    /// unit at the subject (for the deep opacity map's layers).
+    pub key_range: Vec4,
+    /// The unshadowed lights besides the key light (the first `key_range.z`).
+    pub lamps: [LampUniform; MAX_LAMPS],
+}
+
+/// Most unshadowed lamps a frame lights with (besides the shadowed key light).
+pub const MAX_LAMPS: usize = 4;
+
+/// One light of [`FrameUniforms::lamps`]. Mirrors WGSL `Lamp`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable, PartialEq)]
+pub struct LampUniform {
+    /// xyz position (w = 1), or the unit direction toward a directional light (w = 0).
+    pub position: Vec4,
+    /// rgb irradiance at one world unit (a directional light's: everywhere), w range (0 =
+    /// none).
+    pub color: Vec4,
+    /// xyz the axis a spot points along, w the cosine of its outer half-angle (-2 = no cone).
+    pub spot: Vec4,
+    /// x the cosine of the cone's inner half-angle, yzw 0.
+    pub cone: Vec4,
+}
+
+impl LampUniform {
+    /// A lamp's uniform.
+    pub fn spot(l: &pelage_core::camera::SpotLight) -> LampUniform {
+        let (spot, cone) = spot_cone(l);
+        LampUniform {
+            position: l.position.extend(1.0),
+            color: l.color.extend(l.range.max(0.0)),
+            spot,
+            cone: Vec4::new(cone, 0.0, 0.0, 0.0),
+        }
+    }
+
+    /// A directional light's uniform.
+    pub fn directional(l: &pelage_core::camera::DirectionalLight) -> LampUniform {
+        LampUniform {
+            position: l.direction.normalize_or(glam::Vec3::Y).extend(0.0),
+            color: l.color.extend(0.0),
+            spot: Vec4::new(0.0, -1.0, 0.0, -2.0),
+            cone: Vec4::ZERO,
+        }
+    }
+}
+
+/// A lamp's cone as the shaders read it: (axis, cosine of the outer half-angle or -2 for none)
+/// and the cosine of the inner half-angle.
+pub fn spot_cone(l: &pelage_core::camera::SpotLight) -> (Vec4, f32) {
+    if l.is_spot() {
+        let axis = l.direction.normalize_or(glam::Vec3::NEG_Y);
+        let outer = l.outer.max(1e-3);
+        (
+            axis.extend(outer.cos()),
+            l.inner.clamp(0.0, outer * 0.999).cos(),
+        )
+    } else {
+        (Vec4::new(0.0, -1.0, 0.0, -2.0), -1.0)
+    }
+}
+
+/// The lights of a frame: the key light (shadowed where the frame has shadows) as a direction
+/// or a lamp, and up to [`MAX_LAMPS`] more, unshadowed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrameLights {
+    /// `light_dir`, `light_color`, `key_spot`, `key_range` (z and w left 0).
+    pub key: [Vec4; 4],
+    /// The other lights and how many there are.
+    pub lamps: ([LampUniform; MAX_LAMPS], usize),
+}
+
+impl FrameLights {
+    /// The key light `key` (a direction) or `key_lamp` (a lamp, which then takes its place),
+    /// and `lamps` (at most [`MAX_LAMPS`] kept; a directional key replaced by a lamp is not
+    /// among them unless the caller puts it there).
+    pub fn new(
+        key: &pelage_core::camera::DirectionalLight,
+        key_lamp: Option<&pelage_core::camera::SpotLight>,
+        lamps: &[LampUniform],
+    ) -> FrameLights {
+        let key = match key_lamp {
+            Some(l) => {
+                let (spot, cone) = spot_cone(l);
+                [
+                    l.position.extend(1.0),
+                    l.color.extend(0.0),
+                    spot,
+                    Vec4::new(l.range.max(0.0), cone, 0.0, 0.0),
+                ]
+            }
+            None => [
+                key.direction.normalize_or(glam::Vec3::Y).extend(0.0),
+                key.color.extend(0.0),
+                Vec4::new(0.0, -1.0, 0.0, -2.0),
+                Vec4::ZERO,
+            ],
+        };
+        let mut out = [LampUniform::zeroed(); MAX_LAMPS];
+        let n = lamps.len().min(MAX_LAMPS);
+        out[..n].copy_from_slice(&lamps[..n]);
+        FrameLights {
+            key,
+            lamps: (out, n),
+        }
+    }
+
+    /// Writes these lights into `u`, with `depth_per_world` the shadow map's light clip depth
+    /// per world unit at the subject.
+    pub fn apply(&self, u: &mut FrameUniforms, depth_per_world: f32) {
+        u.light_dir = self.key[0];
+        u.light_color = self.key[1];
+        u.key_spot = self.key[2];
+        u.key_range = Vec4::new(
+            self.key[3].x,
+            self.key[3].y,
+            self.lamps.1 as f32,
+            depth_per_world,
+        );
+        u.lamps = self.lamps.0;
+    }
 }
 
 /// Group 1, binding 0: surface material. Mirrors WGSL `MaterialUniforms`.
@@ -50,6 +176,8 @@ pub struct MaterialUniforms {
     pub params: Vec4,
     /// Metallic-roughness: x metalness, y roughness.
     pub pbr: Vec4,
+    /// rgb emitted light (linear), w 0.
+    pub emissive: Vec4,
 }
 
 /// Group 2, binding 0 (dynamic offset): per-object data. Mirrors WGSL `ObjectUniforms`.
@@ -126,6 +254,9 @@ pub struct FurUniforms {
     /// map), y shadow density, z and w the sines of the transmission's and the secondary's
     /// shifts (-1/2 and -3/2 of the primary's).
     pub coat: Vec4,
+    /// x how strongly the hairs lie along the surface's bitangent (the UV v direction;
+    /// [`pelage_core::fur_look::FurLook::groom`]), yzw 0.
+    pub groom: Vec4,
 }
 
 /// Group 0 of ShadowPass. Mirrors WGSL `ShadowUniforms` (shadow.wgsl).
@@ -158,4 +289,6 @@ pub struct DynamicsUniforms {
     pub wind: Vec4,
     /// x sub-steps, y reset (0 or 1), z vertex count, w sub-steps that settle a reset.
     pub steps: [u32; 4],
+    /// x grooming strength (as [`FurUniforms::groom`]), yzw 0.
+    pub groom: Vec4,
 }

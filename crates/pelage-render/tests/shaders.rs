@@ -11,7 +11,8 @@ use pelage_render::LineVertex;
 use pelage_render::gpu_mesh::{GpuAttributes, GpuVertex};
 use pelage_render::passes::skin::{GpuInfluence, SkinParams};
 use pelage_render::uniforms::{
-    DynamicsUniforms, FrameUniforms, FurUniforms, MaterialUniforms, ObjectUniforms, ShadowUniforms,
+    DynamicsUniforms, FrameUniforms, FurUniforms, LampUniform, MaterialUniforms, ObjectUniforms,
+    ShadowUniforms,
 };
 use std::collections::BTreeMap;
 use std::mem::offset_of;
@@ -146,12 +147,16 @@ fn uniform_structs_match_their_wgsl_layout() {
             fog,
             viewport,
             fur_shadow,
+            key_spot,
+            key_range,
+            lamps,
         ]
     );
+    same_names!(LampUniform, "Lamp", [position, color, spot, cone]);
     same_names!(
         MaterialUniforms,
         "MaterialUniforms",
-        [base_color, specular, params, pbr]
+        [base_color, specular, params, pbr, emissive]
     );
     same_names!(
         ObjectUniforms,
@@ -161,7 +166,9 @@ fn uniform_structs_match_their_wgsl_layout() {
     same_names!(
         FurUniforms,
         "FurUniforms",
-        [color, shape, comb, shade, lighting, hair, hair2, tip, coat]
+        [
+            color, shape, comb, shade, lighting, hair, hair2, tip, coat, groom
+        ]
     );
     same_names!(ShadowUniforms, "ShadowUniforms", [light_view_proj]);
     same_names!(
@@ -175,7 +182,8 @@ fn uniform_structs_match_their_wgsl_layout() {
             spring,
             gravity,
             wind,
-            steps
+            steps,
+            groom
         ]
     );
     // Rust's `pad: [u32; 2]` is WGSL's pad0 and pad1.
@@ -508,7 +516,7 @@ fn each_wgsl_struct_is_declared_in_one_file() {
 fn a_broken_shader_is_caught() {
     // The check above must be able to fail: a typo in the prelude makes validation fail.
     let broken =
-        pelage_render::shaders::mesh().replace("frame.light_dir.xyz", "frame.light_dir.xyzw.q");
+        pelage_render::shaders::mesh().replace("frame.light_dir,", "frame.light_dir.xyzw.q,");
     assert!(naga::front::wgsl::parse_str(&broken).is_err());
 }
 

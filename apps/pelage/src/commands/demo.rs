@@ -7,10 +7,10 @@ use crate::commands::render::StrandArgs;
 use anyhow::{Context, bail};
 use glam::{FloatExt, Mat4, Vec3, Vec4};
 use pelage_asset::fur_preset;
-use pelage_core::camera::{Camera, DirectionalLight};
+use pelage_core::camera::{Camera, DirectionalLight, SpotLight};
 use pelage_core::creature::{self, CreatureParams};
 use pelage_core::herd;
-use pelage_core::procedural::{cube, ground};
+use pelage_core::procedural::ground;
 use pelage_render::{
     FrameScene, GpuContext, GpuFurTextures, GpuHerd, GpuMesh, GpuModel, HerdVariant, MaterialDesc,
     OffscreenTarget, Renderer, RendererSettings, SceneObject, Stage, posed_bounds,
@@ -74,41 +74,44 @@ const BREEZE: [f32; 3] = [1.2, 0.0, 0.5];
 /// Most frames one run may write.
 const MAX_FRAMES: u32 = 10_000;
 
-/// The street: ground, and props (crates and posts) along both sides.
+/// The street on the GPU: cobbles, houses and lamp posts, lit windows and lanterns, and the
+/// lamps' lights.
 struct Street {
     ground: GpuMesh,
-    props: Vec<(GpuMesh, Mat4)>,
+    buildings: GpuMesh,
+    windows: GpuMesh,
+    lanterns: GpuMesh,
+    lamps: Vec<SpotLight>,
 }
 
-fn street(ctx: &GpuContext, size: f32) -> Street {
-    let ground = GpuMesh::new(&ctx.device, &ground(size * 60.0, 24, 120.0));
-    let mut props = Vec::new();
-    for i in 0..8 {
-        let z = i as f32 * size * 2.5 - size * 4.0;
-        for side in [-1.0f32, 1.0] {
-            let x = side * size * 1.6;
-            if (i + (side > 0.0) as i32) % 2 == 0 {
-                // A crate.
-                let s = size * (0.35 + 0.1 * ((i * 7) % 3) as f32);
-                let m = Mat4::from_scale_rotation_translation(
-                    Vec3::splat(s),
-                    glam::Quat::from_rotation_y(i as f32 * 0.7),
-                    Vec3::new(x, s * 0.5, z),
-                );
-                props.push((GpuMesh::new(&ctx.device, &cube(1.0)), m));
-            } else {
-                // A post.
-                let m = Mat4::from_scale_rotation_translation(
-                    Vec3::new(size * 0.12, size * 2.2, size * 0.12),
-                    glam::Quat::IDENTITY,
-                    Vec3::new(x, size * 1.1, z),
-                );
-                props.push((GpuMesh::new(&ctx.device, &cube(1.0)), m));
-            }
-        }
+/// The street for a creature of `size` whose walk starts at the origin: houses from well behind
+/// it to well past where the shot ends, the first lamp just ahead of it on its right (the key
+/// light of the shot), the next ones further down, alternating sides.
+fn street(ctx: &GpuContext, size: f32, seed: u64) -> Street {
+    let st = pelage_core::street::street(
+        size,
+        -30.0 * size,
+        16.0 * size,
+        -34.6 * size,
+        3.4,
+        0.9,
+        seed,
+    );
+    Street {
+        ground: GpuMesh::new(&ctx.device, &ground(size * 60.0, 24, 120.0)),
+        buildings: GpuMesh::new(&ctx.device, &st.buildings),
+        windows: GpuMesh::new(&ctx.device, &st.windows),
+        lanterns: GpuMesh::new(&ctx.device, &st.lanterns),
+        lamps: st.lamps,
     }
-    Street { ground, props }
 }
+
+/// Dusk: a deep blue sky, a cool moon low behind the houses, warm lamps.
+const SKY: Vec3 = Vec3::new(0.035, 0.05, 0.09);
+const GROUND_BOUNCE: Vec3 = Vec3::new(0.03, 0.024, 0.018);
+const CLEAR: Vec3 = Vec3::new(0.035, 0.05, 0.1);
+const FOG: Vec3 = Vec3::new(0.035, 0.05, 0.09);
+const MOON: Vec3 = Vec3::new(0.07, 0.095, 0.16);
 
 pub fn run(args: DemoArgs) -> anyhow::Result<()> {
     if args.frames == 0 || args.frames > MAX_FRAMES {
@@ -240,18 +243,32 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         &variants,
         layout.get(1..).unwrap_or_default(),
     );
-    let street = street(&ctx, size);
+    let street = street(&ctx, size, args.seed);
     let stone = renderer.cobblestone_material(&ctx, 256, 8, 5);
-    let wood = renderer.material(
+    let walls = renderer.material(
         &ctx,
         &MaterialDesc {
-            base_color: Vec4::new(0.45, 0.3, 0.18, 1.0),
-            specular: Vec3::splat(0.1),
-            shininess: 16.0,
+            base_color: Vec4::ONE,
+            specular: Vec3::splat(0.06),
+            shininess: 12.0,
             ..Default::default()
         },
         None,
     );
+    let glow = |emissive: Vec3| {
+        renderer.material(
+            &ctx,
+            &MaterialDesc {
+                base_color: Vec4::new(0.0, 0.0, 0.0, 1.0),
+                specular: Vec3::ZERO,
+                emissive,
+                ..Default::default()
+            },
+            None,
+        )
+    };
+    let window_light = glow(Vec3::new(0.9, 0.55, 0.22));
+    let lantern_light = glow(pelage_core::street::LAMP_COLOR * 4.0);
     let target = OffscreenTarget::new(&ctx, args.size.width, args.size.height)?;
     let (w, h) = (args.size.width, args.size.height);
 
@@ -268,44 +285,60 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         wolf.update(&ctx, &model, &pose);
         wolf.advance_dynamics(&ctx, f64::from(t));
         let bounds = posed_bounds(&model, &pose);
-        // Follow the creature, orbiting slowly around it; over the second half, a slow push-in
-        // to a close-up, where the fur is large on screen and single hairs (strands) show at
-        // its outline.
-        let angle = 0.9 + t * 0.25;
+        // A tracking shot: the camera walks with the creature ahead of it on its left, low,
+        // turning slowly toward its face; over the second half, a slow push-in to a close-up of
+        // the head and shoulders, where single hairs (strands) show at the outline against the
+        // lamp behind.
+        let angle = 0.6 - t * 0.1;
         let progress = f as f32 / (args.frames.max(2) - 1) as f32;
-        let push = progress.smoothstep(0.45, 1.0);
-        let distance = size * (1.5 - 0.6 * push);
-        let target_point = bounds.center() + Vec3::Y * (size * 0.08 * push);
+        let push = progress.smoothstep(0.4, 1.0);
+        let distance = size * (1.45 - 0.75 * push);
+        let head = bounds.center() + Vec3::new(0.0, 0.1 * size, 0.28 * size);
+        let target_point = bounds.center().lerp(head, push);
         let eye = target_point
             + Vec3::new(
                 angle.sin() * distance,
-                size * (0.45 - 0.2 * push),
+                size * (0.22 - 0.12 * push),
                 angle.cos() * distance,
             );
         let mut camera = Camera::look_at(eye, target_point);
         camera.far = size * 40.0;
         camera.near = size * 0.05;
         let mut scene = FrameScene::new(camera);
-        scene.clear = Vec3::new(0.16, 0.18, 0.22);
-        // The street's props near the creature cast too: a wider margin than a lone subject's.
+        scene.clear = CLEAR;
+        scene.sky = SKY;
+        scene.ground = GROUND_BOUNCE;
+        // The key light is the lamp nearest the creature (its shadows, on the fur and the
+        // street, are the lamp's); the moon and the next lamps light unshadowed.
+        let centre = bounds.center();
+        let mut lamps = street.lamps.clone();
+        lamps.sort_by(|a, b| {
+            (a.position.distance_squared(centre)).total_cmp(&b.position.distance_squared(centre))
+        });
+        let key = lamps.remove(0);
+        lamps.truncate(pelage_render::uniforms::MAX_LAMPS - 1);
+        scene.lamps = lamps;
         Stage::around(bounds)
             .size(size)
-            .shadow_margin(1.5)
-            .fog(scene.clear, 0.09)
+            .shadow_margin(0.7)
+            .fog(FOG, 0.1)
             .light(DirectionalLight {
-                direction: Vec3::new(-0.45, 0.75, 0.35).normalize(),
-                color: Vec3::splat(1.1),
+                direction: Vec3::new(-0.35, 0.45, -0.8).normalize(),
+                color: MOON,
             })
+            .key_lamp(key)
             .apply(&mut scene);
-        let mut g = SceneObject::new(
-            &street.ground,
-            Mat4::from_translation(Vec3::new(0.0, rest.min.y, 0.0)),
-        );
+        let ground_at = Mat4::from_translation(Vec3::new(0.0, rest.min.y, 0.0));
+        let mut g = SceneObject::new(&street.ground, ground_at);
         g.material = Some(&stone);
         scene.objects.push(g);
-        for (mesh, m) in &street.props {
-            let mut o = SceneObject::new(mesh, Mat4::from_translation(Vec3::Y * rest.min.y) * *m);
-            o.material = Some(&wood);
+        for (mesh, material) in [
+            (&street.buildings, &walls),
+            (&street.windows, &window_light),
+            (&street.lanterns, &lantern_light),
+        ] {
+            let mut o = SceneObject::new(mesh, ground_at);
+            o.material = Some(material);
             scene.objects.push(o);
         }
         wolf.add_to_with_bounds(&mut scene, true, Some(bounds));

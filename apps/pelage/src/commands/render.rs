@@ -115,6 +115,11 @@ pub struct RenderArgs {
     /// Zoom: 1 frames the whole subject; 2 is twice as close.
     #[arg(long, default_value_t = 1.0)]
     pub zoom: f32,
+    /// Where the camera aims, as fractions of the subject's bounds along X,Y,Z (0.5,0.5,0.5
+    /// is the centre; on a character facing +Z, 0.5,0.85,1 is about the head): with --zoom, a
+    /// close-up of one part.
+    #[arg(long, value_parser = parse_vector, allow_hyphen_values = true)]
+    pub focus: Option<Vec3>,
     /// Animation clip of the asset, by name or index.
     #[arg(long)]
     pub clip: Option<String>,
@@ -327,6 +332,7 @@ pub fn render_shape(
         light,
         view,
         zoom: 1.0,
+        focus: None,
         clip: None,
         time: 0.0,
         frames: None,
@@ -394,7 +400,13 @@ fn subject_bounds(subject: &Subject, time: f32) -> Aabb {
 
 /// The camera a frame of a subject with `bounds` is drawn with (and exported with).
 fn frame_camera(bounds: &Aabb, args: &RenderArgs) -> Camera {
-    Camera::framing(bounds, args.view, 40f32.to_radians()).zoomed(args.zoom)
+    let mut camera = Camera::framing(bounds, args.view, 40f32.to_radians()).zoomed(args.zoom);
+    if let Some(f) = args.focus {
+        let shift = bounds.min + (bounds.max - bounds.min) * f - bounds.center();
+        camera.eye += shift;
+        camera.target += shift;
+    }
+    camera
 }
 
 /// The light a frame is drawn with (and exported with).
@@ -723,6 +735,11 @@ fn dynamics_text(simulated: bool, preroll: f32) -> String {
 pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     if !(args.zoom.is_finite() && (0.01..=100.0).contains(&args.zoom)) {
         bail!("--zoom {} is out of range 0.01..=100", args.zoom);
+    }
+    if let Some(f) = args.focus
+        && !f.is_finite()
+    {
+        bail!("--focus {f}: not a finite point");
     }
     if !(args.fps.is_finite() && (0.1..=1000.0).contains(&args.fps)) {
         bail!("--fps {} is out of range 0.1..=1000", args.fps);

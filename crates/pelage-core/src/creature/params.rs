@@ -31,6 +31,20 @@ pub struct CreatureParams {
     pub ear_size: f32,
     /// Thickness of torso, neck and limbs.
     pub girth: f32,
+    /// Head size multiplier (skull, muzzle and ears together).
+    pub head_size: f32,
+    /// Depth of the ribcage and brisket (a wolf's deep chest is 1).
+    pub chest_depth: f32,
+    /// Thickness of the waist behind the ribs (smaller is a more tucked-up belly).
+    pub waist: f32,
+    /// How bushy the tail is: its thickness and fur length.
+    pub tail_bush: f32,
+    /// Length of the ruff: the longer fur of the neck, throat and shoulders.
+    pub ruff: f32,
+    /// How pointed the ears are (1 a wolf's; smaller is rounder, as a bear's).
+    pub ear_point: f32,
+    /// Colours of the coat's regions (linear RGB).
+    pub coat: Coat,
     /// Key frames per second of the clips.
     pub fps: u32,
     /// Whether `walk` and `trot` move the root along +Z (the clip then no longer loops in
@@ -51,9 +65,80 @@ impl Default for CreatureParams {
             tail_length: 1.0,
             ear_size: 1.0,
             girth: 1.0,
+            head_size: 1.0,
+            chest_depth: 1.0,
+            waist: 1.0,
+            tail_bush: 1.0,
+            ruff: 1.0,
+            ear_point: 1.0,
+            coat: Coat::default(),
             fps: 30,
             root_motion: false,
         }
+    }
+}
+
+/// The coat's colours by region, linear RGB each channel in 0..=1: a wolf's by default (a
+/// dark saddle over grey-buff flanks, cream belly and throat, tawny legs, a darker mask and ear
+/// backs, a black tail tip). The regions blend smoothly into each other.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Coat {
+    /// The back and the top of the neck (the saddle).
+    pub saddle: [f32; 3],
+    /// The flanks, shoulders and haunches.
+    pub flank: [f32; 3],
+    /// Belly, throat, chest, inner legs, cheeks and the inside of the ears.
+    pub belly: [f32; 3],
+    /// The outside of the lower legs.
+    pub legs: [f32; 3],
+    /// The paws.
+    pub paws: [f32; 3],
+    /// The forehead, around the eyes and the top of the muzzle.
+    pub mask: [f32; 3],
+    /// The backs of the ears.
+    pub ear_backs: [f32; 3],
+    /// The last third of the tail.
+    pub tail_tip: [f32; 3],
+}
+
+impl Default for Coat {
+    fn default() -> Self {
+        Coat {
+            saddle: [0.06, 0.058, 0.055],
+            flank: [0.34, 0.33, 0.31],
+            belly: [0.72, 0.71, 0.68],
+            legs: [0.44, 0.39, 0.31],
+            paws: [0.5, 0.47, 0.42],
+            mask: [0.1, 0.095, 0.09],
+            ear_backs: [0.09, 0.08, 0.07],
+            tail_tip: [0.02, 0.02, 0.02],
+        }
+    }
+}
+
+impl Coat {
+    fn validate(&self) -> Result<(), ParamError> {
+        let fields = [
+            ("coat.saddle", self.saddle),
+            ("coat.flank", self.flank),
+            ("coat.belly", self.belly),
+            ("coat.legs", self.legs),
+            ("coat.paws", self.paws),
+            ("coat.mask", self.mask),
+            ("coat.ear_backs", self.ear_backs),
+            ("coat.tail_tip", self.tail_tip),
+        ];
+        for (field, c) in fields {
+            if !c.iter().all(|x| x.is_finite() && (0.0..=1.0).contains(x)) {
+                return Err(ParamError {
+                    field,
+                    value: format!("{c:?}"),
+                    range: "0..=1 per channel",
+                });
+            }
+        }
+        Ok(())
     }
 }
 
@@ -95,6 +180,13 @@ impl CreatureParams {
         check("tail_length", self.tail_length, 0.3, 1.6, "0.3..=1.6")?;
         check("ear_size", self.ear_size, 0.5, 1.6, "0.5..=1.6")?;
         check("girth", self.girth, 0.7, 1.4, "0.7..=1.4")?;
+        check("head_size", self.head_size, 0.6, 1.6, "0.6..=1.6")?;
+        check("chest_depth", self.chest_depth, 0.6, 1.6, "0.6..=1.6")?;
+        check("waist", self.waist, 0.6, 1.5, "0.6..=1.5")?;
+        check("tail_bush", self.tail_bush, 0.5, 2.0, "0.5..=2")?;
+        check("ruff", self.ruff, 0.3, 2.0, "0.3..=2")?;
+        check("ear_point", self.ear_point, 0.3, 1.5, "0.3..=1.5")?;
+        self.coat.validate()?;
         if !(10..=120).contains(&self.fps) {
             return Err(ParamError {
                 field: "fps",

@@ -55,8 +55,6 @@ pub(crate) struct Bone {
     pub part: Part,
     /// Local fur length 0..1 of the skin this bone carries.
     pub fur: f32,
-    /// Coat lightness bias, -1 (dark) .. 1 (light).
-    pub tone: f32,
 }
 
 /// One leg's joints, root to tip: upper joint (hip / shoulder), middle (knee / elbow),
@@ -98,6 +96,28 @@ pub(crate) struct Rig {
     pub size: f32,
     /// Rest hip height, for gait amplitudes.
     pub leg_height: f32,
+    /// Where the face's features sit (rest pose, world space, scaled).
+    pub face: Face,
+}
+
+/// The face's landmarks, for the eyes and nose (bare, glossy geometry) and the coat's mask.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Face {
+    /// Inside the head behind each eye [left, right], and the direction the eye looks.
+    pub eye_sockets: [(Vec3, Vec3); 2],
+    /// Eye radius.
+    pub eye_radius: f32,
+    /// Inside the muzzle's tip, and the direction it points.
+    pub nose_socket: (Vec3, Vec3),
+    /// Nose pad radius.
+    pub nose_radius: f32,
+    /// The head joint, the stop (between the eyes, where the brow meets the muzzle) and the
+    /// muzzle's tip.
+    pub head: Vec3,
+    pub stop: Vec3,
+    pub muzzle_tip: Vec3,
+    /// The head's size factor times `size` (1 for the default wolf of size 1).
+    pub scale: f32,
 }
 
 struct Builder {
@@ -113,7 +133,6 @@ impl Builder {
         pos: Vec3,
         part: Part,
         fur: f32,
-        tone: f32,
     ) -> usize {
         self.bones.push(Bone {
             name: name.to_owned(),
@@ -121,7 +140,6 @@ impl Builder {
             pos,
             part,
             fur,
-            tone,
         });
         self.bones.len() - 1
     }
@@ -161,7 +179,12 @@ pub(crate) fn build(p: &CreatureParams) -> Rig {
     let tail_len = j(p.tail_length);
     let ear = j(p.ear_size);
     let g = j(p.girth);
-    let head_size = j(1.0);
+    // A wolf's head is large for its body: 1.1 times the unit the shapes below are given in.
+    let head_size = 1.1 * j(p.head_size);
+    let deep = j(p.chest_depth);
+    let waist = j(p.waist);
+    let bush = p.tail_bush;
+    let ruff = p.ruff;
 
     let lh = 0.5 * leg; // hip / shoulder joint height
     let zp = -0.30 * body; // pelvis
@@ -173,10 +196,10 @@ pub(crate) fn build(p: &CreatureParams) -> Rig {
     let x_squash = Some((Vec3::X, 1.3));
 
     // Spine: pelvis, four spine joints with a slight arch, chest.
-    let root = b.bone("root", None, Vec3::ZERO, Part::Torso, 0.7, 0.0);
+    let root = b.bone("root", None, Vec3::ZERO, Part::Torso, 0.5);
     let pelvis_pos = Vec3::new(0.0, lh + 0.05, zp);
     let chest_pos = Vec3::new(0.0, lh + 0.07, zc);
-    let pelvis = b.bone("pelvis", Some(root), pelvis_pos, Part::Torso, 0.75, 0.0);
+    let pelvis = b.bone("pelvis", Some(root), pelvis_pos, Part::Torso, 0.55);
     let mut spine = vec![pelvis];
     for i in 1..=4 {
         let t = i as f32 / 5.0;
@@ -188,14 +211,19 @@ pub(crate) fn build(p: &CreatureParams) -> Rig {
             Some(parent),
             pos,
             Part::Torso,
-            0.75,
-            0.0,
+            0.5 + 0.1 * t + 0.25 * (ruff - 1.0).max(0.0) * t * t,
         ));
     }
-    let chest = b.bone("chest", Some(spine[4]), chest_pos, Part::Torso, 0.85, 0.0);
+    let chest = b.bone(
+        "chest",
+        Some(spine[4]),
+        chest_pos,
+        Part::Torso,
+        (0.75 * ruff).min(1.0),
+    );
     spine.push(chest);
-    // Torso radii: haunches, a tucked waist, a deep ribcage.
-    let radii = [0.115, 0.11, 0.115, 0.13, 0.145, 0.155];
+    // Torso radii: rounded haunches, a tucked-up waist, a deep ribcage.
+    let radii = [0.112, 0.098 * waist, 0.092 * waist, 0.118, 0.14, 0.15];
     for i in 0..5 {
         let (a, c) = (spine[i], spine[i + 1]);
         b.prim(
@@ -208,13 +236,25 @@ pub(crate) fn build(p: &CreatureParams) -> Rig {
             x_squash,
         );
     }
+    // The ribcage hangs below the spine, deepest behind the forelegs; the belly line rises
+    // from it to the waist.
+    let keel = |t: f32| -0.05 * deep * t;
+    b.prim(
+        spine[3],
+        b.bones[spine[3]].pos + Vec3::new(0.0, keel(0.5), 0.0),
+        chest_pos + Vec3::new(0.0, keel(1.0), -0.03),
+        0.1 * g,
+        0.125 * g * deep.sqrt(),
+        0.09,
+        Some((Vec3::X, 1.35)),
+    );
     // Brisket: the deep chest between the forelegs.
     b.prim(
         chest,
-        chest_pos,
-        chest_pos + Vec3::new(0.0, -0.04, 0.09),
-        0.14 * g,
-        0.10 * g,
+        chest_pos + Vec3::new(0.0, -0.02 * deep, 0.0),
+        chest_pos + Vec3::new(0.0, -0.07 * deep, 0.085),
+        0.13 * g,
+        0.085 * g,
         0.08,
         x_squash,
     );
@@ -223,9 +263,21 @@ pub(crate) fn build(p: &CreatureParams) -> Rig {
     let head_pos = chest_pos + Vec3::new(0.0, 0.17 + 0.12 * neck_len, 0.13 + 0.12 * neck_len);
     let neck1_pos = chest_pos.lerp(head_pos, 0.3);
     let neck2_pos = chest_pos.lerp(head_pos, 0.65);
-    let neck1 = b.bone("neck_1", Some(chest), neck1_pos, Part::Neck, 1.0, -0.1);
-    let neck2 = b.bone("neck_2", Some(neck1), neck2_pos, Part::Neck, 0.9, -0.1);
-    let head = b.bone("head", Some(neck2), head_pos, Part::Head, 0.45, 0.0);
+    let neck1 = b.bone(
+        "neck_1",
+        Some(chest),
+        neck1_pos,
+        Part::Neck,
+        (0.9 * ruff).min(1.0),
+    );
+    let neck2 = b.bone(
+        "neck_2",
+        Some(neck1),
+        neck2_pos,
+        Part::Neck,
+        (0.55 * ruff).min(1.0),
+    );
+    let head = b.bone("head", Some(neck2), head_pos, Part::Head, 0.12);
     b.prim(
         neck1,
         chest_pos + Vec3::new(0.0, 0.03, 0.04),
@@ -254,65 +306,115 @@ pub(crate) fn build(p: &CreatureParams) -> Rig {
         Some((Vec3::X, 1.1)),
     );
     let hs = head_size;
+    let at = |x: f32, y: f32, z: f32| head_pos + Vec3::new(x, y, z) * hs;
+    // The skull: broad behind the eyes, with cheekbones that make the head a wedge seen from
+    // above, and brows that rise above the muzzle (the stop).
     b.prim(
         head,
-        head_pos + Vec3::new(0.0, 0.005, -0.015) * hs,
-        head_pos + Vec3::new(0.0, 0.0, 0.02) * hs,
-        0.08 * hs,
-        0.075 * hs,
+        at(0.0, 0.012, -0.035),
+        at(0.0, 0.01, 0.02),
+        0.068 * hs,
+        0.062 * hs,
         0.04,
-        Some((Vec3::X, 1.1)),
+        Some((Vec3::X, 1.08)),
     );
-    let nose = head_pos + Vec3::new(0.0, -0.035, 0.19 * snout) * hs;
+    for side in [1.0f32, -1.0] {
+        b.prim(
+            head,
+            at(side * 0.036, -0.016, -0.01),
+            at(side * 0.026, -0.022, 0.045),
+            0.04 * hs,
+            0.03 * hs,
+            0.03,
+            None,
+        );
+        b.prim(
+            head,
+            at(side * 0.024, 0.032, 0.042),
+            at(side * 0.022, 0.03, 0.056),
+            0.026 * hs,
+            0.022 * hs,
+            0.025,
+            None,
+        );
+    }
+    // The muzzle: long, a little narrower than deep, tapering to the nose.
+    let muzzle_tip = at(0.0, -0.032, 0.215 * snout);
     let snout_bone = b.bone(
         "snout",
         Some(head),
-        head_pos + Vec3::new(0.0, -0.015, 0.06) * hs,
+        at(0.0, -0.015, 0.06),
         Part::Head,
-        0.2,
-        0.1,
+        0.045,
     );
     b.prim(
         snout_bone,
-        head_pos + Vec3::new(0.0, -0.012, 0.05) * hs,
-        nose,
-        0.05 * hs,
+        at(0.0, -0.01, 0.07),
+        muzzle_tip - Vec3::Z * (0.012 * hs),
+        0.04 * hs,
         0.024 * hs,
-        0.04,
-        None,
+        0.03,
+        Some((Vec3::X, 1.18)),
     );
-    let jaw_pos = head_pos + Vec3::new(0.0, -0.045, 0.0) * hs;
-    let jaw = b.bone("jaw", Some(head), jaw_pos, Part::Head, 0.3, 0.8);
+    let jaw_pos = at(0.0, -0.045, 0.0);
+    let jaw = b.bone("jaw", Some(head), jaw_pos, Part::Head, 0.08);
     b.prim(
         jaw,
-        jaw_pos + Vec3::new(0.0, 0.0, 0.04) * hs,
-        head_pos + Vec3::new(0.0, -0.06, 0.16 * snout) * hs,
-        0.04 * hs,
-        0.018 * hs,
-        0.03,
-        Some((Vec3::Y, 1.2)),
+        at(0.0, -0.046, 0.03),
+        at(0.0, -0.054, 0.18 * snout),
+        0.033 * hs,
+        0.016 * hs,
+        0.025,
+        Some((Vec3::Y, 1.3)),
     );
-    // Ears: flattened front to back, tilted outwards.
+    let face = Face {
+        eye_sockets: [1.0f32, -1.0].map(|side| {
+            (
+                at(side * 0.012, 0.018, 0.062),
+                Vec3::new(side * 0.78, 0.12, 0.62).normalize(),
+            )
+        }),
+        eye_radius: 0.0105 * hs,
+        nose_socket: (
+            muzzle_tip - Vec3::Z * (0.02 * hs),
+            Vec3::new(0.0, 0.12, 1.0).normalize(),
+        ),
+        nose_radius: 0.0135 * hs,
+        head: head_pos,
+        stop: at(0.0, 0.03, 0.075),
+        muzzle_tip,
+        scale: hs,
+    };
+    // Ears: upright triangles, wide at the base and pointed (ear_point), flattened front to
+    // back, set high and tilted a little outwards.
     let mut ears = [[0; 2]; 2];
+    let point = p.ear_point;
     for (k, side) in [1.0f32, -1.0].into_iter().enumerate() {
         let part = if k == 0 { Part::EarL } else { Part::EarR };
         let s = if k == 0 { "L" } else { "R" };
-        let base = head_pos + Vec3::new(side * 0.045, 0.055, -0.02) * hs;
-        let mid = base + Vec3::new(side * 0.012, 0.05, -0.004) * ear;
-        let tip = base + Vec3::new(side * 0.022, 0.10, -0.01) * ear;
-        let e0 = b.bone(&format!("ear_{s}"), Some(head), base, part, 0.25, -0.3);
-        let e1 = b.bone(&format!("ear_tip_{s}"), Some(e0), mid, part, 0.3, -0.5);
-        let flat = Some((Vec3::Z, 2.0));
+        let base = at(side * 0.042, 0.058, -0.028);
+        let e = ear * hs;
+        let height = 0.07 + 0.05 * point;
+        let mid = base + Vec3::new(side * 0.013, 0.5 * height, 0.004) * e;
+        let tip = base + Vec3::new(side * 0.026, height, 0.008) * e;
+        let e0 = b.bone(&format!("ear_{s}"), Some(head), base, part, 0.06);
+        let e1 = b.bone(&format!("ear_tip_{s}"), Some(e0), mid, part, 0.05);
+        let flat = Some((Vec3::Z, 2.6));
+        // One cone from a wide base to the tip, in two bones; a blunt tip when less pointed.
+        let width = 0.042 * e;
+        let tip_r = (0.003 + 0.5 * (1.0 - point).max(0.0)) * width.max(0.003 / 0.5);
+        let tip_r = tip_r.min(0.6 * width);
+        let mid_r = 0.5 * (width + tip_r);
         b.prim(
             e0,
-            base - Vec3::Y * 0.01,
+            base - Vec3::Y * (0.014 * hs),
             mid,
-            0.034 * ear,
-            0.025 * ear,
-            0.02,
+            width,
+            mid_r,
+            0.008,
             flat,
         );
-        b.prim(e1, mid, tip, 0.025 * ear, 0.011 * ear, 0.012, flat);
+        b.prim(e1, mid, tip, mid_r, tip_r, 0.006, flat);
         ears[k] = [e0, e1];
     }
 
@@ -337,33 +439,12 @@ pub(crate) fn build(p: &CreatureParams) -> Rig {
             let wrist = Vec3::new(x(0.085), lh * 0.16, zc + 0.01);
             let knuckle = Vec3::new(x(0.085), 0.032, zc + 0.03);
             let toe = Vec3::new(x(0.085), 0.024, zc + 0.085);
-            let sc = b.bone(
-                &format!("scapula_{s}"),
-                Some(chest),
-                scap_pos,
-                part,
-                0.75,
-                0.0,
-            );
-            let up = b.bone(
-                &format!("upper_arm_{s}"),
-                Some(sc),
-                shoulder,
-                part,
-                0.55,
-                0.0,
-            );
-            let fo = b.bone(&format!("forearm_{s}"), Some(up), elbow, part, 0.35, 0.3);
-            let ha = b.bone(&format!("hand_{s}"), Some(fo), wrist, part, 0.25, 0.4);
-            let pa = b.bone(
-                &format!("front_paw_{s}"),
-                Some(ha),
-                knuckle,
-                part,
-                0.15,
-                0.4,
-            );
-            let to = b.bone(&format!("front_toe_{s}"), Some(pa), toe, part, 0.15, 0.4);
+            let sc = b.bone(&format!("scapula_{s}"), Some(chest), scap_pos, part, 0.75);
+            let up = b.bone(&format!("upper_arm_{s}"), Some(sc), shoulder, part, 0.55);
+            let fo = b.bone(&format!("forearm_{s}"), Some(up), elbow, part, 0.35);
+            let ha = b.bone(&format!("hand_{s}"), Some(fo), wrist, part, 0.25);
+            let pa = b.bone(&format!("front_paw_{s}"), Some(ha), knuckle, part, 0.15);
+            let to = b.bone(&format!("front_toe_{s}"), Some(pa), toe, part, 0.15);
             b.prim(
                 sc,
                 scap_pos,
@@ -373,9 +454,25 @@ pub(crate) fn build(p: &CreatureParams) -> Rig {
                 0.05,
                 Some((Vec3::X, 1.3)),
             );
-            b.prim(up, shoulder, elbow, 0.06 * g, 0.042 * g, 0.04, None);
-            b.prim(fo, elbow, wrist, 0.04 * g, 0.026 * g, 0.03, None);
-            b.prim(ha, wrist, knuckle, 0.026 * g, 0.027 * g, 0.02, None);
+            b.prim(
+                up,
+                shoulder,
+                elbow,
+                0.062 * g,
+                0.04 * g,
+                0.04,
+                Some((Vec3::X, 1.25)),
+            );
+            b.prim(
+                fo,
+                elbow,
+                wrist,
+                0.034 * g,
+                0.021 * g,
+                0.03,
+                Some((Vec3::X, 1.2)),
+            );
+            b.prim(ha, wrist, knuckle, 0.021 * g, 0.023 * g, 0.02, None);
             b.prim(
                 pa,
                 knuckle,
@@ -395,33 +492,34 @@ pub(crate) fn build(p: &CreatureParams) -> Rig {
             let part = if side > 0.0 { Part::HindL } else { Part::HindR };
             let hip = Vec3::new(x(0.085), lh, zp);
             let knee = Vec3::new(x(0.1), lh * 0.6, zp + 0.09 * leg);
-            let hock = Vec3::new(x(0.09), lh * 0.27, zp - 0.075 * leg);
-            let knuckle = Vec3::new(x(0.085), 0.032, zp - 0.035 * leg);
+            let hock = Vec3::new(x(0.09), lh * 0.3, zp - 0.085 * leg);
+            let knuckle = Vec3::new(x(0.085), 0.032, zp - 0.03 * leg);
             let toe = Vec3::new(x(0.085), 0.024, zp + 0.02);
-            let th = b.bone(&format!("thigh_{s}"), Some(pelvis), hip, part, 0.7, 0.0);
-            let sh = b.bone(&format!("shin_{s}"), Some(th), knee, part, 0.4, 0.2);
-            let fo = b.bone(&format!("foot_{s}"), Some(sh), hock, part, 0.25, 0.3);
-            let pa = b.bone(&format!("hind_paw_{s}"), Some(fo), knuckle, part, 0.15, 0.4);
-            let to = b.bone(&format!("hind_toe_{s}"), Some(pa), toe, part, 0.15, 0.4);
+            let th = b.bone(&format!("thigh_{s}"), Some(pelvis), hip, part, 0.7);
+            let sh = b.bone(&format!("shin_{s}"), Some(th), knee, part, 0.4);
+            let fo = b.bone(&format!("foot_{s}"), Some(sh), hock, part, 0.25);
+            let pa = b.bone(&format!("hind_paw_{s}"), Some(fo), knuckle, part, 0.15);
+            let to = b.bone(&format!("hind_toe_{s}"), Some(pa), toe, part, 0.15);
+            // The haunch: a full thigh muscle behind the hip.
             b.prim(
                 th,
-                hip + Vec3::new(0.0, 0.03, -0.02),
+                hip + Vec3::new(0.0, 0.03, -0.03),
                 knee,
-                0.085 * g,
-                0.045 * g,
+                0.09 * g,
+                0.042 * g,
                 0.05,
-                Some((Vec3::X, 1.2)),
+                Some((Vec3::X, 1.3)),
             );
             b.prim(
                 sh,
                 knee,
                 hock,
-                0.045 * g,
-                0.026 * g,
+                0.04 * g,
+                0.02 * g,
                 0.03,
-                Some((Vec3::X, 1.2)),
+                Some((Vec3::X, 1.35)),
             );
-            b.prim(fo, hock, knuckle, 0.026 * g, 0.026 * g, 0.02, None);
+            b.prim(fo, hock, knuckle, 0.02 * g, 0.022 * g, 0.02, None);
             b.prim(
                 pa,
                 knuckle,
@@ -447,27 +545,25 @@ pub(crate) fn build(p: &CreatureParams) -> Rig {
     let mut parent = pelvis;
     let count = 8;
     for i in 0..count {
-        let fur = 0.85 + 0.15 * i as f32 / (count - 1) as f32;
-        let tone = if i + 2 >= count { -0.6 } else { -0.1 };
+        let fur = ((0.75 + 0.25 * i as f32 / (count - 1) as f32) * bush).min(1.0);
         let t = b.bone(
             &format!("tail_{}", i + 1),
             Some(parent),
             pos,
             Part::Tail,
             fur,
-            tone,
         );
         tail.push(t);
         parent = t;
         let angle = 0.25 - 0.17 * i as f32; // radians above horizontal
         pos += Vec3::new(0.0, angle.sin(), -angle.cos()) * seg;
     }
-    let tip = b.bone("tail_tip", Some(parent), pos, Part::Tail, 1.0, -0.6);
+    let tip = b.bone("tail_tip", Some(parent), pos, Part::Tail, bush.min(1.0));
     tail.push(tip);
     for i in 0..count {
         let t = i as f32 / count as f32;
         // Thick at the root, fullest a third of the way, thin at the tip.
-        let r = |t: f32| (0.03 + 0.05 * t * (1.0 - t) * 2.0) * (1.0 - 0.5 * t) * g;
+        let r = |t: f32| (0.028 + 0.045 * bush.sqrt() * t * (1.0 - t) * 2.0) * (1.0 - 0.5 * t) * g;
         let (a, c) = (b.bones[tail[i]].pos, b.bones[tail[i + 1]].pos);
         b.prim(
             tail[i],
@@ -485,6 +581,9 @@ pub(crate) fn build(p: &CreatureParams) -> Rig {
         let mut v = vec![pelvis_pos + Vec3::new(0.0, 0.0, -0.12)];
         v.extend(pts(&spine, &b.bones));
         v.push(chest_pos + Vec3::new(0.0, -0.04, 0.12));
+        // Every axis runs the way the hair lies (head to tail, down the legs, out along the
+        // ears and the tail), so the charts' v grows with the grooming direction.
+        v.reverse();
         v
     };
     let leg_axis = |l: &Leg, bones: &[Bone], extra: Option<usize>| {
@@ -500,14 +599,14 @@ pub(crate) fn build(p: &CreatureParams) -> Rig {
                 reference: Vec3::Y,
             },
             Part::Neck => Axis {
-                points: vec![chest_pos, neck1_pos, neck2_pos, head_pos],
+                points: vec![head_pos, neck2_pos, neck1_pos, chest_pos],
                 reference: Vec3::Y,
             },
             Part::Head => Axis {
                 points: vec![
-                    head_pos + Vec3::new(0.0, 0.0, -0.09) * hs,
+                    muzzle_tip + Vec3::Z * 0.02,
                     head_pos,
-                    nose + Vec3::Z * 0.02,
+                    head_pos + Vec3::new(0.0, 0.0, -0.09) * hs,
                 ],
                 reference: Vec3::Y,
             },
@@ -557,6 +656,7 @@ pub(crate) fn build(p: &CreatureParams) -> Rig {
         axes,
         size: p.size,
         leg_height: lh * p.size,
+        face,
     };
     rig.scale(p.size);
     rig
@@ -574,6 +674,17 @@ impl Rig {
             p.rb *= s;
             p.k *= s;
         }
+        let f = &mut self.face;
+        for (c, _) in &mut f.eye_sockets {
+            *c *= s;
+        }
+        f.nose_socket.0 *= s;
+        f.eye_radius *= s;
+        f.nose_radius *= s;
+        f.head *= s;
+        f.stop *= s;
+        f.muzzle_tip *= s;
+        f.scale *= s;
         for a in &mut self.axes {
             for p in &mut a.points {
                 *p *= s;

@@ -87,7 +87,7 @@ fn triangle_and_bone_budget() {
     let ts = small.triangle_count() as f32;
     assert!(
         (0.15 * t..=0.35 * t).contains(&ts),
-        "detail 0.5 gave {ts} triangles"
+        "detail 0.5 gave {ts} triangles, detail 1 {t}"
     );
 }
 
@@ -374,4 +374,115 @@ fn clip_cycles_are_found_with_and_without_root_motion() {
     let last = turned.expect("a rotation channel").last_mut().unwrap();
     *last = glam::Quat::from_rotation_x(1.0) * *last;
     assert!(once.clip_cycle(0).is_none());
+}
+
+/// The fraction of `mesh`'s vertices that pass `select` whose grooming direction (the bitangent
+/// B = cross(N, T) x handedness, which `FurLook::groom` bends the hair along) points along
+/// `flow` by more than 60 degrees' worth (cosine 0.5).
+fn groomed_along(mesh: &Mesh, select: impl Fn(Vec3, Vec3) -> bool, flow: Vec3) -> f32 {
+    let (mut hits, mut total) = (0, 0);
+    for i in 0..mesh.positions.len() {
+        let (p, n, t) = (mesh.positions[i], mesh.normals[i], mesh.tangents[i]);
+        if !select(p, n) {
+            continue;
+        }
+        let b = n.cross(t.truncate()).normalize_or_zero() * t.w.signum();
+        total += 1;
+        // Along the flow as it lies on the surface.
+        let f = (flow - n * flow.dot(n)).normalize_or_zero();
+        if b.dot(f) > 0.5 {
+            hits += 1;
+        }
+    }
+    assert!(total > 50, "only {total} vertices selected");
+    hits as f32 / total as f32
+}
+
+#[test]
+fn the_coat_is_groomed_head_to_tail_and_down_the_legs() {
+    let model = default_model();
+    let mesh = skin(model);
+    let bounds = mesh.bounds();
+    let top = bounds.max.y;
+    // The back between the shoulders and the hips: toward the tail (-Z).
+    let back = groomed_along(
+        mesh,
+        |p, n| n.y > 0.8 && p.z.abs() < 0.15 && p.y > 0.5 * top,
+        Vec3::NEG_Z,
+    );
+    assert!(
+        back > 0.9,
+        "{:.0}% of the back groomed toward the tail",
+        back * 100.0
+    );
+    // The lower legs: down.
+    let legs = groomed_along(
+        mesh,
+        |p, n| p.y < 0.2 * top && p.y > 0.06 * top && n.y.abs() < 0.3,
+        Vec3::NEG_Y,
+    );
+    assert!(
+        legs > 0.9,
+        "{:.0}% of the lower legs groomed down",
+        legs * 100.0
+    );
+}
+
+#[test]
+fn the_face_has_bare_glossy_eyes_and_nose_on_the_head() {
+    let model = default_model();
+    let prims = &model.meshes[0].primitives;
+    assert_eq!(prims.len(), 2, "the skin and the bare parts");
+    let bare = &prims[1].mesh;
+    assert!(
+        bare.colors.iter().all(|c| c.w == 0.0),
+        "no fur on the eyes and nose"
+    );
+    let head = model
+        .hierarchy
+        .nodes()
+        .iter()
+        .position(|n| n.name.as_deref() == Some("head"))
+        .expect("a head bone");
+    assert!(bare.joints.iter().all(|j| j[0] as usize == head));
+    // Three pieces (two eyes, a nose), in front of the head joint, the nose farthest forward,
+    // each touching the skin: some vertices inside the body, some out.
+    let skin_bounds = skin(model).bounds();
+    let b = bare.bounds();
+    assert!(
+        b.max.z <= skin_bounds.max.z + 0.02 && b.min.z > 0.0,
+        "{b:?}"
+    );
+    let material = &model.materials[prims[1].material.unwrap()];
+    assert!(material.roughness_factor < 0.5, "glossy");
+}
+
+#[test]
+fn a_fox_and_a_bear_cub_are_a_few_numbers_away() {
+    let fox: CreatureParams =
+        toml::from_str(include_str!("../../../../presets/creatures/fox.toml")).unwrap();
+    let cub: CreatureParams =
+        toml::from_str(include_str!("../../../../presets/creatures/bear-cub.toml")).unwrap();
+    for p in [fox, cub] {
+        let m = build(&CreatureParams { detail: 0.5, ..p }).unwrap();
+        assert_eq!(m.meshes[0].primitives.len(), 2);
+        m.validate().unwrap();
+    }
+    let wolf = build(&CreatureParams {
+        detail: 0.5,
+        ..Default::default()
+    })
+    .unwrap();
+    let fox = build(&CreatureParams { detail: 0.5, ..fox }).unwrap();
+    let (w, f) = (skin(&wolf).bounds(), skin(&fox).bounds());
+    assert!(f.diagonal() < 0.8 * w.diagonal(), "the fox is smaller");
+    let colour = |m: &Model| {
+        let c = &skin(m).colors;
+        c.iter().map(|c| c.truncate()).sum::<Vec3>() / c.len() as f32
+    };
+    let (cw, cf) = (colour(&wolf), colour(&fox));
+    assert!(
+        cf.x / cf.z > 1.3 * cw.x / cw.z,
+        "the fox is redder: {cf} against {cw}"
+    );
 }

@@ -218,6 +218,7 @@ impl GpuFurSim {
                 self.vertex_count,
                 SETTLE_STEPS,
             ],
+            groom: Vec4::new(fur.look.groom, 0.0, 0.0, 0.0),
         };
         queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&u));
         a

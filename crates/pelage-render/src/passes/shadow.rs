@@ -86,6 +86,53 @@ pub struct ShadowFit {
     pub texel: f32,
     /// True when the map covers the camera's view rather than the whole of the bounds.
     pub fitted_to_view: bool,
+    /// Shadow-map uv per world unit across the light's view at the subject (the fur's soft
+    /// shadow radius is its length times this).
+    pub uv_per_world: f32,
+    /// Light clip depth per world unit along the light's view at the subject (the deep
+    /// opacity map's layers are fur lengths in it). Exact for a directional light; for a lamp,
+    /// true at the bounds' centre and off by the square of the distance ratio elsewhere.
+    pub depth_per_world: f32,
+}
+
+/// Fits a perspective shadow map of a lamp at `position` around `bounds` (all casters and
+/// receivers): the lamp looks at the bounds' centre with a square frustum that holds their
+/// sphere (at most 160 degrees wide when the lamp is inside it), depth 0 at the sphere's near
+/// side to 1 at its far side. The sphere's radius is rounded up as [`fit_shadow`]'s is, so
+/// that a character's changing bounds keep the map's texel size.
+pub fn fit_spot_shadow(position: Vec3, bounds: &Aabb, size: u32) -> ShadowFit {
+    let center = if bounds.is_empty() {
+        Vec3::ZERO
+    } else {
+        bounds.center()
+    };
+    let r = quantised_radius(bounds.diagonal() * 0.5);
+    let to = center - position;
+    let d = to.length().max(1e-4);
+    let dir = to / d;
+    let max_half = 80f32.to_radians();
+    let half = if d > r * 1.02 {
+        (r / d).asin().min(max_half)
+    } else {
+        max_half
+    };
+    let near = (d - r).max(0.02 * d).max(1e-4);
+    let far = (d + r).max(near * 1.01);
+    let up = if dir.y.abs() > 0.99 { Vec3::Z } else { Vec3::Y };
+    let view_m = glam::camera::rh::view::look_at_mat4(position, center, up);
+    let proj = glam::camera::rh::proj::directx::perspective(2.0 * half, 1.0, near, far);
+    let m = proj * view_m;
+    let extent = d * half.tan();
+    let step = 1e-3 * r.max(1e-4);
+    let z0 = m.project_point3(center).z;
+    let z1 = m.project_point3(center + dir * step).z;
+    ShadowFit {
+        light_view_proj: m,
+        texel: 2.0 * extent / size as f32,
+        fitted_to_view: false,
+        uv_per_world: 0.5 / extent,
+        depth_per_world: ((z1 - z0) / step).abs(),
+    }
 }
 
 /// World to shadow clip space for light direction `to_light` (toward the light) covering
@@ -183,10 +230,13 @@ pub fn fit_shadow(
         -(snapped.z + scene_radius),
         -(snapped.z - scene_radius),
     );
+    let light_view_proj = proj * view_m;
     ShadowFit {
-        light_view_proj: proj * view_m,
+        light_view_proj,
         texel,
         fitted_to_view,
+        uv_per_world: crate::fur_renderer::uv_per_world(&light_view_proj),
+        depth_per_world: light_view_proj.row(2).truncate().length(),
     }
 }
 
@@ -336,6 +386,62 @@ mod tests {
             min: Vec3::new(-2.0, 0.0, -1.0),
             max: Vec3::new(2.0, 3.0, 1.0),
         }
+    }
+
+    #[test]
+    fn a_lamps_map_holds_the_bounds_and_measures_at_their_centre() {
+        let lamp = Vec3::new(3.0, 6.0, 2.0);
+        let fit = fit_spot_shadow(lamp, &bounds(), 1024);
+        let b = bounds();
+        for i in 0..8 {
+            let p = Vec3::new(
+                if i & 1 == 0 { b.min.x } else { b.max.x },
+                if i & 2 == 0 { b.min.y } else { b.max.y },
+                if i & 4 == 0 { b.min.z } else { b.max.z },
+            );
+            let c = fit.light_view_proj.project_point3(p);
+            assert!(c.x.abs() <= 1.0 && c.y.abs() <= 1.0, "{p} at {c}");
+            assert!((0.0..=1.0).contains(&c.z), "{p} at depth {}", c.z);
+        }
+        // The centre is in the middle; nearer the lamp is shallower.
+        let c = fit.light_view_proj.project_point3(b.center());
+        assert!(c.x.abs() < 1e-4 && c.y.abs() < 1e-4, "{c}");
+        let toward = b.center() + (lamp - b.center()).normalize() * 0.1;
+        assert!(fit.light_view_proj.project_point3(toward).z < c.z);
+        // One world unit across at the centre is uv_per_world of the map; one along the view
+        // is depth_per_world of depth, both to a few percent for small steps.
+        let dir = (b.center() - lamp).normalize();
+        let side = dir.cross(Vec3::Y).normalize();
+        let h = 0.01;
+        let du = (fit
+            .light_view_proj
+            .project_point3(b.center() + side * h)
+            .truncate()
+            - c.truncate())
+        .length()
+            * 0.5
+            / h;
+        assert!(
+            (du / fit.uv_per_world - 1.0).abs() < 0.03,
+            "{du} against {}",
+            fit.uv_per_world
+        );
+        let dz = (fit.light_view_proj.project_point3(b.center() + dir * h).z - c.z) / h;
+        assert!(
+            (dz / fit.depth_per_world - 1.0).abs() < 0.03,
+            "{dz} against {}",
+            fit.depth_per_world
+        );
+        // The directional fit measures the same way (exactly: it is linear).
+        let o = fit_shadow(Vec3::new(-0.4, 0.8, 0.6), &b, 1024, None);
+        let z = |p: Vec3| o.light_view_proj.project_point3(p).z;
+        let l = Vec3::new(-0.4, 0.8, 0.6).normalize();
+        let dz = (z(b.center() - l * h) - z(b.center())) / h;
+        assert!(
+            (dz / o.depth_per_world - 1.0).abs() < 1e-3,
+            "{dz} against {}",
+            o.depth_per_world
+        );
     }
 
     #[test]

@@ -2,19 +2,31 @@
 // Frame uniforms (group 0), lighting helpers and fog. Symbols: N normal, L unit vector toward
 // the light, V unit vector toward the eye, H = normalize(L + V).
 
+// An unshadowed light (uniforms.rs LampUniform): a lamp at position.xyz (w = 1), or a
+// directional light toward position.xyz (w = 0).
+struct Lamp {
+    position: vec4<f32>, // xyz position (w 1) or unit direction toward the light (w 0)
+    color: vec4<f32>,    // rgb irradiance at one world unit, w range (0 = none)
+    spot: vec4<f32>,     // xyz the cone's axis, w cos(outer half-angle) (-2 = no cone)
+    cone: vec4<f32>,     // x cos(inner half-angle)
+};
+
 struct FrameUniforms {
     view_proj: mat4x4<f32>,
     view: mat4x4<f32>,
     light_view_proj: mat4x4<f32>,
     shadow: vec4<f32>,       // x on, y texel (uv), z normal-offset bias (world units), w uv per world unit
     camera_pos: vec4<f32>,   // xyz eye, w time (s)
-    light_dir: vec4<f32>,    // xyz toward the light
+    light_dir: vec4<f32>,    // xyz toward the light (w 0), or the key lamp's position (w 1)
     light_color: vec4<f32>,  // rgb linear
     sky_color: vec4<f32>,    // rgb ambient from above
     ground_color: vec4<f32>, // rgb ambient from below
     fog: vec4<f32>,          // rgb colour, w density (0 = off)
     viewport: vec4<f32>,     // w, h, 1/w, 1/h
     fur_shadow: vec4<f32>,   // x deep opacity map on, y layer spacing (light depth), z opacity-map texel (uv)
+    key_spot: vec4<f32>,     // the key lamp's cone: xyz axis, w cos(outer) (-2 = none)
+    key_range: vec4<f32>,    // x key lamp range, y cos(inner), z lamps in use, w shadow depth per world unit
+    lamps: array<Lamp, 4>,   // unshadowed lights besides the key light
 };
 
 // Pipeline variants (passes::fur::ShadeVariant): the software rasterisers run both sides of a
@@ -35,6 +47,55 @@ override KAJIYA_KAY: bool = false;
 // cannot read a depth texture by texel).
 @group(0) @binding(5) var fur_depth_map: texture_2d<f32>;
 @group(0) @binding(6) var linear_sampler: sampler;
+
+// A light as it arrives at a point: the unit vector toward it and its colour there (before any
+// shadow).
+struct LightAt {
+    l: vec3<f32>,
+    color: vec3<f32>,
+};
+
+// A light at `p`: directional (position.w 0) or a lamp, whose irradiance falls off as the
+// inverse square of the distance, windowed to 0 at `range` ((1 - (d/range)^4)^2, Karis 2013),
+// and inside its cone (smoothstep from the outer to the inner half-angle's cosine).
+fn light_at(position: vec4<f32>, color: vec3<f32>, range: f32, spot: vec4<f32>, cos_inner: f32, p: vec3<f32>) -> LightAt {
+    var out: LightAt;
+    if (position.w < 0.5) {
+        out.l = normalize(position.xyz);
+        out.color = color;
+        return out;
+    }
+    let d = position.xyz - p;
+    let dist2 = max(dot(d, d), 1e-8);
+    out.l = d * inverseSqrt(dist2);
+    var k = 1.0 / dist2;
+    if (range > 0.0) {
+        let x = dist2 / (range * range);
+        let w = clamp(1.0 - x * x, 0.0, 1.0);
+        k = k * w * w;
+    }
+    if (spot.w > -1.5) {
+        k = k * smoothstep(spot.w, cos_inner, dot(-out.l, spot.xyz));
+    }
+    out.color = color * k;
+    return out;
+}
+
+// The key light (the one the shadow maps are of) at `p`.
+fn key_light(p: vec3<f32>) -> LightAt {
+    return light_at(frame.light_dir, frame.light_color.rgb, frame.key_range.x, frame.key_spot, frame.key_range.y, p);
+}
+
+// How many unshadowed lamps light the frame.
+fn lamp_count() -> u32 {
+    return min(u32(frame.key_range.z), 4u);
+}
+
+// Unshadowed lamp `i` at `p`.
+fn lamp_light(i: u32, p: vec3<f32>) -> LightAt {
+    let m = frame.lamps[i];
+    return light_at(m.position, m.color.rgb, m.color.w, m.spot, m.cone.x, p);
+}
 
 // `world_pos` in the light's maps: uv (x, y) and depth (z); none of it is in a map when
 // light_outside() says so.

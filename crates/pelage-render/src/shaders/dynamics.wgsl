@@ -15,6 +15,7 @@ struct DynamicsUniforms {
     gravity: vec4<f32>, // xyz gravity (m/s^2), w gust
     wind: vec4<f32>,    // xyz mean wind (m/s), w turbulence
     steps: vec4<u32>,   // x sub-steps, y reset, z vertex count, w settle steps
+    groom: vec4<f32>,   // x grooming strength (as FurUniforms.groom)
 };
 
 struct HairState {
@@ -153,7 +154,8 @@ fn cs_main(@builtin(global_invocation_id) id: vec3<u32>) {
     let world = (sim.model * vec4<f32>(v.position.xyz, 1.0)).xyz;
     var hair: Hair;
     hair.n = normalize((sim.normal_matrix * vec4<f32>(v.normal.xyz, 0.0)).xyz);
-    hair.d = normalize(hair.n + sim.comb.w * sim.comb.xyz);
+    let t = normalize((sim.model * vec4<f32>(v.tangent.xyz, 0.0)).xyz);
+    hair.d = groomed_direction(hair.n, t, v.tangent.w, sim.comb, sim.groom.x);
     hair.root = world / upm;
     hair.len = sim.shape.x * attributes[i * 6u + 5u] / upm;
     let tip = hair.root + hair.d * hair.len;

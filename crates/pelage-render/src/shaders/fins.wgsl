@@ -82,7 +82,8 @@ fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) ei: u32) -> 
     let i = select(e.v0, e.v1, corner == 1u);
     let p = select(p0, p1, corner == 1u);
     let n0 = select(nv0, nv1, corner == 1u);
-    let dir = normalize(n0 + fur.comb.w * fur.comb.xyz);
+    let tv = vertices[i].tangent;
+    let dir = groomed_direction(n0, normalize((object.model * vec4<f32>(tv.xyz, 0.0)).xyz), tv.w, fur.comb, fur.groom.x);
     let c = attr_color(i);
     // The fin's top edge is the hairs' tips: bent as the shells are (fur_common.wgsl).
     let tip = fur_tips[i].xyz;

@@ -11,6 +11,7 @@ struct FurUniforms {
     hair2: vec4<f32>,    // transmission (TT), secondary noise, per-hair variation, w ray-march quality (KAJIYA_KAY is a pipeline constant)
     tip: vec4<f32>,      // rgb tip colour over root colour, w ambient occlusion depth of the coat
     coat: vec4<f32>,     // x optical depth of the coat along the normal, y shadow density, z sin(TT shift), w sin(TRT shift)
+    groom: vec4<f32>,    // x grooming strength along the bitangent (groomed_direction), yzw 0
 };
 
 @group(1) @binding(0) var<uniform> fur: FurUniforms;
@@ -140,7 +141,7 @@ fn fur_light(world_pos: vec3<f32>, n: vec3<f32>, l: vec3<f32>, h: f32, rotation:
 // deep opacity map is coarse and filtered), so shells evaluate them per vertex and interpolate.
 // `seed` turns the soft shadow's taps (a pixel position, or any per-vertex value).
 fn fur_light_terms(world_pos: vec3<f32>, n: vec3<f32>, h: f32, seed: vec2<f32>) -> vec2<f32> {
-    let l = normalize(frame.light_dir.xyz);
+    let l = key_light(world_pos).l;
     if (KAJIYA_KAY) {
         var tau = 0.0;
         if (DEEP_SHADOWS) {
@@ -161,22 +162,22 @@ fn shade_fur(s: HairSample, world_pos: vec3<f32>, pixel: vec2<f32>) -> vec3<f32>
     return shade_fur_lit(s, world_pos, fur_light_terms(world_pos, s.n, s.h, pixel));
 }
 
-// shade_fur with its light terms (fur_light_terms) given.
+// shade_fur with its light terms (fur_light_terms) given: the key light through them, then the
+// unshadowed lamps through the coat's analytic self-shadowing (its optical depth above the point
+// along the lamp's direction, as the key light has without a deep opacity map).
 fn shade_fur_lit(s: HairSample, world_pos: vec3<f32>, shadow: vec2<f32>) -> vec3<f32> {
-    let l = normalize(frame.light_dir.xyz);
+    let key = key_light(world_pos);
     let v = normalize(frame.camera_pos.xyz - world_pos);
     let n = s.n;
-    let nl = dot(n, l);
-    // Hair lit from behind the surface is dimmed by a wrapped N.L (Scheuermann 2004).
-    let wrap = mix(0.25, 1.0, clamp(nl, 0.0, 1.0));
     if (KAJIYA_KAY) {
-        let light = shadow.x * exp(-shadow.y) * frame.light_color.rgb;
-        let kk = kajiya_kay(s.t, l, v, fur.lighting.w);
         let dark = fur_darkening(s.h);
         let ambient = fur.lighting.x * hemisphere_ambient(n);
-        let diffuse = fur.lighting.y * kk.x * wrap * light;
-        let specular = fur.lighting.z * kk.y * wrap * light;
-        return apply_fog(s.albedo * dark * (ambient + diffuse) + specular * dark, world_pos);
+        var lit = kajiya_kay_light(s, key.l, v, shadow.x * exp(-shadow.y) * key.color);
+        for (var i = 0u; i < lamp_count(); i = i + 1u) {
+            let lamp = lamp_light(i, world_pos);
+            lit = lit + kajiya_kay_light(s, lamp.l, v, lamp.color * exp(-coat_depth_toward(n, lamp.l, s.h)));
+        }
+        return apply_fog(s.albedo * dark * ambient + lit * dark, world_pos);
     }
     // Per-hair colour: a random brightness per hair, and the root-to-tip colour.
     let variation = 1.0 + fur.hair2.z * (s.random * 2.0 - 1.0) * 0.5;
@@ -187,11 +188,40 @@ fn shade_fur_lit(s: HairSample, world_pos: vec3<f32>, shadow: vec2<f32>) -> vec3
     // many bounces), so a_f = sqrt(luminance of the albedo). The highlights are single
     // scattering and fall off as exp(-tau).
     let forward = clamp(sqrt(dot(albedo, vec3<f32>(0.3, 0.59, 0.11))), 0.0, 0.95);
-    let direct = shadow.x * exp(-shadow.y) * frame.light_color.rgb;
-    let scattered = shadow.x * exp(-shadow.y * (1.0 - forward)) * frame.light_color.rgb;
     // Ambient light falls off with the fur above the point, the same way.
     let occlusion = exp(-fur.tip.w * (1.0 - s.h) * (1.0 - forward));
     let ambient = fur.lighting.x * hemisphere_ambient(n) * occlusion;
+    var c = albedo * ambient + hair_light(s, albedo, v, key.l, key.color * shadow.x, shadow.y, forward);
+    for (var i = 0u; i < lamp_count(); i = i + 1u) {
+        let lamp = lamp_light(i, world_pos);
+        c = c + hair_light(s, albedo, v, lamp.l, lamp.color, coat_depth_toward(n, lamp.l, s.h), forward);
+    }
+    return apply_fog(c, world_pos);
+}
+
+// The coat's optical depth above height `h` toward a light along `l`, analytically (the key
+// light's without a deep opacity map; the unshadowed lamps' always).
+fn coat_depth_toward(n: vec3<f32>, l: vec3<f32>, h: f32) -> f32 {
+    return fur.coat.x * fur.coat.y * (1.0 - h) / max(dot(n, l), 0.25);
+}
+
+// One light's Kajiya-Kay diffuse and specular on hair `s` (the 2002 look), `light` its colour
+// after shadowing.
+fn kajiya_kay_light(s: HairSample, l: vec3<f32>, v: vec3<f32>, light: vec3<f32>) -> vec3<f32> {
+    // Hair lit from behind the surface is dimmed by a wrapped N.L (Scheuermann 2004).
+    let wrap = mix(0.25, 1.0, clamp(dot(s.n, l), 0.0, 1.0));
+    let kk = kajiya_kay(s.t, l, v, fur.lighting.w);
+    return (s.albedo * fur.lighting.y * kk.x + vec3<f32>(fur.lighting.z * kk.y)) * wrap * light;
+}
+
+// One light's diffuse, highlights and transmission on hair `s` of colour `albedo` (the
+// two-lobe model): `light` its colour past the body's shadow, `tau` the optical depth of fur
+// toward it, `forward` the forward-scattered fraction (see shade_fur_lit).
+fn hair_light(s: HairSample, albedo: vec3<f32>, v: vec3<f32>, l: vec3<f32>, light: vec3<f32>, tau: f32, forward: f32) -> vec3<f32> {
+    let nl = dot(s.n, l);
+    let wrap = mix(0.25, 1.0, clamp(nl, 0.0, 1.0));
+    let direct = exp(-tau) * light;
+    let scattered = exp(-tau * (1.0 - forward)) * light;
     let sin_tl = sqrt(max(1.0 - dot(s.t, l) * dot(s.t, l), 0.0));
     let diffuse = fur.lighting.y * sin_tl * wrap;
     let lobes = marschner(s.t, l, v, vec3<f32>(fur.hair.x, fur.coat.zw), fur.hair.y);
@@ -207,8 +237,7 @@ fn shade_fur_lit(s: HairSample, world_pos: vec3<f32>, shadow: vec2<f32>) -> vec3
     // Transmitted light is light scattered forward: it reaches the rim through the coat as the
     // diffuse does, not as the single-scattered highlights.
     let transmitted = fur.hair2.x * lobes.tt * through * sqrt(albedo);
-    let c = albedo * (ambient + diffuse * scattered) + spec * direct + transmitted * scattered;
-    return apply_fog(c, world_pos);
+    return albedo * diffuse * scattered + spec * direct + transmitted * scattered;
 }
 
 // Hair tangent decoded from a texel (t * 0.5 + 0.5) in the frame (tangent, bitangent, normal).

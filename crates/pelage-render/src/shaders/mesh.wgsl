@@ -5,6 +5,7 @@ struct MaterialUniforms {
     specular: vec4<f32>, // rgb colour, w exponent
     params: vec4<f32>,   // x normal-map scale (0 = none), y gloss in colour alpha, z model
     pbr: vec4<f32>,      // metallic-roughness: x metalness, y roughness
+    emissive: vec4<f32>, // rgb emitted light
 };
 
 @group(1) @binding(0) var<uniform> material: MaterialUniforms;
@@ -82,7 +83,8 @@ fn shade_mesh(in: VertexOut, front: bool, under_fur: bool) -> vec4<f32> {
     }
     let geometric = n;
     n = perturbed_normal(n, t, in.uv);
-    let l = normalize(frame.light_dir.xyz);
+    let key = key_light(in.world_pos);
+    let l = key.l;
     let v = normalize(frame.camera_pos.xyz - in.world_pos);
     let texel = textureSample(base_color_tex, base_color_sampler, in.uv);
     var albedo = material.base_color.rgb * texel.rgb * in.color.rgb;
@@ -118,8 +120,17 @@ fn shade_mesh(in: VertexOut, front: bool, under_fur: bool) -> vec4<f32> {
     let facing = select(1.0, smoothstep(0.0, 0.1, dot(geometric, l)), material.params.x != 0.0);
     let diffuse = max(dot(n, l), 0.0) * shadow * facing;
     let spec = blinn_phong(n, l, v, exponent) * shadow * facing * gloss;
-    var c = albedo * (hemisphere_ambient(n) + frame.light_color.rgb * diffuse)
-        + spec_color * frame.light_color.rgb * spec;
+    var c = albedo * (hemisphere_ambient(n) + key.color * diffuse)
+        + spec_color * key.color * spec;
+    // The unshadowed lamps.
+    for (var i = 0u; i < lamp_count(); i = i + 1u) {
+        let lamp = lamp_light(i, in.world_pos);
+        let lf = select(1.0, smoothstep(0.0, 0.1, dot(geometric, lamp.l)), material.params.x != 0.0);
+        let ld = max(dot(n, lamp.l), 0.0) * lf;
+        let ls = blinn_phong(n, lamp.l, v, exponent) * lf * gloss;
+        c = c + (albedo * ld + spec_color * ls) * lamp.color;
+    }
+    c = c + material.emissive.rgb;
     c = apply_fog(c, in.world_pos);
     return vec4<f32>(c, 1.0);
 }

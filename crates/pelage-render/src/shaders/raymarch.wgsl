@@ -51,7 +51,7 @@ fn vs_main(v: VertexIn, @builtin(vertex_index) i: u32) -> MarchOut {
     let world = (object.model * vec4<f32>(v.position.xyz, 1.0)).xyz;
     let n0 = normalize((object.normal_matrix * vec4<f32>(v.normal.xyz, 0.0)).xyz);
     let t = normalize((object.model * vec4<f32>(v.tangent.xyz, 0.0)).xyz);
-    let dir = normalize(n0 + fur.comb.w * fur.comb.xyz);
+    let dir = groomed_direction(n0, t, v.tangent.w, fur.comb, fur.groom.x);
     let len = fur.shape.x * v.color.a;
     let tip = fur_tips[i].xyz;
     let p = world + dir * len + tip;

@@ -68,7 +68,7 @@ fn shell_vertex(v: VertexIn, k: u32, tip: vec3<f32>) -> ShellOut {
     let world = (object.model * vec4<f32>(v.position.xyz, 1.0)).xyz;
     let n0 = normalize((object.normal_matrix * vec4<f32>(v.normal.xyz, 0.0)).xyz);
     let t = normalize((object.model * vec4<f32>(v.tangent.xyz, 0.0)).xyz);
-    let dir = normalize(n0 + fur.comb.w * fur.comb.xyz);
+    let dir = groomed_direction(n0, t, v.tangent.w, fur.comb, fur.groom.x);
     let h = shell_height(k);
     let len = fur.shape.x * v.color.a;
     let p = world + dir * (h * len) + tip * (h * h);

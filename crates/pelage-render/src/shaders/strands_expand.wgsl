@@ -63,7 +63,7 @@ fn strand_root(r: StrandRoot) -> Root {
     let tw = (object.model * vec4<f32>(t, 0.0)).xyz;
     out.t = normalize(tw - out.n * dot(tw, out.n) + vec3<f32>(1e-7, 0.0, 0.0));
     out.b = cross(out.n, out.t) * select(1.0, -1.0, a.tangent.w < 0.0);
-    out.dir = normalize(out.n + fur.comb.w * fur.comb.xyz);
+    out.dir = groomed_direction(out.n, out.t, a.tangent.w, fur.comb, fur.groom.x);
     out.tip = fur_tips[r.v0].xyz * w.x + fur_tips[r.v1].xyz * w.y + fur_tips[r.v2].xyz * w.z;
     out.uv = vec2<f32>(
         strand_attr(r.v0, 0u) * w.x + strand_attr(r.v1, 0u) * w.y + strand_attr(r.v2, 0u) * w.z,

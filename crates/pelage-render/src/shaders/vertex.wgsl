@@ -10,6 +10,20 @@ struct VertexIn {
     @location(4) color: vec4<f32>,
 };
 
+// The direction a hair leaves the skin: the normal `n` bent by the look's comb (`comb` xyz a
+// world direction, w its strength) and by the grooming (`groom`, a strength along the surface's
+// bitangent B = cross(N, T) * handedness, glTF 2.0 section 3.7.2.1: the UV v direction, which
+// a groomed mesh lays along the hair; `t` the tangent, `w` its handedness).
+fn groomed_direction(n: vec3<f32>, t: vec3<f32>, w: f32, comb: vec4<f32>, groom: f32) -> vec3<f32> {
+    let b = cross(n, t) * select(1.0, -1.0, w < 0.0);
+    let bl = dot(b, b);
+    var along = vec3<f32>(0.0);
+    if (bl > 1e-12) {
+        along = b * (groom * inverseSqrt(bl));
+    }
+    return normalize(n + comb.w * comb.xyz + along);
+}
+
 struct SkinVertex {
     position: vec4<f32>, // xyz, w = 1
     normal: vec4<f32>,   // xyz unit, w = 0

@@ -295,6 +295,7 @@ fn grazing_ground(ctx: &GpuContext, bumped: bool) -> Vec<u8> {
             normal_scale: if bumped { 1.0 } else { 0.0 },
             gloss_in_alpha: true,
             model: SpecularModel::Phong,
+            emissive: Vec3::ZERO,
         },
         &MaterialMaps {
             base_color: Some(image(&color)),
