@@ -238,7 +238,7 @@ fn coat(
     let nose_d = face.nose_socket.0.distance(p);
     h = h.lerp(
         Vec3::splat(0.02),
-        smoothstep(2.4 * face.nose_radius, 1.6 * face.nose_radius, nose_d),
+        smoothstep(1.9 * face.nose_radius, 1.3 * face.nose_radius, nose_d),
     );
     c = c.lerp(h, head.clamp(0.0, 1.0));
 

@@ -202,11 +202,12 @@ fn a_herd_draws_far_members_coarse_and_culls_those_out_of_view() {
         (2, 1),
         "near and behind full, far coarse"
     );
+    // Each creature is two objects: its skin and its bare eyes and nose.
     assert_eq!(
-        frame.culled, 1,
+        frame.culled, 2,
         "the member behind the camera is culled: {frame:?}"
     );
-    assert_eq!(frame.drawn, 2, "{frame:?}");
+    assert_eq!(frame.drawn, 4, "{frame:?}");
     assert!(
         image.chunks_exact(4).any(|p| p[0] != image[0]),
         "nothing was drawn"

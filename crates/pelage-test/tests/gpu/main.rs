@@ -8,6 +8,7 @@ mod characters;
 mod dynamics;
 mod fur;
 mod herd;
+mod lamps;
 mod lighting;
 mod lines;
 mod profile;
@@ -25,6 +26,7 @@ fn main() -> std::process::ExitCode {
             dynamics::TESTS,
             fur::TESTS,
             herd::TESTS,
+            lamps::TESTS,
             lighting::TESTS,
             lines::TESTS,
             profile::TESTS,

@@ -141,7 +141,11 @@ fn golden_fog_fades_distant_objects() {
 }
 
 /// A unit sphere with 8 shells of the small test fur, `length` x its diagonal long.
-fn furry_sphere(ctx: &GpuContext, renderer: &Renderer, length: f32) -> (GpuMesh, GpuFur) {
+pub(crate) fn furry_sphere(
+    ctx: &GpuContext,
+    renderer: &Renderer,
+    length: f32,
+) -> (GpuMesh, GpuFur) {
     let mesh = Shape::Sphere.build();
     let gpu = GpuMesh::new(&ctx.device, &mesh);
     let textures = GpuFurTextures::new(&ctx.device, &ctx.queue, &small_fur_bake());
