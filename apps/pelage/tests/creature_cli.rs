@@ -51,6 +51,22 @@ fn exports_a_creature_that_reads_back() {
     let v: serde_json::Value = serde_json::from_slice(&info.stdout).unwrap();
     assert_eq!(v["triangles"].as_u64(), Some(t as u64));
     assert_eq!(v["warnings"].as_array().map(Vec::len), Some(0));
+    // The Khronos validator finds nothing wrong (the eyes and nose are a second primitive, the
+    // tangents the groom's frame).
+    pelage_test::assert_valid_gltf(&out);
+    // Nor in the fox and the bear cub.
+    for variant in ["fox", "bear-cub"] {
+        let params =
+            pelage_test::workspace_root().join(format!("presets/creatures/{variant}.toml"));
+        let file = dir.path().join(format!("{variant}.glb"));
+        let run = export(&file, &["--params", params.to_str().unwrap()]);
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        pelage_test::assert_valid_gltf(&file);
+    }
 }
 
 #[test]

@@ -101,6 +101,12 @@ fn demo_rejects_bad_options() {
     assert_eq!(o.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--herd 0 is out of range 1..=200"));
     let o = pelage()
+        .args(["demo", "--gif-every", "0"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--gif-every 0 is out of range 1..=30"));
+    let o = pelage()
         .args(["demo", "--lod", "sometimes"])
         .output()
         .unwrap();

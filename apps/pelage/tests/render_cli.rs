@@ -360,34 +360,7 @@ fn an_exported_scene_validates_and_reads_back() {
         info.contains(&format!("{} vertices", drawn * segments * 2)),
         "{drawn} strands of {segments} segments: {info}"
     );
-    match std::env::var("PELAGE_GLTF_VALIDATOR_MODULE") {
-        Ok(module) => {
-            let script = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-                .join("../../scripts/gltf-validate.js");
-            let v = Command::new("node")
-                .arg(script)
-                .arg(&glb)
-                .env("PELAGE_GLTF_VALIDATOR_MODULE", module)
-                .output()
-                .expect("node");
-            let report = String::from_utf8_lossy(&v.stdout);
-            assert!(
-                v.status.success(),
-                "the validator: {report}{}",
-                String::from_utf8_lossy(&v.stderr)
-            );
-            assert!(
-                report.contains("\"errors\":0") && report.contains("\"warnings\":0"),
-                "{report}"
-            );
-        }
-        Err(_) if pelage_test::in_ci() => {
-            panic!("no glTF validator (PELAGE_GLTF_VALIDATOR_MODULE; scripts/setup installs it)")
-        }
-        Err(_) => eprintln!(
-            "the exported scene was not validated: no gltf-validator here (scripts/setup installs it)"
-        ),
-    }
+    pelage_test::assert_valid_gltf(&glb);
 }
 
 /// A wind component past its range is refused before any rendering, naming the range.

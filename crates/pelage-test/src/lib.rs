@@ -16,9 +16,11 @@
 mod browser;
 pub mod harness;
 mod test_env;
+mod validator;
 
 pub use browser::{browser_missing, chromium};
 pub use test_env::{gltf_assets, in_ci, workspace_root};
+pub use validator::assert_valid_gltf;
 
 use pelage_render::{GpuContext, RenderError};
 use std::path::{Path, PathBuf};

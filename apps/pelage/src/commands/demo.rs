@@ -26,10 +26,10 @@ pub struct DemoArgs {
     #[arg(long, value_parser = parse_size, default_value = "480x270")]
     pub size: Size,
     /// Number of frames (at --fps).
-    #[arg(long, default_value_t = 60)]
+    #[arg(long, default_value_t = 48)]
     pub frames: u32,
     /// Frames per second of the animation.
-    #[arg(long, default_value_t = 30.0)]
+    #[arg(long, default_value_t = 24.0)]
     pub fps: f32,
     /// The creature's clip: walk, trot or idle.
     #[arg(long, default_value = "walk")]
@@ -49,6 +49,10 @@ pub struct DemoArgs {
     /// Write no GIF (frames only).
     #[arg(long)]
     pub no_gif: bool,
+    /// Put every Nth frame in the GIF (at 1/N of the frame rate; the PNGs are all written): a
+    /// smaller file for a web page.
+    #[arg(long, default_value_t = 1)]
+    pub gif_every: u32,
     /// Fur frozen to the skin (by default it moves: inertia from the gait, gravity, a breeze).
     #[arg(long)]
     pub no_dynamics: bool,
@@ -111,7 +115,7 @@ const SKY: Vec3 = Vec3::new(0.035, 0.05, 0.09);
 const GROUND_BOUNCE: Vec3 = Vec3::new(0.03, 0.024, 0.018);
 const CLEAR: Vec3 = Vec3::new(0.035, 0.05, 0.1);
 const FOG: Vec3 = Vec3::new(0.035, 0.05, 0.09);
-const MOON: Vec3 = Vec3::new(0.07, 0.095, 0.16);
+const MOON: Vec3 = Vec3::new(0.12, 0.16, 0.28);
 
 pub fn run(args: DemoArgs) -> anyhow::Result<()> {
     if args.frames == 0 || args.frames > MAX_FRAMES {
@@ -119,6 +123,9 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
     }
     if !(args.fps.is_finite() && (1.0..=240.0).contains(&args.fps)) {
         bail!("--fps {} is out of range 1..=240", args.fps);
+    }
+    if !(1..=30).contains(&args.gif_every) {
+        bail!("--gif-every {} is out of range 1..=30", args.gif_every);
     }
     if !(1..=MAX_HERD).contains(&args.herd) {
         bail!("--herd {} is out of range 1..={MAX_HERD}", args.herd);
@@ -353,7 +360,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         let path = args.out.join(format!("frame_{f:05}.png"));
         pelage_asset::output::write_png_rgba8(&path, w, h, &rgba)
             .with_context(|| format!("writing {}", path.display()))?;
-        if !args.no_gif {
+        if !args.no_gif && f % args.gif_every == 0 {
             gif_frames.push(rgba);
         }
         bar.inc(1);
@@ -366,7 +373,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
             w,
             h,
             &gif_frames,
-            (100.0 / args.fps).round().max(2.0) as u16,
+            (100.0 * args.gif_every as f32 / args.fps).round().max(2.0) as u16,
         )
         .with_context(|| format!("encoding {}", path.display()))?;
         pelage_asset::output::write_atomic(&path, &bytes)?;

@@ -402,7 +402,7 @@ pub(crate) fn build(p: &CreatureParams) -> Rig {
         let flat = Some((Vec3::Z, 2.6));
         // One cone from a wide base to the tip, in two bones; a blunt tip when less pointed.
         let width = 0.042 * e;
-        let tip_r = (0.003 + 0.5 * (1.0 - point).max(0.0)) * width.max(0.003 / 0.5);
+        let tip_r = width * (0.08 + 0.8 * (1.0 - point).max(0.0));
         let tip_r = tip_r.min(0.6 * width);
         let mid_r = 0.5 * (width + tip_r);
         b.prim(
@@ -467,8 +467,8 @@ pub(crate) fn build(p: &CreatureParams) -> Rig {
                 fo,
                 elbow,
                 wrist,
-                0.034 * g,
-                0.021 * g,
+                0.037 * g,
+                0.022 * g,
                 0.03,
                 Some((Vec3::X, 1.2)),
             );
@@ -514,8 +514,8 @@ pub(crate) fn build(p: &CreatureParams) -> Rig {
                 sh,
                 knee,
                 hock,
-                0.04 * g,
-                0.02 * g,
+                0.044 * g,
+                0.021 * g,
                 0.03,
                 Some((Vec3::X, 1.35)),
             );

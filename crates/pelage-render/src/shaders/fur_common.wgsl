@@ -194,7 +194,9 @@ fn shade_fur_lit(s: HairSample, world_pos: vec3<f32>, shadow: vec2<f32>) -> vec3
     var c = albedo * ambient + hair_light(s, albedo, v, key.l, key.color * shadow.x, shadow.y, forward);
     for (var i = 0u; i < lamp_count(); i = i + 1u) {
         let lamp = lamp_light(i, world_pos);
-        c = c + hair_light(s, albedo, v, lamp.l, lamp.color, coat_depth_toward(n, lamp.l, s.h), forward);
+        if (max(lamp.color.r, max(lamp.color.g, lamp.color.b)) > 0.0) {
+            c = c + hair_light(s, albedo, v, lamp.l, lamp.color, coat_depth_toward(n, lamp.l, s.h), forward);
+        }
     }
     return apply_fog(c, world_pos);
 }

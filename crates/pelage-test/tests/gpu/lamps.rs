@@ -26,7 +26,9 @@ const CUBE: Vec3 = Vec3::new(-1.3, 0.25, 1.8);
 
 /// The pixel `p` projects to.
 fn pixel(p: Vec3) -> (u32, u32) {
-    let c = Camera::look_at(EYE, LOOK_AT).view_projection(1.0).project_point3(p);
+    let c = Camera::look_at(EYE, LOOK_AT)
+        .view_projection(1.0)
+        .project_point3(p);
     (
         ((c.x * 0.5 + 0.5) * SIZE as f32) as u32,
         ((0.5 - c.y * 0.5) * SIZE as f32) as u32,
@@ -110,11 +112,7 @@ fn lamp_scene(ctx: &GpuContext, lamps: &Lamps) -> Vec<u8> {
     }
     let mut c = SceneObject::new(
         &cube,
-        Mat4::from_scale_rotation_translation(
-            Vec3::splat(0.5),
-            glam::Quat::IDENTITY,
-            CUBE,
-        ),
+        Mat4::from_scale_rotation_translation(Vec3::splat(0.5), glam::Quat::IDENTITY, CUBE),
     );
     c.material = Some(&glowing);
     scene.objects.push(c);
