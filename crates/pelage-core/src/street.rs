@@ -79,7 +79,7 @@ pub fn street(
     seed: u64,
 ) -> Street {
     let s = size.max(1e-6);
-    let mut rng = SplitMix64::new(seed ^ 0x57EE_7u64);
+    let mut rng = SplitMix64::new(seed ^ 0x0005_7EE7_u64);
     let mut buildings = Mesh::default();
     let mut windows = Mesh::default();
     let mut lanterns = Mesh::default();
