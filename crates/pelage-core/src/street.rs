@@ -181,14 +181,17 @@ pub fn street(
         );
         let position = head - Vec3::Y * 0.2 * s;
         let h = position.y;
-        lamps.push(SpotLight {
+        let mut lamp = SpotLight {
             position,
             direction: Vec3::NEG_Y,
-            color: LAMP_COLOR * (brightness * h * h),
+            color: LAMP_COLOR,
             range: 2.0 * h,
             inner: 25f32.to_radians(),
             outer: 72f32.to_radians(),
-        });
+        };
+        // `brightness` on the street straight below, after the falloff and the range window.
+        lamp.color *= brightness / lamp.reach(Vec3::new(position.x, 0.0, position.z));
+        lamps.push(lamp);
         z += lamp_spacing * s;
         side = -side;
     }
@@ -211,11 +214,11 @@ mod tests {
             m.validate().unwrap();
             assert!(!m.indices.is_empty());
         }
-        // Houses on both sides, none in the street.
+        // Houses on both sides, none in the street (the cornices overhang it by under 0.1).
         let mut sides = [false; 2];
         for p in &st.buildings.positions {
             if p.y > 2.5 {
-                assert!(p.x.abs() >= HALF_WIDTH - 1e-3, "{p} stands in the street");
+                assert!(p.x.abs() >= HALF_WIDTH - 0.1, "{p} stands in the street");
                 sides[usize::from(p.x > 0.0)] = true;
             }
         }
