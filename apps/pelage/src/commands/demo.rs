@@ -1,6 +1,8 @@
-//! `pelage demo`: the built-in creature walking down a cobbled street, furry (shells and fins),
-//! shadowed and fogged, under a camera that follows it and slowly orbits. Writes numbered PNG
-//! frames and an animated GIF. Everything is generated: nothing to download.
+//! `pelage demo`: the built-in wolf walking down a street of town houses at dusk, furry (shells,
+//! fins, strands, moving), lit by the street lamp nearest it (a shadowed spot light), the next
+//! lamps and a cool moon, with glowing windows and fog; the camera tracks alongside and pushes
+//! in to a close-up. Writes numbered PNG frames and an animated GIF. Everything is generated:
+//! nothing to download.
 
 use crate::cli::{self, Size, parse_size, parse_vector};
 use crate::commands::render::StrandArgs;
