@@ -388,17 +388,23 @@ mod tests {
         }
     }
 
+    /// The eight corners of `b`.
+    fn corners(b: &Aabb) -> [Vec3; 8] {
+        std::array::from_fn(|i| {
+            Vec3::new(
+                if i & 1 == 0 { b.min.x } else { b.max.x },
+                if i & 2 == 0 { b.min.y } else { b.max.y },
+                if i & 4 == 0 { b.min.z } else { b.max.z },
+            )
+        })
+    }
+
     #[test]
     fn a_lamps_map_holds_the_bounds_and_measures_at_their_centre() {
         let lamp = Vec3::new(3.0, 6.0, 2.0);
         let fit = fit_spot_shadow(lamp, &bounds(), 1024);
         let b = bounds();
-        for i in 0..8 {
-            let p = Vec3::new(
-                if i & 1 == 0 { b.min.x } else { b.max.x },
-                if i & 2 == 0 { b.min.y } else { b.max.y },
-                if i & 4 == 0 { b.min.z } else { b.max.z },
-            );
+        for p in corners(&b) {
             let c = fit.light_view_proj.project_point3(p);
             assert!(c.x.abs() <= 1.0 && c.y.abs() <= 1.0, "{p} at {c}");
             assert!((0.0..=1.0).contains(&c.z), "{p} at depth {}", c.z);
@@ -448,12 +454,7 @@ mod tests {
     fn the_bounds_fit_inside_the_map() {
         let m = light_view_proj(Vec3::new(-0.4, 0.8, 0.6), &bounds(), 2048);
         let b = bounds();
-        for i in 0..8 {
-            let p = Vec3::new(
-                if i & 1 == 0 { b.min.x } else { b.max.x },
-                if i & 2 == 0 { b.min.y } else { b.max.y },
-                if i & 4 == 0 { b.min.z } else { b.max.z },
-            );
+        for p in corners(&b) {
             let c = m.project_point3(p);
             assert!(
                 c.x.abs() <= 1.0 && c.y.abs() <= 1.0 && (0.0..=1.0).contains(&c.z),
