@@ -156,6 +156,18 @@ pub fn bake(preset: &FurPreset) -> anyhow::Result<FurBake> {
     result.with_context(|| format!("{}: invalid fur parameters", preset.source))
 }
 
+/// Creature parameters from a TOML file (`pelage-core::creature::CreatureParams`; unset fields
+/// keep their defaults), with errors that name the file.
+pub fn creature_params(
+    path: &std::path::Path,
+) -> anyhow::Result<pelage_core::creature::CreatureParams> {
+    use anyhow::Context;
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("{}: cannot read creature parameters", path.display()))?;
+    toml::from_str(&text)
+        .with_context(|| format!("{}: not valid creature parameters", path.display()))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

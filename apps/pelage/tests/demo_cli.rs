@@ -8,7 +8,7 @@ fn main() -> std::process::ExitCode {
     pelage_test::harness::run(
         || pelage_test::harness::cli_probe(env!("CARGO_BIN_EXE_pelage")),
         &[
-            pelage_test::tests!(Adapter: demo_writes_frames_and_a_gif, demo_draws_a_herd),
+            pelage_test::tests!(Adapter: demo_writes_frames_and_a_gif, demo_draws_a_herd, demo_draws_a_fox_from_its_parameters),
             pelage_test::tests!(Nothing: demo_rejects_bad_options),
         ],
     )
@@ -93,6 +93,52 @@ fn demo_draws_a_herd() {
     assert!(differ > one.len() / 4 / 50, "{differ} pixels differ");
 }
 
+/// `--creature presets/creatures/fox.toml` draws the fox: the same frame has more than twice the
+/// wolf's red pixels; `--gif-every 2` keeps every second frame in the GIF.
+fn demo_draws_a_fox_from_its_parameters() {
+    let fox = pelage_test::workspace_root().join("presets/creatures/fox.toml");
+    let run = |extra: &[&std::ffi::OsStr]| {
+        let dir = tempfile::tempdir().unwrap();
+        let o = pelage()
+            .args([
+                "demo",
+                "--frames",
+                "3",
+                "--size",
+                "96x54",
+                "--detail",
+                "0.5",
+                "--gif-every",
+                "2",
+                "--out",
+            ])
+            .arg(dir.path())
+            .args(extra)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let gif = std::fs::read(dir.path().join("demo.gif")).unwrap();
+        let decoder = image::codecs::gif::GifDecoder::new(std::io::Cursor::new(gif)).unwrap();
+        let frames = image::AnimationDecoder::into_frames(decoder)
+            .collect_frames()
+            .unwrap();
+        assert_eq!(frames.len(), 2, "frames 0 and 2");
+        let img = image::open(dir.path().join("frame_00000.png"))
+            .unwrap()
+            .to_rgb8();
+        // Red pixels: a fox's coat under the lamps (the wolf's tawny legs have a few).
+        img.pixels()
+            .filter(|p| p[0] as f32 > 1.6 * p[2] as f32 && p[0] > 40)
+            .count()
+    };
+    let wolf = run(&[]);
+    let fox = run(&["--creature".as_ref(), fox.as_os_str()]);
+    assert!(
+        fox > 2 * wolf,
+        "the fox is not redder: {fox} red pixels against the wolf's {wolf}"
+    );
+}
+
 fn demo_rejects_bad_options() {
     let o = pelage().args(["demo", "--frames", "0"]).output().unwrap();
     assert_eq!(o.status.code(), Some(1));
@@ -100,6 +146,12 @@ fn demo_rejects_bad_options() {
     let o = pelage().args(["demo", "--herd", "0"]).output().unwrap();
     assert_eq!(o.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--herd 0 is out of range 1..=200"));
+    let o = pelage()
+        .args(["demo", "--creature", "no/such/creature.toml"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("no/such/creature.toml"));
     let o = pelage()
         .args(["demo", "--gif-every", "0"])
         .output()

@@ -42,6 +42,10 @@ pub struct DemoArgs {
     /// Shells (1..=64), overriding the preset.
     #[arg(long)]
     pub shells: Option<u32>,
+    /// The creature's shape and coat as TOML (`pelage export-creature --params`'s; for example
+    /// presets/creatures/fox.toml); its seed and detail are this command's --seed and --detail.
+    #[arg(long)]
+    pub creature: Option<PathBuf>,
     /// Creature seed.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
@@ -132,11 +136,15 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
     if !(1..=MAX_HERD).contains(&args.herd) {
         bail!("--herd {} is out of range 1..={MAX_HERD}", args.herd);
     }
+    let shape = match &args.creature {
+        Some(path) => cli::creature_params(path)?,
+        None => CreatureParams::default(),
+    };
     let params = CreatureParams {
         seed: args.seed,
         detail: args.detail,
         root_motion: true,
-        ..Default::default()
+        ..shape
     };
     let model = creature::build(&params).context("cannot build the creature")?;
     let clip = model

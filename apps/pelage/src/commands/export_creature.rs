@@ -30,12 +30,7 @@ pub struct ExportCreatureArgs {
 
 pub fn run(args: ExportCreatureArgs) -> anyhow::Result<()> {
     let mut params = match &args.params {
-        Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .with_context(|| format!("{}: cannot read creature parameters", path.display()))?;
-            toml::from_str::<CreatureParams>(&text)
-                .with_context(|| format!("{}: not valid creature parameters", path.display()))?
-        }
+        Some(path) => crate::cli::creature_params(path)?,
         None => CreatureParams::default(),
     };
     if let Some(seed) = args.seed {
