@@ -116,29 +116,28 @@ impl FurView {
             ),
             None => (Mat4::IDENTITY, Vec4::ZERO),
         };
-        FrameUniforms {
+        let mut u = FrameUniforms {
             view_proj: self.view_proj,
             view: self.view,
             light_view_proj,
             shadow,
             camera_pos: self.eye.extend(self.time),
-            light_dir: self.light.direction.normalize_or(Vec3::Y).extend(0.0),
-            light_color: self.light.color.extend(0.0),
+            light_dir: Vec4::ZERO,
+            light_color: Vec4::ZERO,
             sky_color: self.sky.extend(0.0),
             ground_color: self.ground.extend(0.0),
             fog: self.fog,
             viewport: Vec4::new(w, h, 1.0 / w, 1.0 / h),
             fur_shadow: Vec4::ZERO,
-            key_spot: Vec4::new(0.0, -1.0, 0.0, -2.0),
-            key_range: Vec4::new(
-                0.0,
-                0.0,
-                0.0,
-                self.shadow
-                    .map_or(0.0, |s| s.light_view_proj.row(2).truncate().length()),
-            ),
+            key_spot: Vec4::ZERO,
+            key_range: Vec4::ZERO,
             lamps: [bytemuck::Zeroable::zeroed(); crate::uniforms::MAX_LAMPS],
-        }
+        };
+        // The host's map is orthographic: its depth per world unit is the matrix's.
+        let depth_per_world =
+            (self.shadow).map_or(0.0, |s| s.light_view_proj.row(2).truncate().length());
+        u.set_lights(&self.light, None, &[], depth_per_world);
+        u
     }
 }
 

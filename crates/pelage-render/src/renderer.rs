@@ -18,7 +18,7 @@ use crate::passes::shadow::{ShadowFit, ShadowPass, ShadowView, fit_shadow};
 use crate::passes::skin::SkinPass;
 use crate::profile::{FrameProfile, Profiler};
 use crate::target::{FrameBuffers, OffscreenTarget, TargetFormat};
-use crate::uniforms::{FrameLights, FrameUniforms, LampUniform, MAX_LAMPS, ShadowUniforms};
+use crate::uniforms::{FrameUniforms, LampUniform, MAX_LAMPS, ShadowUniforms};
 use bytemuck::Zeroable;
 use glam::Vec4;
 use pelage_core::mesh::Aabb;
@@ -357,19 +357,14 @@ impl Renderer {
         .into_iter()
         .chain(scene.lamps.iter().map(LampUniform::spot))
         .collect();
-        let lights = FrameLights::new(&scene.light, scene.key_lamp.as_ref(), &lamps);
         let mut u = FrameUniforms {
             light_view_proj,
             shadow,
             view_proj: scene.camera.view_projection(buffers.aspect()),
             view: scene.camera.view(),
             camera_pos: scene.camera.eye.extend(scene.time),
-            light_dir: scene
-                .light
-                .direction
-                .normalize_or(glam::Vec3::Y)
-                .extend(0.0),
-            light_color: scene.light.color.extend(0.0),
+            light_dir: Vec4::ZERO,
+            light_color: Vec4::ZERO,
             sky_color: scene.sky.extend(0.0),
             ground_color: scene.ground.extend(0.0),
             fog: scene.fog,
@@ -379,7 +374,13 @@ impl Renderer {
             key_range: Vec4::ZERO,
             lamps: [LampUniform::zeroed(); MAX_LAMPS],
         };
-        lights.apply(&mut u, fit.map_or(0.0, |f| f.depth_per_world));
+        let depth_per_world = fit.map_or(0.0, |f| f.depth_per_world);
+        u.set_lights(
+            &scene.light,
+            scene.key_lamp.as_ref(),
+            &lamps,
+            depth_per_world,
+        );
         u
     }
 

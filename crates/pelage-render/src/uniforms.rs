@@ -89,7 +89,7 @@ impl LampUniform {
 
 /// A lamp's cone as the shaders read it: (axis, cosine of the outer half-angle or -2 for none)
 /// and the cosine of the inner half-angle.
-pub fn spot_cone(l: &pelage_core::camera::SpotLight) -> (Vec4, f32) {
+fn spot_cone(l: &pelage_core::camera::SpotLight) -> (Vec4, f32) {
     if l.is_spot() {
         let axis = l.direction.normalize_or(glam::Vec3::NEG_Y);
         let outer = l.outer.max(1e-3);
@@ -102,64 +102,30 @@ pub fn spot_cone(l: &pelage_core::camera::SpotLight) -> (Vec4, f32) {
     }
 }
 
-/// The lights of a frame: the key light (shadowed where the frame has shadows) as a direction
-/// or a lamp, and up to [`MAX_LAMPS`] more, unshadowed.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FrameLights {
-    /// `light_dir`, `light_color`, `key_spot`, `key_range` (z and w left 0).
-    pub key: [Vec4; 4],
-    /// The other lights and how many there are.
-    pub lamps: ([LampUniform; MAX_LAMPS], usize),
-}
-
-impl FrameLights {
-    /// The key light `key` (a direction) or `key_lamp` (a lamp, which then takes its place),
-    /// and `lamps` (at most [`MAX_LAMPS`] kept; a directional key replaced by a lamp is not
-    /// among them unless the caller puts it there).
-    pub fn new(
+impl FrameUniforms {
+    /// Sets the frame's lights: the key light (the one the shadow maps are of) is `key_lamp`
+    /// when there is one, else the directional `key`; then `lamps`, unshadowed (the first
+    /// [`MAX_LAMPS`]). `depth_per_world` is the shadow map's light clip depth per world unit at
+    /// the subject (0 without shadows).
+    pub fn set_lights(
+        &mut self,
         key: &pelage_core::camera::DirectionalLight,
         key_lamp: Option<&pelage_core::camera::SpotLight>,
         lamps: &[LampUniform],
-    ) -> FrameLights {
-        let key = match key_lamp {
-            Some(l) => {
-                let (spot, cone) = spot_cone(l);
-                [
-                    l.position.extend(1.0),
-                    l.color.extend(0.0),
-                    spot,
-                    Vec4::new(l.range.max(0.0), cone, 0.0, 0.0),
-                ]
-            }
-            None => [
-                key.direction.normalize_or(glam::Vec3::Y).extend(0.0),
-                key.color.extend(0.0),
-                Vec4::new(0.0, -1.0, 0.0, -2.0),
-                Vec4::ZERO,
-            ],
+        depth_per_world: f32,
+    ) {
+        // The key light is a lamp's uniform in the frame's own fields.
+        let k = match key_lamp {
+            Some(l) => LampUniform::spot(l),
+            None => LampUniform::directional(key),
         };
-        let mut out = [LampUniform::zeroed(); MAX_LAMPS];
         let n = lamps.len().min(MAX_LAMPS);
-        out[..n].copy_from_slice(&lamps[..n]);
-        FrameLights {
-            key,
-            lamps: (out, n),
-        }
-    }
-
-    /// Writes these lights into `u`, with `depth_per_world` the shadow map's light clip depth
-    /// per world unit at the subject.
-    pub fn apply(&self, u: &mut FrameUniforms, depth_per_world: f32) {
-        u.light_dir = self.key[0];
-        u.light_color = self.key[1];
-        u.key_spot = self.key[2];
-        u.key_range = Vec4::new(
-            self.key[3].x,
-            self.key[3].y,
-            self.lamps.1 as f32,
-            depth_per_world,
-        );
-        u.lamps = self.lamps.0;
+        self.light_dir = k.position;
+        self.light_color = k.color.truncate().extend(0.0);
+        self.key_spot = k.spot;
+        self.key_range = Vec4::new(k.color.w, k.cone.x, n as f32, depth_per_world);
+        self.lamps = [LampUniform::zeroed(); MAX_LAMPS];
+        self.lamps[..n].copy_from_slice(&lamps[..n]);
     }
 }
 
