@@ -44,9 +44,12 @@ pub use material::{GpuMaterial, ImageRef, MaterialDesc, MaterialMaps, SpecularMo
 pub use model::{GpuModel, material_of, posed_bounds};
 pub use passes::dynamics::GpuFurSim;
 pub use passes::lines::LineVertex;
+pub use passes::probe::FillProbe;
 pub use passes::skin::GpuSkin;
 pub use pelage_core::scene_graph::FrameStats;
 pub use profile::{FrameProfile, ProfileSupport};
 pub use renderer::{Renderer, RendererSettings, TargetViews};
 pub use stage::Stage;
-pub use target::{COLOR_FORMAT, DEPTH_FORMAT, OffscreenTarget, SAMPLE_COUNT, TargetFormat};
+pub use target::{
+    COLOR_FORMAT, DEPTH_FORMAT, OffscreenTarget, SAMPLE_COUNT, TargetFormat, check_size,
+};
