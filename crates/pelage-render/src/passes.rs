@@ -1,13 +1,11 @@
-//! One struct per pass, owning its pipeline: new / record. The frame function in
-//! `renderer.rs` calls them in pass order.
+//! Layer 3, the scene passes, one struct per pass owning its pipeline (new / record): compute
+//! skinning, the fur simulation, the light's shadow maps, opaque surfaces, overlay lines, and
+//! the fill-rate probe. The fur's own passes are [`crate::fur`]. The frame function in
+//! `renderer/mod.rs` calls them in pass order.
 
-pub mod deep_opacity;
 pub mod dynamics;
-pub mod fur;
 pub mod lines;
 pub mod mesh;
 pub mod probe;
-pub mod raymarch;
 pub mod shadow;
 pub mod skin;
-pub mod strands;

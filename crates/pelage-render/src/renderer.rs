@@ -2,23 +2,42 @@
 //! target. [`Renderer::render`] reads top to bottom as the pass order; everything a pass needs
 //! for the frame is in one [`FrameContext`], and profiling takes part through [`FrameHooks`].
 
-use crate::context::GpuContext;
-use crate::error::RenderError;
-use crate::frame::FrameScene;
-use crate::frame_context::FrameContext;
-use crate::fur_renderer::{FurDraws, FurInstance, FurRenderer};
-use crate::hooks::{ComputeKind, FrameHooks, Mark, NoHooks, PassKind};
-use crate::layouts::Layouts;
-use crate::material::{GpuMaterial, MaterialDesc, MaterialMaps};
-use crate::object_slots::ObjectSlots;
+pub mod legacy;
+
+use crate::frame::context::FrameContext;
+use crate::frame::draws::FurDraws;
+use crate::frame::draws::FurInstance;
+use crate::frame::hooks::ComputeKind;
+use crate::frame::hooks::FrameHooks;
+use crate::frame::hooks::FrameProfile;
+use crate::frame::hooks::NoHooks;
+use crate::frame::hooks::PassKind;
+use crate::frame::profile::Profiler;
+use crate::frame::scene::FrameScene;
+use crate::fur::FurRenderer;
+use crate::gpu::context::GpuContext;
+use crate::gpu::error::RenderError;
+use crate::gpu::layouts::Layouts;
+use crate::gpu::target::FrameBuffers;
+use crate::gpu::target::OffscreenTarget;
+use crate::gpu::target::TargetFormat;
+use crate::gpu::target::TargetViews;
+use crate::gpu::uniforms::FrameUniforms;
+use crate::gpu::uniforms::LampUniform;
+use crate::gpu::uniforms::MAX_LAMPS;
+use crate::gpu::uniforms::ShadowUniforms;
 use crate::passes::dynamics::DynamicsPass;
 use crate::passes::lines::LinePass;
 use crate::passes::mesh::MeshPass;
-use crate::passes::shadow::{ShadowFit, ShadowPass, ShadowView, fit_shadow};
+use crate::passes::shadow::ShadowFit;
+use crate::passes::shadow::ShadowPass;
+use crate::passes::shadow::ShadowView;
+use crate::passes::shadow::fit_shadow;
 use crate::passes::skin::SkinPass;
-use crate::profile::{FrameProfile, Profiler};
-use crate::target::{FrameBuffers, OffscreenTarget, TargetFormat};
-use crate::uniforms::{FrameUniforms, LampUniform, MAX_LAMPS, ShadowUniforms};
+use crate::resources::material::GpuMaterial;
+use crate::resources::material::MaterialDesc;
+use crate::resources::material::MaterialMaps;
+use crate::resources::object_slots::ObjectSlots;
 use bytemuck::Zeroable;
 use glam::Vec4;
 use pelage_core::mesh::Aabb;
@@ -29,32 +48,14 @@ use pelage_core::scene_graph::{
 /// Choices fixed when the renderer is made.
 #[derive(Debug, Clone, Copy)]
 pub struct RendererSettings {
-    /// Format of the resolve target (offscreen: [`crate::COLOR_FORMAT`]; window: the surface's).
+    /// Format of the resolve target (offscreen: [`crate::gpu::target::COLOR_FORMAT`]; window: the surface's).
     pub color_format: wgpu::TextureFormat,
 }
 
 impl Default for RendererSettings {
     fn default() -> Self {
         RendererSettings {
-            color_format: crate::target::COLOR_FORMAT,
-        }
-    }
-}
-
-/// Where a frame goes: the multisampled buffers and the view they resolve into.
-#[derive(Debug, Clone, Copy)]
-pub struct TargetViews<'a> {
-    /// Multisampled colour and depth.
-    pub buffers: &'a FrameBuffers,
-    /// The single-sample view the colour resolves into.
-    pub resolve: &'a wgpu::TextureView,
-}
-
-impl<'a> From<&'a OffscreenTarget> for TargetViews<'a> {
-    fn from(t: &'a OffscreenTarget) -> Self {
-        TargetViews {
-            buffers: &t.buffers,
-            resolve: &t.color_view,
+            color_format: crate::gpu::target::COLOR_FORMAT,
         }
     }
 }
@@ -96,7 +97,7 @@ impl Renderer {
         let mut fur = FurRenderer::with_layouts(device, layouts.clone(), target);
         // The fur (and the skin under it) reads the body's map: see ARCHITECTURE.md, Shadows.
         fur.set_shadow_map(device, Some(&shadow_pass.body_view));
-        let deep_shadows = crate::passes::deep_opacity::support(&ctx.adapter, device.features());
+        let deep_shadows = crate::fur::deep_opacity::support(&ctx.adapter, device.features());
         if deep_shadows.is_ok() {
             fur.enable_deep_opacity(device);
         }
@@ -184,11 +185,18 @@ impl Renderer {
                 dynamics.record(e, &scene.fur_sims)
             })?;
         }
-        // 2. Shadow maps: depth from the light, skinned vertices and fur casters included.
-        (self.shadow_pass).record(&mut enc, &frame, &self.fur, self.hooks.as_mut(), &mut stats);
-        // 2b. The strands' points and ribbons for this view.
-        self.fur.record_strand_geometry(&mut enc, &fur);
-        self.fur.record_raymarch_exits(&mut enc, &fur, &mut stats);
+        // 2. Shadow maps: depth from the light, skinned vertices and hashed fur casters.
+        let hooks = self.hooks.as_mut();
+        record_shadow_maps(
+            &self.shadow_pass,
+            &self.fur,
+            hooks,
+            &mut enc,
+            &frame,
+            &mut stats,
+        );
+        // 2b. The fur's pre-passes: deep opacity map, strands' geometry, ray-march exits.
+        (self.fur).record_pre_passes(&mut enc, &fur, self.hooks.as_mut(), &mut stats);
         {
             // 3-6. The colour pass: opaque, strands, fins, shells (innermost first), overlays.
             let writes = self.hooks.timestamps(PassKind::Main, true, true);
@@ -200,12 +208,7 @@ impl Renderer {
                 writes,
             );
             self.mesh_pass.record(&mut pass, &frame, &mut stats);
-            self.fur.record_strands(&mut pass, &fur, &mut stats);
-            self.hooks.mark(&mut pass, Mark::BeforeFins);
-            self.fur.record_fins(&mut pass, &fur, &mut stats);
-            self.hooks.mark(&mut pass, Mark::BeforeShells);
-            self.fur.record_shells(&mut pass, &fur, &mut stats);
-            self.hooks.mark(&mut pass, Mark::AfterShells);
+            (self.fur).record_with_hooks(&mut pass, &fur, self.hooks.as_ref(), &mut stats);
             self.line_pass.record(&mut pass, &frame, &mut stats);
         }
         self.hooks.end_frame(&mut enc);
@@ -283,7 +286,7 @@ impl Renderer {
                 };
                 let scale = o.transform.x_axis.truncate().length();
                 let distance = scene.camera.eye.distance(at);
-                let pixels = crate::fur_renderer::fur_pixels(
+                let pixels = crate::frame::draws::fur_pixels(
                     &view_proj,
                     &view,
                     fur.length * scale,
@@ -386,7 +389,7 @@ impl Renderer {
 
     /// Turns frame profiling on or off (off by default): per-pass GPU times from timestamp
     /// queries and fur fragment counts from pipeline statistics, where the device has them
-    /// (see [`crate::profile`]). While on, the skin pass is submitted on its own and waited for
+    /// (see [`crate::frame::profile`]). While on, the skin pass is submitted on its own and waited for
     /// (to time it by wall clock), and every frame must be followed by
     /// [`Renderer::read_profile`] before the next one.
     pub fn set_profiling(&mut self, ctx: &GpuContext, on: bool) {
@@ -403,12 +406,12 @@ impl Renderer {
         self.hooks.read_profile(ctx)
     }
 
-    /// The compute skinning pass, for making [`crate::GpuSkin`]s.
+    /// The compute skinning pass, for making [`crate::resources::skin::GpuSkin`]s.
     pub fn skin_pass(&self) -> &SkinPass {
         &self.skin_pass
     }
 
-    /// The fur simulation pass, for making [`crate::GpuFurSim`]s.
+    /// The fur simulation pass, for making [`crate::resources::sim::GpuFurSim`]s.
     pub fn dynamics_pass(&self) -> &DynamicsPass {
         &self.dynamics_pass
     }
@@ -419,8 +422,8 @@ impl Renderer {
     pub fn simulate(
         &mut self,
         ctx: &GpuContext,
-        skins: &[&crate::GpuSkin],
-        sims: &[&crate::GpuFurSim],
+        skins: &[&crate::resources::skin::GpuSkin],
+        sims: &[&crate::resources::sim::GpuFurSim],
     ) -> Result<(), RenderError> {
         let mut enc = ctx.device.create_command_encoder(&Default::default());
         self.skin_pass.record(&mut enc, skins);
@@ -429,7 +432,7 @@ impl Renderer {
         ctx.check()
     }
 
-    /// The fur passes this renderer draws with (for fur made outside [`crate::GpuModel`]).
+    /// The fur passes this renderer draws with (for fur made outside [`crate::scene::model::GpuModel`]).
     pub fn fur_renderer(&self) -> &FurRenderer {
         &self.fur
     }
@@ -439,7 +442,7 @@ impl Renderer {
         &self,
         ctx: &GpuContext,
         desc: &MaterialDesc,
-        base_color: Option<crate::ImageRef<'_>>,
+        base_color: Option<crate::resources::material::ImageRef<'_>>,
     ) -> GpuMaterial {
         let maps = MaterialMaps {
             base_color,
@@ -448,7 +451,7 @@ impl Renderer {
         self.material_with_maps(ctx, desc, &maps)
     }
 
-    /// The cobblestone street's material (see [`crate::material::cobblestone_material`]).
+    /// The cobblestone street's material (see [`crate::resources::material::cobblestone_material`]).
     pub fn cobblestone_material(
         &self,
         ctx: &GpuContext,
@@ -456,7 +459,7 @@ impl Renderer {
         stones: u32,
         seed: u64,
     ) -> GpuMaterial {
-        crate::material::cobblestone_material(
+        crate::resources::material::cobblestone_material(
             &ctx.device,
             &ctx.queue,
             &self.layouts,
@@ -485,6 +488,34 @@ impl Renderer {
     ) -> Result<Vec<u8>, RenderError> {
         self.render(ctx, scene, target.into())?;
         target.read_rgba8(ctx)
+    }
+}
+
+/// The frame's shadow maps, when it has shadows, in the order the fur needs them: each map's
+/// opaque casters, and the fur's hashed casters into the full map where the deep opacity map
+/// does not take their part (then [`FurRenderer::record_pre_passes`] draws that map next).
+pub(crate) fn record_shadow_maps(
+    shadow: &ShadowPass,
+    fur: &FurRenderer,
+    hooks: &mut dyn FrameHooks,
+    enc: &mut wgpu::CommandEncoder,
+    frame: &FrameContext<'_, '_>,
+    stats: &mut FrameStats,
+) {
+    if frame.scene.shadows.is_none() {
+        return;
+    }
+    let deep = frame.deep_shadows;
+    let maps = shadow.maps(!frame.fur.instances.is_empty(), deep);
+    // With the deep opacity map, its pass ends the shadow work (the hooks time it so).
+    let passes = maps.len() + usize::from(deep);
+    for (k, &(view, with_fur)) in maps.iter().enumerate() {
+        let writes = hooks.timestamps(PassKind::Shadow, k == 0, k + 1 == passes);
+        let mut pass = shadow.begin_pass(enc, view, writes);
+        shadow.record_casters(&mut pass, frame, stats);
+        if with_fur {
+            fur.record_shadow_casters(&mut pass, frame.fur, stats);
+        }
     }
 }
 

@@ -4,51 +4,11 @@
 //! behind the character is hidden and one in front is visible; a line marked `on_top` (a
 //! skeleton inside the body) skips the depth test.
 
-use crate::frame_context::FrameContext;
-use crate::layouts::Layouts;
-use crate::target::TargetFormat;
-use bytemuck::{Pod, Zeroable};
-use glam::{Vec3, Vec4};
+use crate::frame::context::FrameContext;
+use crate::gpu::layouts::Layouts;
+use crate::gpu::target::TargetFormat;
+use crate::resources::lines::LineVertex;
 use pelage_core::scene_graph::FrameStats;
-
-/// One end of a line: world-space position and linear RGBA colour. Consecutive pairs form
-/// a line list.
-#[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
-pub struct LineVertex {
-    /// World-space position.
-    pub position: [f32; 3],
-    /// 1 = drawn over everything (no depth test), 0 = depth-tested.
-    pub on_top: u32,
-    /// Linear RGBA; alpha blends the line over the frame.
-    pub color: [f32; 4],
-}
-
-impl LineVertex {
-    /// A depth-tested vertex.
-    pub fn new(position: Vec3, color: Vec4) -> LineVertex {
-        LineVertex {
-            position: position.to_array(),
-            on_top: 0,
-            color: color.to_array(),
-        }
-    }
-
-    /// A vertex of a line drawn over everything.
-    pub fn on_top(position: Vec3, color: Vec4) -> LineVertex {
-        LineVertex {
-            on_top: 1,
-            ..LineVertex::new(position, color)
-        }
-    }
-
-    /// Vertex buffer layout: position at shader location 0, `on_top` at 1, colour at 2.
-    pub const LAYOUT: wgpu::VertexBufferLayout<'static> = wgpu::VertexBufferLayout {
-        array_stride: size_of::<LineVertex>() as u64,
-        step_mode: wgpu::VertexStepMode::Vertex,
-        attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Uint32, 2 => Float32x4],
-    };
-}
 
 /// The pipeline and a vertex buffer that grows to the largest line set seen.
 #[derive(Debug)]
@@ -70,7 +30,7 @@ impl LinePass {
     pub fn new(device: &wgpu::Device, layouts: &Layouts, target: &TargetFormat) -> LinePass {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("LinePass::shader"),
-            source: wgpu::ShaderSource::Wgsl(crate::shaders::lines().into()),
+            source: wgpu::ShaderSource::Wgsl(crate::gpu::shaders::lines().into()),
         });
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("LinePass::layout"),

@@ -1,10 +1,13 @@
 //! MeshPass: opaque, lit, depth-tested surfaces (skin, ground, props).
 
-use crate::frame_context::FrameContext;
-use crate::gpu_mesh::{GpuAttributes, GpuVertex};
-use crate::layouts::{Layouts, module_and_layout};
-use crate::passes::fur::{ShadeVariant, Variants};
-use crate::target::TargetFormat;
+use crate::frame::context::FrameContext;
+use crate::gpu::layouts::Layouts;
+use crate::gpu::layouts::module_and_layout;
+use crate::gpu::pipelines::ShadeVariant;
+use crate::gpu::pipelines::Variants;
+use crate::gpu::target::TargetFormat;
+use crate::resources::mesh::GpuAttributes;
+use crate::resources::mesh::GpuVertex;
 use pelage_core::scene_graph::FrameStats;
 
 /// Opaque surfaces: one draw per visible object, front to back.
@@ -29,7 +32,7 @@ impl MeshPass {
                     &layouts,
                     &target,
                     label,
-                    crate::shaders::mesh(),
+                    crate::gpu::shaders::mesh(),
                     None,
                     fragment_entry,
                     v,

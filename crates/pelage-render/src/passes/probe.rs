@@ -6,7 +6,7 @@
 //! `width x height x layers` pixels, so the count tells how the driver counts (lavapipe counts
 //! shaded 4x4 blocks, not pixels) and calibrates the fur's counts.
 
-use crate::target::TargetFormat;
+use crate::gpu::target::TargetFormat;
 
 /// The probe's pipeline and, where the device supports them, its query sets and buffers.
 #[derive(Debug)]
@@ -37,7 +37,7 @@ impl FillProbe {
         let target = TargetFormat::new(color_format);
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("FillProbe::shader"),
-            source: wgpu::ShaderSource::Wgsl(crate::shaders::probe().into()),
+            source: wgpu::ShaderSource::Wgsl(crate::gpu::shaders::probe().into()),
         });
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("FillProbe::layout"),
@@ -122,10 +122,10 @@ impl FillProbe {
     /// GPU. Returns what the device could measure of the pass.
     pub fn draw(
         &self,
-        ctx: &crate::GpuContext,
-        target: crate::TargetViews<'_>,
+        ctx: &crate::gpu::context::GpuContext,
+        target: crate::gpu::target::TargetViews<'_>,
         layers: u32,
-    ) -> Result<ProbeMeasure, crate::RenderError> {
+    ) -> Result<ProbeMeasure, crate::gpu::error::RenderError> {
         let mut enc = ctx
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -171,7 +171,7 @@ impl FillProbe {
             return ctx.check().map(|()| ProbeMeasure::default());
         }
         let period = ctx.queue.get_timestamp_period() as f64;
-        crate::readback::map_read(ctx, &self.readback, |data| {
+        crate::gpu::readback::map_read(ctx, &self.readback, |data| {
             let at = |i: usize| u64::from_le_bytes(data[i..i + 8].try_into().unwrap_or_default());
             ProbeMeasure {
                 gpu_ms: self

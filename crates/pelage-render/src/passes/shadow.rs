@@ -11,12 +11,11 @@
 //! shadow edges shimmer. Depth always spans the whole scene, so casters outside the view still
 //! cast into it.
 
-use crate::frame_context::FrameContext;
-use crate::fur_renderer::FurRenderer;
-use crate::hooks::{FrameHooks, PassKind};
-use crate::layouts::Layouts;
-use crate::target::DEPTH_FORMAT;
-use crate::uniforms::ShadowUniforms;
+use crate::frame::context::FrameContext;
+use crate::gpu::layouts::Layouts;
+use crate::gpu::samplers::caster_depth_state;
+use crate::gpu::target::DEPTH_FORMAT;
+use crate::gpu::uniforms::ShadowUniforms;
 use glam::{Mat4, Vec3};
 use pelage_core::camera::Camera;
 use pelage_core::mesh::Aabb;
@@ -40,41 +39,6 @@ pub struct ShadowPass {
     pub bind_group: wgpu::BindGroup,
     /// Side of the maps in texels.
     pub size: u32,
-}
-
-/// The sampler every shadow lookup uses: linear comparison (`LessEqual`), so 3x3 PCF taps are
-/// themselves filtered.
-pub fn comparison_sampler(device: &wgpu::Device) -> wgpu::Sampler {
-    device.create_sampler(&wgpu::SamplerDescriptor {
-        label: Some("shadow::comparison_sampler"),
-        mag_filter: wgpu::FilterMode::Linear,
-        min_filter: wgpu::FilterMode::Linear,
-        compare: Some(wgpu::CompareFunction::LessEqual),
-        ..Default::default()
-    })
-}
-
-/// A 1x1 depth texture standing in for a shadow map where none is bound, or where the map is
-/// the one being drawn (a texture cannot be sampled and drawn into at once).
-pub fn stand_in_map(device: &wgpu::Device) -> wgpu::TextureView {
-    let usage = wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::RENDER_ATTACHMENT;
-    crate::target::square_view(device, "shadow::stand_in_map", 1, DEPTH_FORMAT, usage)
-}
-
-/// Depth state of every shadow caster's pipeline: slope-scaled bias against acne (the normal
-/// offset in the shaders does the rest).
-pub fn caster_depth_state() -> wgpu::DepthStencilState {
-    wgpu::DepthStencilState {
-        format: DEPTH_FORMAT,
-        depth_write_enabled: Some(true),
-        depth_compare: Some(wgpu::CompareFunction::LessEqual),
-        stencil: Default::default(),
-        bias: wgpu::DepthBiasState {
-            constant: 2,
-            slope_scale: 2.0,
-            clamp: 0.0,
-        },
-    }
 }
 
 /// A fitted shadow map: world to shadow clip space, and the size of one texel in world units.
@@ -137,7 +101,8 @@ pub fn fit_spot_shadow(position: Vec3, bounds: &Aabb, size: u32) -> ShadowFit {
 
 /// World to shadow clip space for light direction `to_light` (toward the light) covering
 /// `bounds`, snapped to texels of a `size` map. Depth runs 0 (nearest the light) to 1.
-pub fn light_view_proj(to_light: Vec3, bounds: &Aabb, size: u32) -> Mat4 {
+#[cfg(test)]
+fn light_view_proj(to_light: Vec3, bounds: &Aabb, size: u32) -> Mat4 {
     fit_shadow(to_light, bounds, size, None).light_view_proj
 }
 
@@ -235,7 +200,7 @@ pub fn fit_shadow(
         light_view_proj,
         texel,
         fitted_to_view,
-        uv_per_world: crate::fur_renderer::uv_per_world(&light_view_proj),
+        uv_per_world: crate::frame::draws::uv_per_world(&light_view_proj),
         depth_per_world: light_view_proj.row(2).truncate().length(),
     }
 }
@@ -245,7 +210,7 @@ impl ShadowPass {
     pub fn new(device: &wgpu::Device, layouts: &Layouts) -> ShadowPass {
         let size = SHADOW_MAP_SIZE.min(device.limits().max_texture_dimension_2d);
         let usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING;
-        let map = |label| crate::target::square_view(device, label, size, DEPTH_FORMAT, usage);
+        let map = |label| crate::gpu::target::square_view(device, label, size, DEPTH_FORMAT, usage);
         let view = map("ShadowPass::map");
         let body_view = map("ShadowPass::body_map");
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -277,7 +242,7 @@ impl ShadowPass {
         });
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("ShadowPass::shader"),
-            source: wgpu::ShaderSource::Wgsl(crate::shaders::shadow().into()),
+            source: wgpu::ShaderSource::Wgsl(crate::gpu::shaders::shadow().into()),
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("ShadowPass::pipeline_layout"),
@@ -291,7 +256,7 @@ impl ShadowPass {
                 module: &module,
                 entry_point: Some("vs_main"),
                 compilation_options: Default::default(),
-                buffers: &[Some(crate::gpu_mesh::GpuVertex::LAYOUT)],
+                buffers: &[Some(crate::resources::mesh::GpuVertex::LAYOUT)],
             },
             fragment: None,
             primitive: wgpu::PrimitiveState {
@@ -315,64 +280,63 @@ impl ShadowPass {
 }
 
 impl ShadowPass {
-    /// Draws the frame's shadow maps, when it has shadows: every object (culled or not: things
-    /// out of view cast into it), and with fur two maps: the body's (opaque casters only, read
-    /// by the fur and the skin under it) and the full one (the fur's shells cast too, read by
-    /// every other opaque surface).
-    pub fn record(
+    /// The maps a frame draws, in order, each with whether the fur's hashed casters go into it
+    /// (the caller records them: the renderer sequences the fur's shadow work). Without fur,
+    /// the full map alone; with fur, the body's map (opaque casters only, read by the fur and
+    /// the skin under it), then, unless the deep opacity map takes the fur's part, the full
+    /// one (the fur's shells cast too, read by every other opaque surface).
+    pub fn maps(&self, furry: bool, deep: bool) -> Vec<(&wgpu::TextureView, bool)> {
+        if !furry {
+            vec![(&self.view, false)]
+        } else if deep {
+            vec![(&self.body_view, false)]
+        } else {
+            vec![(&self.body_view, false), (&self.view, true)]
+        }
+    }
+
+    /// Begins a depth pass into `view` (one of [`ShadowPass::maps`]), cleared, with the opaque
+    /// casters' pipeline and group 0 set.
+    pub fn begin_pass<'e>(
         &self,
-        enc: &mut wgpu::CommandEncoder,
+        enc: &'e mut wgpu::CommandEncoder,
+        view: &wgpu::TextureView,
+        timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) -> wgpu::RenderPass<'e> {
+        let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("ShadowPass::render_pass"),
+            color_attachments: &[],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Store,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, &self.bind_group, &[]);
+        pass
+    }
+
+    /// Every object of the frame as an opaque caster (culled or not: things out of view cast
+    /// into the map), into a pass from [`ShadowPass::begin_pass`].
+    pub fn record_casters(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
         frame: &FrameContext<'_, '_>,
-        fur: &FurRenderer,
-        hooks: &mut dyn FrameHooks,
         stats: &mut FrameStats,
     ) {
-        if frame.scene.shadows.is_none() {
-            return;
-        }
-        // With the deep opacity map on, the fur casts into it (after the body's map) instead of
-        // into a second depth map, and every receiver reads the body's map times the fur's.
-        let deep = frame.deep_shadows;
-        let maps: &[(&wgpu::TextureView, bool)] = if frame.fur.instances.is_empty() {
-            &[(&self.view, false)]
-        } else if deep {
-            &[(&self.body_view, false)]
-        } else {
-            &[(&self.body_view, false), (&self.view, true)]
-        };
-        let passes = maps.len() + if deep { 1 } else { 0 };
-        for (k, &(view, with_fur)) in maps.iter().enumerate() {
-            let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("ShadowPass::render_pass"),
-                color_attachments: &[],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Store,
-                    }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: hooks.timestamps(PassKind::Shadow, k == 0, k + 1 == passes),
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            pass.set_pipeline(&self.pipeline);
-            pass.set_bind_group(0, &self.bind_group, &[]);
-            for (i, o) in frame.scene.objects.iter().enumerate() {
-                frame.objects.bind(&mut pass, 1, i);
-                pass.set_vertex_buffer(0, o.mesh.vertices.slice(..));
-                pass.set_index_buffer(o.mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-                pass.draw_indexed(0..o.mesh.index_count, 0, 0..1);
-                stats.draw_calls += 1;
-            }
-            if with_fur {
-                fur.record_shadow_casters(&mut pass, frame.fur, stats);
-            }
-        }
-        if deep {
-            let writes = hooks.timestamps(PassKind::Shadow, false, true);
-            fur.record_deep_opacity(enc, frame.fur, writes, stats);
+        for (i, o) in frame.scene.objects.iter().enumerate() {
+            frame.objects.bind(pass, 1, i);
+            pass.set_vertex_buffer(0, o.mesh.vertices.slice(..));
+            pass.set_index_buffer(o.mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(0..o.mesh.index_count, 0, 0..1);
+            stats.draw_calls += 1;
         }
     }
 }

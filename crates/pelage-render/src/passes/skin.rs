@@ -1,65 +1,32 @@
 //! SkinPass: compute skinning, once per frame, before every other pass. Each [`GpuSkin`] reads
 //! a primitive's rest vertices and influences and the skin's joint matrices and writes the
-//! posed, world-space vertices into the primitive's [`GpuMesh::vertices`](crate::GpuMesh), which the shadow,
+//! posed, world-space vertices into the primitive's [`GpuMesh::vertices`](crate::resources::mesh::GpuMesh), which the shadow,
 //! opaque, fin and shell passes all read. Skinning once and reusing the result for every shell
 //! is what makes the fur cheap (the 2002 way re-skinned in the vertex shader per shell).
 
-use crate::gpu_mesh::pack_vertices;
-use bytemuck::{Pod, Zeroable};
-use glam::Mat4;
-use pelage_core::mesh::Mesh;
-use wgpu::util::DeviceExt;
+use crate::resources::skin::{GpuSkin, SkinLayout};
 
 const WORKGROUP: u32 = 64;
-
-/// Per-dispatch constants of the skinning shader (WGSL `SkinParams`, group 0 binding 0).
-#[repr(C)]
-#[derive(Debug, Clone, Copy, Pod, Zeroable)]
-pub struct SkinParams {
-    /// Number of vertices to skin; invocations past it return early.
-    pub vertex_count: u32,
-    /// Number of matrices in the joints buffer (at least 1).
-    pub joint_count: u32,
-    /// Padding to 16 bytes, always zero.
-    pub pad: [u32; 2],
-}
-
-/// Joint indices and weights of one vertex (WGSL `Influence`).
-#[repr(C)]
-#[derive(Debug, Clone, Copy, Pod, Zeroable)]
-pub struct GpuInfluence {
-    /// Indices of up to four joints into the skin's joint matrices.
-    pub joints: [u32; 4],
-    /// Weight of each of `joints`, in the same order.
-    pub weights: [f32; 4],
-}
 
 /// The skinning compute pipeline, shared by every [`GpuSkin`].
 #[derive(Debug)]
 pub struct SkinPass {
     /// Compute pipeline running `cs_main` of `skin.wgsl`, 64 vertices per workgroup.
     pub pipeline: wgpu::ComputePipeline,
-    /// Layout of group 0: binding 0 [`SkinParams`] uniform, 1 rest vertices, 2 influences,
-    /// 3 joint matrices (read-only storage), 4 skinned vertices (read-write storage).
-    pub layout: wgpu::BindGroupLayout,
+    /// Group 0 of every skin ([`GpuSkin::new`] takes it).
+    pub layout: SkinLayout,
 }
 
 impl SkinPass {
     /// Compiles the skinning shader and creates its pipeline and bind group layout.
     pub fn new(device: &wgpu::Device) -> SkinPass {
-        use crate::layouts::{compute_storage_entry as storage, compute_uniform_entry};
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("SkinPass::layout"),
-            entries: &[
-                compute_uniform_entry(0, size_of::<SkinParams>()),
-                storage(1, true),
-                storage(2, true),
-                storage(3, true),
-                storage(4, false),
-            ],
-        });
-        let pipeline =
-            crate::layouts::compute_pipeline(device, "SkinPass", &crate::shaders::skin(), &layout);
+        let layout = SkinLayout::new(device);
+        let pipeline = crate::gpu::layouts::compute_pipeline(
+            device,
+            "SkinPass",
+            &crate::gpu::shaders::skin(),
+            &layout.0,
+        );
         SkinPass { pipeline, layout }
     }
 
@@ -76,146 +43,6 @@ impl SkinPass {
         for s in skins {
             pass.set_bind_group(0, &s.bind_group, &[]);
             pass.dispatch_workgroups(s.vertex_count.div_ceil(WORKGROUP), 1, 1);
-        }
-    }
-}
-
-/// Per-primitive skinning state: rest vertices, influences, joint matrices, and the bind group
-/// that writes into the primitive's [`GpuMesh`](crate::GpuMesh).
-#[derive(Debug)]
-pub struct GpuSkin {
-    /// Rest-pose vertices as [`GpuVertex`](crate::GpuVertex)es (binding 1, storage).
-    pub rest: wgpu::Buffer,
-    /// One [`GpuInfluence`] per vertex (binding 2, storage).
-    pub influences: wgpu::Buffer,
-    /// `joint_count` column-major `Mat4` joint matrices, identity until the first
-    /// [`update_joints`](GpuSkin::update_joints) (binding 3, storage, `COPY_DST`).
-    pub joints: wgpu::Buffer,
-    /// The [`SkinParams`] uniform (binding 0).
-    pub params: wgpu::Buffer,
-    /// Group 0 of [`SkinPass`]: the four buffers above plus the target vertex buffer
-    /// (binding 4).
-    pub bind_group: wgpu::BindGroup,
-    /// Number of vertices skinned per dispatch.
-    pub vertex_count: u32,
-    /// Number of joint matrices the joints buffer holds (at least 1).
-    pub joint_count: u32,
-}
-
-impl GpuSkin {
-    /// Skinning of `mesh` (its rest pose, with joints and weights) into `target`, a buffer of
-    /// [`GpuVertex`](crate::GpuVertex)es with `STORAGE` usage (a [`GpuMesh`](crate::GpuMesh)'s `vertices`, or a
-    /// host program's own), for a skin of `joint_count` joints.
-    pub fn new(
-        device: &wgpu::Device,
-        pass: &SkinPass,
-        mesh: &Mesh,
-        target: &wgpu::Buffer,
-        joint_count: u32,
-    ) -> GpuSkin {
-        let n = mesh.vertex_count();
-        let influences: Vec<GpuInfluence> = (0..n)
-            .map(|i| {
-                let j = mesh.joints.get(i).copied().unwrap_or([0; 4]);
-                let w = mesh.weights.get(i).copied().unwrap_or([0.0; 4]);
-                GpuInfluence {
-                    joints: j.map(u32::from),
-                    weights: w,
-                }
-            })
-            .collect();
-        let rest = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("GpuSkin::rest"),
-            contents: bytemuck::cast_slice(&pack_vertices(mesh)),
-            usage: wgpu::BufferUsages::STORAGE,
-        });
-        let influences = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("GpuSkin::influences"),
-            contents: bytemuck::cast_slice(&influences),
-            usage: wgpu::BufferUsages::STORAGE,
-        });
-        let joint_count = joint_count.max(1);
-        let identity = vec![Mat4::IDENTITY; joint_count as usize];
-        let joints = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("GpuSkin::joints"),
-            contents: bytemuck::cast_slice(&identity),
-            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
-        });
-        let params = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("GpuSkin::params"),
-            contents: bytemuck::bytes_of(&SkinParams {
-                vertex_count: n as u32,
-                joint_count,
-                pad: [0; 2],
-            }),
-            usage: wgpu::BufferUsages::UNIFORM,
-        });
-        let bind_group = crate::layouts::bind_in_order(
-            device,
-            "GpuSkin::bind_group",
-            &pass.layout,
-            &[
-                params.as_entire_binding(),
-                rest.as_entire_binding(),
-                influences.as_entire_binding(),
-                joints.as_entire_binding(),
-                target.as_entire_binding(),
-            ],
-        );
-        GpuSkin {
-            rest,
-            influences,
-            joints,
-            params,
-            bind_group,
-            vertex_count: n as u32,
-            joint_count,
-        }
-    }
-
-    /// A second skin of the same mesh into `target`: the rest pose, influences and parameters
-    /// are shared, the joint matrices are its own.
-    pub fn instance(
-        &self,
-        device: &wgpu::Device,
-        pass: &SkinPass,
-        target: &wgpu::Buffer,
-    ) -> GpuSkin {
-        let identity = vec![Mat4::IDENTITY; self.joint_count as usize];
-        let joints = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("GpuSkin::joints"),
-            contents: bytemuck::cast_slice(&identity),
-            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
-        });
-        let bind_group = crate::layouts::bind_in_order(
-            device,
-            "GpuSkin::bind_group",
-            &pass.layout,
-            &[
-                self.params.as_entire_binding(),
-                self.rest.as_entire_binding(),
-                self.influences.as_entire_binding(),
-                joints.as_entire_binding(),
-                target.as_entire_binding(),
-            ],
-        );
-        GpuSkin {
-            rest: self.rest.clone(),
-            influences: self.influences.clone(),
-            joints,
-            params: self.params.clone(),
-            bind_group,
-            vertex_count: self.vertex_count,
-            joint_count: self.joint_count,
-        }
-    }
-
-    /// Uploads this frame's joint matrices (J_j = jointWorld_j * inverseBind_j). Extra matrices
-    /// are ignored; missing ones keep their previous value.
-    pub fn update_joints(&self, queue: &wgpu::Queue, joints: &[Mat4]) {
-        let n = joints.len().min(self.joint_count as usize);
-        if n > 0 {
-            queue.write_buffer(&self.joints, 0, bytemuck::cast_slice(&joints[..n]));
         }
     }
 }

@@ -4,16 +4,21 @@
 //! modern path draws fins too). It reuses the [`Renderer`]'s uniforms, shadow maps and passes,
 //! and draws the same image as [`Renderer::render`] without fins (a GPU test checks it).
 
-use crate::context::GpuContext;
-use crate::error::RenderError;
-use crate::frame::FrameScene;
-use crate::frame_context::FrameContext;
-use crate::hooks::{Mark, PassKind};
-use crate::passes::fur::{ShadeVariant, ShellPass, Variants};
+use crate::frame::context::FrameContext;
+use crate::frame::hooks::Mark;
+use crate::frame::hooks::PassKind;
+use crate::frame::scene::FrameScene;
+use crate::fur::shells::ShellPass;
+use crate::gpu::context::GpuContext;
+use crate::gpu::error::RenderError;
+use crate::gpu::pipelines::ShadeVariant;
+use crate::gpu::pipelines::Variants;
+use crate::gpu::target::TargetFormat;
+use crate::gpu::target::TargetViews;
 use crate::passes::mesh::MeshPass;
-use crate::passes::skin::GpuSkin;
-use crate::renderer::{Renderer, TargetViews, clear_color};
-use crate::target::TargetFormat;
+use crate::renderer::Renderer;
+use crate::renderer::{clear_color, record_shadow_maps};
+use crate::resources::skin::GpuSkin;
 use pelage_core::scene_graph::FrameStats;
 
 /// Pipelines of the 2002 path and the layout of its skin group (group 3).
@@ -29,17 +34,17 @@ pub struct LegacyRenderer {
 impl LegacyRenderer {
     /// The 2002-style pipelines for `renderer`'s targets.
     pub fn new(device: &wgpu::Device, renderer: &Renderer) -> LegacyRenderer {
-        let vertex_storage = crate::layouts::vertex_storage_entry;
+        let vertex_storage = crate::gpu::layouts::vertex_storage_entry;
         let skin_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("LegacyRenderer::skin_layout"),
             entries: &[vertex_storage(0), vertex_storage(1), vertex_storage(2)],
         });
         let target = TargetFormat::new(renderer.settings.color_format);
         let layouts = &renderer.layouts;
-        let shells_source = crate::shaders::legacy_shells();
+        let shells_source = crate::gpu::shaders::legacy_shells();
         let (d, l, s) = (device.clone(), layouts.clone(), skin_layout.clone());
         let mesh = Variants::new(move |v| {
-            let source = crate::shaders::legacy_mesh();
+            let source = crate::gpu::shaders::legacy_mesh();
             MeshPass::pipeline(&d, &l, &target, "LegacyRenderer::mesh", source, Some(&s), v)
         });
         let (d, l, s) = (device.clone(), layouts.clone(), skin_layout.clone());
@@ -66,7 +71,7 @@ impl LegacyRenderer {
     /// Group 3 for re-skinning `skin` in the vertex shader: its rest vertices, influences and
     /// joint matrices.
     pub fn skin_bind_group(&self, device: &wgpu::Device, skin: &GpuSkin) -> wgpu::BindGroup {
-        crate::layouts::bind_in_order(
+        crate::gpu::layouts::bind_in_order(
             device,
             "LegacyRenderer::skin_bind_group",
             &self.skin_layout,
@@ -104,7 +109,9 @@ impl LegacyRenderer {
         };
         let mut enc = ctx.device.create_command_encoder(&Default::default());
         r.hooks.begin_frame();
-        (r.shadow_pass).record(&mut enc, &frame, &r.fur, r.hooks.as_mut(), &mut stats);
+        let hooks = r.hooks.as_mut();
+        record_shadow_maps(&r.shadow_pass, &r.fur, hooks, &mut enc, &frame, &mut stats);
+        (r.fur).record_deep_opacity(&mut enc, &fur, r.hooks.as_mut(), &mut stats);
         {
             let writes = r.hooks.timestamps(PassKind::Main, true, true);
             let mut pass = (target.buffers).begin_pass(

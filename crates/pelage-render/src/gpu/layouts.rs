@@ -1,8 +1,11 @@
 //! Every bind group layout, made once in one place. Group 0 = frame/view, 1 = material,
 //! 2 = object (dynamic offset into one uniform buffer).
 
-use crate::passes::strands::StrandUniforms;
-use crate::uniforms::{FrameUniforms, FurUniforms, MaterialUniforms, ObjectUniforms};
+use crate::gpu::uniforms::FrameUniforms;
+use crate::gpu::uniforms::FurUniforms;
+use crate::gpu::uniforms::MaterialUniforms;
+use crate::gpu::uniforms::ObjectUniforms;
+use crate::gpu::uniforms::StrandUniforms;
 
 /// The bind group layouts every pipeline is made with (cloned handles share the same layouts).
 #[derive(Debug, Clone)]

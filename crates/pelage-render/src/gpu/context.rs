@@ -6,7 +6,7 @@
 //! from the environment as wgpu reads them. Otherwise a hardware adapter is preferred, then a
 //! software Vulkan driver (lavapipe), then GL (llvmpipe through EGL), then anything else.
 
-use crate::error::RenderError;
+use crate::gpu::error::RenderError;
 use std::sync::{Arc, Mutex};
 
 /// How an adapter ranked, for `pelage adapters` and logs.
@@ -143,7 +143,7 @@ pub fn rank_adapters(
 impl GpuContext {
     /// Features requested on the device when the adapter offers them, and only then (so no
     /// adapter is refused for lacking one): the queries of frame profiling
-    /// ([`crate::profile`]). Nothing else depends on them.
+    /// ([`crate::frame::profile`]). Nothing else depends on them.
     pub const OPTIONAL_FEATURES: wgpu::Features = wgpu::Features::TIMESTAMP_QUERY
         .union(wgpu::Features::TIMESTAMP_QUERY_INSIDE_ENCODERS)
         .union(wgpu::Features::TIMESTAMP_QUERY_INSIDE_PASSES)

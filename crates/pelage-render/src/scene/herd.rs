@@ -8,11 +8,12 @@
 //! its body is smaller on screen than [`GpuHerd::coarse_below`] pixels, is posed at that detail
 //! only, and is culled by bounds around its joints (no CPU skinning).
 
-use crate::context::GpuContext;
-use crate::frame::FrameScene;
-use crate::fur::GpuFurTextures;
-use crate::model::{GpuModel, posed_bounds};
+use crate::frame::scene::FrameScene;
+use crate::gpu::context::GpuContext;
 use crate::renderer::Renderer;
+use crate::resources::fur::GpuFurTextures;
+use crate::scene::model::GpuModel;
+use crate::scene::model::posed_bounds;
 use pelage_core::camera::Camera;
 use pelage_core::fur_look::FurLook;
 use pelage_core::herd::HerdMember;

@@ -2,15 +2,21 @@
 //! material, optional fur). [`GpuModel::update`] uploads a pose's joint matrices;
 //! [`GpuModel::add_to`] puts its objects and skins into a [`FrameScene`].
 
-use crate::context::GpuContext;
-use crate::error::RenderError;
-use crate::frame::{FrameScene, SceneObject};
-use crate::fur::{GpuFur, GpuFurTextures};
-use crate::gpu_mesh::GpuMesh;
-use crate::material::{GpuMaterial, ImageRef, MaterialDesc, MaterialMaps, SpecularModel};
-use crate::passes::dynamics::GpuFurSim;
-use crate::passes::skin::GpuSkin;
+use crate::frame::scene::FrameScene;
+use crate::frame::scene::SceneObject;
+use crate::gpu::context::GpuContext;
+use crate::gpu::error::RenderError;
 use crate::renderer::Renderer;
+use crate::resources::fur::GpuFur;
+use crate::resources::fur::GpuFurTextures;
+use crate::resources::material::GpuMaterial;
+use crate::resources::material::ImageRef;
+use crate::resources::material::MaterialDesc;
+use crate::resources::material::MaterialMaps;
+use crate::resources::material::SpecularModel;
+use crate::resources::mesh::GpuMesh;
+use crate::resources::sim::GpuFurSim;
+use crate::resources::skin::GpuSkin;
 use glam::{Mat4, Vec3, Vec4};
 use pelage_core::animation::Pose;
 use pelage_core::dynamics::FurDynamics;
@@ -141,7 +147,7 @@ impl GpuModel {
                             s,
                             GpuSkin::new(
                                 &ctx.device,
-                                renderer.skin_pass(),
+                                &renderer.skin_pass().layout,
                                 cpu_mesh,
                                 &mesh.vertices,
                                 joints,
@@ -249,7 +255,7 @@ impl GpuModel {
             part.sim = match &part.fur {
                 Some(fur) => Some(GpuFurSim::new(
                     &ctx.device,
-                    renderer.dynamics_pass(),
+                    &renderer.dynamics_pass().layout,
                     fur,
                     params,
                     units_per_metre,
@@ -321,7 +327,8 @@ impl GpuModel {
             .map(|p| {
                 let mesh = p.mesh.instance(&ctx.device, &mut encoder);
                 let skin = (p.skin.as_ref()).map(|(s, skin)| {
-                    let copy = skin.instance(&ctx.device, renderer.skin_pass(), &mesh.vertices);
+                    let copy =
+                        skin.instance(&ctx.device, &renderer.skin_pass().layout, &mesh.vertices);
                     (*s, copy)
                 });
                 let fur = (p.fur.as_ref()).map(|f| {
@@ -329,7 +336,7 @@ impl GpuModel {
                         &ctx.device,
                         &renderer.layouts,
                         textures,
-                        crate::fur::FurGeometry::of(&mesh),
+                        crate::resources::fur::FurGeometry::of(&mesh),
                     )
                 });
                 GpuModelPart {

@@ -1,8 +1,8 @@
 //! Reading GPU buffers back to the CPU: the one place that maps a buffer, waits, and turns each
 //! failure on the way into a [`RenderError`].
 
-use crate::context::GpuContext;
-use crate::error::RenderError;
+use crate::gpu::context::GpuContext;
+use crate::gpu::error::RenderError;
 
 /// Waits for the submitted work, maps `buffer` (which must have `MAP_READ`) and hands its bytes
 /// to `read`; unmaps it afterwards. Errors wgpu reported meanwhile are returned.

@@ -3,8 +3,8 @@
 //! (sRGB colour, or glTF's linear metallic-roughness texture). A missing map is a 1x1 texture
 //! that changes nothing: white colour, flat normal (0.5, 0.5, 1), white specular.
 
-use crate::layouts::Layouts;
-use crate::uniforms::MaterialUniforms;
+use crate::gpu::layouts::Layouts;
+use crate::gpu::uniforms::MaterialUniforms;
 use glam::{Vec3, Vec4};
 use wgpu::util::DeviceExt;
 
@@ -249,7 +249,7 @@ impl GpuMaterial {
         let view = texture.create_view(&Default::default());
         let normal_view = normal.create_view(&Default::default());
         let specular_view = specular.create_view(&Default::default());
-        let bind_group = crate::layouts::bind_in_order(
+        let bind_group = crate::gpu::layouts::bind_in_order(
             device,
             "GpuMaterial::bind_group",
             &layouts.material,

@@ -1,10 +1,10 @@
 //! [`FrameContext`]: what every pass reads while it records one frame, made once per frame by
-//! [`crate::Renderer`] after culling and uploads.
+//! [`crate::renderer::Renderer`] after culling and uploads.
 
-use crate::frame::FrameScene;
-use crate::fur_renderer::FurDraws;
-use crate::material::GpuMaterial;
-use crate::object_slots::ObjectSlots;
+use crate::frame::draws::FurDraws;
+use crate::frame::scene::FrameScene;
+use crate::resources::material::GpuMaterial;
+use crate::resources::object_slots::ObjectSlots;
 use pelage_core::scene_graph::DrawList;
 
 /// One frame as the passes see it.

@@ -15,19 +15,21 @@
 //! adapter lacks it ([`support`]), the renderer keeps the hashed shell casters of the shadow map
 //! (see passes/shadow.rs) and says so.
 
-use crate::gpu_mesh::{GpuAttributes, GpuVertex};
-use crate::layouts::Layouts;
-use crate::target::DEPTH_FORMAT;
+use crate::frame::draws::FurDraws;
+use crate::fur::shared::FurFrame;
+use crate::fur::shells::ShellPass;
+use crate::gpu::layouts::Layouts;
+use crate::gpu::layouts::ShadowMaps;
+use crate::gpu::samplers::NEAREST_FORMAT;
+use crate::gpu::samplers::OPACITY_FORMAT;
+use crate::gpu::target::DEPTH_FORMAT;
+use crate::gpu::uniforms::FrameUniforms;
+use crate::resources::mesh::GpuAttributes;
+use crate::resources::mesh::GpuVertex;
+use pelage_core::scene_graph::FrameStats;
 
 /// Side of the deep opacity map in texels (at most the device's limit).
 pub const DEEP_OPACITY_SIZE: u32 = 512;
-
-/// Format of the opacity layers.
-pub const OPACITY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
-
-/// Format the fur's nearest depth is kept in for the receivers (a colour texture: GLSL cannot
-/// read a depth texture by texel).
-pub const NEAREST_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
 
 /// Whether a device of `adapter` (with `device_features`) can draw the deep opacity map: `Ok`,
 /// or why not (for `pelage adapters` and the frame's report). A device without
@@ -86,6 +88,9 @@ pub struct DeepOpacity {
     pub opacity_pipeline: wgpu::RenderPipeline,
     /// Side of the maps in texels.
     pub size: u32,
+    /// Group 0 of the opacity pass: the frame's uniforms with the fur's nearest surface bound
+    /// and stand-ins for the maps being drawn ([`DeepOpacity::bind`]).
+    opacity_group: Option<wgpu::BindGroup>,
 }
 
 fn texture(
@@ -95,35 +100,7 @@ fn texture(
     format: wgpu::TextureFormat,
 ) -> wgpu::TextureView {
     let usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING;
-    crate::target::square_view(device, label, size, format, usage)
-}
-
-/// A 1x1 opacity map of no fur, bound where there is no deep opacity map.
-pub fn stand_in_opacity(device: &wgpu::Device) -> wgpu::TextureView {
-    let usage = wgpu::TextureUsages::TEXTURE_BINDING;
-    crate::target::square_view(device, "deep_opacity::stand_in", 1, OPACITY_FORMAT, usage)
-}
-
-/// A 1x1 nearest-depth map, bound where there is no deep opacity map.
-pub fn stand_in_depth(device: &wgpu::Device) -> wgpu::TextureView {
-    let usage = wgpu::TextureUsages::TEXTURE_BINDING;
-    crate::target::square_view(
-        device,
-        "deep_opacity::stand_in_depth",
-        1,
-        NEAREST_FORMAT,
-        usage,
-    )
-}
-
-/// The sampler the opacity map is read with: linear, clamped to the edge.
-pub fn linear_sampler(device: &wgpu::Device) -> wgpu::Sampler {
-    device.create_sampler(&wgpu::SamplerDescriptor {
-        label: Some("deep_opacity::linear_sampler"),
-        mag_filter: wgpu::FilterMode::Linear,
-        min_filter: wgpu::FilterMode::Linear,
-        ..Default::default()
-    })
+    crate::gpu::target::square_view(device, label, size, format, usage)
 }
 
 impl DeepOpacity {
@@ -135,15 +112,15 @@ impl DeepOpacity {
             Some(&layouts.fur),
             Some(&layouts.object),
         ];
-        let (module, layout) = crate::layouts::module_and_layout(
+        let (module, layout) = crate::gpu::layouts::module_and_layout(
             device,
             "DeepOpacity",
-            &crate::shaders::shells(),
+            &crate::gpu::shaders::shells(),
             &groups,
         );
         let constants = [(
             "shadow_layers",
-            crate::passes::fur::FUR_SHADOW_LAYERS as f64,
+            crate::fur::shells::FUR_SHADOW_LAYERS as f64,
         )];
         let options = wgpu::PipelineCompilationOptions {
             constants: &constants,
@@ -225,6 +202,7 @@ impl DeepOpacity {
             outer_pipeline,
             opacity_pipeline,
             size,
+            opacity_group: None,
         }
     }
 
@@ -270,5 +248,86 @@ impl DeepOpacity {
             occlusion_query_set: None,
             multiview_mask: None,
         })
+    }
+}
+
+impl DeepOpacity {
+    /// Makes the opacity pass's group 0 with the frame's uniforms: the fur's nearest surface
+    /// bound, `stand_ins` (a depth map, an opacity map) for the maps being drawn, `samplers`
+    /// (comparison, linear) as the fur reads them.
+    pub fn bind(
+        &mut self,
+        device: &wgpu::Device,
+        layouts: &Layouts,
+        frame_buffer: &wgpu::Buffer,
+        samplers: (&wgpu::Sampler, &wgpu::Sampler),
+        stand_ins: (&wgpu::TextureView, &wgpu::TextureView),
+    ) {
+        let maps = ShadowMaps {
+            shadow: stand_ins.0,
+            comparison: samplers.0,
+            body: stand_ins.0,
+            fur_opacity: stand_ins.1,
+            fur_depth: &self.nearest_view,
+            linear: samplers.1,
+        };
+        let group =
+            layouts.frame_bind_group(device, "DeepOpacity::opacity_group", frame_buffer, &maps);
+        self.opacity_group = Some(group);
+    }
+
+    /// The `fur_shadow` frame uniform for `draws` seen with `uniforms` (its light and shadow
+    /// switch): the map's layer spacing from the longest fur drawn, or zero (off).
+    pub fn layer_uniform(&self, uniforms: &FrameUniforms, draws: &FurDraws<'_>) -> glam::Vec4 {
+        if !(draws.deep_shadows && draws.cast_shadows && draws.shells)
+            || uniforms.shadow.x < 0.5
+            || draws.instances.is_empty()
+        {
+            return glam::Vec4::ZERO;
+        }
+        let longest = (draws.instances.iter())
+            .map(|d| {
+                let scale = (d.transform.x_axis.truncate().length())
+                    .max(d.transform.y_axis.truncate().length())
+                    .max(d.transform.z_axis.truncate().length());
+                d.fur.length * scale
+            })
+            .fold(0.0f32, f32::max);
+        let z_per_world = uniforms.key_range.w;
+        let layer = (longest * z_per_world).max(1e-6);
+        glam::Vec4::new(1.0, layer, 1.0 / self.size as f32, 0.0)
+    }
+
+    /// Pre-pass phase: the map of every instance (when the uploaded frame turned it on), two
+    /// passes from the light before the passes that read it; the second gets `timestamps`.
+    pub fn record(
+        &self,
+        enc: &mut wgpu::CommandEncoder,
+        frame: &FurFrame<'_>,
+        draws: &FurDraws<'_>,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+        stats: &mut FrameStats,
+    ) {
+        let Some(opacity_group) = &self.opacity_group else {
+            return;
+        };
+        {
+            let mut pass = self.begin_pass(enc, true, None);
+            pass.set_pipeline(&self.outer_pipeline);
+            pass.set_bind_group(0, frame.casting, &[]);
+            for (i, d) in draws.instances.iter().enumerate() {
+                frame.objects.bind(&mut pass, 2, i);
+                ShellPass::bind_fur(&mut pass, d.fur);
+                pass.draw_indexed(0..d.fur.geometry.index_count, 0, 0..1);
+                stats.draw_calls += 1;
+            }
+        }
+        let mut pass = self.begin_pass(enc, false, timestamps);
+        pass.set_pipeline(&self.opacity_pipeline);
+        pass.set_bind_group(0, opacity_group, &[]);
+        for (i, d) in draws.instances.iter().enumerate() {
+            frame.objects.bind(&mut pass, 2, i);
+            ShellPass::record_casters(&mut pass, d.fur, &d.shells, stats);
+        }
     }
 }

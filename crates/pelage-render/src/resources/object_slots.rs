@@ -1,8 +1,8 @@
 //! Per-object uniforms of a frame: one uniform buffer with a slot per object, bound at group 2
 //! with a dynamic offset, grown (to the next power of two) when a frame has more objects.
 
-use crate::layouts::Layouts;
-use crate::uniforms::ObjectUniforms;
+use crate::gpu::layouts::Layouts;
+use crate::gpu::uniforms::ObjectUniforms;
 use glam::Mat4;
 
 /// One [`ObjectUniforms`] slot per object of the frame, in one buffer.

@@ -1,5 +1,5 @@
 //! Errors of the renderer. Device loss and uncaptured wgpu errors are collected by the
-//! [`GpuContext`](crate::GpuContext) and surface here, never silently ignored.
+//! [`GpuContext`](crate::gpu::context::GpuContext) and surface here, never silently ignored.
 
 /// Everything that can go wrong while rendering.
 #[derive(Debug, thiserror::Error)]
@@ -43,7 +43,7 @@ pub enum RenderError {
         width: u32,
         /// Requested height in pixels.
         height: u32,
-        /// Largest side accepted: [`MAX_TARGET_SIDE`](crate::target::MAX_TARGET_SIDE) or the
+        /// Largest side accepted: [`MAX_TARGET_SIDE`](crate::gpu::target::MAX_TARGET_SIDE) or the
         /// device's 2D texture limit, whichever is smaller.
         max: u32,
     },
@@ -60,7 +60,7 @@ pub enum RenderError {
         height: u32,
         /// What the attachments would take.
         bytes: u64,
-        /// The most allowed ([`crate::target::MAX_TARGET_BYTES`]).
+        /// The most allowed ([`crate::gpu::target::MAX_TARGET_BYTES`]).
         limit: u64,
     },
     /// A window surface could not be configured or acquired.

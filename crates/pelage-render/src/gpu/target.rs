@@ -3,8 +3,8 @@
 //! read back ([`OffscreenTarget`]) or a window surface's current texture. The passes never know
 //! which.
 
-use crate::context::GpuContext;
-use crate::error::RenderError;
+use crate::gpu::context::GpuContext;
+use crate::gpu::error::RenderError;
 
 /// The offscreen colour format: sRGB-encoded 8-bit RGBA, so shaders write linear values and the
 /// stored bytes are display-ready (what a PNG expects).
@@ -17,7 +17,7 @@ pub const SAMPLE_COUNT: u32 = 4;
 
 /// The attachments a pipeline draws into: colour format, depth format and sample count. pelage's
 /// own frames use [`TargetFormat::new`] (4x MSAA, `Depth32Float`); a host program embedding the
-/// fur passes gives its own (see [`crate::FurRenderer`]).
+/// fur passes gives its own (see [`crate::fur::FurRenderer`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct TargetFormat {
     /// Format of the colour attachment (the multisampled one when `samples` > 1).
@@ -316,12 +316,30 @@ impl OffscreenTarget {
             },
         );
         ctx.queue.submit([enc.finish()]);
-        crate::readback::map_read(ctx, &buffer, |data| {
+        crate::gpu::readback::map_read(ctx, &buffer, |data| {
             let mut out = Vec::with_capacity((unpadded * h) as usize);
             for row in data.chunks_exact(padded as usize) {
                 out.extend_from_slice(&row[..unpadded as usize]);
             }
             out
         })
+    }
+}
+
+/// Where a frame goes: the multisampled buffers and the view they resolve into.
+#[derive(Debug, Clone, Copy)]
+pub struct TargetViews<'a> {
+    /// Multisampled colour and depth.
+    pub buffers: &'a FrameBuffers,
+    /// The single-sample view the colour resolves into.
+    pub resolve: &'a wgpu::TextureView,
+}
+
+impl<'a> From<&'a OffscreenTarget> for TargetViews<'a> {
+    fn from(t: &'a OffscreenTarget) -> Self {
+        TargetViews {
+            buffers: &t.buffers,
+            resolve: &t.color_view,
+        }
     }
 }

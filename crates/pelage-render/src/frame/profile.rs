@@ -1,7 +1,7 @@
-//! GPU profiling of frames, off by default ([`crate::Renderer::set_profiling`]): per-pass GPU
+//! GPU profiling of frames, off by default ([`crate::renderer::Renderer::set_profiling`]): per-pass GPU
 //! times from timestamp queries and the fur's fragment-shader invocations from a pipeline
 //! statistics query, each used only where the device has the feature
-//! ([`GpuContext::OPTIONAL_FEATURES`](crate::GpuContext::OPTIONAL_FEATURES)).
+//! ([`GpuContext::OPTIONAL_FEATURES`](crate::gpu::context::GpuContext::OPTIONAL_FEATURES)).
 //!
 //! - **Timestamps**: the shadow pass and the colour pass carry `timestamp_writes` (beginning and
 //!   end). With `TIMESTAMP_QUERY_INSIDE_PASSES` the colour pass also writes a timestamp after the
@@ -19,9 +19,13 @@
 //!   some drivers, helper invocations of 2x2 quads. It is therefore an upper bound on the fur
 //!   fragments blended into the target.
 
-use crate::context::GpuContext;
-use crate::error::RenderError;
-use crate::hooks::{ComputeKind, FrameHooks, Mark, PassKind};
+use crate::frame::hooks::ComputeKind;
+use crate::frame::hooks::FrameHooks;
+use crate::frame::hooks::FrameProfile;
+use crate::frame::hooks::Mark;
+use crate::frame::hooks::PassKind;
+use crate::gpu::context::GpuContext;
+use crate::gpu::error::RenderError;
 
 /// Timestamp slots, in the order they are written in a frame.
 const SHADOW_BEGIN: u32 = 0;
@@ -38,49 +42,6 @@ const STATS: u32 = 2;
 /// Each resolved query lands in its own 256-byte slot (the resolve alignment), so that any
 /// subset of written queries can be resolved.
 const SLOT: u64 = wgpu::QUERY_RESOLVE_BUFFER_ALIGNMENT;
-
-/// What one profiled frame measured. GPU times are `None` where the device lacks timestamp
-/// queries (or, for the split of the colour pass, timestamps inside passes); fragment counts are
-/// `None` without pipeline statistics queries.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct FrameProfile {
-    /// Compute skinning, wall clock (submitted alone, waited for), ms.
-    pub skin_wall_ms: f64,
-    /// The fur simulation (DynamicsPass), wall clock as for skinning, ms (0 when nothing
-    /// was simulated).
-    pub dynamics_wall_ms: f64,
-    /// Shadow map pass, GPU ms (`None` also when the frame has no shadows).
-    pub shadow_ms: Option<f64>,
-    /// The whole colour pass (opaque + fins + shells + MSAA resolve), GPU ms.
-    pub main_ms: Option<f64>,
-    /// Opaque draws inside the colour pass, GPU ms.
-    pub opaque_ms: Option<f64>,
-    /// Fins, GPU ms.
-    pub fins_ms: Option<f64>,
-    /// Shells (and the resolve at the end of the pass), GPU ms.
-    pub shells_ms: Option<f64>,
-    /// Fragment-shader invocations of the fins (see the module docs for what is counted).
-    pub fin_fragments: Option<u64>,
-    /// Fragment-shader invocations of the shells.
-    pub shell_fragments: Option<u64>,
-}
-
-impl FrameProfile {
-    /// Shadow + colour pass GPU time, when both are known (or the colour pass alone when the
-    /// frame had no shadows); skinning is not included (see [`FrameProfile::skin_wall_ms`]).
-    pub fn gpu_ms(&self, shadows: bool) -> Option<f64> {
-        match (shadows, self.shadow_ms, self.main_ms) {
-            (true, Some(s), Some(m)) => Some(s + m),
-            (false, _, Some(m)) => Some(m),
-            _ => None,
-        }
-    }
-
-    /// Fur fragments: fins + shells, when counted.
-    pub fn fur_fragments(&self) -> Option<u64> {
-        Some(self.fin_fragments? + self.shell_fragments?)
-    }
-}
 
 /// What frame profiling can measure on a device.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -110,7 +71,7 @@ impl ProfileSupport {
     }
 }
 
-/// Query sets and buffers of the profiler, made by [`crate::Renderer::set_profiling`].
+/// Query sets and buffers of the profiler, made by [`crate::renderer::Renderer::set_profiling`].
 #[derive(Debug)]
 pub struct Profiler {
     timestamps: Option<wgpu::QuerySet>,
@@ -325,7 +286,7 @@ impl FrameHooks for Profiler {
         let stats = self.stats.is_some();
         let (period_ns, skin_wall_ms) = (self.period_ns, self.skin_wall_ms);
         let dynamics_wall_ms = self.dynamics_wall_ms;
-        let profile = crate::readback::map_read(ctx, &self.readback, |data| {
+        let profile = crate::gpu::readback::map_read(ctx, &self.readback, |data| {
             let value = |slot: u32| {
                 let at = (SLOT * slot as u64) as usize;
                 u64::from_le_bytes(data[at..at + 8].try_into().unwrap_or_default())

@@ -212,7 +212,7 @@ pub struct FurUniforms {
     /// w secondary strength.
     pub hair: Vec4,
     /// x transmission strength, y secondary noise, z per-hair variation, w ray-march quality
-    /// (the lighting model is a pipeline constant, [`crate::passes::fur::ShadeVariant`]).
+    /// (the lighting model is a pipeline constant, [`crate::gpu::pipelines::ShadeVariant`]).
     pub hair2: Vec4,
     /// rgb tip colour over root colour, w ambient occlusion depth of the whole coat.
     pub tip: Vec4,
@@ -257,4 +257,12 @@ pub struct DynamicsUniforms {
     pub steps: [u32; 4],
     /// x grooming strength (as [`FurUniforms::groom`]), yzw 0.
     pub groom: Vec4,
+}
+
+/// Group 3 of the strand pass, binding 0. Mirrors WGSL `StrandUniforms`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+pub struct StrandUniforms {
+    /// x points per strand, y width scale, z narrowest drawn width (pixels), w unused.
+    pub params: Vec4,
 }

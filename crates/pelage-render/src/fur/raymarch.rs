@@ -10,11 +10,20 @@
 //! the skin or leaves the fur. Blended (or alpha-to-coverage) as the shells are, with the same
 //! shading variants; the fins, shadow casters and deep opacity map stay the shells' own.
 
-use crate::fur::GpuFur;
-use crate::gpu_mesh::{GpuAttributes, GpuVertex};
-use crate::layouts::{Layouts, module_and_layout};
-use crate::passes::fur::{ShadeVariant, ShellPass, Variants, blended_pipeline, fur_pipeline};
-use crate::target::{DEPTH_FORMAT, TargetFormat};
+use crate::frame::draws::FurDraws;
+use crate::fur::pipelines::blended_pipeline;
+use crate::fur::pipelines::fur_pipeline;
+use crate::fur::shared::FurFrame;
+use crate::fur::shells::ShellPass;
+use crate::gpu::layouts::Layouts;
+use crate::gpu::layouts::module_and_layout;
+use crate::gpu::pipelines::ShadeVariant;
+use crate::gpu::pipelines::Variants;
+use crate::gpu::target::DEPTH_FORMAT;
+use crate::gpu::target::TargetFormat;
+use crate::resources::fur::GpuFur;
+use crate::resources::mesh::GpuAttributes;
+use crate::resources::mesh::GpuVertex;
 use pelage_core::scene_graph::FrameStats;
 
 /// The ray-march pipelines.
@@ -28,6 +37,10 @@ pub struct RaymarchPass {
     /// first time a frame ray-marches (one pipeline whatever the shading variant), so that a
     /// renderer that never does needs no float render target.
     exit: Variants,
+    /// The exit distances at the uploaded frame's size, while some fur is ray-marched.
+    exits: Option<RaymarchExits>,
+    /// Each instance's draw group reading `exits` (`None` for fur that is not ray-marched).
+    groups: Vec<Option<wgpu::BindGroup>>,
 }
 
 /// The exit pass's colour format: the distance as a half-float and the remainder.
@@ -109,7 +122,7 @@ impl RaymarchExits {
 impl RaymarchPass {
     /// The ray-march pipelines for `target`.
     pub fn new(device: &wgpu::Device, layouts: &Layouts, target: &TargetFormat) -> RaymarchPass {
-        let source = crate::shaders::raymarch();
+        let source = crate::gpu::shaders::raymarch();
         let groups = [
             Some(&layouts.frame),
             Some(&layouts.fur),
@@ -184,6 +197,8 @@ impl RaymarchPass {
             pipelines: each(false),
             pipelines_a2c: each(true),
             exit,
+            exits: None,
+            groups: Vec::new(),
         }
     }
 
@@ -199,7 +214,7 @@ impl RaymarchPass {
         fur: &GpuFur,
         exits: &RaymarchExits,
     ) -> wgpu::BindGroup {
-        crate::layouts::bind_in_order(
+        crate::gpu::layouts::bind_in_order(
             device,
             "RaymarchPass::draw_group",
             &layouts.raymarch_draw,
@@ -239,5 +254,72 @@ impl RaymarchPass {
         stats.draw_calls += 1;
         stats.shells += 1;
         stats.triangles += fur.triangle_count();
+    }
+}
+
+impl RaymarchPass {
+    /// Prepare phase: exit distances at `size` (the target's) and each ray-marched instance's
+    /// draw group, while some fur of `draws` is ray-marched; nothing held otherwise.
+    pub fn prepare(
+        &mut self,
+        device: &wgpu::Device,
+        layouts: &Layouts,
+        draws: &FurDraws<'_>,
+        size: (u32, u32),
+    ) {
+        if !draws.instances.iter().any(|d| d.fur.look.raymarch) {
+            self.exits = None;
+            self.groups.clear();
+            return;
+        }
+        if self.exits.as_ref().is_none_or(|e| e.size != size) {
+            self.exits = Some(RaymarchExits::new(device, size));
+        }
+        let exits = self.exits.as_ref().expect("made above");
+        self.groups = (draws.instances.iter())
+            .map(|d| (d.fur.look.raymarch).then(|| Self::draw_group(device, layouts, d.fur, exits)))
+            .collect();
+    }
+
+    /// Pre-pass phase: the exit pass (the back faces of every ray-marched boundary in view,
+    /// their nearest distance per pixel), after skinning and the dynamics and before the pass
+    /// that draws the fur; nothing when no fur is ray-marched.
+    pub fn record_exits(
+        &self,
+        enc: &mut wgpu::CommandEncoder,
+        frame: &FurFrame<'_>,
+        draws: &FurDraws<'_>,
+        stats: &mut FrameStats,
+    ) {
+        let Some(exits) = &self.exits else {
+            return;
+        };
+        let mut pass = exits.begin_pass(enc);
+        pass.set_pipeline(self.exit_pipeline());
+        pass.set_bind_group(0, frame.group, &[]);
+        for &i in &draws.visible {
+            let Some(d) = draws.instances.get(i as usize) else {
+                continue;
+            };
+            if d.fur.look.raymarch && draws.shells {
+                frame.objects.bind(&mut pass, 2, i as usize);
+                Self::record_exit(&mut pass, d.fur, stats);
+            }
+        }
+    }
+
+    /// Instance `i`'s ray-marched layer (the prepare phase made its group), groups 0 and 2
+    /// bound by the caller.
+    pub fn record_instance(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        i: usize,
+        fur: &GpuFur,
+        deep_shadows: bool,
+        stats: &mut FrameStats,
+    ) {
+        if let Some(Some(group)) = self.groups.get(i) {
+            self.record(pass, fur, group, deep_shadows, stats);
+        }
     }
 }

@@ -2,7 +2,7 @@
 //! shadow map covers, fog scaled to the subject, the light — so that every program that frames
 //! a character (`pelage render`, `demo`, `bench`, the viewer) sets it up the same way.
 
-use crate::frame::FrameScene;
+use crate::frame::scene::FrameScene;
 use glam::{Mat4, Vec3};
 use pelage_core::camera::{DirectionalLight, SpotLight};
 use pelage_core::mesh::Aabb;

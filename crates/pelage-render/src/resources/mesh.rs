@@ -167,10 +167,10 @@ impl GpuMesh {
     /// Reads the current vertex buffer back (for tests and checks; blocks on the GPU).
     pub fn read_vertices(
         &self,
-        ctx: &crate::GpuContext,
-    ) -> Result<Vec<GpuVertex>, crate::RenderError> {
+        ctx: &crate::gpu::context::GpuContext,
+    ) -> Result<Vec<GpuVertex>, crate::gpu::error::RenderError> {
         let size = self.vertex_count as u64 * size_of::<GpuVertex>() as u64;
-        let bytes = crate::readback::read_buffer(ctx, &self.vertices, size)?;
+        let bytes = crate::gpu::readback::read_buffer(ctx, &self.vertices, size)?;
         Ok(bytemuck::pod_collect_to_vec(&bytes))
     }
 }
