@@ -16,10 +16,10 @@ use pelage_core::fur::{self, FurParams};
 use pelage_core::mesh::Aabb;
 use pelage_core::model::Model;
 use pelage_core::orbit::OrbitCamera;
-use pelage_render::target::FrameBuffers;
+use pelage_render::FrameBuffers;
 use pelage_render::{
-    FrameScene, FrameStats, GpuContext, GpuFurTextures, GpuMaterial, GpuMesh, GpuModel, Renderer,
-    RendererSettings, SceneObject, Stage, TargetViews, posed_bounds,
+    Coat, FrameScene, FrameStats, GpuContext, GpuFurTextures, GpuMaterial, GpuMesh, GpuModel,
+    Renderer, RendererSettings, SceneObject, Stage, TargetViews, posed_bounds,
 };
 use std::path::Path;
 
@@ -305,24 +305,15 @@ impl Viewer {
     /// Grows the preset's fur (shells, fins, strands, dynamics) on every part of the subject.
     /// The strands are grown whether or not they are switched on: the switch is a draw flag.
     fn grow_fur(&mut self) {
-        let length = self.fur_length();
-        let (look, s) = (&self.preset.look, &mut self.subject);
-        (s.gpu).add_fur(
-            &self.ctx,
-            &self.renderer,
-            &s.model,
-            &self.textures,
-            look,
-            length,
-        );
-        let (p, n, seg) = (&self.preset.params, look.strands, look.strand_segments);
-        if let Err(e) = (s.gpu).grow_strands(&self.ctx, &self.renderer, &s.model, p, n, seg) {
-            log::warn!("strands: {e}");
-        }
-        let units_per_metre = s.rest.diagonal() / self.preset.dynamics.body_size;
-        let d = &self.preset.dynamics;
-        if let Err(e) = (s.gpu).enable_dynamics(&self.ctx, &self.renderer, d, units_per_metre) {
-            log::warn!("fur dynamics: {e}");
+        let s = &mut self.subject;
+        let coat = Coat {
+            textures: &self.textures,
+            params: &self.preset.params,
+            look: &self.preset.look,
+            dynamics: &self.preset.dynamics,
+        };
+        if let Err(e) = (s.gpu).dress(&self.ctx, &self.renderer, &s.model, &coat, &s.rest) {
+            log::warn!("{e}");
         }
     }
 }

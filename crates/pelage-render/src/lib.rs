@@ -61,6 +61,16 @@ pub use resources::mesh::{GpuMesh, GpuVertex};
 pub use resources::sim::GpuFurSim;
 pub use resources::skin::GpuSkin;
 pub use resources::strands::GpuStrands;
+pub use scene::dress::{Coat, DressError, units_per_metre};
 pub use scene::herd::{GpuHerd, HerdStats, HerdVariant};
 pub use scene::model::{GpuModel, material_of, posed_bounds};
 pub use scene::stage::Stage;
+
+/// The structs the GPU reads, byte for byte as WGSL declares them: exposed so that tests (and a
+/// host writing its own shaders) can check their sizes and offsets against the WGSL.
+pub mod gpu_types {
+    pub use crate::gpu::uniforms::*;
+    pub use crate::resources::mesh::{GpuAttributes, GpuVertex};
+    pub use crate::resources::skin::{GpuInfluence, SkinParams};
+    pub use crate::resources::strands::GpuStrandRoot;
+}

@@ -2,6 +2,7 @@
 //! with a fur preset ([`dress`]), herds of creatures ([`herd::GpuHerd`]), and a subject's
 //! surroundings ([`stage::Stage`]).
 
+pub mod dress;
 pub mod herd;
 pub mod model;
 pub mod stage;

@@ -30,8 +30,13 @@ fn sources(dir: &Path, out: &mut Vec<PathBuf>) {
 
 /// A file's module path: `fur/shells.rs` -> ["fur", "shells"]; `fur.rs` -> ["fur"].
 fn module_of(src: &Path, file: &Path) -> Vec<String> {
-    let rel = file.strip_prefix(src).expect("inside src").with_extension("");
-    rel.iter().map(|c| c.to_string_lossy().into_owned()).collect()
+    let rel = file
+        .strip_prefix(src)
+        .expect("inside src")
+        .with_extension("");
+    rel.iter()
+        .map(|c| c.to_string_lossy().into_owned())
+        .collect()
 }
 
 /// Drops comments (so doc links and prose do not count as imports) and string literals.
@@ -107,7 +112,9 @@ fn expand(text: &str, prefix: Vec<String>, out: &mut Vec<Vec<String>>) {
 
 /// The module file a path lands in: the longest prefix of it that is a module of the crate.
 fn target<'m>(path: &[String], modules: &'m BTreeSet<Vec<String>>) -> Option<&'m Vec<String>> {
-    (1..=path.len()).rev().find_map(|n| modules.get(&path[..n].to_vec()))
+    (1..=path.len())
+        .rev()
+        .find_map(|n| modules.get(&path[..n].to_vec()))
 }
 
 struct Crate {
@@ -228,9 +235,17 @@ fn src() -> PathBuf {
 #[test]
 fn no_file_imports_a_layer_above_its_own() {
     let krate = read_crate(&src());
-    assert!(krate.deps.len() > 30, "read only {} files", krate.deps.len());
+    assert!(
+        krate.deps.len() > 30,
+        "read only {} files",
+        krate.deps.len()
+    );
     let up = upward_imports(&krate);
-    assert!(up.is_empty(), "imports against the layer order:\n{}", up.join("\n"));
+    assert!(
+        up.is_empty(),
+        "imports against the layer order:\n{}",
+        up.join("\n")
+    );
 }
 
 #[test]

@@ -8,7 +8,7 @@
 //! naga's backend output (SPIR-V, GLSL) nor override constants (`shadow_layers`) are checked
 //! here; the GPU tests cover those on a real adapter.
 
-use pelage_render::passes::probe::FillProbe;
+use pelage_render::FillProbe;
 use pelage_render::{
     FurRenderer, GpuContext, LegacyRenderer, Renderer, RendererSettings, TargetFormat,
 };

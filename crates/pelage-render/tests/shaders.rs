@@ -8,12 +8,12 @@ use naga::valid::{Capabilities, ValidationFlags, Validator};
 use pelage_core::dynamics::HairState;
 use pelage_core::edges::FinEdge;
 use pelage_render::LineVertex;
-use pelage_render::gpu_mesh::{GpuAttributes, GpuVertex};
-use pelage_render::passes::skin::{GpuInfluence, SkinParams};
-use pelage_render::uniforms::{
+use pelage_render::gpu_types::{
     DynamicsUniforms, FrameUniforms, FurUniforms, LampUniform, MaterialUniforms, ObjectUniforms,
     ShadowUniforms,
 };
+use pelage_render::gpu_types::{GpuAttributes, GpuVertex};
+use pelage_render::gpu_types::{GpuInfluence, SkinParams};
 use std::collections::BTreeMap;
 use std::mem::offset_of;
 

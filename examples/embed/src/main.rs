@@ -3,18 +3,26 @@
 //! Everything here belongs to the host: the instance, adapter and device; the sphere's vertex
 //! and index buffers; the opaque pipeline and its WGSL; the render pass, with the host's own
 //! formats (sRGB colour, `Depth24Plus`, no MSAA). pelage adds one [`FurRenderer`] for those
-//! formats, one [`GpuFur`](pelage_render::GpuFur) over the host's vertex buffer, and two calls a
-//! frame: `prepare` before the pass, `record` inside it after the opaque draws.
+//! formats, one [`GpuFur`](pelage_render::GpuFur) over the host's vertex buffer, and the
+//! renderer's four phases a frame: `prepare` first; `record_shadow_casters` inside the host's
+//! shadow-map pass (hashed fur shadows); `record_pre_passes` after the host's shadow map and
+//! before its colour pass (the deep opacity map, the strands' geometry, the ray march's exit
+//! distances); `record` inside the colour pass after the opaque draws.
 //!
-//! `fur-in-your-pass [OUT.png] [--no-fur]` writes a 256x256 PNG (default
-//! `fur-in-your-pass.png`).
+//! `fur-in-your-pass [OUT.png] [--no-fur] [--technique shells|strands|raymarch] [--shadows]`
+//! writes a 256x256 PNG (default `fur-in-your-pass.png`). `--technique strands` adds single
+//! hairs at the outline, `raymarch` marches the coat per pixel instead of slicing it into
+//! shells; `--shadows` draws the host's own shadow map from the light, which the fur reads, with
+//! the fur shadowing itself through the deep opacity map where the adapter can draw one (else
+//! as hashed casters in the host's map).
 
 use glam::{Mat4, Vec3, Vec4};
 use pelage_core::camera::Camera;
 use pelage_core::fur::{self, FurParams};
 use pelage_core::fur_look::FurLook;
 use pelage_render::{
-    FurDesc, FurDraws, FurInstance, FurRenderer, FurView, GpuFurTextures, GpuVertex, TargetFormat,
+    FrameStats, FurDesc, FurDraws, FurInstance, FurRenderer, FurShadow, FurView, GpuFurTextures,
+    GpuVertex, NoHooks, TargetFormat,
 };
 use std::error::Error;
 use wgpu::util::DeviceExt;
@@ -25,7 +33,7 @@ const DEPTH: wgpu::TextureFormat = wgpu::TextureFormat::Depth24Plus;
 
 /// The host's own opaque shader: a lit sphere.
 const HOST_WGSL: &str = r#"
-struct Host { view_proj: mat4x4<f32>, light: vec4<f32> };
+struct Host { view_proj: mat4x4<f32>, light: vec4<f32>, light_view_proj: mat4x4<f32> };
 @group(0) @binding(0) var<uniform> host: Host;
 struct In { @location(0) position: vec4<f32>, @location(1) normal: vec4<f32> };
 struct Out { @builtin(position) clip: vec4<f32>, @location(0) normal: vec3<f32> };
@@ -34,6 +42,9 @@ struct Out { @builtin(position) clip: vec4<f32>, @location(0) normal: vec3<f32> 
     o.clip = host.view_proj * vec4<f32>(v.position.xyz, 1.0);
     o.normal = v.normal.xyz;
     return o;
+}
+@vertex fn vs_light(v: In) -> @builtin(position) vec4<f32> {
+    return host.light_view_proj * vec4<f32>(v.position.xyz, 1.0);
 }
 @fragment fn fs(i: Out) -> @location(0) vec4<f32> {
     let d = max(dot(normalize(i.normal), host.light.xyz), 0.0);
@@ -44,8 +55,24 @@ struct Out { @builtin(position) clip: vec4<f32>, @location(0) normal: vec3<f32> 
 fn main() -> Result<(), Box<dyn Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let with_fur = !args.iter().any(|a| a == "--no-fur");
-    let out = (args.iter().find(|a| !a.starts_with("--")))
-        .cloned()
+    let shadows = args.iter().any(|a| a == "--shadows");
+    let technique = match args.iter().position(|a| a == "--technique") {
+        Some(i) => args.get(i + 1).map(String::as_str).unwrap_or(""),
+        None => "shells",
+    };
+    if !["shells", "strands", "raymarch"].contains(&technique) {
+        return Err(
+            format!("--technique takes shells, strands or raymarch, not {technique:?}").into(),
+        );
+    }
+    let out = (args.iter().enumerate())
+        .find(|(i, a)| {
+            !a.starts_with("--")
+                && args
+                    .get(i.wrapping_sub(1))
+                    .is_none_or(|p| p != "--technique")
+        })
+        .map(|(_, a)| a.clone())
         .unwrap_or_else(|| "fur-in-your-pass.png".into());
 
     // The host's device.
@@ -80,14 +107,23 @@ fn main() -> Result<(), Box<dyn Error>> {
     // The host's camera and its opaque pipeline.
     let camera = Camera::look_at(Vec3::new(0.0, 0.6, 3.2), Vec3::ZERO);
     let light = Vec3::new(-0.4, 0.8, 0.6).normalize();
-    let host_uniforms: [Vec4; 5] = {
+    // The host's light: an orthographic box around the sphere, looking down the light.
+    let light_view = glam::camera::rh::view::look_at_mat4(light * 3.0, Vec3::ZERO, Vec3::Y);
+    let ortho = glam::camera::rh::proj::directx::orthographic(-1.6, 1.6, -1.6, 1.6, 0.5, 5.5);
+    let light_view_proj = ortho * light_view;
+    let host_uniforms: [Vec4; 9] = {
         let m = camera.view_projection(1.0).to_cols_array_2d();
+        let l = light_view_proj.to_cols_array_2d();
         [
             m[0].into(),
             m[1].into(),
             m[2].into(),
             m[3].into(),
             light.extend(0.0),
+            l[0].into(),
+            l[1].into(),
+            l[2].into(),
+            l[3].into(),
         ]
     };
     let host_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -156,8 +192,54 @@ fn main() -> Result<(), Box<dyn Error>> {
         cache: None,
     });
 
+    // The host's shadow map: depth from the light, a format the fur can read.
+    const SHADOW: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+    const SHADOW_SIZE: u32 = 1024;
+    let shadow_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("host::shadow_pipeline"),
+        layout: Some(&pipeline_layout),
+        vertex: wgpu::VertexState {
+            module: &module,
+            entry_point: Some("vs_light"),
+            compilation_options: Default::default(),
+            buffers: &[Some(GpuVertex::LAYOUT)],
+        },
+        fragment: None,
+        primitive: Default::default(),
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: SHADOW,
+            depth_write_enabled: Some(true),
+            depth_compare: Some(wgpu::CompareFunction::LessEqual),
+            stencil: Default::default(),
+            bias: wgpu::DepthBiasState {
+                constant: 2,
+                slope_scale: 2.0,
+                clamp: 0.0,
+            },
+        }),
+        multisample: Default::default(),
+        multiview_mask: None,
+        cache: None,
+    });
+    let shadow_map = device
+        .create_texture(&wgpu::TextureDescriptor {
+            label: Some("host::shadow_map"),
+            size: wgpu::Extent3d {
+                width: SHADOW_SIZE,
+                height: SHADOW_SIZE,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: SHADOW,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        })
+        .create_view(&Default::default());
+
     // pelage: a fur renderer for the host's pass, a small bake, fur over the host's buffer.
-    let fur_renderer = FurRenderer::new(
+    let mut fur_renderer = FurRenderer::new(
         &device,
         TargetFormat {
             color: COLOR,
@@ -176,6 +258,8 @@ fn main() -> Result<(), Box<dyn Error>> {
     let look = FurLook {
         shells: 16,
         tiling: 3.0,
+        raymarch: technique == "raymarch",
+        strands: if technique == "strands" { 6000 } else { 0 },
         ..FurLook::default()
     };
     let desc = FurDesc {
@@ -186,14 +270,35 @@ fn main() -> Result<(), Box<dyn Error>> {
         color_map: None,
         base_color: Vec4::new(0.75, 0.55, 0.35, 1.0),
     };
-    let fur = fur_renderer.create_fur(&device, &queue, &desc, &vertex_buffer)?;
+    let mut fur = fur_renderer.create_fur(&device, &queue, &desc, &vertex_buffer)?;
+    if look.strands > 0 {
+        let strands =
+            fur::strands::grow(&mesh, &bake.params, look.strands, look.strand_segments, 7)?;
+        fur.set_strands(&device, fur_renderer.layouts(), &mesh, Some(&strands));
+    }
+    // The fur reads the host's shadow map; with the deep opacity map (where the adapter can
+    // draw it) the fur also shadows itself and needs no casters in the host's map.
+    let deep = shadows && pelage_render::deep_opacity_support(&adapter, device.features()).is_ok();
+    if shadows {
+        fur_renderer.set_shadow_map(&device, Some(&shadow_map));
+    }
+    if deep {
+        fur_renderer.enable_deep_opacity(&device);
+    }
 
     // One frame: upload the fur's view, then the host's pass with the fur recorded last.
     let mut view = FurView::new(&camera, SIZE, SIZE);
     view.light.direction = light;
+    if shadows {
+        view.shadow = Some(FurShadow {
+            light_view_proj,
+            texel: 1.0 / SHADOW_SIZE as f32,
+            normal_offset: 1.5 * 3.2 / SHADOW_SIZE as f32,
+        });
+    }
     // How long the fur is on screen (its level of detail: how many shells to draw, whether
     // fins): its length seen from the camera's distance to the sphere.
-    let pixels = pelage_render::fur_renderer::fur_pixels(
+    let pixels = pelage_render::fur_pixels(
         &view.view_proj,
         &view.view,
         desc.length,
@@ -201,7 +306,7 @@ fn main() -> Result<(), Box<dyn Error>> {
         SIZE,
     );
     let draws = FurDraws::new(vec![FurInstance::new(&fur, Mat4::IDENTITY, pixels)]);
-    let mut fur_renderer = fur_renderer;
+    // Phase 1: prepare.
     fur_renderer.prepare(&device, &queue, &view, &draws);
     let texture = |format, usage| {
         device.create_texture(&wgpu::TextureDescriptor {
@@ -229,6 +334,38 @@ fn main() -> Result<(), Box<dyn Error>> {
         depth.create_view(&Default::default()),
     );
     let mut enc = device.create_command_encoder(&Default::default());
+    let mut stats = FrameStats::default();
+    if shadows {
+        // The host's shadow pass, with phase 3 (the fur's hashed casters) where there is no
+        // deep opacity map.
+        let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("host::shadow_pass"),
+            color_attachments: &[],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &shadow_map,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Store,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&shadow_pipeline);
+        pass.set_bind_group(0, &host_group, &[]);
+        pass.set_vertex_buffer(0, vertex_buffer.slice(..));
+        pass.set_index_buffer(index_buffer.slice(..), wgpu::IndexFormat::Uint32);
+        pass.draw_indexed(0..mesh.indices.len() as u32, 0, 0..1);
+        if with_fur && !deep {
+            fur_renderer.record_shadow_casters(&mut pass, &draws, &mut stats);
+        }
+    }
+    if with_fur {
+        // Phase 2: the fur's pre-passes (deep opacity map, strands' geometry, ray-march exits).
+        fur_renderer.record_pre_passes(&mut enc, &draws, &mut NoHooks, &mut stats);
+    }
     {
         let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("host::pass"),
@@ -264,8 +401,22 @@ fn main() -> Result<(), Box<dyn Error>> {
         pass.set_index_buffer(index_buffer.slice(..), wgpu::IndexFormat::Uint32);
         pass.draw_indexed(0..mesh.indices.len() as u32, 0, 0..1);
         if with_fur {
-            let stats = fur_renderer.record(&mut pass, &draws);
-            println!("fur: {} shells, {} fins", stats.shells, stats.fins);
+            // Phase 4: strands, fins, then the coat, after the host's opaque draws.
+            let s = fur_renderer.record(&mut pass, &draws);
+            println!(
+                "fur ({technique}{}): {} shells, {} fins, {} strands, {} draw calls",
+                if deep {
+                    ", deep opacity shadows"
+                } else if shadows {
+                    ", hashed shadows"
+                } else {
+                    ""
+                },
+                s.shells,
+                s.fins,
+                s.strands,
+                s.draw_calls + stats.draw_calls
+            );
         }
     }
 

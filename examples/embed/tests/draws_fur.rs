@@ -36,3 +36,70 @@ fn the_example_draws_fur_into_its_own_pass() {
         .count();
     assert!(changed > (256 * 256) / 10, "{changed} pixels changed");
 }
+
+/// Runs the example with `extra` and returns its image and what it printed.
+fn run(dir: &std::path::Path, name: &str, extra: &[&str]) -> (image::RgbaImage, String) {
+    let out = dir.join(name);
+    let o = Command::new(env!("CARGO_BIN_EXE_fur-in-your-pass"))
+        .arg(&out)
+        .args(extra)
+        .output()
+        .expect("the example runs");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let img = image::open(&out).expect("a PNG").to_rgba8();
+    (img, String::from_utf8_lossy(&o.stdout).into_owned())
+}
+
+/// Pixels whose red differs by more than 10 between two images.
+fn changed(a: &image::RgbaImage, b: &image::RgbaImage) -> usize {
+    (a.pixels().zip(b.pixels()))
+        .filter(|(a, b)| a[0].abs_diff(b[0]) > 10)
+        .count()
+}
+
+#[test]
+fn every_technique_draws_through_the_four_phases() {
+    let dir = tempfile::tempdir().unwrap();
+    let (shells, said) = run(dir.path(), "shells.png", &["--technique", "shells"]);
+    assert!(said.contains("16 shells"), "{said}");
+    // Strands: single hairs drawn (their geometry is a pre-pass), the picture changes.
+    let (strands, said) = run(dir.path(), "strands.png", &["--technique", "strands"]);
+    let count = |key: &str, said: &str| -> u64 {
+        let before = said.split(key).next().unwrap_or("");
+        before
+            .rsplit(|c: char| !c.is_ascii_digit())
+            .find(|w| !w.is_empty())
+            .and_then(|w| w.parse().ok())
+            .unwrap_or(0)
+    };
+    assert!(count(" strands", &said) > 0, "{said}");
+    assert!(
+        changed(&shells, &strands) > 200,
+        "strands changed too little"
+    );
+    // The ray march: one layer a fur instead of 16 shells (its exits are a pre-pass).
+    let (march, said) = run(dir.path(), "march.png", &["--technique", "raymarch"]);
+    assert!(said.contains(": 1 shells"), "{said}");
+    assert!(
+        changed(&shells, &march) > 200,
+        "the ray march changed too little"
+    );
+    // Shadows from the host's own map: the far side of the coat darkens.
+    let (shadowed, said) = run(dir.path(), "shadowed.png", &["--shadows"]);
+    assert!(said.contains("shadows"), "{said}");
+    let mean = |img: &image::RgbaImage| img.pixels().map(|p| p[0] as f64).sum::<f64>();
+    assert!(
+        mean(&shadowed) < mean(&shells) * 0.98,
+        "the shadowed coat should be darker: {} vs {}",
+        mean(&shadowed),
+        mean(&shells)
+    );
+    // A technique the example does not know is refused by name.
+    let o = Command::new(env!("CARGO_BIN_EXE_fur-in-your-pass"))
+        .arg(dir.path().join("x.png"))
+        .args(["--technique", "felt"])
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("felt"));
+}

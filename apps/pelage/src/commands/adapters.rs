@@ -7,8 +7,8 @@ use clap::Args;
 pub struct AdaptersArgs {}
 
 pub fn run(_args: AdaptersArgs) -> anyhow::Result<()> {
-    let instance = wgpu::Instance::new(pelage_render::context::instance_descriptor());
-    let ranked = pelage_render::context::ranked_adapters(&instance, None);
+    let instance = wgpu::Instance::new(pelage_render::instance_descriptor());
+    let ranked = pelage_render::ranked_adapters(&instance, None);
     if ranked.is_empty() {
         return Err(pelage_render::RenderError::NoAdapter {
             tried: "listing adapters".into(),
@@ -19,7 +19,7 @@ pub fn run(_args: AdaptersArgs) -> anyhow::Result<()> {
         let mark = if i == 0 { "*" } else { " " };
         // pelage's devices ask for no format features beyond the optional queries.
         let features = adapter.features() & pelage_render::GpuContext::OPTIONAL_FEATURES;
-        let fur_shadows = match pelage_render::passes::deep_opacity::support(adapter, features) {
+        let fur_shadows = match pelage_render::deep_opacity_support(adapter, features) {
             Ok(()) => "fur shadows: deep opacity map".to_owned(),
             Err(why) => format!("fur shadows: hashed casters ({why})"),
         };

@@ -27,10 +27,11 @@ use pelage_asset::fur_preset;
 use pelage_asset::gltf::ImportOptions;
 use pelage_core::camera::Camera;
 use pelage_core::dynamics::FurDynamics;
+use pelage_core::fur_look::FurLook;
 use pelage_core::herd;
 use pelage_core::mesh::Aabb;
 use pelage_core::model::Model;
-use pelage_render::passes::probe::FillProbe;
+use pelage_render::FillProbe;
 use pelage_render::{
     FrameScene, GpuContext, GpuFurTextures, GpuHerd, GpuMesh, GpuModel, HerdVariant,
     LegacyRenderer, OffscreenTarget, Renderer, RendererSettings, SceneObject, Stage, posed_bounds,
@@ -564,7 +565,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     };
     let ctx = GpuContext::headless()?;
     // Refuse a size the adapter cannot take before any work is done.
-    pelage_render::target::check_size(&ctx, args.size.width, args.size.height)?;
+    pelage_render::check_size(&ctx, args.size.width, args.size.height)?;
     let mut renderer = Renderer::new(&ctx, RendererSettings::default());
     let support = pelage_render::ProfileSupport::of(&ctx);
     let (gpu_clock, counted) = if args.no_queries {
@@ -589,14 +590,22 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         cli::Lod::Off => 0.0,
     };
     look.shell_lod = 0.0;
-    gpu.add_fur(
-        &ctx,
-        &renderer,
-        &model,
-        &textures,
-        &look,
-        look.length * bounds.diagonal(),
-    );
+    // Dressed without strands and with the fur still: the scenes below add them one by one.
+    let bare_look = FurLook {
+        strands: 0,
+        ..look.clone()
+    };
+    let still = FurDynamics {
+        enabled: false,
+        ..preset.dynamics.clone()
+    };
+    let coat = pelage_render::Coat {
+        textures: &textures,
+        params: &bake.params,
+        look: &bare_look,
+        dynamics: &still,
+    };
+    gpu.dress(&ctx, &renderer, &model, &coat, &bounds)?;
     let camera_dir = Vec3::new(1.0, 0.35, 0.8);
     let camera = Camera::framing(&bounds, camera_dir, 40f32.to_radians());
     let (warmup, frames) = if args.quick { (1, 4) } else { (5, 30) };
@@ -858,7 +867,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     set_lod(&mut b, 16, 0.0);
     // The same frame with the fur moving: inertia from the walk, gravity and a gusty breeze.
     // Not scored against the reference, which is still.
-    let units_per_metre = bounds.diagonal() / preset.dynamics.body_size;
+    let units_per_metre = pelage_render::units_per_metre(&bounds, &preset.dynamics);
     let moving = FurDynamics {
         enabled: true,
         wind: [2.0, 0.0, 1.0],
@@ -1241,7 +1250,7 @@ fn dynamics_scaling(
         );
         let mut sim = pelage_render::GpuFurSim::new(
             &ctx.device,
-            renderer.dynamics_pass(),
+            &renderer.dynamics_pass().layout,
             &fur,
             params,
             2.0,

@@ -14,8 +14,8 @@ use pelage_core::creature::{self, CreatureParams};
 use pelage_core::herd;
 use pelage_core::procedural::ground;
 use pelage_render::{
-    FrameScene, GpuContext, GpuFurTextures, GpuHerd, GpuMesh, GpuModel, HerdVariant, MaterialDesc,
-    OffscreenTarget, Renderer, RendererSettings, SceneObject, Stage, posed_bounds,
+    Coat, FrameScene, GpuContext, GpuFurTextures, GpuHerd, GpuMesh, GpuModel, HerdVariant,
+    MaterialDesc, OffscreenTarget, Renderer, RendererSettings, SceneObject, Stage, posed_bounds,
 };
 use std::path::PathBuf;
 
@@ -169,34 +169,21 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
 
     let ctx = GpuContext::headless()?;
     // Refuse a size the adapter cannot take before any work is done.
-    pelage_render::target::check_size(&ctx, args.size.width, args.size.height)?;
+    pelage_render::check_size(&ctx, args.size.width, args.size.height)?;
     let mut renderer = Renderer::new(&ctx, RendererSettings::default());
     let bake = cli::bake(&preset)?;
     let textures = GpuFurTextures::new(&ctx.device, &ctx.queue, &bake);
     let mut wolf = GpuModel::new(&ctx, &renderer, &model, true);
     let rest = posed_bounds(&model, &model.pose(Some(clip), 0.0));
     let size = rest.diagonal();
-    wolf.add_fur(
-        &ctx,
-        &renderer,
-        &model,
-        &textures,
-        &preset.look,
-        preset.look.length * size,
-    );
-    let look = &preset.look;
-    if look.strands > 0 {
-        wolf.grow_strands(
-            &ctx,
-            &renderer,
-            &model,
-            &bake.params,
-            look.strands,
-            look.strand_segments,
-        )?;
-    }
+    let coat = Coat {
+        textures: &textures,
+        params: &bake.params,
+        look: &preset.look,
+        dynamics: &dynamics,
+    };
+    wolf.dress(&ctx, &renderer, &model, &coat, &rest)?;
     if dynamics.enabled {
-        wolf.enable_dynamics(&ctx, &renderer, &dynamics, size / dynamics.body_size)?;
         // Start settled and in stride: the walk before the first frame (a loop, carried back a
         // stride a cycle), or its first pose held.
         let cycle = model.clip_cycle(clip);
@@ -333,7 +320,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
             (a.position.distance_squared(centre)).total_cmp(&b.position.distance_squared(centre))
         });
         let key = lamps.remove(0);
-        lamps.truncate(pelage_render::uniforms::MAX_LAMPS - 1);
+        lamps.truncate(pelage_render::MAX_LAMPS - 1);
         scene.lamps = lamps;
         Stage::around(bounds)
             .size(size)

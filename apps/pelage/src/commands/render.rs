@@ -13,8 +13,8 @@ use pelage_core::mesh::Aabb;
 use pelage_core::model::Model;
 use pelage_core::procedural::Shape;
 use pelage_render::{
-    FrameScene, GpuContext, GpuFur, GpuFurSim, GpuFurTextures, GpuMesh, GpuModel, MaterialDesc,
-    OffscreenTarget, Renderer, RendererSettings, SceneObject, Stage, posed_bounds,
+    Coat, FrameScene, GpuContext, GpuFur, GpuFurSim, GpuFurTextures, GpuMesh, GpuModel,
+    MaterialDesc, OffscreenTarget, Renderer, RendererSettings, SceneObject, Stage, posed_bounds,
 };
 use std::path::PathBuf;
 
@@ -586,7 +586,7 @@ fn build_subject(
                 f.set_strands(&ctx.device, &renderer.layouts, mesh, Some(&s));
             }
             if let Some(f) = fur.as_ref().filter(|_| dynamics.enabled) {
-                let pass = renderer.dynamics_pass();
+                let pass = &renderer.dynamics_pass().layout;
                 *sim = Some(GpuFurSim::new(
                     &ctx.device,
                     pass,
@@ -596,22 +596,17 @@ fn build_subject(
                 )?);
             }
         }
-        Subject::Model { model, gpu, .. } => {
-            gpu.add_fur(ctx, renderer, model, &textures, &preset.look, length);
-            let look = &preset.look;
-            if look.strands > 0 {
-                gpu.grow_strands(
-                    ctx,
-                    renderer,
-                    model,
-                    &bake.params,
-                    look.strands,
-                    look.strand_segments,
-                )?;
-            }
-            if dynamics.enabled {
-                gpu.enable_dynamics(ctx, renderer, &dynamics, units_per_metre)?;
-            }
+        Subject::Model {
+            model, gpu, clip, ..
+        } => {
+            let coat = Coat {
+                textures: &textures,
+                params: &bake.params,
+                look: &preset.look,
+                dynamics: &dynamics,
+            };
+            let rest = posed_bounds(model, &model.pose(*clip, args.time));
+            gpu.dress(ctx, renderer, model, &coat, &rest)?;
         }
     }
     Ok((subject, dynamics.preroll))

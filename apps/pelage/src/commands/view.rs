@@ -58,7 +58,7 @@ fn select_adapter(
     adapters: &[wgpu::Adapter],
     surface: Option<&wgpu::Surface<'_>>,
 ) -> Result<wgpu::Adapter, String> {
-    pelage_render::context::rank_adapters(adapters.iter().cloned(), surface)
+    pelage_render::rank_adapters(adapters.iter().cloned(), surface)
         .into_iter()
         .next()
         .map(|(a, _)| a)

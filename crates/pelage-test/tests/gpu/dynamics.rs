@@ -110,7 +110,7 @@ impl Furry {
 
     fn tips(&self, ctx: &GpuContext) -> Vec<u8> {
         let fur = self.gpu.parts[0].fur.as_ref().expect("fur");
-        pelage_render::readback::read_buffer(ctx, &fur.tips, fur.tips.size()).expect("tips")
+        pelage_render::read_buffer(ctx, &fur.tips, fur.tips.size()).expect("tips")
     }
 }
 

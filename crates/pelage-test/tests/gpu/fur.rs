@@ -9,7 +9,7 @@ use pelage_core::fur::FurBake;
 use pelage_core::fur_look::FurLook;
 use pelage_core::model::Model;
 use pelage_core::procedural::Shape;
-use pelage_render::frame::FurToggles;
+use pelage_render::FurToggles;
 use pelage_render::{
     FrameScene, GpuContext, GpuFur, GpuFurTextures, GpuMesh, GpuModel, LegacyRenderer,
     MaterialDesc, OffscreenTarget, Renderer, RendererSettings, SceneObject, posed_bounds,

@@ -6,7 +6,7 @@ use crate::fur::{VIEW, furry_fox_with, furry_mesh, mesh_camera};
 use glam::{Vec3, Vec4Swizzles};
 use pelage_core::fur_look::FurLook;
 use pelage_core::procedural::{Shape, uv_sphere};
-use pelage_render::frame::FurToggles;
+use pelage_render::FurToggles;
 use pelage_test::{Tolerance, assert_golden, flip_compare, with_gpu};
 
 /// The tests of this file, run by `pelage_test::harness` (each needs an adapter).

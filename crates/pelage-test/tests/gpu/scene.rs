@@ -6,7 +6,7 @@ use pelage_core::camera::{Camera, DirectionalLight};
 use pelage_core::fur_look::FurLook;
 use pelage_core::mesh::Aabb;
 use pelage_core::procedural::{Shape, cobblestone_normals, cobblestones, ground};
-use pelage_render::frame::FurToggles;
+use pelage_render::FurToggles;
 use pelage_render::{
     FrameScene, GpuContext, GpuFur, GpuFurTextures, GpuMesh, ImageRef, MaterialDesc, MaterialMaps,
     OffscreenTarget, Renderer, RendererSettings, SceneObject, SpecularModel,

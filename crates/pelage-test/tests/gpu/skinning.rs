@@ -20,12 +20,7 @@ pub(crate) const TESTS: &[pelage_test::harness::Test] = pelage_test::tests!(Adap
     gpu_skinning_handles_a_thousand_joints,
 );
 
-fn compare(
-    name: &str,
-    cpu: &SkinnedVertices,
-    gpu: &[pelage_render::gpu_mesh::GpuVertex],
-    scale: f32,
-) {
+fn compare(name: &str, cpu: &SkinnedVertices, gpu: &[pelage_render::GpuVertex], scale: f32) {
     assert_eq!(cpu.positions.len(), gpu.len(), "{name}: vertex count");
     let mut worst = 0.0f32;
     for (i, (c, g)) in cpu.positions.iter().zip(gpu).enumerate() {
@@ -126,7 +121,7 @@ fn gpu_skinning_handles_a_thousand_joints() {
         let gpu_mesh = GpuMesh::new(&ctx.device, &mesh);
         let gpu_skin = GpuSkin::new(
             &ctx.device,
-            renderer.skin_pass(),
+            &renderer.skin_pass().layout,
             &mesh,
             &gpu_mesh.vertices,
             n as u32,

@@ -309,7 +309,7 @@ fn a_dolly_with_the_shell_level_of_detail_stays_close_and_smooth() {
             let diag = mesh_bounds.diagonal();
             let eye = mesh_bounds.center() + Vec3::new(0.9, 0.55, 1.6).normalize() * diag * d;
             let camera = Camera::look_at(eye, mesh_bounds.center());
-            let px = pelage_render::fur_renderer::fur_pixels(
+            let px = pelage_render::fur_pixels(
                 &camera.view_projection(1.0),
                 &camera.view(),
                 lod.length * diag,

@@ -8,11 +8,11 @@ use pelage_core::fur::FurParams;
 use pelage_core::fur_look::FurLook;
 use pelage_core::mesh::Aabb;
 use pelage_core::model::Model;
-use pelage_render::target::{FrameBuffers, target_texture};
 use pelage_render::{
-    GpuContext, GpuFurTextures, GpuMaterial, GpuMesh, GpuModel, RenderError, Renderer, TargetViews,
-    posed_bounds,
+    Coat, GpuContext, GpuFurTextures, GpuMaterial, GpuMesh, GpuModel, RenderError, Renderer,
+    TargetViews, posed_bounds,
 };
+use pelage_render::{FrameBuffers, target_texture};
 
 /// A loaded model on the GPU.
 #[derive(Debug)]
@@ -57,7 +57,7 @@ impl Subject {
 
     /// World units per metre for `dynamics`: the rest bounds' diagonal is its body size.
     fn units_per_metre(&self, dynamics: &FurDynamics) -> f32 {
-        self.rest.diagonal() / dynamics.body_size
+        pelage_render::units_per_metre(&self.rest, dynamics)
     }
 
     /// (Re)grows the fur from `textures` (after a bake or a model change), with its
@@ -72,13 +72,14 @@ impl Subject {
         look: &FurLook,
         dynamics: &FurDynamics,
     ) {
-        let length = self.fur_length(look);
-        self.gpu
-            .add_fur(ctx, renderer, &self.model, textures, look, length);
-        self.grow_strands(ctx, renderer, params, look);
-        let upm = self.units_per_metre(dynamics);
-        if let Err(e) = self.gpu.enable_dynamics(ctx, renderer, dynamics, upm) {
-            log::warn!("fur dynamics: {e}");
+        let coat = Coat {
+            textures,
+            params,
+            look,
+            dynamics,
+        };
+        if let Err(e) = (self.gpu).dress(ctx, renderer, &self.model, &coat, &self.rest) {
+            log::warn!("{e}");
         }
     }
 
