@@ -60,10 +60,6 @@ fn changed(a: &image::RgbaImage, b: &image::RgbaImage) -> usize {
 #[test]
 fn every_technique_draws_through_the_four_phases() {
     let dir = tempfile::tempdir().unwrap();
-    let (shells, said) = run(dir.path(), "shells.png", &["--technique", "shells"]);
-    assert!(said.contains("16 shells"), "{said}");
-    // Strands: single hairs drawn (their geometry is a pre-pass), the picture changes.
-    let (strands, said) = run(dir.path(), "strands.png", &["--technique", "strands"]);
     let count = |key: &str, said: &str| -> u64 {
         let before = said.split(key).next().unwrap_or("");
         before
@@ -72,6 +68,12 @@ fn every_technique_draws_through_the_four_phases() {
             .and_then(|w| w.parse().ok())
             .unwrap_or(0)
     };
+    // Shells: several (as many as the level of detail draws at this size), no strands.
+    let (shells, said) = run(dir.path(), "shells.png", &["--technique", "shells"]);
+    assert!(count(" shells", &said) > 1, "{said}");
+    assert_eq!(count(" strands", &said), 0, "{said}");
+    // Strands: single hairs drawn (their geometry is a pre-pass), the picture changes.
+    let (strands, said) = run(dir.path(), "strands.png", &["--technique", "strands"]);
     assert!(count(" strands", &said) > 0, "{said}");
     assert!(
         changed(&shells, &strands) > 200,
@@ -79,7 +81,7 @@ fn every_technique_draws_through_the_four_phases() {
     );
     // The ray march: one layer a fur instead of 16 shells (its exits are a pre-pass).
     let (march, said) = run(dir.path(), "march.png", &["--technique", "raymarch"]);
-    assert!(said.contains(": 1 shells"), "{said}");
+    assert_eq!(count(" shells", &said), 1, "{said}");
     assert!(
         changed(&shells, &march) > 200,
         "the ray march changed too little"
