@@ -379,7 +379,7 @@ impl FurRenderer {
 
     /// Phase 3, shadow casters: every instance's shells as hashed alpha-tested casters into a
     /// `Depth32Float` shadow-map pass whose light the prepared view's
-    /// [`FurShadow::light_view_proj`] describes (when `draws.cast_shadows` and `draws.shells`;
+    /// [`FurShadow::light_view_proj`](crate::frame::draws::FurShadow::light_view_proj) describes (when `draws.cast_shadows` and `draws.shells`;
     /// a frame with the deep opacity map on needs none).
     pub fn record_shadow_casters(
         &self,

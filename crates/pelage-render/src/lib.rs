@@ -22,6 +22,8 @@
 //! The layers are private; what a program uses is re-exported here.
 
 #![warn(missing_docs)]
+// The layers are private modules; docs link into them for readers of the source.
+#![allow(rustdoc::private_intra_doc_links)]
 
 pub(crate) mod frame;
 pub(crate) mod fur;

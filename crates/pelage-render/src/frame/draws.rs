@@ -43,7 +43,7 @@ pub struct FurView {
     pub ground: Vec3,
     /// Fog colour (linear RGB) and density per world unit; density 0 = no fog.
     pub fog: Vec4,
-    /// The host's shadow map, when [`FurRenderer::set_shadow_map`] bound one.
+    /// The host's shadow map, when [`FurRenderer::set_shadow_map`](crate::fur::FurRenderer::set_shadow_map) bound one.
     pub shadow: Option<FurShadow>,
 }
 
@@ -161,7 +161,7 @@ pub fn fur_pixels(view_proj: &Mat4, view: &Mat4, length: f32, distance: f32, hei
     length * scale * height as f32 * 0.5 / distance.max(1e-6)
 }
 
-/// What [`FurRenderer`] draws in one frame: every furry object (all of them cast shadows), the
+/// What [`FurRenderer`](crate::fur::FurRenderer) draws in one frame: every furry object (all of them cast shadows), the
 /// ones in view in drawing order (back to front), and which parts are on.
 #[derive(Debug, Clone, Default)]
 pub struct FurDraws<'a> {
@@ -175,11 +175,11 @@ pub struct FurDraws<'a> {
     pub fins: bool,
     /// Draw the strands (of instances that have them, as their strand weight says).
     pub strands: bool,
-    /// Draw shadow casters in [`FurRenderer::record_shadow_casters`] and
-    /// [`FurRenderer::record_deep_opacity`].
+    /// Draw shadow casters in [`FurRenderer::record_shadow_casters`](crate::fur::FurRenderer::record_shadow_casters) and
+    /// [`FurRenderer::record_pre_passes`](crate::fur::FurRenderer::record_pre_passes).
     pub cast_shadows: bool,
     /// Shadow the fur (and what is under it) by the deep opacity map, where the renderer has one
-    /// ([`FurRenderer::enable_deep_opacity`]); off = by the shadow map alone.
+    /// ([`FurRenderer::enable_deep_opacity`](crate::fur::FurRenderer::enable_deep_opacity)); off = by the shadow map alone.
     pub deep_shadows: bool,
 }
 

@@ -156,7 +156,7 @@ impl GpuStrands {
     /// Reads back the last frame's strands as drawn: each one's points (world space) with the
     /// ribbon's drawn width there (its coverage taken in: a hair under a pixel wide counts as
     /// its own width), `None` for a strand not drawn; waits for the GPU. Strands past the
-    /// frame's share ([`StrandPass::drawn`]) keep what an earlier frame that drew more of them
+    /// frame's share ([`StrandPass::drawn`](crate::fur::strands::StrandPass::drawn)) keep what an earlier frame that drew more of them
     /// wrote: read after a lone frame (as `--export-scene` does), or take that share.
     #[allow(clippy::type_complexity)] // a strand's points and widths, per strand
     pub fn read_points(
