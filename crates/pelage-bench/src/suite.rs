@@ -214,7 +214,8 @@ pub fn run(options: &Options, progress: &mut OnProgress<'_>) -> anyhow::Result<B
         enabled: false,
         ..moving.clone()
     };
-    let mut simulated = (false, false); // (ever, now)
+    // Whether the subject has its simulation yet, and whether its fur moves now.
+    let (mut has_sim, mut fur_moves) = (false, false);
     // Strands for the strand scenes, grown before the first of them.
     let strand_count = if look.strands > 0 {
         look.strands
@@ -239,7 +240,7 @@ pub fn run(options: &Options, progress: &mut OnProgress<'_>) -> anyhow::Result<B
         let (timing, still_image) = match &scene.draw {
             Draw::Street(street) => {
                 b.set_street(street);
-                if street.dynamics != simulated.1 {
+                if street.dynamics != fur_moves {
                     let params = if street.dynamics { &moving } else { &still };
                     dress_subject(
                         b.ctx,
@@ -249,10 +250,10 @@ pub fn run(options: &Options, progress: &mut OnProgress<'_>) -> anyhow::Result<B
                             gpu: &mut b.gpu,
                             params,
                             units_per_metre,
-                            first: !simulated.0,
+                            first: !has_sim,
                         },
                     )?;
-                    simulated = (true, street.dynamics);
+                    (has_sim, fur_moves) = (true, street.dynamics);
                 }
                 if street.strands && !grown {
                     dress_subject(
@@ -300,7 +301,7 @@ pub fn run(options: &Options, progress: &mut OnProgress<'_>) -> anyhow::Result<B
         scenes.push(timing);
         stills.push(still_image);
     }
-    if simulated.1 {
+    if fur_moves {
         // At rest for the reference frame.
         let rest = Dressing::Dynamics {
             gpu: &mut b.gpu,
