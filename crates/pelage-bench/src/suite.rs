@@ -22,9 +22,9 @@ use pelage_core::herd;
 use pelage_core::mesh::{Aabb, Mesh};
 use pelage_core::model::Model;
 use pelage_render::{
-    FillProbe, FrameProfile, FrameScene, FrameStats, GpuContext, GpuFur, GpuFurSim, GpuFurTextures,
-    GpuHerd, GpuMesh, GpuModel, HerdVariant, LegacyRenderer, OffscreenTarget, ProfileSupport,
-    Renderer, RendererSettings, SceneObject, Stage, posed_bounds,
+    Coat, FillProbe, FrameProfile, FrameScene, FrameStats, GpuContext, GpuFur, GpuFurSim,
+    GpuFurTextures, GpuHerd, GpuMesh, GpuModel, HerdVariant, LegacyRenderer, OffscreenTarget,
+    ProfileSupport, Renderer, RendererSettings, SceneObject, Stage, posed_bounds,
 };
 use std::sync::Mutex;
 use std::time::Instant;
@@ -87,6 +87,21 @@ pub fn run(options: &Options, progress: &mut OnProgress<'_>) -> anyhow::Result<B
         false => 0.0,
     };
     look.shell_lod = 0.0;
+    // Dressed without strands and with the fur still: the scenes add them one by one.
+    let bare_look = FurLook {
+        strands: 0,
+        ..look.clone()
+    };
+    let at_rest = FurDynamics {
+        enabled: false,
+        ..preset.dynamics.clone()
+    };
+    let coat = Coat {
+        textures: &textures,
+        params: &bake.params,
+        look: &bare_look,
+        dynamics: &at_rest,
+    };
     dress_subject(
         &ctx,
         &renderer,
@@ -94,8 +109,8 @@ pub fn run(options: &Options, progress: &mut OnProgress<'_>) -> anyhow::Result<B
         Dressing::Coat {
             model: &model,
             gpu: &mut gpu,
-            look: &look,
-            length: look.length * bounds.diagonal(),
+            coat: &coat,
+            rest: &bounds,
         },
     )?;
     let camera_dir = Vec3::new(1.0, 0.35, 0.8);
@@ -204,7 +219,7 @@ pub fn run(options: &Options, progress: &mut OnProgress<'_>) -> anyhow::Result<B
 
     // The fur's motion in the dynamics scene (inertia from the walk, gravity and a gusty
     // breeze), and at rest everywhere else.
-    let units_per_metre = bounds.diagonal() / preset.dynamics.body_size;
+    let units_per_metre = pelage_render::units_per_metre(&bounds, &preset.dynamics);
     let moving = FurDynamics {
         enabled: true,
         wind: [2.0, 0.0, 1.0],
@@ -380,8 +395,8 @@ enum Dressing<'a> {
     Coat {
         model: &'a Model,
         gpu: &'a mut GpuModel,
-        look: &'a FurLook,
-        length: f32,
+        coat: &'a Coat<'a>,
+        rest: &'a Aabb,
     },
     /// The subject's fur in motion, or at rest (`params.enabled`); `first`: the simulation is
     /// not there yet.
@@ -419,9 +434,9 @@ fn dress_subject(
         Dressing::Coat {
             model,
             gpu,
-            look,
-            length,
-        } => gpu.add_fur(ctx, renderer, model, textures, look, length),
+            coat,
+            rest,
+        } => gpu.dress(ctx, renderer, model, coat, rest)?,
         Dressing::Dynamics {
             gpu,
             params,
@@ -455,7 +470,13 @@ fn dress_subject(
                 None,
                 glam::Vec4::ONE,
             );
-            let sim = GpuFurSim::new(&ctx.device, renderer.dynamics_pass(), &fur, params, 2.0)?;
+            let sim = GpuFurSim::new(
+                &ctx.device,
+                &renderer.dynamics_pass().layout,
+                &fur,
+                params,
+                2.0,
+            )?;
             return Ok(Some((fur, sim)));
         }
     }
