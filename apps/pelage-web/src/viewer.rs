@@ -311,6 +311,7 @@ impl Viewer {
             params: &self.preset.params,
             look: &self.preset.look,
             dynamics: &self.preset.dynamics,
+            groom: None,
         };
         if let Err(e) = (s.gpu).dress(&self.ctx, &self.renderer, &s.model, &coat, &s.rest) {
             log::warn!("{e}");

@@ -101,6 +101,7 @@ pub fn run(options: &Options, progress: &mut OnProgress<'_>) -> anyhow::Result<B
         params: &bake.params,
         look: &bare_look,
         dynamics: &at_rest,
+        groom: None,
     };
     dress_subject(
         &ctx,

@@ -15,6 +15,7 @@ pub mod edges;
 pub mod field_table;
 pub mod fur;
 pub mod fur_look;
+pub mod groom;
 pub mod hair_lighting;
 pub mod herd;
 pub mod material;

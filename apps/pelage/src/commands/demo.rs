@@ -181,6 +181,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         params: &bake.params,
         look: &preset.look,
         dynamics: &dynamics,
+        groom: None,
     };
     wolf.dress(&ctx, &renderer, &model, &coat, &rest)?;
     if dynamics.enabled {

@@ -604,6 +604,7 @@ fn build_subject(
                 params: &bake.params,
                 look: &preset.look,
                 dynamics: &dynamics,
+                groom: None,
             };
             let rest = posed_bounds(model, &model.pose(*clip, args.time));
             gpu.dress(ctx, renderer, model, &coat, &rest)?;

@@ -10,6 +10,7 @@ use crate::scene::model::GpuModel;
 use pelage_core::dynamics::FurDynamics;
 use pelage_core::fur::FurParams;
 use pelage_core::fur_look::FurLook;
+use pelage_core::groom::Groom;
 use pelage_core::mesh::Aabb;
 use pelage_core::model::Model;
 
@@ -25,6 +26,9 @@ pub struct Coat<'a> {
     pub look: &'a FurLook,
     /// How the fur moves (on when `enabled`).
     pub dynamics: &'a FurDynamics,
+    /// The character's groom (painted length, density, direction, clumps, tint), in UV set 0
+    /// of the furry meshes; `None` grows the preset's fur everywhere alike.
+    pub groom: Option<&'a Groom>,
 }
 
 impl Coat<'_> {

@@ -77,6 +77,7 @@ impl Subject {
             params,
             look,
             dynamics,
+            groom: None,
         };
         if let Err(e) = (self.gpu).dress(ctx, renderer, &self.model, &coat, &self.rest) {
             log::warn!("{e}");
