@@ -3,6 +3,7 @@
 //! uniform slots. Imports only [`crate::gpu`].
 
 pub mod fur;
+pub mod groom;
 pub mod lines;
 pub mod material;
 pub mod mesh;

@@ -18,6 +18,7 @@
 use super::hairs::hair_at;
 use super::params::FurParams;
 use super::rng::SplitMix64;
+use crate::groom::Groom;
 use crate::mesh::Mesh;
 use bytemuck::{Pod, Zeroable};
 
@@ -133,6 +134,27 @@ pub fn grow(
     segments: u32,
     seed: u64,
 ) -> Result<Strands, StrandError> {
+    grow_groomed(mesh, params, count, segments, seed, None)
+}
+
+/// Most draws a root takes to land where the groom lets fur grow (see [`grow_groomed`]).
+const GROOM_TRIES: u32 = 8;
+
+/// [`grow`] on a groomed mesh: triangles are weighted by their area, local length and the
+/// groom's density times length (sampled at the corners and the centre, in UV set 0), and a
+/// root lands inside its triangle where the groom's density at its UV says, by rejection
+/// against the triangle's densest sample (at most [`GROOM_TRIES`] draws; the last is kept), so
+/// a bald patch painted finer than the mesh stays bald. `None`, or a groom without maps, grows
+/// exactly what [`grow`] does.
+pub fn grow_groomed(
+    mesh: &Mesh,
+    params: &FurParams,
+    count: u32,
+    segments: u32,
+    seed: u64,
+    groom: Option<&Groom>,
+) -> Result<Strands, StrandError> {
+    let groom = groom.filter(|g| !g.is_empty() && !mesh.uvs.is_empty());
     if !(1..=MAX_STRANDS).contains(&count) {
         return Err(StrandError::Count(count));
     }
@@ -143,9 +165,23 @@ pub fn grow(
     // Cumulative weight of the triangles: area x mean local length.
     let mut cdf = Vec::with_capacity(mesh.triangle_count());
     let mut total = 0.0f64;
+    // Per triangle, the groom's densest sample (for the rejection below).
+    let mut densest = Vec::with_capacity(if groom.is_some() {
+        mesh.triangle_count()
+    } else {
+        0
+    });
     for [a, b, c] in mesh.triangles() {
         let area = mesh.triangle_area([a, b, c]);
-        let w = f64::from(area * (alpha(a) + alpha(b) + alpha(c)) / 3.0);
+        let mut groomed = 1.0;
+        if let Some(g) = groom {
+            let uv = [a, b, c].map(|i| mesh.uvs[i as usize]);
+            let centre = (uv[0] + uv[1] + uv[2]) / 3.0;
+            let samples = [uv[0], uv[1], uv[2], centre].map(|p| g.at(p));
+            groomed = samples.iter().map(|s| s.density * s.length).sum::<f32>() / 4.0;
+            densest.push(samples.iter().map(|s| s.density).fold(0.0f32, f32::max));
+        }
+        let w = f64::from(area * groomed * (alpha(a) + alpha(b) + alpha(c)) / 3.0);
         if w.is_finite() {
             total += w;
         }
@@ -167,13 +203,30 @@ pub fn grow(
             let mut rng = SplitMix64::for_item(seed, STREAM_ROOT, u64::from(i));
             // Stratified over the strands' order would make the first n clustered in a band of
             // the mesh; uniform keeps every prefix a uniform sample (for LOD).
-            let u = f64::from(rng.next_f32()) * total;
-            let t = cdf.partition_point(|&c| c <= u).min(cdf.len() - 1);
-            // Uniform in the triangle: the square-root warp.
-            let (r1, r2) = (rng.next_f32().sqrt(), rng.next_f32());
+            let draw = |rng: &mut SplitMix64| {
+                let u = f64::from(rng.next_f32()) * total;
+                let t = cdf.partition_point(|&c| c <= u).min(cdf.len() - 1);
+                // Uniform in the triangle: the square-root warp.
+                let (r1, r2) = (rng.next_f32().sqrt(), rng.next_f32());
+                (t, [r1 * (1.0 - r2), r1 * r2])
+            };
+            let (mut t, mut bary) = draw(&mut rng);
+            if let Some(g) = groom {
+                for _ in 1..GROOM_TRIES {
+                    let ix = &mesh.indices[3 * t..3 * t + 3];
+                    let uv = mesh.uvs[ix[0] as usize] * (1.0 - bary[0] - bary[1])
+                        + mesh.uvs[ix[1] as usize] * bary[0]
+                        + mesh.uvs[ix[2] as usize] * bary[1];
+                    let keep = g.at(uv).density / densest[t].max(1e-6);
+                    if rng.next_f32() < keep {
+                        break;
+                    }
+                    (t, bary) = draw(&mut rng);
+                }
+            }
             StrandRoot {
                 triangle: t as u32,
-                bary: [r1 * (1.0 - r2), r1 * r2],
+                bary,
                 shape: (rng.next_u64() % u64::from(shape_count)) as u32,
             }
         })
@@ -311,5 +364,52 @@ mod tests {
             grow(&mesh, &p, 5, 0, 1),
             Err(StrandError::Segments(0))
         ));
+    }
+}
+
+#[cfg(test)]
+mod groom_tests {
+    use super::*;
+    use crate::groom::{Groom, GroomMap};
+
+    #[test]
+    fn no_strand_roots_in_a_bald_half_and_none_groom_is_grow() {
+        let mesh = crate::procedural::uv_sphere(1.0, 32, 16);
+        let params = FurParams::default();
+        let plain = grow(&mesh, &params, 2000, 4, 7).unwrap();
+        assert_eq!(
+            grow_groomed(&mesh, &params, 2000, 4, 7, None).unwrap(),
+            plain
+        );
+        assert_eq!(
+            grow_groomed(&mesh, &params, 2000, 4, 7, Some(&Groom::default())).unwrap(),
+            plain
+        );
+        // Bald for u < 0.5 (a 64 x 1 map: the left half 0, the right half 1).
+        let mut texels = Vec::new();
+        for x in 0..64 {
+            let d = if x < 32 { 0 } else { 255 };
+            texels.extend([d, d, d, 255]);
+        }
+        let groom = Groom {
+            density: Some(GroomMap {
+                width: 64,
+                height: 1,
+                texels,
+            }),
+            ..Groom::default()
+        };
+        let s = grow_groomed(&mesh, &params, 2000, 4, 7, Some(&groom)).unwrap();
+        let bald = (s.roots.iter())
+            .filter(|r| {
+                let ix = &mesh.indices[3 * r.triangle as usize..3 * r.triangle as usize + 3];
+                let uv = mesh.uvs[ix[0] as usize] * (1.0 - r.bary[0] - r.bary[1])
+                    + mesh.uvs[ix[1] as usize] * r.bary[0]
+                    + mesh.uvs[ix[2] as usize] * r.bary[1];
+                uv.x < 0.48
+            })
+            .count();
+        // Plain growth puts about half there.
+        assert!(bald < 20, "{bald} of 2000 strands in the bald half");
     }
 }

@@ -212,6 +212,14 @@ impl Layouts {
                     visibility: wgpu::ShaderStages::VERTEX.union(wgpu::ShaderStages::COMPUTE),
                     ..vertex_storage_entry(5)
                 },
+                // The groom per vertex (comb, length): as the tips.
+                wgpu::BindGroupLayoutEntry {
+                    visibility: wgpu::ShaderStages::VERTEX.union(wgpu::ShaderStages::COMPUTE),
+                    ..vertex_storage_entry(6)
+                },
+                // The groom's shape and tint maps, read per fragment.
+                texture_entry(7, wgpu::TextureViewDimension::D2),
+                texture_entry(8, wgpu::TextureViewDimension::D2),
             ],
         });
         let fin_geometry = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {

@@ -4,6 +4,7 @@
 
 use crate::gpu::layouts::Layouts;
 use crate::gpu::uniforms::FurUniforms;
+use crate::resources::groom::GpuGroom;
 use crate::resources::material::ImageRef;
 use crate::resources::material::upload_srgb_image;
 use crate::resources::mesh::GpuMesh;
@@ -195,6 +196,8 @@ pub struct GpuFur {
     edges: wgpu::Buffer,
     /// The mesh's mean edge over its bounding-box diagonal.
     mean_edge: f32,
+    /// The groom every technique samples (neutral until [`GpuFur::set_groom`]).
+    groom: GpuGroom,
 }
 
 /// What fur is made from, besides its geometry: the baked textures, the look, the length, the
@@ -227,13 +230,15 @@ pub fn coat_layers(look: &FurLook) -> u32 {
 }
 
 /// Fur uniforms for `look` with fur `length` in world units and a base colour factor;
-/// `coat_depth` is the mean optical depth of one shell ([`AlphaHistogram::coat_depth`]).
+/// `coat_depth` is the mean optical depth of one shell ([`AlphaHistogram::coat_depth`]);
+/// `length_max` the groom's ([`GpuGroom::length_max`]).
 pub fn fur_uniforms(
     look: &FurLook,
     length: f32,
     slices: u32,
     base_color: Vec4,
     coat_depth: f32,
+    length_max: f32,
 ) -> FurUniforms {
     // The coat's optical depth along the normal: what every shell draws, through all of them
     // (the ray march is as dense as the converged reference's shells).
@@ -273,7 +278,8 @@ pub fn fur_uniforms(
             (-0.5 * shift).sin(),
             (-1.5 * shift).sin(),
         ),
-        groom: Vec4::new(look.groom, 0.0, 0.0, 0.0),
+        // y: what the groom's shape map means by length 1 (GpuGroom::length_max; 1 neutral).
+        groom: Vec4::new(look.groom, length_max, 0.0, 0.0),
     }
 }
 
@@ -285,6 +291,7 @@ fn fur_bind_group(
     textures: &GpuFurTextures,
     color_view: &wgpu::TextureView,
     tips: &wgpu::Buffer,
+    groom: &GpuGroom,
 ) -> wgpu::BindGroup {
     crate::gpu::layouts::bind_in_order(
         device,
@@ -297,6 +304,9 @@ fn fur_bind_group(
             wgpu::BindingResource::TextureView(color_view),
             wgpu::BindingResource::Sampler(&textures.sampler),
             tips.as_entire_binding(),
+            groom.vertices.as_entire_binding(),
+            wgpu::BindingResource::TextureView(&groom.shape),
+            wgpu::BindingResource::TextureView(&groom.tint),
         ],
     )
 }
@@ -364,6 +374,7 @@ impl GpuFur {
             ..
         } = *desc;
         let mean_edge = mesh.mean_edge_length() / mesh.bounds().diagonal().max(1e-9);
+        let groom = GpuGroom::new(device, queue, None, mesh);
         let uniforms = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("GpuFur::uniforms"),
             contents: bytemuck::bytes_of(&fur_uniforms(
@@ -372,6 +383,7 @@ impl GpuFur {
                 textures.slices,
                 base_color,
                 textures.alpha.coat_depth(look.density),
+                groom.length_max,
             )),
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
@@ -387,7 +399,15 @@ impl GpuFur {
         });
         let color = upload_srgb_image(device, queue, "GpuFur::color_map", desc.color_map);
         let color_view = color.create_view(&Default::default());
-        let bind_group = fur_bind_group(device, layouts, &uniforms, textures, &color_view, &tips);
+        let bind_group = fur_bind_group(
+            device,
+            layouts,
+            &uniforms,
+            textures,
+            &color_view,
+            &tips,
+            &groom,
+        );
         let mut edges = fin_edges(mesh);
         if edges.is_empty() {
             // A storage binding may not be empty; one degenerate edge is never visible.
@@ -445,6 +465,7 @@ impl GpuFur {
             color_view,
             edges: edge_buffer,
             mean_edge,
+            groom,
         }
     }
 
@@ -467,6 +488,7 @@ impl GpuFur {
                 self.slices,
                 self.base_color,
                 self.alpha.coat_depth(self.look.density),
+                self.groom.length_max,
             )),
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
@@ -483,6 +505,7 @@ impl GpuFur {
             textures,
             &self.color_view,
             &tips,
+            &self.groom,
         );
         let fin_bind_group = fin_bind_group(device, layouts, &geometry, &self.edges);
         GpuFur {
@@ -504,6 +527,7 @@ impl GpuFur {
             color_view: self.color_view.clone(),
             edges: self.edges.clone(),
             mean_edge: self.mean_edge,
+            groom: self.groom.clone(),
         }
     }
 
@@ -566,7 +590,39 @@ impl GpuFur {
                 slices,
                 base_color,
                 self.alpha.coat_depth(look.density),
+                self.groom.length_max,
             )),
         );
+    }
+
+    /// Grooms this fur with `groom` (its maps in UV set 0 of `mesh`, this fur's mesh; `None`
+    /// or a groom without maps: the neutral groom). `textures` are the ones it was made with.
+    /// Strands grown before keep their roots: grow them again to follow a new density.
+    pub fn set_groom(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        layouts: &Layouts,
+        textures: &GpuFurTextures,
+        groom: Option<&pelage_core::groom::Groom>,
+        mesh: &Mesh,
+    ) {
+        self.groom.update(device, queue, groom, mesh);
+        self.bind_group = fur_bind_group(
+            device,
+            layouts,
+            &self.uniforms,
+            textures,
+            &self.color_view,
+            &self.tips,
+            &self.groom,
+        );
+        let look = self.look.clone();
+        self.set_look(queue, &look, self.slices, self.base_color);
+    }
+
+    /// Its groom on the GPU.
+    pub fn groom(&self) -> &GpuGroom {
+        &self.groom
     }
 }

@@ -29,6 +29,7 @@ impl SimLayout {
                     storage(2, true),
                     storage(3, false),
                     storage(4, false),
+                    storage(5, true),
                 ],
             }),
         )
@@ -96,6 +97,7 @@ impl GpuFurSim {
                 g.attributes.as_entire_binding(),
                 state.as_entire_binding(),
                 fur.tips.as_entire_binding(),
+                fur.groom().vertices.as_entire_binding(),
             ],
         );
         Ok(GpuFurSim {

@@ -56,6 +56,33 @@ pub enum DressError {
 }
 
 impl GpuModel {
+    /// Grooms the fur of every furry part with `groom` (maps in UV set 0, shared by the parts;
+    /// `None`: the neutral groom), `textures` the ones the fur was grown with. Strands grown
+    /// after it root where its density says; those grown before keep their roots.
+    pub fn set_groom(
+        &mut self,
+        ctx: &GpuContext,
+        renderer: &Renderer,
+        model: &Model,
+        textures: &GpuFurTextures,
+        groom: Option<&Groom>,
+    ) {
+        self.groom = groom.cloned();
+        for part in &mut self.parts {
+            let mesh = &model.meshes[part.mesh_index].primitives[part.primitive].mesh;
+            if let Some(fur) = part.fur.as_mut() {
+                fur.set_groom(
+                    &ctx.device,
+                    &ctx.queue,
+                    &renderer.layouts,
+                    textures,
+                    groom,
+                    mesh,
+                );
+            }
+        }
+    }
+
     /// Dresses the model (made with fur slots: `GpuModel::new(.., furry = true)`) with `coat`,
     /// sized to its rest bounds `rest`: fur on every part but the bare ones, [`Coat::length`]
     /// long; the look's strands (none when it grows none; whether they are drawn is the frame's
@@ -73,6 +100,7 @@ impl GpuModel {
     ) -> Result<(), DressError> {
         let look = coat.look;
         self.add_fur(ctx, renderer, model, coat.textures, look, coat.length(rest));
+        self.set_groom(ctx, renderer, model, coat.textures, coat.groom);
         let strands = if look.strands > 0 {
             let (n, segments) = (look.strands, look.strand_segments);
             self.grow_strands(ctx, renderer, model, coat.params, n, segments)

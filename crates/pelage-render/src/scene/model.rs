@@ -56,6 +56,8 @@ pub struct GpuModel {
     /// One part per drawn primitive with triangles, in node then primitive order.
     pub parts: Vec<GpuModelPart>,
     matrices: PoseMatrices,
+    /// The groom of its fur ([`GpuModel::set_groom`]), which strands grown later follow.
+    pub(crate) groom: Option<pelage_core::groom::Groom>,
 }
 
 /// The image behind a texture slot, when it was loaded.
@@ -174,6 +176,7 @@ impl GpuModel {
         GpuModel {
             parts,
             matrices: PoseMatrices::default(),
+            groom: None,
         }
     }
 
@@ -233,8 +236,13 @@ impl GpuModel {
                 None
             } else {
                 let seed = params.seed ^ ((part.node as u64) << 32);
-                Some(pelage_core::fur::strands::grow(
-                    mesh, params, n, segments, seed,
+                Some(pelage_core::fur::strands::grow_groomed(
+                    mesh,
+                    params,
+                    n,
+                    segments,
+                    seed,
+                    self.groom.as_ref(),
                 )?)
             };
             fur.set_strands(&ctx.device, &renderer.layouts, mesh, strands.as_ref());
@@ -356,6 +364,7 @@ impl GpuModel {
         GpuModel {
             parts,
             matrices: PoseMatrices::default(),
+            groom: self.groom.clone(),
         }
     }
 

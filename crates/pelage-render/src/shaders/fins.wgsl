@@ -83,11 +83,12 @@ fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) ei: u32) -> 
     let p = select(p0, p1, corner == 1u);
     let n0 = select(nv0, nv1, corner == 1u);
     let tv = vertices[i].tangent;
-    let dir = groomed_direction(n0, normalize((object.model * vec4<f32>(tv.xyz, 0.0)).xyz), tv.w, fur.comb, fur.groom.x);
+    let g = fur_groom[i];
+    let dir = groomed_direction(n0, normalize((object.model * vec4<f32>(tv.xyz, 0.0)).xyz), tv.w, fur.comb, fur.groom.x, g.xy);
     let c = attr_color(i);
     // The fin's top edge is the hairs' tips: bent as the shells are (fur_common.wgsl).
     let tip = fur_tips[i].xyz;
-    let len = fur.shape.x * c.a;
+    let len = fur.shape.x * c.a * g.z;
     let world = p + dir * (up * len) + tip * (up * up);
     let n = bent_normal(n0, tip, up, len);
     out.clip = frame.view_proj * vec4<f32>(world, 1.0);
@@ -107,7 +108,9 @@ fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) ei: u32) -> 
 fn fs_main(in: FinOut) -> @location(0) vec4<f32> {
     let texel = textureSample(fin_texture, fur_sampler, in.fin_uv);
     // Strands draw the silhouette where they are drawn: the fins fade out as they fade in.
-    let alpha = clamp(texel.a * in.alpha * fur.color.a * (1.0 - object.fur.y), 0.0, 1.0);
+    // The groom's density per pixel; its length is the fin's height, per vertex.
+    let groom = textureSample(groom_shape, fur_sampler, in.uv).g;
+    let alpha = clamp(texel.a * in.alpha * fur.color.a * (1.0 - object.fur.y) * groom, 0.0, 1.0);
     if (alpha < 0.004) {
         discard;
     }
@@ -116,7 +119,8 @@ fn fs_main(in: FinOut) -> @location(0) vec4<f32> {
     // Fin texels hold tangents with x along the fin, z up the hair; y across the fin.
     var s: HairSample;
     s.t = decode_tangent(texel.rgb, e, cross(n, e), n);
-    s.albedo = fur.color.rgb * in.color.rgb * textureSample(fur_color_map, fur_sampler, in.uv).rgb;
+    s.albedo = fur.color.rgb * in.color.rgb * textureSample(fur_color_map, fur_sampler, in.uv).rgb
+        * textureSample(groom_tint, fur_sampler, in.uv).rgb;
     s.n = n;
     s.h = 1.0 - in.fin_uv.y;
     s.random = 0.5;

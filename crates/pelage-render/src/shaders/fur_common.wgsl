@@ -11,7 +11,7 @@ struct FurUniforms {
     hair2: vec4<f32>,    // transmission (TT), secondary noise, per-hair variation, w ray-march quality (KAJIYA_KAY is a pipeline constant)
     tip: vec4<f32>,      // rgb tip colour over root colour, w ambient occlusion depth of the coat
     coat: vec4<f32>,     // x optical depth of the coat along the normal, y shadow density, z sin(TT shift), w sin(TRT shift)
-    groom: vec4<f32>,    // x grooming strength along the bitangent (groomed_direction), yzw 0
+    groom: vec4<f32>,    // x grooming strength along the bitangent (groomed_direction), y the groom's length_max (1 without a length map), zw 0
 };
 
 @group(1) @binding(0) var<uniform> fur: FurUniforms;
@@ -23,6 +23,21 @@ struct FurUniforms {
 // move). A point at height h (0..1) of the hair moves by tip * h^2: the curve
 // root + d L h + tip h^2 leaves the root along the rest direction d, so the root never moves.
 @group(1) @binding(5) var<storage, read> fur_tips: array<vec4<f32>>;
+// The groom (pelage-core groom.rs; resources/groom.rs), neutral where there is none. Per vertex:
+// the comb along T and B (groomed_direction's `lay`) and the length in look lengths, 1.
+@group(1) @binding(6) var<storage, read> fur_groom: array<vec4<f32>>;
+// Per pixel, in UV set 0: r length over groom.y, g density, b clump; and the tint (sRGB map).
+@group(1) @binding(7) var groom_shape: texture_2d<f32>;
+@group(1) @binding(8) var groom_tint: texture_2d<f32>;
+
+// What the groom's shape texel `shape` leaves of the fur at `reach`, the height a fragment
+// lies at in look lengths (its height in the coat times its vertices' groomed length): the
+// density, cut where the painted length ends (over one shell's height). 1 exactly for the
+// neutral groom (shape 1, reach at most 1).
+fn groom_coverage(shape: vec4<f32>, reach: f32) -> f32 {
+    let lp = shape.r * fur.groom.y;
+    return shape.g * (1.0 - smoothstep(lp, lp + 1.0 / max(fur.shape.z, 1.0), reach));
+}
 
 // Where strands are drawn: toward the silhouette, where single hairs show against what is behind
 // them (1 where the surface is seen edge-on, 0 where it faces the eye, |N.V| from 0.65 up).

@@ -2,5 +2,5 @@
 @vertex
 fn vs_legacy(v: VertexIn, @builtin(instance_index) k: u32, @builtin(vertex_index) i: u32) -> ShellOut {
     // The 2002 way had no dynamics: the tips stay on the skin.
-    return shell_vertex(legacy_vertex(i, v), k, vec3<f32>(0.0));
+    return shell_vertex(legacy_vertex(i, v), k, vec3<f32>(0.0), vec4<f32>(0.0, 0.0, 1.0, 1.0));
 }

@@ -38,6 +38,8 @@ struct MarchOut {
     @location(6) terms: vec4<f32>,
     // The simulated tip offset (world), for the bent shading normal.
     @location(7) tip: vec3<f32>,
+    // The groom's length at the vertices, look lengths (fur_groom).
+    @location(8) groom_length: f32,
 };
 
 // Most steps a ray takes.
@@ -51,8 +53,9 @@ fn vs_main(v: VertexIn, @builtin(vertex_index) i: u32) -> MarchOut {
     let world = (object.model * vec4<f32>(v.position.xyz, 1.0)).xyz;
     let n0 = normalize((object.normal_matrix * vec4<f32>(v.normal.xyz, 0.0)).xyz);
     let t = normalize((object.model * vec4<f32>(v.tangent.xyz, 0.0)).xyz);
-    let dir = groomed_direction(n0, t, v.tangent.w, fur.comb, fur.groom.x);
-    let len = fur.shape.x * v.color.a;
+    let g = fur_groom[i];
+    let dir = groomed_direction(n0, t, v.tangent.w, fur.comb, fur.groom.x, g.xy);
+    let len = fur.shape.x * v.color.a * g.z;
     let tip = fur_tips[i].xyz;
     let p = world + dir * len + tip;
     out.clip = frame.view_proj * vec4<f32>(p, 1.0);
@@ -63,6 +66,7 @@ fn vs_main(v: VertexIn, @builtin(vertex_index) i: u32) -> MarchOut {
     out.color = v.color;
     out.axis = dir * len + tip;
     out.tip = tip;
+    out.groom_length = g.z;
     let scale = length(object.model[0].xyz);
     let terms = march_terms[i];
     // A pixel's size in the world at this depth: view_proj's second row is the projection's
@@ -133,10 +137,11 @@ fn march_length(b: f32, c: f32, far: f32) -> vec2<f32> {
 
 @fragment
 fn fs_main(in: MarchOut) -> @location(0) vec4<f32> {
-    let base = textureSample(fur_color_map, fur_sampler, in.uv).rgb;
+    let base = textureSample(fur_color_map, fur_sampler, in.uv).rgb
+        * textureSample(groom_tint, fur_sampler, in.uv).rgb;
     // The boundary triangle's own normal (screen derivatives: flat across the triangle).
     let facet = cross(dpdx(in.world_pos), dpdy(in.world_pos));
-    let len = fur.shape.x * in.color.a;
+    let len = fur.shape.x * in.color.a * in.groom_length;
     let n = normalize(in.normal);
     let tw = normalize(in.tangent.xyz - n * dot(in.tangent.xyz, n));
     let bw = cross(n, tw) * in.tangent.w;
@@ -208,7 +213,12 @@ fn fs_main(in: MarchOut) -> @location(0) vec4<f32> {
         let uv = in.uv + d.xy * t;
         let slice = u32(clamp(h, 0.0, 0.9999) * slices);
         let texel = textureSampleLevel(fur_volume, fur_sampler, uv * fur.shape.y, slice, level);
-        let a = clamp(texel.a * fur.color.a, 0.0, 0.995);
+        // The groom where the ray is: its density, and its length (the ray's height in look
+        // lengths against the painted one).
+        let shape = textureSampleLevel(groom_shape, fur_sampler, uv, 0.0);
+        // (The height clamped as the slice is: a ray above the top samples the top slice.)
+        let reach = clamp(h, 0.0, 1.0) * in.groom_length;
+        let a = clamp(texel.a * fur.color.a * groom_coverage(shape, reach), 0.0, 0.995);
         let crossed = abs(h - h_prev);
         h_prev = h;
         let alpha = 1.0 - pow(1.0 - a, LAYERS * crossed);

@@ -16,6 +16,8 @@ struct ShellOut {
     @location(7) @interpolate(flat) stands_for: f32,
     // The light terms of shade_fur (fur_light_terms), per vertex.
     @location(8) light: vec2<f32>,
+    // The height it reaches in look lengths (groom_coverage).
+    @location(9) reach: f32,
 };
 
 fn shell_height(k: u32) -> f32 {
@@ -29,10 +31,10 @@ fn shell_height(k: u32) -> f32 {
 @vertex
 fn vs_main(v: VertexIn, @builtin(instance_index) j: u32, @builtin(vertex_index) i: u32) -> ShellOut {
     if (object.shells.x <= 0.0) {
-        return lit_shell_vertex(shell_vertex(v, j, fur_tips[i].xyz), i, j);
+        return lit_shell_vertex(shell_vertex(v, j, fur_tips[i].xyz, fur_groom[i]), i, j);
     }
     let step = max(u32(object.shells.y), 1u);
-    var out = shell_vertex(v, (j + 1u) * step - 1u, fur_tips[i].xyz);
+    var out = shell_vertex(v, (j + 1u) * step - 1u, fur_tips[i].xyz, fur_groom[i]);
     let fine = clamp(object.shells.z, 0.0, 1.0);
     out.stands_for = f32(step) * select(fine, 2.0 - fine, (j + 1u) % 2u == 0u);
     // Lit as the middle of the shells it stands for (the top one is shell k, the others lie
@@ -62,15 +64,16 @@ fn lit_shell_vertex(out: ShellOut, i: u32, k: u32) -> ShellOut {
 // uniform, which cost more than the per-vertex terms save.
 override LIGHT_PER_VERTEX: bool = false;
 
-// Shell k's vertex of `v`, bent toward the simulated `tip` offset (fur_common.wgsl).
-fn shell_vertex(v: VertexIn, k: u32, tip: vec3<f32>) -> ShellOut {
+// Shell k's vertex of `v`, bent toward the simulated `tip` offset (fur_common.wgsl), combed and
+// lengthened by its groom `g` (fur_groom).
+fn shell_vertex(v: VertexIn, k: u32, tip: vec3<f32>, g: vec4<f32>) -> ShellOut {
     var out: ShellOut;
     let world = (object.model * vec4<f32>(v.position.xyz, 1.0)).xyz;
     let n0 = normalize((object.normal_matrix * vec4<f32>(v.normal.xyz, 0.0)).xyz);
     let t = normalize((object.model * vec4<f32>(v.tangent.xyz, 0.0)).xyz);
-    let dir = groomed_direction(n0, t, v.tangent.w, fur.comb, fur.groom.x);
+    let dir = groomed_direction(n0, t, v.tangent.w, fur.comb, fur.groom.x, g.xy);
     let h = shell_height(k);
-    let len = fur.shape.x * v.color.a;
+    let len = fur.shape.x * v.color.a * g.z;
     let p = world + dir * (h * len) + tip * (h * h);
     let n = bent_normal(n0, tip, h, len);
     out.clip = frame.view_proj * vec4<f32>(p, 1.0);
@@ -82,6 +85,7 @@ fn shell_vertex(v: VertexIn, k: u32, tip: vec3<f32>) -> ShellOut {
     let mid = pow((f32(k) + 0.5) / fur.shape.z, fur.shade.y);
     out.slice = min(u32(mid * f32(slices)), slices - 1u);
     out.height = h;
+    out.reach = h * g.z;
     out.color = v.color;
     out.stands_for = 1.0;
     return out;
@@ -97,7 +101,8 @@ fn fs_main(in: ShellOut) -> @location(0) vec4<f32> {
         let w = object.fur.y * strand_silhouette(normalize(in.normal), in.world_pos);
         strands = 1.0 - w * smoothstep(0.35, 0.85, in.height);
     }
-    let a = clamp(texel.a * fur.color.a * strands, 0.0, 1.0);
+    let groom = groom_coverage(textureSample(groom_shape, fur_sampler, in.uv), in.reach);
+    let a = clamp(texel.a * fur.color.a * strands * groom, 0.0, 1.0);
     // A shell standing for itself keeps its alpha exactly (pow is exp2(log2) on GPUs).
     let alpha = select(1.0 - pow(1.0 - min(a, 0.9999), in.stands_for), a, in.stands_for == 1.0);
     if (alpha < 0.004) {
@@ -108,7 +113,8 @@ fn fs_main(in: ShellOut) -> @location(0) vec4<f32> {
     let bw = cross(n, tw) * in.tangent.w;
     var s: HairSample;
     s.t = decode_tangent(texel.rgb, tw, bw, n);
-    s.albedo = fur.color.rgb * in.color.rgb * textureSample(fur_color_map, fur_sampler, in.uv).rgb;
+    s.albedo = fur.color.rgb * in.color.rgb * textureSample(fur_color_map, fur_sampler, in.uv).rgb
+        * textureSample(groom_tint, fur_sampler, in.uv).rgb;
     s.n = n;
     s.h = in.height;
     s.random = decode_random(texel.rgb);
@@ -132,6 +138,7 @@ struct ShellShadowOut {
     @location(0) uv: vec2<f32>,
     @location(1) @interpolate(flat) slice: u32,
     @location(2) @interpolate(flat) stands_for: f32,
+    @location(3) reach: f32,
 };
 
 @vertex
@@ -149,10 +156,11 @@ fn vs_shadow(
     }
     let m = clamp(layers, 1u, n);
     let k = ((j + 1u) * n) / m - 1u;
-    let s = shell_vertex(v, k, fur_tips[i].xyz);
+    let s = shell_vertex(v, k, fur_tips[i].xyz, fur_groom[i]);
     var out: ShellShadowOut;
     out.clip = frame.light_view_proj * vec4<f32>(s.world_pos, 1.0);
     out.uv = s.uv;
+    out.reach = s.reach;
     out.slice = s.slice;
     out.stands_for = f32(n) / f32(m);
     return out;
@@ -168,7 +176,8 @@ fn hash_u32(x: u32) -> u32 {
 @fragment
 fn fs_shadow(in: ShellShadowOut) {
     let uv = in.uv * fur.shape.y;
-    let a = clamp(textureSample(fur_volume, fur_sampler, uv, in.slice).a * fur.color.a, 0.0, 1.0);
+    let groom = groom_coverage(textureSample(groom_shape, fur_sampler, in.uv), in.reach);
+    let a = clamp(textureSample(fur_volume, fur_sampler, uv, in.slice).a * fur.color.a * groom, 0.0, 1.0);
     let alpha = 1.0 - pow(1.0 - a, in.stands_for);
     let cell = vec2<u32>(vec2<i32>(floor(uv * 256.0)) & vec2<i32>(0xffff));
     let h = hash_u32(cell.x ^ hash_u32(cell.y ^ hash_u32(in.slice)));
@@ -186,7 +195,7 @@ fn fs_shadow(in: ShellShadowOut) {
 @vertex
 fn vs_outer(v: VertexIn, @builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
     let n = max(u32(fur.shape.z), 1u);
-    let s = shell_vertex(v, n - 1u, fur_tips[i].xyz);
+    let s = shell_vertex(v, n - 1u, fur_tips[i].xyz, fur_groom[i]);
     return frame.light_view_proj * vec4<f32>(s.world_pos, 1.0);
 }
 
@@ -199,7 +208,8 @@ fn fs_outer(@builtin(position) p: vec4<f32>) -> @location(0) vec4<f32> {
 @fragment
 fn fs_opacity(in: ShellShadowOut) -> @location(0) vec4<f32> {
     let uv = in.uv * fur.shape.y;
-    let a = clamp(textureSample(fur_volume, fur_sampler, uv, in.slice).a * fur.color.a, 0.0, 0.995);
+    let groom = groom_coverage(textureSample(groom_shape, fur_sampler, in.uv), in.reach);
+    let a = clamp(textureSample(fur_volume, fur_sampler, uv, in.slice).a * fur.color.a * groom, 0.0, 0.995);
     let sigma = -log(1.0 - a) * in.stands_for * fur.coat.y;
     let z0 = textureLoad(fur_depth_map, vec2<i32>(in.clip.xy), 0).r;
     let rel = in.clip.z - z0;

@@ -47,6 +47,8 @@ struct Root {
     tip: vec3<f32>,
     uv: vec2<f32>,
     color: vec4<f32>,
+    // The groom's length there, look lengths.
+    groom_length: f32,
 };
 
 fn strand_root(r: StrandRoot) -> Root {
@@ -63,7 +65,9 @@ fn strand_root(r: StrandRoot) -> Root {
     let tw = (object.model * vec4<f32>(t, 0.0)).xyz;
     out.t = normalize(tw - out.n * dot(tw, out.n) + vec3<f32>(1e-7, 0.0, 0.0));
     out.b = cross(out.n, out.t) * select(1.0, -1.0, a.tangent.w < 0.0);
-    out.dir = groomed_direction(out.n, out.t, a.tangent.w, fur.comb, fur.groom.x);
+    let lay = fur_groom[r.v0].xy * w.x + fur_groom[r.v1].xy * w.y + fur_groom[r.v2].xy * w.z;
+    out.dir = groomed_direction(out.n, out.t, a.tangent.w, fur.comb, fur.groom.x, lay);
+    out.groom_length = fur_groom[r.v0].z * w.x + fur_groom[r.v1].z * w.y + fur_groom[r.v2].z * w.z;
     out.tip = fur_tips[r.v0].xyz * w.x + fur_tips[r.v1].xyz * w.y + fur_tips[r.v2].xyz * w.z;
     out.uv = vec2<f32>(
         strand_attr(r.v0, 0u) * w.x + strand_attr(r.v1, 0u) * w.y + strand_attr(r.v2, 0u) * w.z,
@@ -95,7 +99,7 @@ fn cs_expand(@builtin(global_invocation_id) id: vec3<u32>) {
     let np = clamp(u32(strand.params.x), 2u, MAX_POINTS);
     let r = roots[si];
     let root = strand_root(r);
-    let len = fur.shape.x * root.color.a;
+    let len = fur.shape.x * root.color.a * root.groom_length;
     let first = si * np;
     // Only toward the silhouette (fur_common.wgsl), and only where there is fur. (The strand
     // weight sets how many are drawn, not how opaque: StrandPass::record.)
