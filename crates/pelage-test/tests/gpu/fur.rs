@@ -70,12 +70,25 @@ pub(crate) fn furry_mesh(
     look: &FurLook,
     size: u32,
 ) -> Vec<u8> {
+    furry_mesh_groomed(ctx, mesh, camera, toggles, look, size, None)
+}
+
+/// [`furry_mesh`] with the fur groomed by `groom`.
+pub(crate) fn furry_mesh_groomed(
+    ctx: &GpuContext,
+    mesh: &pelage_core::mesh::Mesh,
+    camera: Camera,
+    toggles: FurToggles,
+    look: &FurLook,
+    size: u32,
+    groom: Option<&pelage_core::groom::Groom>,
+) -> Vec<u8> {
     let gpu = GpuMesh::new(&ctx.device, mesh);
     let mut renderer = Renderer::new(ctx, RendererSettings::default());
     let textures = GpuFurTextures::new(&ctx.device, &ctx.queue, bake());
     let length = look.length * gpu.bounds.diagonal();
     let tip = Vec3::from(bake().params.tip_color).extend(1.0);
-    let fur = GpuFur::new(
+    let mut fur = GpuFur::new(
         &ctx.device,
         &ctx.queue,
         &renderer.layouts,
@@ -87,6 +100,10 @@ pub(crate) fn furry_mesh(
         None,
         tip,
     );
+    if groom.is_some() {
+        let layouts = &renderer.layouts;
+        fur.set_groom(&ctx.device, &ctx.queue, layouts, &textures, groom, mesh);
+    }
     let root = Vec3::from(bake().params.root_color).extend(1.0);
     let material = renderer.material(
         ctx,

@@ -7,6 +7,7 @@ mod basic;
 mod characters;
 mod dynamics;
 mod fur;
+mod groom;
 mod herd;
 mod lamps;
 mod lighting;
@@ -25,6 +26,7 @@ fn main() -> std::process::ExitCode {
             characters::TESTS,
             dynamics::TESTS,
             fur::TESTS,
+            groom::TESTS,
             herd::TESTS,
             lamps::TESTS,
             lighting::TESTS,
