@@ -53,6 +53,31 @@ pub struct Strands {
     pub shapes: Vec<[f32; 4]>,
     /// Points per strand (segments + 1).
     pub points: u32,
+    /// Per strand, the strand whose root is its clump's centre (itself where there is no
+    /// clumping; always an index no greater than its own).
+    pub clumps: Vec<u32>,
+    /// How far strands are pulled toward their clump's centre at the tip (the bake's
+    /// `clumping`; linearly along the hair, as the bake pulls its hairs), 0..1.
+    pub clumping: f32,
+}
+
+/// How [`grow_groomed`] grows strands besides the count, shapes and seed.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct GrowOptions<'a> {
+    /// The character's groom: where strands root (density times length).
+    pub groom: Option<&'a Groom>,
+    /// The side of a clump cell in mesh units (0: no clumping): strands rooted in one cell
+    /// gather toward the cell's first strand. [`clump_cell`] gives the bake's.
+    pub clump_cell: f32,
+}
+
+/// The bake's clump cell (`clump_size` tile widths) in the units of a fur `length` long: a tile
+/// is `length / shell_height` across.
+pub fn clump_cell(params: &FurParams, length: f32) -> f32 {
+    if params.clumping <= 0.0 {
+        return 0.0;
+    }
+    params.clump_size * length / params.shell_height.max(1e-6)
 }
 
 /// Why no strands could be grown.
@@ -134,7 +159,7 @@ pub fn grow(
     segments: u32,
     seed: u64,
 ) -> Result<Strands, StrandError> {
-    grow_groomed(mesh, params, count, segments, seed, None)
+    grow_groomed(mesh, params, count, segments, seed, &GrowOptions::default())
 }
 
 /// Most draws a root takes to land where the groom lets fur grow (see [`grow_groomed`]).
@@ -145,16 +170,19 @@ const GROOM_TRIES: u32 = 8;
 /// root lands inside its triangle where the groom's density at its UV says, by rejection
 /// against the triangle's densest sample (at most [`GROOM_TRIES`] draws; the last is kept), so
 /// a bald patch painted finer than the mesh stays bald. `None`, or a groom without maps, grows
-/// exactly what [`grow`] does.
+/// exactly what [`grow`] does. With a clump cell, each strand is given its clump's centre:
+/// the first strand rooted in its cell of a grid over the rest positions (so clumps follow
+/// the skin as the roots do, and the centre of a drawn prefix of the strands is one of them or
+/// a strand before it).
 pub fn grow_groomed(
     mesh: &Mesh,
     params: &FurParams,
     count: u32,
     segments: u32,
     seed: u64,
-    groom: Option<&Groom>,
+    options: &GrowOptions<'_>,
 ) -> Result<Strands, StrandError> {
-    let groom = groom.filter(|g| !g.is_empty() && !mesh.uvs.is_empty());
+    let groom = (options.groom).filter(|g| !g.is_empty() && !mesh.uvs.is_empty());
     if !(1..=MAX_STRANDS).contains(&count) {
         return Err(StrandError::Count(count));
     }
@@ -198,7 +226,7 @@ pub fn grow_groomed(
     let shapes: Vec<[f32; 4]> = (0..shape_count)
         .flat_map(|k| shape(&unclumped, u64::from(k), segments))
         .collect();
-    let roots = (0..count)
+    let roots: Vec<StrandRoot> = (0..count)
         .map(|i| {
             let mut rng = SplitMix64::for_item(seed, STREAM_ROOT, u64::from(i));
             // Stratified over the strands' order would make the first n clustered in a band of
@@ -231,10 +259,29 @@ pub fn grow_groomed(
             }
         })
         .collect();
+    let cell = options.clump_cell;
+    let (clumps, clumping) = if cell > 0.0 && cell.is_finite() && params.clumping > 0.0 {
+        let mut first: std::collections::HashMap<[i64; 3], u32> = Default::default();
+        let clumps = (roots.iter().enumerate())
+            .map(|(i, r)| {
+                let ix = &mesh.indices[3 * r.triangle as usize..3 * r.triangle as usize + 3];
+                let p = mesh.positions[ix[0] as usize] * (1.0 - r.bary[0] - r.bary[1])
+                    + mesh.positions[ix[1] as usize] * r.bary[0]
+                    + mesh.positions[ix[2] as usize] * r.bary[1];
+                let key = (p / cell).floor().to_array().map(|c| c as i64);
+                *first.entry(key).or_insert(i as u32)
+            })
+            .collect();
+        (clumps, params.clumping.clamp(0.0, 1.0))
+    } else {
+        ((0..count).collect(), 0.0)
+    };
     Ok(Strands {
         roots,
         shapes,
         points: segments + 1,
+        clumps,
+        clumping,
     })
 }
 
@@ -377,14 +424,17 @@ mod groom_tests {
         let mesh = crate::procedural::uv_sphere(1.0, 32, 16);
         let params = FurParams::default();
         let plain = grow(&mesh, &params, 2000, 4, 7).unwrap();
+        let with = |groom| GrowOptions {
+            groom,
+            clump_cell: 0.0,
+        };
         assert_eq!(
-            grow_groomed(&mesh, &params, 2000, 4, 7, None).unwrap(),
+            grow_groomed(&mesh, &params, 2000, 4, 7, &with(None)).unwrap(),
             plain
         );
-        assert_eq!(
-            grow_groomed(&mesh, &params, 2000, 4, 7, Some(&Groom::default())).unwrap(),
-            plain
-        );
+        let empty = Groom::default();
+        let g = grow_groomed(&mesh, &params, 2000, 4, 7, &with(Some(&empty))).unwrap();
+        assert_eq!(g, plain);
         // Bald for u < 0.5 (a 64 x 1 map: the left half 0, the right half 1).
         let mut texels = Vec::new();
         for x in 0..64 {
@@ -399,7 +449,7 @@ mod groom_tests {
             }),
             ..Groom::default()
         };
-        let s = grow_groomed(&mesh, &params, 2000, 4, 7, Some(&groom)).unwrap();
+        let s = grow_groomed(&mesh, &params, 2000, 4, 7, &with(Some(&groom))).unwrap();
         let bald = (s.roots.iter())
             .filter(|r| {
                 let ix = &mesh.indices[3 * r.triangle as usize..3 * r.triangle as usize + 3];
@@ -411,5 +461,48 @@ mod groom_tests {
             .count();
         // Plain growth puts about half there.
         assert!(bald < 20, "{bald} of 2000 strands in the bald half");
+    }
+}
+
+#[cfg(test)]
+mod clump_tests {
+    use super::*;
+
+    #[test]
+    fn clumps_gather_strands_of_one_cell_to_an_earlier_strand() {
+        let mesh = crate::procedural::uv_sphere(1.0, 32, 16);
+        let params = FurParams {
+            clumping: 0.5,
+            ..FurParams::default()
+        };
+        let options = GrowOptions {
+            groom: None,
+            clump_cell: 0.2,
+        };
+        let s = grow_groomed(&mesh, &params, 3000, 4, 7, &options).unwrap();
+        assert_eq!(s.clumping, 0.5);
+        assert_eq!(s.clumps.len(), 3000);
+        assert!(s.clumps.iter().enumerate().all(|(i, &c)| c as usize <= i));
+        let centres: std::collections::HashSet<u32> = s.clumps.iter().copied().collect();
+        // About as many clumps as cells the sphere's surface crosses (area 12.6 / 0.04).
+        assert!(
+            (100..800).contains(&centres.len()),
+            "{} clumps",
+            centres.len()
+        );
+        // A centre is its own centre.
+        assert!(centres.iter().all(|&c| s.clumps[c as usize] == c));
+        // The same roots as without clumps.
+        let plain = grow(&mesh, &params, 3000, 4, 7).unwrap();
+        assert_eq!(s.roots, plain.roots);
+        assert_eq!(plain.clumping, 0.0);
+        assert!(
+            plain
+                .clumps
+                .iter()
+                .enumerate()
+                .all(|(i, &c)| c as usize == i)
+        );
+        assert_eq!(clump_cell(&FurParams::default(), 1.0), 0.0);
     }
 }

@@ -23,8 +23,9 @@ pub struct GpuStrandRoot {
     pub bary: [f32; 2],
     /// A per-strand random value in 0..1 (brightness variation, as the volume's per-hair value).
     pub random: f32,
-    /// Zero.
-    pub pad: f32,
+    /// Its clump: the index of the strand at the clump's centre (low 24 bits) and how far it is
+    /// pulled toward it at the tip (high 8 bits, 0..255 for 0..1).
+    pub clump: u32,
 }
 
 /// The narrowest a strand is drawn, pixels: thinner ones are drawn this wide with their
@@ -74,7 +75,13 @@ impl GpuStrands {
                     bary: r.bary,
                     random: (pelage_core::dynamics::noise::hash_u32(i as u32) >> 8) as f32
                         / 16_777_216.0,
-                    pad: 0.0,
+                    clump: strands
+                        .clumps
+                        .get(i)
+                        .copied()
+                        .unwrap_or(i as u32)
+                        .min(0xff_ffff)
+                        | (((strands.clumping.clamp(0.0, 1.0) * 255.0).round() as u32) << 24),
                 }
             })
             .collect();

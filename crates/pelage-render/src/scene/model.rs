@@ -236,13 +236,12 @@ impl GpuModel {
                 None
             } else {
                 let seed = params.seed ^ ((part.node as u64) << 32);
+                let options = pelage_core::fur::strands::GrowOptions {
+                    groom: self.groom.as_ref(),
+                    clump_cell: pelage_core::fur::strands::clump_cell(params, fur.length),
+                };
                 Some(pelage_core::fur::strands::grow_groomed(
-                    mesh,
-                    params,
-                    n,
-                    segments,
-                    seed,
-                    self.groom.as_ref(),
+                    mesh, params, n, segments, seed, &options,
                 )?)
             };
             fur.set_strands(&ctx.device, &renderer.layouts, mesh, strands.as_ref());

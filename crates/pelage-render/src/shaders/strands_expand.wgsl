@@ -21,7 +21,8 @@ struct StrandRoot {
     b1: f32,
     b2: f32,
     random: f32,
-    pad: f32,
+    // The clump centre's strand (low 24 bits) and the pull at the tip (high 8 bits, /255).
+    clump: u32,
 };
 
 @group(3) @binding(0) var<uniform> strand: StrandUniforms;
@@ -80,11 +81,35 @@ fn strand_root(r: StrandRoot) -> Root {
     return out;
 }
 
+// Where a strand's root is now (world), from the skinned vertices.
+fn root_position(r: StrandRoot) -> vec3<f32> {
+    let w = vec3<f32>(1.0 - r.b1 - r.b2, r.b1, r.b2);
+    let p = vertices[r.v0].position.xyz * w.x + vertices[r.v1].position.xyz * w.y
+        + vertices[r.v2].position.xyz * w.z;
+    return (object.model * vec4<f32>(p, 1.0)).xyz;
+}
+
+// How a strand gathers into its clump (pelage-core strands.rs, grow_groomed): toward the root
+// of the clump's centre strand, by the bake's clumping plus the groom's clump map at the root
+// (clamped to 1), linearly up the hair as the bake pulls its hairs; never by more than a fur
+// length (a centre across a fold of the skin). World units at the tip.
+fn clump_pull(r: StrandRoot, root: Root, len: f32) -> vec3<f32> {
+    let strength = f32(r.clump >> 24u) / 255.0
+        + textureSampleLevel(groom_shape, fur_sampler, root.uv, 0.0).b;
+    let to_centre = root_position(roots[r.clump & 0xffffffu]) - root.p;
+    let d = length(to_centre);
+    if (d <= 1e-9 * len || strength <= 0.0) {
+        return vec3<f32>(0.0);
+    }
+    return to_centre * (min(strength, 1.0) * min(1.0, len / d));
+}
+
 // Point `s` of a shape (fur lengths) placed on `root` with fur `len` long: the tangent-plane
-// offsets in the surface frame, the height up the combed normal, bent toward the tip.
-fn strand_point(root: Root, s: vec4<f32>, len: f32) -> vec3<f32> {
+// offsets in the surface frame, the height up the combed normal, bent toward the tip, gathered
+// toward the clump's centre by `pull` at the tip.
+fn strand_point(root: Root, s: vec4<f32>, len: f32, pull: vec3<f32>) -> vec3<f32> {
     return root.p + (root.t * s.x + root.b * s.y) * len + root.dir * (s.z * len)
-        + root.tip * (s.z * s.z);
+        + root.tip * (s.z * s.z) + pull * s.z;
 }
 
 // Most points a strand may have (segments 1..=32).
@@ -113,7 +138,8 @@ fn cs_expand(@builtin(global_invocation_id) id: vec3<u32>) {
     let base = r.shape * np;
     var q_prev = root.p;
     var q = root.p;
-    var q_next = strand_point(root, shapes[base], len);
+    let pull = clump_pull(r, root, len);
+    var q_next = strand_point(root, shapes[base], len, pull);
     let least = 0.5 * strand.params.z;
     let albedo = fur.color.rgb * root.color.rgb
         * textureSampleLevel(fur_color_map, fur_sampler, root.uv, 0.0).rgb;
@@ -121,7 +147,7 @@ fn cs_expand(@builtin(global_invocation_id) id: vec3<u32>) {
         q_prev = q;
         q = q_next;
         let s = shapes[base + k];
-        q_next = strand_point(root, shapes[base + min(k + 1u, np - 1u)], len);
+        q_next = strand_point(root, shapes[base + min(k + 1u, np - 1u)], len, pull);
         var d = select(q_next - q_prev, q - q_prev, k + 1u == np);
         if (k == 0u) {
             d = q_next - q;
