@@ -576,12 +576,17 @@ fn build_subject(
             if let (Some(f), n) = (fur.as_mut(), preset.look.strands)
                 && n > 0
             {
-                let s = pelage_core::fur::strands::grow(
+                let options = pelage_core::fur::strands::GrowOptions {
+                    groom: None,
+                    clump_cell: pelage_core::fur::strands::clump_cell(&bake.params, length),
+                };
+                let s = pelage_core::fur::strands::grow_groomed(
                     mesh,
                     &bake.params,
                     n,
                     preset.look.strand_segments,
                     bake.params.seed,
+                    &options,
                 )?;
                 f.set_strands(&ctx.device, &renderer.layouts, mesh, Some(&s));
             }

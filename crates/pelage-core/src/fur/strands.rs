@@ -67,9 +67,13 @@ pub struct GrowOptions<'a> {
     /// The character's groom: where strands root (density times length).
     pub groom: Option<&'a Groom>,
     /// The side of a clump cell in mesh units (0: no clumping): strands rooted in one cell
-    /// gather toward the cell's first strand. [`clump_cell`] gives the bake's.
+    /// gather toward the cell's first strand. [`clump_cell`] gives the bake's; a cell is never
+    /// smaller than one holding [`STRANDS_PER_CLUMP`] strands on average.
     pub clump_cell: f32,
 }
+
+/// Strands a clump holds at least, on average (see [`grow_groomed`]).
+pub const STRANDS_PER_CLUMP: f32 = 6.0;
 
 /// The bake's clump cell (`clump_size` tile widths) in the units of a fur `length` long: a tile
 /// is `length / shell_height` across.
@@ -259,7 +263,11 @@ pub fn grow_groomed(
             }
         })
         .collect();
-    let cell = options.clump_cell;
+    // Never smaller than a cell holding STRANDS_PER_CLUMP strands on average: the bake's clump
+    // cell is sized for its 10,000s of hairs a tile, and strands are far sparser.
+    let spacing = (mesh.area() / count as f32).sqrt();
+    let cell = (options.clump_cell).max(STRANDS_PER_CLUMP.sqrt() * spacing);
+    let cell = if options.clump_cell > 0.0 { cell } else { 0.0 };
     let (clumps, clumping) = if cell > 0.0 && cell.is_finite() && params.clumping > 0.0 {
         let mut first: std::collections::HashMap<[i64; 3], u32> = Default::default();
         let clumps = (roots.iter().enumerate())
