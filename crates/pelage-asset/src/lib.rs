@@ -10,6 +10,7 @@ pub mod fur_preset;
 pub mod gif;
 pub mod glb_writer;
 pub mod gltf;
+pub mod groom_maps;
 pub mod ktx2_writer;
 pub mod output;
 pub mod scene_export;
