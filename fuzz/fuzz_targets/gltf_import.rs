@@ -1,6 +1,8 @@
 //! glTF import of arbitrary bytes, as given (GLB or JSON) and wrapped as the JSON chunk of a
-//! GLB, then every clip posed at a few times. Import may refuse the bytes; it must not panic,
-//! hang or allocate without bound, and a caught panic inside a dependency is a finding too.
+//! GLB, then every clip posed at a few times; and the `PELAGE_fur` reader (groom maps and fur
+//! preset carried by the file) over the same bytes, then writing the fur it read back into
+//! them. Either may refuse the bytes; neither may panic, hang or allocate without bound, and a
+//! caught panic inside a dependency is a finding too.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
@@ -37,6 +39,10 @@ fn glb_of(json: &[u8]) -> Vec<u8> {
 }
 
 fn run(bytes: &[u8]) {
+    if let Ok(Some(fur)) = pelage_asset::fur_extension::read_carried_slice(bytes, &base(), "fuzz")
+    {
+        let _ = pelage_asset::fur_extension::with_fur(bytes, &fur);
+    }
     match import_slice(bytes, &base(), &options()) {
         Ok(model) => {
             let nodes = model.drawn_nodes();

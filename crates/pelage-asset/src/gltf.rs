@@ -43,6 +43,7 @@ mod scene;
 
 pub use accessor::AccessorError;
 pub use buffers::UriError;
+pub(crate) use document::split_glb;
 pub use document::{GlbError, SUPPORTED_EXTENSIONS};
 
 /// When to generate missing tangents with MikkTSpace.

@@ -5,6 +5,7 @@
 
 #![warn(missing_docs)]
 
+pub mod fur_extension;
 pub mod fur_output;
 pub mod fur_preset;
 pub mod gif;
