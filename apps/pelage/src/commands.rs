@@ -5,6 +5,7 @@ pub mod bake;
 pub mod bench;
 pub mod demo;
 pub mod export_creature;
+pub mod groom;
 pub mod info;
 pub mod pose;
 pub mod render;

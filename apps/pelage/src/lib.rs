@@ -35,6 +35,9 @@ pub enum Command {
     Adapters(commands::adapters::AdaptersArgs),
     /// Write the built-in procedural creature (skinned mesh, skeleton, clips) as a .glb file.
     ExportCreature(commands::export_creature::ExportCreatureArgs),
+    /// Put a groom (length, density, direction, clump, colour maps) and a fur preset into a
+    /// .glb (the PELAGE_fur extension): from PNG maps and brush strokes.
+    Groom(commands::groom::GroomArgs),
     /// Open the interactive viewer and fur design tool (a window).
     #[cfg(feature = "viewer")]
     View(commands::view::ViewArgs),
@@ -64,6 +67,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Bench(a) => commands::bench::run(a),
         Command::Demo(a) => commands::demo::run(a),
         Command::ExportCreature(a) => commands::export_creature::run(a),
+        Command::Groom(a) => commands::groom::run(a),
         #[cfg(feature = "viewer")]
         Command::View(a) => commands::view::run(a),
     }

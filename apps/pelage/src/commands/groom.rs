@@ -1,0 +1,466 @@
+//! `pelage groom`: puts a groom (length, density, direction, clump and colour maps) and a fur
+//! preset into a .glb as its `PELAGE_fur` extension. It starts from the fur the input carries,
+//! sets the maps given as PNG files (resampled to the groom's size), paints the brush strokes
+//! of a TOML file through a [`GroomCanvas`] of the model's furry primitives at rest, and writes
+//! a new .glb (never the input) atomically; `--export-maps` writes each map as PNG too.
+//!
+//! A strokes file:
+//!
+//! ```toml
+//! [[stroke]]
+//! brush = "density"        # comb, length, density, clump, color, smooth
+//! value = 0.0              # density/clump 0..1, length in look lengths, color [r, g, b]
+//!                          # (linear 0..1), smooth: the map's name; comb takes none
+//! at = ["b_Head_05"]       # node (joint) names, at the rest pose ...
+//! points = [[0.0, 1.0, 0.2]] # ... or points, model space at rest (one of the two)
+//! radius = 0.1             # fraction of the model's rest bounding-box diagonal
+//! strength = 1.0           # 0..1
+//! falloff = "smooth"       # constant, linear, smooth
+//! mirror_x = false         # also paint the stroke mirrored in x
+//! ```
+//!
+//! A comb lays the fur along its path, from the first point to the last: it needs two or more.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, bail};
+use clap::Args;
+use glam::{Mat4, Vec3};
+use pelage_asset::fur_extension::{self, CarriedFur};
+use pelage_asset::fur_preset;
+use pelage_asset::gltf::{ImportOptions, TangentPolicy};
+use pelage_asset::groom_maps;
+use pelage_core::groom::{
+    Brush, Falloff, Groom, GroomCanvas, MAX_LENGTH_SCALE, MAX_MAP_SIZE, MapKind, Stroke,
+};
+use pelage_core::mesh::Mesh;
+use pelage_core::model::Model;
+
+use crate::cli::{Size, parse_size};
+
+/// Map size when neither `--map-size` nor the input's groom nor a given map says one.
+pub const DEFAULT_MAP_SIZE: u32 = 512;
+/// Overlap (fraction of covered texels two triangles share) above which `groom` warns.
+pub const OVERLAP_WARNING: f32 = 0.05;
+
+#[derive(Debug, Args)]
+pub struct GroomArgs {
+    /// The .glb to groom (read only; a groom it carries is the starting point).
+    pub asset: PathBuf,
+    /// The .glb to write (must not be the input).
+    #[arg(long, short)]
+    pub out: PathBuf,
+    /// Length map (PNG, r: fraction of the groom's lengthMax).
+    #[arg(long)]
+    pub length_map: Option<PathBuf>,
+    /// Density map (PNG, r: 0 bald .. 1).
+    #[arg(long)]
+    pub density_map: Option<PathBuf>,
+    /// Direction map (RGB(A) PNG, a flow map: rg centred on 128 in the tangent frame).
+    #[arg(long)]
+    pub direction_map: Option<PathBuf>,
+    /// Clump map (PNG, r: clump strength).
+    #[arg(long)]
+    pub clump_map: Option<PathBuf>,
+    /// Colour map (RGB(A) PNG, sRGB tint).
+    #[arg(long)]
+    pub color_map: Option<PathBuf>,
+    /// A fur preset TOML file to carry (replacing the input's).
+    #[arg(long, conflicts_with = "fur")]
+    pub preset: Option<PathBuf>,
+    /// A built-in fur preset (or any spec `pelage render --fur` takes) to carry.
+    #[arg(long)]
+    pub fur: Option<String>,
+    /// Brush strokes to paint (TOML, `[[stroke]]` tables; see `pelage groom --help`).
+    #[arg(long)]
+    pub strokes: Option<PathBuf>,
+    /// Size of the groom's maps, WIDTHxHEIGHT (default: the input groom's, else the first
+    /// given map's, else 512x512); maps of another size are resampled.
+    #[arg(long, value_parser = parse_size)]
+    pub map_size: Option<Size>,
+    /// The longest the length map makes the fur, in look lengths (1..=16; default: the input
+    /// groom's, else 2).
+    #[arg(long)]
+    pub length_max: Option<f32>,
+    /// Also write each map of the result as PNG into this folder (length.png, density.png,
+    /// ...).
+    #[arg(long)]
+    pub export_maps: Option<PathBuf>,
+}
+
+/// One `[[stroke]]` of a strokes file.
+#[derive(Debug, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StrokeSpec {
+    brush: String,
+    value: Option<toml::Value>,
+    at: Option<Vec<String>>,
+    points: Option<Vec<[f32; 3]>>,
+    #[serde(default = "default_radius")]
+    radius: f32,
+    #[serde(default = "default_strength")]
+    strength: f32,
+    #[serde(default)]
+    falloff: Falloff,
+    #[serde(default)]
+    mirror_x: bool,
+}
+
+fn default_radius() -> f32 {
+    0.1
+}
+
+fn default_strength() -> f32 {
+    1.0
+}
+
+#[derive(Debug, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StrokesFile {
+    #[serde(default)]
+    stroke: Vec<StrokeSpec>,
+}
+
+/// Where each map's file was given.
+fn map_args(args: &GroomArgs) -> Vec<(MapKind, &Path)> {
+    [
+        (MapKind::Length, &args.length_map),
+        (MapKind::Density, &args.density_map),
+        (MapKind::Direction, &args.direction_map),
+        (MapKind::Clump, &args.clump_map),
+        (MapKind::Color, &args.color_map),
+    ]
+    .into_iter()
+    .filter_map(|(k, p)| p.as_deref().map(|p| (k, p)))
+    .collect()
+}
+
+/// The size of the first map `groom` has.
+fn groom_size(groom: &Groom) -> Option<(u32, u32)> {
+    MapKind::ALL
+        .iter()
+        .find_map(|&k| groom.map(k).map(|m| (m.width, m.height)))
+}
+
+/// Whether a mesh asks for no fur (pelage-render's rule: vertex colours whose alpha, the local
+/// fur length, is zero everywhere).
+fn bare(mesh: &Mesh) -> bool {
+    !mesh.colors.is_empty() && mesh.colors.iter().all(|c| c.w <= 0.0)
+}
+
+/// The furry primitives of the default scene at the rest pose, in world space (skinned at rest
+/// where skinned), normals welded as the fur's are.
+fn rest_meshes(model: &Model) -> Vec<Mesh> {
+    let m = model.evaluate(&model.pose(None, 0.0));
+    let mut out = Vec::new();
+    for node in model.drawn_nodes() {
+        let n = &model.hierarchy.nodes()[node];
+        let Some(mi) = n.mesh else { continue };
+        for p in &model.meshes[mi].primitives {
+            if p.mesh.triangle_count() == 0 || bare(&p.mesh) {
+                continue;
+            }
+            let welded = Mesh {
+                normals: pelage_core::edges::welded_normals(&p.mesh),
+                ..p.mesh.clone()
+            };
+            let mut posed = pelage_core::skinning::SkinnedVertices::default();
+            match n.skin {
+                Some(s) if model.is_skinned(node, p) => {
+                    pelage_core::skinning::skin(&welded, &m.joints[s], &mut posed)
+                }
+                _ => pelage_core::skinning::transform_rigid(&welded, &m.world[node], &mut posed),
+            }
+            out.push(Mesh {
+                positions: posed.positions,
+                normals: posed.normals,
+                tangents: posed.tangents,
+                ..welded
+            });
+        }
+    }
+    out
+}
+
+/// The strokes of `path`, in model space (radius from a fraction of `diagonal`).
+fn read_strokes(
+    path: &Path,
+    model: &Model,
+    diagonal: f32,
+    length_max: f32,
+) -> anyhow::Result<Vec<Stroke>> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("{}: cannot read the strokes", path.display()))?;
+    let file: StrokesFile =
+        toml::from_str(&text).with_context(|| format!("{}: not a strokes file", path.display()))?;
+    let world = model.evaluate(&model.pose(None, 0.0)).world;
+    let mut out = Vec::new();
+    for (i, s) in file.stroke.iter().enumerate() {
+        let at = |msg: String| anyhow::anyhow!("{}: stroke {}: {msg}", path.display(), i + 1);
+        let number = |range: std::ops::RangeInclusive<f32>| -> anyhow::Result<f32> {
+            let v = s
+                .value
+                .as_ref()
+                .and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
+                .ok_or_else(|| at(format!("brush {} needs a number `value`", s.brush)))?
+                as f32;
+            if !(v.is_finite() && range.contains(&v)) {
+                return Err(at(format!(
+                    "value {v} is out of range {}..={}",
+                    range.start(),
+                    range.end()
+                )));
+            }
+            Ok(v)
+        };
+        let brush = match s.brush.as_str() {
+            "comb" => {
+                if s.value.is_some() {
+                    return Err(at("a comb takes no `value` (it follows its points)".into()));
+                }
+                Brush::Comb
+            }
+            "length" => Brush::Length(number(0.0..=length_max)?),
+            "density" => Brush::Density(number(0.0..=1.0)?),
+            "clump" => Brush::Clump(number(0.0..=1.0)?),
+            "color" => {
+                let c: Option<[f32; 3]> = s.value.clone().and_then(|v| v.try_into().ok());
+                let c = c.ok_or_else(|| at("brush color needs `value = [r, g, b]`".into()))?;
+                if c.iter()
+                    .any(|x| !(x.is_finite() && (0.0..=1.0).contains(x)))
+                {
+                    return Err(at(format!("colour {c:?} is out of range 0..=1")));
+                }
+                Brush::Color(c)
+            }
+            "smooth" => {
+                let name = s.value.as_ref().and_then(|v| v.as_str()).unwrap_or("");
+                let kind = MapKind::ALL.into_iter().find(|k| k.name() == name);
+                Brush::Smooth(kind.ok_or_else(|| {
+                    at(format!(
+                        "brush smooth needs `value` = the map to smooth (length, density, \
+                         direction, clump, color), not {:?}",
+                        s.value
+                            .as_ref()
+                            .map(ToString::to_string)
+                            .unwrap_or_default()
+                    ))
+                })?)
+            }
+            other => {
+                return Err(at(format!(
+                    "unknown brush {other:?} (comb, length, density, clump, color, smooth)"
+                )));
+            }
+        };
+        let points: Vec<Vec3> = match (&s.at, &s.points) {
+            (Some(_), Some(_)) => return Err(at("give `at` or `points`, not both".into())),
+            (None, None) => return Err(at("give `at` (node names) or `points`".into())),
+            (Some(names), None) => {
+                let mut v = Vec::new();
+                for name in names {
+                    let nodes = model.hierarchy.nodes();
+                    let k = nodes
+                        .iter()
+                        .position(|n| n.name.as_deref() == Some(name.as_str()))
+                        .ok_or_else(|| {
+                            let some: Vec<&str> = nodes
+                                .iter()
+                                .filter_map(|n| n.name.as_deref())
+                                .take(8)
+                                .collect();
+                            at(format!(
+                                "no node named {name:?} (the model's nodes include: {}{})",
+                                some.join(", "),
+                                if nodes.len() > 8 { ", ..." } else { "" }
+                            ))
+                        })?;
+                    v.push(world[k].w_axis.truncate());
+                }
+                v
+            }
+            (None, Some(p)) => {
+                let v: Vec<Vec3> = p.iter().map(|&p| Vec3::from(p)).collect();
+                if v.iter().any(|p| !p.is_finite()) {
+                    return Err(at("a point is not finite".into()));
+                }
+                v
+            }
+        };
+        if points.is_empty() {
+            return Err(at("no points".into()));
+        }
+        if brush == Brush::Comb && points.len() < 2 {
+            return Err(at(format!(
+                "a comb needs two or more points (it lays the fur from the first to the \
+                 last); got {}",
+                points.len()
+            )));
+        }
+        if !(s.radius.is_finite() && s.radius > 0.0 && s.radius <= 10.0) {
+            return Err(at(format!(
+                "radius {} is out of range (0, 10] (a fraction of the bounding-box diagonal)",
+                s.radius
+            )));
+        }
+        if !(s.strength.is_finite() && (0.0..=1.0).contains(&s.strength)) {
+            return Err(at(format!("strength {} is out of range 0..=1", s.strength)));
+        }
+        out.push(Stroke {
+            brush,
+            points,
+            radius: s.radius * diagonal,
+            strength: s.strength,
+            falloff: s.falloff,
+            mirror_x: s.mirror_x,
+        });
+    }
+    Ok(out)
+}
+
+/// Whether `a` and `b` are the same file (or, for one that does not exist yet, the same path).
+fn same_file(a: &Path, b: &Path) -> bool {
+    match (a.canonicalize(), b.canonicalize()) {
+        (Ok(x), Ok(y)) => x == y,
+        _ => a == b,
+    }
+}
+
+pub fn run(args: GroomArgs) -> anyhow::Result<()> {
+    let input = &args.asset;
+    if same_file(input, &args.out) {
+        bail!(
+            "{}: --out is the input; write the groomed file elsewhere (inputs are never \
+             overwritten)",
+            args.out.display()
+        );
+    }
+    if let Some(s) = args.map_size
+        && (s.width > MAX_MAP_SIZE || s.height > MAX_MAP_SIZE)
+    {
+        bail!(
+            "--map-size {}x{}: a groom map is at most {MAX_MAP_SIZE} a side",
+            s.width,
+            s.height
+        );
+    }
+    if let Some(l) = args.length_max
+        && !(l.is_finite() && (1.0..=MAX_LENGTH_SCALE).contains(&l))
+    {
+        bail!("--length-max {l} is out of range 1..={MAX_LENGTH_SCALE}");
+    }
+    let options = ImportOptions {
+        load_images: false,
+        tangents: TangentPolicy::Always,
+        ..Default::default()
+    };
+    let model = pelage_asset::gltf::import(input, &options)?;
+    let carried = fur_extension::read_carried(input)?;
+    let (mut groom, mut preset) = match carried {
+        Some(c) => (c.groom, c.preset),
+        None => (Groom::default(), None),
+    };
+    if let Some(l) = args.length_max {
+        groom.length_max = l;
+    }
+    let mut given = Vec::new();
+    for (kind, path) in map_args(&args) {
+        given.push((kind, groom_maps::read_map(path, kind)?));
+    }
+    let size = args
+        .map_size
+        .map(|s| (s.width, s.height))
+        .or_else(|| groom_size(&groom))
+        .or_else(|| given.first().map(|(_, m)| (m.width, m.height)));
+    if args.map_size.is_some()
+        && let Some(size) = size
+    {
+        // The whole groom at the size asked for.
+        for kind in MapKind::ALL {
+            if let Some(m) = groom.map_mut(kind).take() {
+                groom.set_map(kind, m, Some(size));
+            }
+        }
+    }
+    for (kind, map) in given {
+        groom.set_map(kind, map, size);
+    }
+    let mut painted = Vec::new();
+    if let Some(strokes_path) = &args.strokes {
+        let rest = pelage_render::posed_bounds(&model, &model.pose(None, 0.0));
+        let strokes = read_strokes(strokes_path, &model, rest.diagonal(), groom.length_max)?;
+        let meshes = rest_meshes(&model);
+        if meshes.is_empty() {
+            bail!("{}: no furry primitive to paint on", input.display());
+        }
+        let (w, h) = size.unwrap_or((DEFAULT_MAP_SIZE, DEFAULT_MAP_SIZE));
+        let parts: Vec<(&Mesh, Mat4)> = meshes.iter().map(|m| (m, Mat4::IDENTITY)).collect();
+        let canvas = GroomCanvas::new(&parts, w, h);
+        if canvas.covered == 0 {
+            bail!(
+                "{}: the furry primitives cover no texel of a {w}x{h} map (no texture \
+                 coordinates, normals or tangents?)",
+                input.display()
+            );
+        }
+        if canvas.overlap() > OVERLAP_WARNING {
+            eprintln!(
+                "warning: {}: {:.0}% of the texels the mesh covers are covered twice or more \
+                 (mirrored or overlapping UV islands): both sides share texels, so a stroke \
+                 on one side paints the other too",
+                input.display(),
+                canvas.overlap() * 100.0
+            );
+        }
+        for s in &strokes {
+            painted.push((s.brush.map(), canvas.paint(&mut groom, s)));
+        }
+    }
+    let preset_spec = match (&args.preset, &args.fur) {
+        (Some(p), _) => Some(p.display().to_string()),
+        (None, Some(f)) => Some(f.clone()),
+        (None, None) => None,
+    };
+    if let Some(spec) = preset_spec {
+        preset = Some(fur_preset::load(&spec)?);
+    }
+    let fur = CarriedFur { groom, preset };
+    fur_extension::write_with_fur(input, &args.out, &fur)?;
+    if let Some(dir) = &args.export_maps {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        for kind in MapKind::ALL {
+            if let Some(m) = fur.groom.map(kind) {
+                groom_maps::write_map(&dir.join(format!("{}.png", kind.name())), m)?;
+            }
+        }
+    }
+    let maps: Vec<String> = MapKind::ALL
+        .iter()
+        .filter_map(|&k| {
+            fur.groom
+                .map(k)
+                .map(|m| format!("{} {}x{}", k.name(), m.width, m.height))
+        })
+        .collect();
+    println!(
+        "wrote {}: groom [{}], lengthMax {}, preset {}{}",
+        args.out.display(),
+        if maps.is_empty() {
+            "no maps".to_owned()
+        } else {
+            maps.join(", ")
+        },
+        fur.groom.length_max,
+        fur.preset.as_ref().map_or("none", |p| p.source.as_str()),
+        if painted.is_empty() {
+            String::new()
+        } else {
+            let s: Vec<String> = painted
+                .iter()
+                .map(|(k, n)| format!("{} {n} texels", k.name()))
+                .collect();
+            format!("; {} stroke(s): {}", painted.len(), s.join(", "))
+        }
+    );
+    Ok(())
+}
