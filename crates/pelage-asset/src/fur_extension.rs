@@ -409,7 +409,7 @@ fn read_preset(p: &Value, name: &str) -> Result<FurPreset, ExtProblem> {
         .map_err(|e| field(format!("{ppath}.dynamics"), e.to_string()))?;
     let source = match p.get("name") {
         None => format!("the fur preset carried by {name}"),
-        Some(Value::String(s)) => format!("{s} (carried by {name})"),
+        Some(Value::String(s)) => s.clone(),
         Some(v) => {
             return Err(field(
                 format!("{ppath}.name"),
@@ -838,11 +838,7 @@ mod tests {
         assert_eq!(p.params, q.params);
         assert_eq!(p.look, q.look);
         assert_eq!(p.dynamics, q.dynamics);
-        assert!(
-            p.source.contains("fox") && p.source.contains("test.glb"),
-            "{}",
-            p.source
-        );
+        assert_eq!(p.source, q.source);
         // The container holds together and the old content is all there.
         assert_eq!(
             u32::from_le_bytes(glb[8..12].try_into().unwrap()) as usize,

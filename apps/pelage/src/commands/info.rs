@@ -1,6 +1,7 @@
 //! `pelage info`: what a glTF asset holds — meshes, primitives, triangles, vertices, skins,
 //! joints, clips with durations, materials, textures, cameras, lights — the extensions the file
-//! uses and those pelage ignores, and the importer's repairs and warnings, as text or (with
+//! uses and those pelage ignores, the fur the file carries (PELAGE_fur: the groom's maps and
+//! sizes, lengthMax, the preset), and the importer's repairs and warnings, as text or (with
 //! --json) as a JSON object.
 
 use std::path::PathBuf;
@@ -46,6 +47,63 @@ pub struct Info {
     /// Invalid data the importer repaired.
     pub repairs: Vec<String>,
     pub warnings: Vec<String>,
+    /// The fur the file carries (its PELAGE_fur extension), if any.
+    pub fur: Option<FurInfo>,
+}
+
+/// The fur a file carries.
+#[derive(Debug, Serialize)]
+pub struct FurInfo {
+    /// The groom's maps: name, width and height.
+    pub maps: Vec<MapInfo>,
+    /// The longest the length map makes the fur, in look lengths.
+    pub length_max: f32,
+    /// The carried preset, if any.
+    pub preset: Option<PresetInfo>,
+}
+
+#[derive(Debug, Serialize)]
+pub struct MapInfo {
+    pub map: String,
+    pub width: u32,
+    pub height: u32,
+}
+
+#[derive(Debug, Serialize)]
+pub struct PresetInfo {
+    /// Where the preset came from when the file was groomed.
+    pub name: String,
+    pub shells: u32,
+    /// Fur length, fraction of the rest bounding-box diagonal.
+    pub length: f32,
+    pub strands: u32,
+    pub density: u32,
+    pub dynamics: bool,
+}
+
+/// What `fur` holds, for [`Info::fur`].
+pub fn describe_fur(fur: &pelage_asset::fur_extension::CarriedFur) -> FurInfo {
+    FurInfo {
+        maps: pelage_core::groom::MapKind::ALL
+            .iter()
+            .filter_map(|&k| {
+                fur.groom.map(k).map(|m| MapInfo {
+                    map: k.name().to_owned(),
+                    width: m.width,
+                    height: m.height,
+                })
+            })
+            .collect(),
+        length_max: fur.groom.length_max,
+        preset: fur.preset.as_ref().map(|p| PresetInfo {
+            name: p.source.clone(),
+            shells: p.look.shells,
+            length: p.look.length,
+            strands: p.look.strands,
+            density: p.params.density,
+            dynamics: p.dynamics.enabled,
+        }),
+    }
 }
 
 #[derive(Debug, Serialize)]
@@ -147,6 +205,7 @@ pub fn describe(model: &Model, name: String) -> Info {
         extensions_ignored: model.notes.extensions_ignored.clone(),
         repairs: model.notes.repairs.clone(),
         warnings: model.warnings.clone(),
+        fur: None,
     }
 }
 
@@ -229,6 +288,44 @@ fn text(i: &Info) -> String {
         list(&i.extensions_used),
         list(&i.extensions_ignored)
     );
+    match &i.fur {
+        None => {
+            let _ = writeln!(s, "fur        none carried");
+        }
+        Some(f) => {
+            let maps: Vec<String> = (f.maps.iter())
+                .map(|m| format!("{} {}x{}", m.map, m.width, m.height))
+                .collect();
+            let _ = writeln!(
+                s,
+                "fur        PELAGE_fur: groom maps [{}], lengthMax {}",
+                if maps.is_empty() {
+                    "none".to_owned()
+                } else {
+                    maps.join(", ")
+                },
+                f.length_max
+            );
+            match &f.preset {
+                None => {
+                    let _ = writeln!(s, "  preset: none");
+                }
+                Some(p) => {
+                    let _ = writeln!(
+                        s,
+                        "  preset: {}: {} shells, length {}, {} strands, {} hairs/tile, \
+                         dynamics {}",
+                        p.name,
+                        p.shells,
+                        p.length,
+                        p.strands,
+                        p.density,
+                        if p.dynamics { "on" } else { "off" }
+                    );
+                }
+            }
+        }
+    }
     let _ = writeln!(s, "repairs    {}", i.repairs.len());
     for r in &i.repairs {
         let _ = writeln!(s, "  {r}");
@@ -247,7 +344,10 @@ pub fn run(args: InfoArgs) -> anyhow::Result<()> {
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let info = describe(&model, name);
+    let mut info = describe(&model, name);
+    info.fur = pelage_asset::fur_extension::read_carried(&args.asset)?
+        .as_ref()
+        .map(describe_fur);
     if args.json {
         println!("{}", serde_json::to_string_pretty(&info)?);
     } else {

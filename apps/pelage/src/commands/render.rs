@@ -135,7 +135,9 @@ pub struct RenderArgs {
     /// With --frames: also write the frames as an animated GIF, anim.gif in the --out folder.
     #[arg(long)]
     pub gif: bool,
-    /// Grow fur: a built-in bake preset, a FurParams TOML, or a fur preset TOML.
+    /// Grow fur: a built-in bake preset, a FurParams TOML, or a fur preset TOML. Without it, an
+    /// asset that carries fur (PELAGE_fur, see `pelage groom`) grows its own; with it, this
+    /// preset replaces the carried one and the carried groom still applies.
     #[arg(long)]
     pub fur: Option<String>,
     /// Draw without fur even when --fur is given.
@@ -475,6 +477,12 @@ fn build_subject(
     renderer: &Renderer,
     args: &RenderArgs,
 ) -> anyhow::Result<(Subject, f32)> {
+    // The fur an asset carries (PELAGE_fur): its preset unless --fur says another, its groom
+    // whatever the preset.
+    let carried = match &args.asset {
+        Some(path) if !args.no_fur => pelage_asset::fur_extension::read_carried(path)?,
+        _ => None,
+    };
     let mut subject = match &args.asset {
         None => shape_subject(ctx, renderer, args.mesh.into()),
         Some(path) => {
@@ -487,7 +495,9 @@ fn build_subject(
                 ),
                 None => None,
             };
-            let furry = args.fur.is_some() && !args.no_fur;
+            let carries =
+                (carried.as_ref()).is_some_and(|c| c.preset.is_some() || !c.groom.is_empty());
+            let furry = (args.fur.is_some() || carries) && !args.no_fur;
             let gpu = GpuModel::new(ctx, renderer, &model, furry);
             if gpu.parts.is_empty() {
                 bail!("{}: the default scene draws no triangles", path.display());
@@ -501,10 +511,31 @@ fn build_subject(
             }
         }
     };
-    let Some(spec) = args.fur.as_deref().filter(|_| !args.no_fur) else {
-        return Ok((subject, 0.0));
+    let (groom, carried_preset) = match carried {
+        Some(c) => (Some(c.groom).filter(|g| !g.is_empty()), c.preset),
+        None => (None, None),
     };
-    let mut preset = fur_preset::load(spec)?;
+    let mut preset = match (args.fur.as_deref().filter(|_| !args.no_fur), carried_preset) {
+        (Some(spec), _) => fur_preset::load(spec)?,
+        (None, Some(p)) => p,
+        (None, None) if groom.is_some() => {
+            eprintln!(
+                "note: {} carries a groom but no fur preset; drawing the default fur under it \
+                 (--fur chooses one)",
+                args.asset
+                    .as_deref()
+                    .unwrap_or(std::path::Path::new(""))
+                    .display()
+            );
+            fur_preset::FurPreset {
+                source: "the default fur".into(),
+                params: pelage_core::fur::FurParams::default(),
+                look: pelage_core::fur_look::FurLook::default(),
+                dynamics: pelage_core::dynamics::FurDynamics::default(),
+            }
+        }
+        (None, None) => return Ok((subject, 0.0)),
+    };
     if args.reference {
         preset.look.shells = pelage_core::fur_look::FurLook::MAX_SHELLS;
     }
@@ -604,7 +635,7 @@ fn build_subject(
                 params: &bake.params,
                 look: &preset.look,
                 dynamics: &dynamics,
-                groom: None,
+                groom: groom.as_ref(),
             };
             let rest = posed_bounds(model, &model.pose(*clip, args.time));
             gpu.dress(ctx, renderer, model, &coat, &rest)?;
