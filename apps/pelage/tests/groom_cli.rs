@@ -330,7 +330,7 @@ fn edit_glb(glb: &[u8], f: impl FnOnce(&mut serde_json::Value)) -> Vec<u8> {
     let mut doc: serde_json::Value = serde_json::from_slice(&glb[20..20 + jl]).unwrap();
     f(&mut doc);
     let mut json = serde_json::to_vec(&doc).unwrap();
-    while json.len() % 4 != 0 {
+    while !json.len().is_multiple_of(4) {
         json.push(b' ');
     }
     let rest = &glb[20 + jl..];

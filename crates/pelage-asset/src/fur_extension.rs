@@ -907,7 +907,8 @@ mod tests {
     #[test]
     fn bad_extension_fields_are_named_by_their_json_path() {
         let glb = with_fur(&plain_glb(), &fur()).unwrap();
-        let cases: Vec<(Box<dyn FnOnce(&mut Value)>, &str)> = vec![
+        type Edit = Box<dyn FnOnce(&mut Value)>;
+        let cases: Vec<(Edit, &str)> = vec![
             (
                 Box::new(|d| d["extensions"][EXTENSION]["groom"]["density"]["image"] = json!(7)),
                 "extensions.PELAGE_fur.groom.density.image: 7 is out of range (3 images)",
