@@ -5,11 +5,13 @@
 
 #![warn(missing_docs)]
 
+pub mod fur_extension;
 pub mod fur_output;
 pub mod fur_preset;
 pub mod gif;
 pub mod glb_writer;
 pub mod gltf;
+pub mod groom_maps;
 pub mod ktx2_writer;
 pub mod output;
 pub mod scene_export;
