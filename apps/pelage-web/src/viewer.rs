@@ -130,7 +130,7 @@ impl Viewer {
                 bytes.len()
             ));
         }
-        let options = ImportOptions::default();
+        let options = ImportOptions::for_fur();
         // A dropped file has no folder: external buffers and images cannot be found, and the
         // import says so, naming the URI.
         let model = pelage_asset::gltf::import_slice(bytes, Path::new("."), &options)

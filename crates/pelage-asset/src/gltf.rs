@@ -71,6 +71,18 @@ pub struct ImportOptions {
     pub max_image_side: u32,
 }
 
+impl ImportOptions {
+    /// For a model that grows fur: tangents for every primitive (MikkTSpace where the file has
+    /// none), since the fur's tangent frame lays the groom's comb and orients the hair's
+    /// highlight, whether or not the skin is normal mapped.
+    pub fn for_fur() -> ImportOptions {
+        ImportOptions {
+            tangents: TangentPolicy::Always,
+            ..ImportOptions::default()
+        }
+    }
+}
+
 impl Default for ImportOptions {
     fn default() -> Self {
         ImportOptions {

@@ -486,7 +486,7 @@ fn build_subject(
     let mut subject = match &args.asset {
         None => shape_subject(ctx, renderer, args.mesh.into()),
         Some(path) => {
-            let model = pelage_asset::gltf::import(path, &ImportOptions::default())?;
+            let model = pelage_asset::gltf::import(path, &ImportOptions::for_fur())?;
             let clip = match &args.clip {
                 Some(key) => Some(
                     model

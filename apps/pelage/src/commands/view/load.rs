@@ -39,7 +39,7 @@ pub fn load(path: Option<&Path>) -> anyhow::Result<Loaded> {
             path.display()
         );
     }
-    let model = pelage_asset::gltf::import(path, &ImportOptions::default())?;
+    let model = pelage_asset::gltf::import(path, &ImportOptions::for_fur())?;
     let drawn: usize = model
         .drawn_nodes()
         .into_iter()
