@@ -133,6 +133,9 @@ pub struct Street {
     pub dynamics: bool,
     /// Strands drawn (the hybrid: faded in as the fur's size on screen says).
     pub strands: bool,
+    /// The subject wears a full groom (every map, 512x512: [`crate::suite`]'s `bench_groom`)
+    /// instead of the neutral one.
+    pub groomed: bool,
 }
 
 impl Street {
@@ -148,6 +151,7 @@ impl Street {
         herd: 0,
         dynamics: false,
         strands: false,
+        groomed: false,
     };
 }
 
@@ -664,6 +668,18 @@ pub static SCENES: &[Scene] = &[
         }),
     ),
     Scene::new(
+        "fur_groomed",
+        "groomed",
+        Title::Fixed("fur: 16 shells + fins + shadows, groomed (5 maps, 512x512)"),
+        "Scene (1) with a full groom: length, density, direction, clump and colour maps of \
+         512x512 sampled by every technique (against the neutral 1x1 groom of scene (1)): what \
+         grooming costs a frame.",
+        Draw::Street(Street {
+            groomed: true,
+            ..FUR
+        }),
+    ),
+    Scene::new(
         "fill_probe",
         "probe",
         Title::Probe,
@@ -744,7 +760,7 @@ mod tests {
     #[test]
     fn the_table_is_the_suite() {
         // The report's scenes: the CLI's tests read them in this order.
-        assert_eq!(SCENES.len(), 30);
+        assert_eq!(SCENES.len(), 31);
         assert_eq!(
             find("herd_50").and_then(|s| s.street()).map(|s| s.herd),
             Some(HERD)

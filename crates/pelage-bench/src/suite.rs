@@ -239,6 +239,8 @@ pub fn run(options: &Options, progress: &mut OnProgress<'_>) -> anyhow::Result<B
         options.default_strands
     };
     let mut grown = false;
+    // Whether the subject wears bench_groom now.
+    let mut groomed = false;
     let mut dynamics_scaling = None;
     let mut probe_invocations = None;
 
@@ -256,6 +258,11 @@ pub fn run(options: &Options, progress: &mut OnProgress<'_>) -> anyhow::Result<B
         let (timing, still_image) = match &scene.draw {
             Draw::Street(street) => {
                 b.set_street(street);
+                if street.groomed != groomed {
+                    let groom = street.groomed.then(|| bench_groom(&model));
+                    (b.gpu).set_groom(b.ctx, &b.renderer, &model, &textures, groom.as_ref());
+                    groomed = street.groomed;
+                }
                 if street.dynamics != fur_moves {
                     let params = if street.dynamics { &moving } else { &still };
                     dress_subject(
@@ -799,5 +806,30 @@ impl Bench<'_> {
                 fur.set_shells(&self.ctx.queue, &look);
             }
         }
+    }
+}
+
+/// A full groom for the subject: every map at 512x512, near neutral (the fur stays the fur the
+/// scored scenes draw, give or take) but varying texel to texel, so that every technique
+/// samples real maps. Deterministic.
+fn bench_groom(model: &Model) -> pelage_core::groom::Groom {
+    use pelage_core::groom::{Groom, GroomMap};
+    let _ = model;
+    const N: u32 = 512;
+    let map = |f: &dyn Fn(u32, u32) -> [u8; 4]| GroomMap {
+        width: N,
+        height: N,
+        texels: (0..N * N).flat_map(|i| f(i % N, i / N)).collect(),
+    };
+    let wave = |x: u32, y: u32, k: u32| ((x * 7 + y * 13 + k) % 32) as u8;
+    Groom {
+        length: Some(map(&|x, y| [112 + wave(x, y, 0), 0, 0, 255])),
+        length_max: 2.0,
+        density: Some(map(&|x, y| [224 + wave(x, y, 5), 0, 0, 255])),
+        direction: Some(map(&|x, y| {
+            [112 + wave(x, y, 3), 112 + wave(y, x, 9), 0, 255]
+        })),
+        clump: Some(map(&|x, y| [wave(x, y, 1) * 4, 0, 0, 255])),
+        color: Some(map(&|x, y| [255, 240 + wave(x, y, 2) / 2, 240, 255])),
     }
 }
