@@ -11,6 +11,7 @@ fn main() -> std::process::ExitCode {
         &[
             pelage_test::tests!(Display:
                 a_scripted_session_edits_saves_and_survives_a_bad_drop,
+                a_scripted_groom_paints_a_bald_patch_saves_and_undoes,
                 scripted_view_shows_the_creature_and_the_panel,
                 scripted_view_runs_on_gl_too,
             ),
@@ -370,4 +371,207 @@ fn a_bad_setting_is_an_error_naming_the_key() {
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{stderr}");
     assert!(stderr.contains("curliness"), "{stderr}");
+}
+
+/// The density map a groomed .glb carries.
+fn carried_density(path: &std::path::Path) -> Option<pelage_core::groom::GroomMap> {
+    let fur = pelage_asset::fur_extension::read_carried(path)
+        .unwrap_or_else(|e| panic!("{e}"))
+        .unwrap_or_else(|| panic!("{} carries no fur", path.display()));
+    fur.groom.density
+}
+
+fn zeros(m: &pelage_core::groom::GroomMap) -> usize {
+    m.texels.chunks_exact(4).filter(|t| t[0] == 0).count()
+}
+
+/// Grooming in the viewer, by script: two bald patches painted on the Fox (head and tail)
+/// through the brush's stroke path, the view changes; "Save .glb" writes a groomed copy whose
+/// density map is what `pelage groom` paints for the same strokes; Undo takes the tail patch
+/// away again (and Redo brings it back); the saved file opens in the viewer with its groom and
+/// preset; a stroke at a node the Fox lacks fails the run naming the step.
+fn a_scripted_groom_paints_a_bald_patch_saves_and_undoes() {
+    let fox = pelage_test::gltf_assets().join("Fox/Fox.glb");
+    assert!(fox.is_file(), "missing test model {}", fox.display());
+    let fox_bytes = std::fs::read(&fox).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let p = |name: &str| d.join(name).to_string_lossy().replace('\\', "/");
+    let head = r#"{ brush = "density", value = 0.0, at = ["b_Head_05"], radius = 0.15, strength = 1.0, falloff = "constant" }"#;
+    let tail = r#"{ brush = "density", value = 0.0, at = ["b_Tail02_013", "b_Tail03_014"], radius = 0.08, falloff = "constant" }"#;
+    let script = format!(
+        r#"
+[[step]]
+wait = "bake"
+[[step]]
+click = "Pause"
+[[step]]
+frames = 2
+[[step]]
+screenshot = "{before}"
+[[step]]
+frames = 2
+[[step]]
+screenshot = "{again}"
+[[step]]
+stroke = {head}
+[[step]]
+stroke = {tail}
+[[step]]
+frames = 2
+[[step]]
+screenshot = "{after}"
+[[step]]
+type = {{ widget = "groom path", text = "{both}" }}
+[[step]]
+click = "Save .glb"
+[[step]]
+type = {{ widget = "maps folder", text = "{maps}" }}
+[[step]]
+click = "Export maps"
+[[step]]
+click = "Undo"
+[[step]]
+type = {{ widget = "groom path", text = "{undone}" }}
+[[step]]
+click = "Save .glb"
+[[step]]
+click = "Redo"
+[[step]]
+type = {{ widget = "groom path", text = "{redone}" }}
+[[step]]
+click = "Save .glb"
+"#,
+        before = p("before.png"),
+        again = p("again.png"),
+        after = p("after.png"),
+        both = p("both.glb"),
+        maps = p("maps"),
+        undone = p("undone.glb"),
+        redone = p("redone.glb"),
+    );
+    let script_path = d.join("groom.toml");
+    std::fs::write(&script_path, script).unwrap();
+    let small = [
+        "--set",
+        "density=3000",
+        "--set",
+        "width=64",
+        "--set",
+        "height=64",
+        "--set",
+        "look.shells=6",
+    ];
+    let o = pelage()
+        .arg("view")
+        .arg(&fox)
+        .args(["--size", "720x480", "--script"])
+        .arg(&script_path)
+        .args(small)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "stdout: {stdout}\nstderr: {stderr}");
+    assert!(stdout.contains("painted a density stroke"), "{stdout}");
+    assert_eq!(std::fs::read(&fox).unwrap(), fox_bytes, "the input changed");
+
+    // The view: still between the two shots before, changed by the strokes.
+    let img = |n: &str| image::open(d.join(n)).unwrap().to_rgba8();
+    let (before, again, after) = (img("before.png"), img("again.png"), img("after.png"));
+    let (w, h) = before.dimensions();
+    let still = mean_diff(&before, &again, w / 2..w - 10, 10..h - 80);
+    let painted = mean_diff(&before, &after, w / 2..w - 10, 10..h - 80);
+    assert!(
+        painted > 0.08 && painted > still * 4.0 + 0.05,
+        "the strokes did not change the view: {painted:.3} (unpainted frames differ by {still:.3})"
+    );
+
+    // Saved: bald where painted, as `pelage groom` paints the same strokes.
+    let both = carried_density(&d.join("both.glb")).expect("a density map");
+    let n_both = zeros(&both);
+    assert!(n_both > 50, "{n_both} bald texels");
+    assert!(
+        both.texels.chunks_exact(4).filter(|t| t[0] == 255).count() > n_both,
+        "the whole Fox went bald"
+    );
+    std::fs::write(
+        d.join("strokes.toml"),
+        format!("stroke = [{head}, {tail}]\n"),
+    )
+    .unwrap();
+    let cli = pelage()
+        .arg("groom")
+        .arg(&fox)
+        .arg("--out")
+        .arg(d.join("cli.glb"))
+        .arg("--strokes")
+        .arg(d.join("strokes.toml"))
+        .output()
+        .unwrap();
+    assert!(
+        cli.status.success(),
+        "{}",
+        String::from_utf8_lossy(&cli.stderr)
+    );
+    assert_eq!(
+        carried_density(&d.join("cli.glb")).as_ref(),
+        Some(&both),
+        "the viewer's strokes differ from pelage groom's"
+    );
+    // The exported map is the saved one.
+    let exported = pelage_asset::groom_maps::read_map(
+        &d.join("maps/density.png"),
+        pelage_core::groom::MapKind::Density,
+    )
+    .unwrap();
+    assert_eq!(exported, both);
+
+    // Undo took the tail's patch away, and only it; redo brought it back.
+    let undone = carried_density(&d.join("undone.glb")).expect("a density map");
+    let n_undone = zeros(&undone);
+    assert!(n_undone > 0 && n_undone < n_both, "{n_undone} vs {n_both}");
+    for (a, b) in undone
+        .texels
+        .chunks_exact(4)
+        .zip(both.texels.chunks_exact(4))
+    {
+        assert!(a[0] >= b[0], "undo painted something");
+    }
+    assert_eq!(carried_density(&d.join("redone.glb")), Some(both.clone()));
+
+    // The saved file opens with its groom (and its preset: its shells), and saves it again;
+    // a stroke at a node the Fox lacks then fails the run, naming the step.
+    let script = format!(
+        r#"
+[[step]]
+wait = "bake"
+[[step]]
+type = {{ widget = "groom path", text = "{resaved}" }}
+[[step]]
+click = "Save .glb"
+[[step]]
+stroke = {{ brush = "clump", value = 0.5, at = ["b_Nose_99"] }}
+"#,
+        resaved = p("resaved.glb"),
+    );
+    std::fs::write(&script_path, script).unwrap();
+    let o = pelage()
+        .arg("view")
+        .arg(d.join("both.glb"))
+        .args(["--size", "480x320", "--script"])
+        .arg(&script_path)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("step 4") && stderr.contains("b_Nose_99"),
+        "{stderr}"
+    );
+    let resaved = pelage_asset::fur_extension::read_carried(&d.join("resaved.glb"))
+        .unwrap()
+        .unwrap();
+    assert_eq!(resaved.groom.density, Some(both));
+    assert_eq!(resaved.preset.unwrap().look.shells, 6);
 }

@@ -30,6 +30,7 @@ use pelage_asset::fur_extension::{self, CarriedFur};
 use pelage_asset::fur_preset;
 use pelage_asset::gltf::{ImportOptions, TangentPolicy};
 use pelage_asset::groom_maps;
+use pelage_core::animation::Pose;
 use pelage_core::groom::{
     Brush, Falloff, Groom, GroomCanvas, MAX_LENGTH_SCALE, MAX_MAP_SIZE, MapKind, Stroke,
 };
@@ -88,22 +89,22 @@ pub struct GroomArgs {
     pub export_maps: Option<PathBuf>,
 }
 
-/// One `[[stroke]]` of a strokes file.
-#[derive(Debug, serde::Deserialize)]
+/// One `[[stroke]]` of a strokes file (and of a viewer script's `stroke` step).
+#[derive(Debug, Clone, PartialEq, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
-struct StrokeSpec {
-    brush: String,
-    value: Option<toml::Value>,
-    at: Option<Vec<String>>,
-    points: Option<Vec<[f32; 3]>>,
+pub struct StrokeSpec {
+    pub brush: String,
+    pub value: Option<toml::Value>,
+    pub at: Option<Vec<String>>,
+    pub points: Option<Vec<[f32; 3]>>,
     #[serde(default = "default_radius")]
-    radius: f32,
+    pub radius: f32,
     #[serde(default = "default_strength")]
-    strength: f32,
+    pub strength: f32,
     #[serde(default)]
-    falloff: Falloff,
+    pub falloff: Falloff,
     #[serde(default)]
-    mirror_x: bool,
+    pub mirror_x: bool,
 }
 
 fn default_radius() -> f32 {
@@ -149,9 +150,15 @@ fn bare(mesh: &Mesh) -> bool {
 }
 
 /// The furry primitives of the default scene at the rest pose, in world space (skinned at rest
-/// where skinned), normals welded as the fur's are.
-fn rest_meshes(model: &Model) -> Vec<Mesh> {
-    let m = model.evaluate(&model.pose(None, 0.0));
+/// where skinned), normals welded as the fur's are: what a [`GroomCanvas`] is made of.
+pub fn rest_meshes(model: &Model) -> Vec<Mesh> {
+    posed_furry_meshes(model, &model.pose(None, 0.0))
+}
+
+/// [`rest_meshes`] at `pose`: the same meshes in the same order, vertex for vertex, so that a
+/// point found on one (triangle and barycentrics) is found on the other.
+pub fn posed_furry_meshes(model: &Model, pose: &Pose) -> Vec<Mesh> {
+    let m = model.evaluate(pose);
     let mut out = Vec::new();
     for node in model.drawn_nodes() {
         let n = &model.hierarchy.nodes()[node];
@@ -196,126 +203,204 @@ fn read_strokes(
     let world = model.evaluate(&model.pose(None, 0.0)).world;
     let mut out = Vec::new();
     for (i, s) in file.stroke.iter().enumerate() {
-        let at = |msg: String| anyhow::anyhow!("{}: stroke {}: {msg}", path.display(), i + 1);
-        let number = |range: std::ops::RangeInclusive<f32>| -> anyhow::Result<f32> {
-            let v = s
-                .value
-                .as_ref()
-                .and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
-                .ok_or_else(|| at(format!("brush {} needs a number `value`", s.brush)))?
-                as f32;
-            if !(v.is_finite() && range.contains(&v)) {
-                return Err(at(format!(
-                    "value {v} is out of range {}..={}",
-                    range.start(),
-                    range.end()
-                )));
-            }
-            Ok(v)
-        };
-        let brush = match s.brush.as_str() {
-            "comb" => {
-                if s.value.is_some() {
-                    return Err(at("a comb takes no `value` (it follows its points)".into()));
-                }
-                Brush::Comb
-            }
-            "length" => Brush::Length(number(0.0..=length_max)?),
-            "density" => Brush::Density(number(0.0..=1.0)?),
-            "clump" => Brush::Clump(number(0.0..=1.0)?),
-            "color" => {
-                let c: Option<[f32; 3]> = s.value.clone().and_then(|v| v.try_into().ok());
-                let c = c.ok_or_else(|| at("brush color needs `value = [r, g, b]`".into()))?;
-                if c.iter()
-                    .any(|x| !(x.is_finite() && (0.0..=1.0).contains(x)))
-                {
-                    return Err(at(format!("colour {c:?} is out of range 0..=1")));
-                }
-                Brush::Color(c)
-            }
-            "smooth" => {
-                let name = s.value.as_ref().and_then(|v| v.as_str()).unwrap_or("");
-                let kind = MapKind::ALL.into_iter().find(|k| k.name() == name);
-                Brush::Smooth(kind.ok_or_else(|| {
-                    at(format!(
-                        "brush smooth needs `value` = the map to smooth (length, density, \
-                         direction, clump, color), not {:?}",
-                        s.value
-                            .as_ref()
-                            .map(ToString::to_string)
-                            .unwrap_or_default()
-                    ))
-                })?)
-            }
-            other => {
-                return Err(at(format!(
-                    "unknown brush {other:?} (comb, length, density, clump, color, smooth)"
-                )));
-            }
-        };
-        let points: Vec<Vec3> = match (&s.at, &s.points) {
-            (Some(_), Some(_)) => return Err(at("give `at` or `points`, not both".into())),
-            (None, None) => return Err(at("give `at` (node names) or `points`".into())),
-            (Some(names), None) => {
-                let mut v = Vec::new();
-                for name in names {
-                    let nodes = model.hierarchy.nodes();
-                    let k = nodes
-                        .iter()
-                        .position(|n| n.name.as_deref() == Some(name.as_str()))
-                        .ok_or_else(|| {
-                            let some: Vec<&str> = nodes
-                                .iter()
-                                .filter_map(|n| n.name.as_deref())
-                                .take(8)
-                                .collect();
-                            at(format!(
-                                "no node named {name:?} (the model's nodes include: {}{})",
-                                some.join(", "),
-                                if nodes.len() > 8 { ", ..." } else { "" }
-                            ))
-                        })?;
-                    v.push(world[k].w_axis.truncate());
-                }
-                v
-            }
-            (None, Some(p)) => {
-                let v: Vec<Vec3> = p.iter().map(|&p| Vec3::from(p)).collect();
-                if v.iter().any(|p| !p.is_finite()) {
-                    return Err(at("a point is not finite".into()));
-                }
-                v
-            }
-        };
-        if points.is_empty() {
-            return Err(at("no points".into()));
-        }
-        if brush == Brush::Comb && points.len() < 2 {
-            return Err(at(format!(
-                "a comb needs two or more points (it lays the fur from the first to the \
-                 last); got {}",
-                points.len()
-            )));
-        }
-        if !(s.radius.is_finite() && s.radius > 0.0 && s.radius <= 10.0) {
-            return Err(at(format!(
-                "radius {} is out of range (0, 10] (a fraction of the bounding-box diagonal)",
-                s.radius
-            )));
-        }
-        if !(s.strength.is_finite() && (0.0..=1.0).contains(&s.strength)) {
-            return Err(at(format!("strength {} is out of range 0..=1", s.strength)));
-        }
-        out.push(Stroke {
-            brush,
-            points,
-            radius: s.radius * diagonal,
-            strength: s.strength,
-            falloff: s.falloff,
-            mirror_x: s.mirror_x,
-        });
+        let stroke = stroke_from_spec(s, model, &world, diagonal, length_max)
+            .map_err(|msg| anyhow::anyhow!("{}: stroke {}: {msg}", path.display(), i + 1))?;
+        out.push(stroke);
     }
     Ok(out)
+}
+
+/// The model's rest bounding-box diagonal: what a stroke's radius is a fraction of.
+pub fn rest_diagonal(model: &Model) -> f32 {
+    pelage_render::posed_bounds(model, &model.pose(None, 0.0)).diagonal()
+}
+
+/// The brush of a stroke's `brush` and `value` (`length_max`: the groom's, the longest a
+/// length brush may paint); errors say what is wrong.
+pub fn brush_from_spec(
+    brush: &str,
+    value: Option<&toml::Value>,
+    length_max: f32,
+) -> Result<Brush, String> {
+    let number = |range: std::ops::RangeInclusive<f32>| -> Result<f32, String> {
+        let v = value
+            .and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
+            .ok_or_else(|| format!("brush {brush} needs a number `value`"))? as f32;
+        if !(v.is_finite() && range.contains(&v)) {
+            return Err(format!(
+                "value {v} is out of range {}..={}",
+                range.start(),
+                range.end()
+            ));
+        }
+        Ok(v)
+    };
+    Ok(match brush {
+        "comb" => {
+            if value.is_some() {
+                return Err("a comb takes no `value` (it follows its points)".into());
+            }
+            Brush::Comb
+        }
+        "length" => Brush::Length(number(0.0..=length_max)?),
+        "density" => Brush::Density(number(0.0..=1.0)?),
+        "clump" => Brush::Clump(number(0.0..=1.0)?),
+        "color" => {
+            let c: Option<[f32; 3]> = value.cloned().and_then(|v| v.try_into().ok());
+            let c = c.ok_or_else(|| "brush color needs `value = [r, g, b]`".to_owned())?;
+            if c.iter()
+                .any(|x| !(x.is_finite() && (0.0..=1.0).contains(x)))
+            {
+                return Err(format!("colour {c:?} is out of range 0..=1"));
+            }
+            Brush::Color(c)
+        }
+        "smooth" => {
+            let name = value.and_then(|v| v.as_str()).unwrap_or("");
+            let kind = MapKind::ALL.into_iter().find(|k| k.name() == name);
+            Brush::Smooth(kind.ok_or_else(|| {
+                format!(
+                    "brush smooth needs `value` = the map to smooth (length, density, \
+                     direction, clump, color), not {:?}",
+                    value.map(ToString::to_string).unwrap_or_default()
+                )
+            })?)
+        }
+        other => {
+            return Err(format!(
+                "unknown brush {other:?} (comb, length, density, clump, color, smooth)"
+            ));
+        }
+    })
+}
+
+/// Checks a stroke's radius (a fraction of the diagonal) and strength.
+pub fn check_radius_strength(radius: f32, strength: f32) -> Result<(), String> {
+    if !(radius.is_finite() && radius > 0.0 && radius <= 10.0) {
+        return Err(format!(
+            "radius {radius} is out of range (0, 10] (a fraction of the bounding-box diagonal)"
+        ));
+    }
+    if !(strength.is_finite() && (0.0..=1.0).contains(&strength)) {
+        return Err(format!("strength {strength} is out of range 0..=1"));
+    }
+    Ok(())
+}
+
+/// The stroke `s` asks for, in model space at rest: its node names found in `model` (whose
+/// rest-pose world matrices are `world`), its radius a fraction of `diagonal`. Errors say what
+/// is wrong (the caller names the stroke).
+pub fn stroke_from_spec(
+    s: &StrokeSpec,
+    model: &Model,
+    world: &[Mat4],
+    diagonal: f32,
+    length_max: f32,
+) -> Result<Stroke, String> {
+    let brush = brush_from_spec(&s.brush, s.value.as_ref(), length_max)?;
+    let points: Vec<Vec3> = match (&s.at, &s.points) {
+        (Some(_), Some(_)) => return Err("give `at` or `points`, not both".into()),
+        (None, None) => return Err("give `at` (node names) or `points`".into()),
+        (Some(names), None) => {
+            let mut v = Vec::new();
+            for name in names {
+                let nodes = model.hierarchy.nodes();
+                let k = nodes
+                    .iter()
+                    .position(|n| n.name.as_deref() == Some(name.as_str()))
+                    .ok_or_else(|| {
+                        let some: Vec<&str> = nodes
+                            .iter()
+                            .filter_map(|n| n.name.as_deref())
+                            .take(8)
+                            .collect();
+                        format!(
+                            "no node named {name:?} (the model's nodes include: {}{})",
+                            some.join(", "),
+                            if nodes.len() > 8 { ", ..." } else { "" }
+                        )
+                    })?;
+                let at = world
+                    .get(k)
+                    .ok_or_else(|| format!("node {name:?} is not posed"))?;
+                v.push(at.w_axis.truncate());
+            }
+            v
+        }
+        (None, Some(p)) => {
+            let v: Vec<Vec3> = p.iter().map(|&p| Vec3::from(p)).collect();
+            if v.iter().any(|p| !p.is_finite()) {
+                return Err("a point is not finite".into());
+            }
+            v
+        }
+    };
+    if points.is_empty() {
+        return Err("no points".into());
+    }
+    if brush == Brush::Comb && points.len() < 2 {
+        return Err(format!(
+            "a comb needs two or more points (it lays the fur from the first to the \
+             last); got {}",
+            points.len()
+        ));
+    }
+    check_radius_strength(s.radius, s.strength)?;
+    Ok(Stroke {
+        brush,
+        points,
+        radius: s.radius * diagonal,
+        strength: s.strength,
+        falloff: s.falloff,
+        mirror_x: s.mirror_x,
+    })
+}
+
+/// The canvas of `meshes` (from [`rest_meshes`]) at `width x height`; an error when they cover
+/// no texel (`name` names the model).
+pub fn canvas(meshes: &[Mesh], width: u32, height: u32, name: &str) -> anyhow::Result<GroomCanvas> {
+    if meshes.is_empty() {
+        bail!("{name}: no furry primitive to paint on");
+    }
+    let parts: Vec<(&Mesh, Mat4)> = meshes.iter().map(|m| (m, Mat4::IDENTITY)).collect();
+    let canvas = GroomCanvas::new(&parts, width, height);
+    if canvas.covered == 0 {
+        bail!(
+            "{name}: the furry primitives cover no texel of a {width}x{height} map (no texture \
+             coordinates, normals or tangents?)"
+        );
+    }
+    Ok(canvas)
+}
+
+/// The overlap warning for `canvas` when over [`OVERLAP_WARNING`].
+pub fn overlap_warning(canvas: &GroomCanvas) -> Option<String> {
+    (canvas.overlap() > OVERLAP_WARNING).then(|| {
+        format!(
+            "{:.0}% of the texels the mesh covers are covered twice or more (mirrored or \
+             overlapping UV islands): both sides share texels, so a stroke on one side paints \
+             the other too",
+            canvas.overlap() * 100.0
+        )
+    })
+}
+
+/// Writes each map of `groom` as `<map>.png` into `dir` (made if missing); returns how many.
+pub fn export_maps(dir: &Path, groom: &Groom) -> anyhow::Result<usize> {
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let mut n = 0;
+    for kind in MapKind::ALL {
+        if let Some(m) = groom.map(kind) {
+            groom_maps::write_map(&dir.join(format!("{}.png", kind.name())), m)?;
+            n += 1;
+        }
+    }
+    Ok(n)
+}
+
+/// The size of the groom's maps, or [`DEFAULT_MAP_SIZE`] square when it has none.
+pub fn map_size(groom: &Groom) -> (u32, u32) {
+    groom_size(groom).unwrap_or((DEFAULT_MAP_SIZE, DEFAULT_MAP_SIZE))
 }
 
 /// Whether `a` and `b` are the same file (or, for one that does not exist yet, the same path).
@@ -387,30 +472,16 @@ pub fn run(args: GroomArgs) -> anyhow::Result<()> {
     }
     let mut painted = Vec::new();
     if let Some(strokes_path) = &args.strokes {
-        let rest = pelage_render::posed_bounds(&model, &model.pose(None, 0.0));
-        let strokes = read_strokes(strokes_path, &model, rest.diagonal(), groom.length_max)?;
-        let meshes = rest_meshes(&model);
-        if meshes.is_empty() {
-            bail!("{}: no furry primitive to paint on", input.display());
-        }
+        let strokes = read_strokes(
+            strokes_path,
+            &model,
+            rest_diagonal(&model),
+            groom.length_max,
+        )?;
         let (w, h) = size.unwrap_or((DEFAULT_MAP_SIZE, DEFAULT_MAP_SIZE));
-        let parts: Vec<(&Mesh, Mat4)> = meshes.iter().map(|m| (m, Mat4::IDENTITY)).collect();
-        let canvas = GroomCanvas::new(&parts, w, h);
-        if canvas.covered == 0 {
-            bail!(
-                "{}: the furry primitives cover no texel of a {w}x{h} map (no texture \
-                 coordinates, normals or tangents?)",
-                input.display()
-            );
-        }
-        if canvas.overlap() > OVERLAP_WARNING {
-            eprintln!(
-                "warning: {}: {:.0}% of the texels the mesh covers are covered twice or more \
-                 (mirrored or overlapping UV islands): both sides share texels, so a stroke \
-                 on one side paints the other too",
-                input.display(),
-                canvas.overlap() * 100.0
-            );
+        let canvas = canvas(&rest_meshes(&model), w, h, &input.display().to_string())?;
+        if let Some(warning) = overlap_warning(&canvas) {
+            eprintln!("warning: {}: {warning}", input.display());
         }
         for s in &strokes {
             painted.push((s.brush.map(), canvas.paint(&mut groom, s)));
@@ -427,12 +498,7 @@ pub fn run(args: GroomArgs) -> anyhow::Result<()> {
     let fur = CarriedFur { groom, preset };
     fur_extension::write_with_fur(input, &args.out, &fur)?;
     if let Some(dir) = &args.export_maps {
-        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-        for kind in MapKind::ALL {
-            if let Some(m) = fur.groom.map(kind) {
-                groom_maps::write_map(&dir.join(format!("{}.png", kind.name())), m)?;
-            }
-        }
+        export_maps(dir, &fur.groom)?;
     }
     let maps: Vec<String> = MapKind::ALL
         .iter()

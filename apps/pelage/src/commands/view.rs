@@ -7,6 +7,7 @@
 //! then a screenshot of the whole window, then exit.
 
 mod app;
+pub mod brush;
 mod gpu;
 pub mod load;
 pub mod overlay;
@@ -105,7 +106,27 @@ pub fn run(args: ViewArgs) -> anyhow::Result<()> {
     };
     let scripted = steps.is_some();
     let builtin = args.asset.is_none();
-    let mut preset = startup_preset(args.fur.as_deref(), builtin)?;
+    // A bad asset stops a scripted run before a window opens; interactively the window opens
+    // and shows the error (another file can be dropped in).
+    let mut loaded = load::load(args.asset.as_deref()).map_err(|e| format!("{e:#}"));
+    if scripted && let Err(e) = &loaded {
+        bail!("{e}");
+    }
+    // The fur preset a groomed file carries, unless --fur names another.
+    let carried = match (&mut loaded, &args.fur) {
+        (Ok(l), None) => l.carried.as_mut().and_then(|c| c.preset.take()),
+        (Ok(l), Some(_)) => {
+            if let Some(c) = l.carried.as_mut() {
+                c.preset = None;
+            }
+            None
+        }
+        _ => None,
+    };
+    let mut preset = match carried {
+        Some(p) => p,
+        None => startup_preset(args.fur.as_deref(), builtin)?,
+    };
     for s in &args.settings {
         panel::apply_setting(
             &mut preset.params,
@@ -114,12 +135,6 @@ pub fn run(args: ViewArgs) -> anyhow::Result<()> {
             s,
         )
         .map_err(anyhow::Error::msg)?;
-    }
-    // A bad asset stops a scripted run before a window opens; interactively the window opens
-    // and shows the error (another file can be dropped in).
-    let loaded = load::load(args.asset.as_deref()).map_err(|e| format!("{e:#}"));
-    if scripted && let Err(e) = &loaded {
-        bail!("{e}");
     }
     let outcome = Arc::new(Mutex::new(None));
     let script = steps.map(|steps| app::Script {

@@ -2,6 +2,7 @@
 //! [`Renderer`] into a texture, with the fur design panel on the left and the timeline below.
 //! Everything runs on the UI thread except fur bakes (see [`super::rebake`]).
 
+use super::brush::{BrushSettings, Hit};
 use super::gpu::{Ground, Subject, ViewTarget};
 use super::load::{self, Loaded};
 use super::overlay::{self, PreviewPlacement};
@@ -11,6 +12,7 @@ use pelage_asset::fur_preset;
 use pelage_core::orbit::OrbitCamera;
 
 mod controls;
+mod groom;
 mod scene;
 use glam::Vec3;
 use pelage_core::dynamics::FurDynamics;
@@ -140,6 +142,15 @@ pub struct ViewerApp {
     shots: (Sender<Shot>, Receiver<Shot>),
     shot_count: u32,
     script: Option<ScriptState>,
+    /// The Groom panel's brush, and whether a drag on the fur paints with it.
+    brush: BrushSettings,
+    groom_tool: bool,
+    /// Where "Save .glb" writes and "Export maps" exports.
+    groom_path: String,
+    maps_path: String,
+    /// The fur under the cursor (the brush's circle is drawn there).
+    brush_hit: Option<Hit>,
+    posed: groom::PosedCache,
 }
 
 fn light_angles(d: Vec3) -> (f32, f32) {
@@ -238,6 +249,12 @@ impl ViewerApp {
                 runner: Runner::new(s.steps),
                 outcome: s.outcome,
             }),
+            brush: BrushSettings::default(),
+            groom_tool: false,
+            groom_path: String::new(),
+            maps_path: "out/groom-maps".into(),
+            brush_hit: None,
+            posed: groom::PosedCache::default(),
         };
         match startup.loaded {
             Ok(l) => app.set_subject(l),
@@ -248,7 +265,9 @@ impl ViewerApp {
     }
 
     /// Shows `loaded`, keeping the fur design; an unusable model leaves the old one in place.
-    fn set_subject(&mut self, loaded: Loaded) {
+    fn set_subject(&mut self, mut loaded: Loaded) {
+        // A fur preset the file carries (and `pelage view` did not start from) takes over.
+        let carried_preset = loaded.carried.as_mut().and_then(|c| c.preset.take());
         match Subject::new(&self.gpu, &self.renderer, loaded) {
             Ok(mut s) => {
                 if let Some(t) = &self.textures {
@@ -276,8 +295,29 @@ impl ViewerApp {
                     s.clips.len()
                 );
                 self.error = None;
+                self.groom_path = s
+                    .path
+                    .as_deref()
+                    .map(|p| groom::default_groom_path(p).display().to_string())
+                    .unwrap_or_default();
+                self.brush_hit = None;
+                self.posed = groom::PosedCache::default();
+                if !s.grooming.groom.is_empty() {
+                    self.status.push_str(", with the groom it carries");
+                }
                 self.subject = Some(s);
                 self.update_hair_lines();
+                if let Some(p) = carried_preset {
+                    self.params = p.params;
+                    self.look = p.look;
+                    self.dynamics = p.dynamics;
+                    self.status.push_str(&format!(", fur: {}", p.source));
+                    if let Some(s) = self.subject.as_mut() {
+                        s.set_look(&self.gpu, &self.look);
+                    }
+                    self.apply_dynamics();
+                    self.request_bake();
+                }
             }
             Err(e) => self.error = Some(format!("{e:#}")),
         }
@@ -567,6 +607,11 @@ impl ViewerApp {
             Some(r) => r,
             None => st.runner.after_frame(ctx, &seen),
         };
+        self.answer(ctx, request);
+    }
+
+    /// Does what the script's runner asked for.
+    fn answer(&mut self, ctx: &egui::Context, request: Request) {
         match request {
             Request::Nothing => {}
             Request::Screenshot(path) => self.request_screenshot(ctx, path),
@@ -577,7 +622,18 @@ impl ViewerApp {
                     h as f32 / ppp,
                 )));
             }
+            Request::Stroke(spec) => {
+                let result = self.script_stroke(&spec);
+                let Some(st) = self.script.as_mut() else {
+                    return;
+                };
+                let next = st.runner.stroke_done(result);
+                self.answer(ctx, next);
+            }
             Request::Finish(result) => {
+                let Some(st) = self.script.as_mut() else {
+                    return;
+                };
                 let n = self.frame_intervals.len().max(1) as f64;
                 let report = result.map(|()| ScriptReport {
                     log: st.runner.log.clone(),

@@ -1,6 +1,7 @@
 //! The viewer's GPU objects besides the Renderer: the subject (a model on the GPU, with fur),
 //! the ground, and the colour target the 3D view is drawn into and shown by egui.
 
+use super::brush::Grooming;
 use super::load::{Loaded, clip_names};
 use super::overlay::EdgeLists;
 use pelage_core::dynamics::FurDynamics;
@@ -24,6 +25,10 @@ pub struct Subject {
     /// Bounds at time 0 of the first clip: frames the camera, sizes the fur and the ground.
     pub rest: Aabb,
     pub clips: Vec<String>,
+    /// The file it came from (none for the built-in creature).
+    pub path: Option<std::path::PathBuf>,
+    /// Its groom, the brush's canvas and the undo stack.
+    pub grooming: Grooming,
 }
 
 impl Subject {
@@ -39,7 +44,11 @@ impl Subject {
         if !(rest.min.is_finite() && rest.max.is_finite()) {
             anyhow::bail!("{}: the model has no finite bounds", loaded.name);
         }
+        let groom = loaded.carried.map(|c| c.groom).unwrap_or_default();
+        let grooming = Grooming::new(&model, groom, &loaded.name);
         Ok(Subject {
+            path: loaded.path,
+            grooming,
             name: loaded.name,
             edges: EdgeLists::new(&model),
             clips: clip_names(&model),
@@ -77,11 +86,24 @@ impl Subject {
             params,
             look,
             dynamics,
-            groom: None,
+            groom: self.grooming.coat_groom(),
         };
         if let Err(e) = (self.gpu).dress(ctx, renderer, &self.model, &coat, &self.rest) {
             log::warn!("{e}");
         }
+    }
+
+    /// Hands the groom to the grown fur (after a stroke, an undo or a redo): its maps are
+    /// uploaded again, nothing is baked.
+    pub fn upload_groom(
+        &mut self,
+        ctx: &GpuContext,
+        renderer: &Renderer,
+        textures: &GpuFurTextures,
+    ) {
+        let groom = self.grooming.coat_groom();
+        self.gpu
+            .set_groom(ctx, renderer, &self.model, textures, groom);
     }
 
     /// (Re)grows the fur's strands as `look` asks (none for 0), with the hair shapes of `params`.

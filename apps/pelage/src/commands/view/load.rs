@@ -3,10 +3,11 @@
 //! user's file.
 
 use anyhow::{Context, bail};
-use pelage_asset::gltf::ImportOptions;
+use pelage_asset::fur_extension::{self, CarriedFur};
+use pelage_asset::gltf::{ImportOptions, TangentPolicy};
 use pelage_core::creature::{self, CreatureParams};
 use pelage_core::model::Model;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// A loaded model and how to name it.
 #[derive(Debug)]
@@ -15,6 +16,10 @@ pub struct Loaded {
     pub model: Model,
     /// True for the built-in creature (its fur preset is `presets/wolf.toml`).
     pub builtin: bool,
+    /// The file it came from (none for the creature).
+    pub path: Option<PathBuf>,
+    /// The groom and fur preset the file carries (its `PELAGE_fur`), if any.
+    pub carried: Option<CarriedFur>,
 }
 
 /// Loads `path` (.gltf or .glb), or builds the creature when `path` is None. Errors when the
@@ -27,6 +32,8 @@ pub fn load(path: Option<&Path>) -> anyhow::Result<Loaded> {
             name: "built-in creature".into(),
             model,
             builtin: true,
+            path: None,
+            carried: None,
         });
     };
     let ext = path
@@ -39,7 +46,14 @@ pub fn load(path: Option<&Path>) -> anyhow::Result<Loaded> {
             path.display()
         );
     }
-    let model = pelage_asset::gltf::import(path, &ImportOptions::default())?;
+    // Tangents everywhere, as `pelage groom` imports: a comb's direction is in the tangent
+    // frame, the same on the canvas strokes paint through and on the GPU.
+    let options = ImportOptions {
+        tangents: TangentPolicy::Always,
+        ..ImportOptions::default()
+    };
+    let model = pelage_asset::gltf::import(path, &options)?;
+    let carried = fur_extension::read_carried(path)?;
     let drawn: usize = model
         .drawn_nodes()
         .into_iter()
@@ -58,6 +72,8 @@ pub fn load(path: Option<&Path>) -> anyhow::Result<Loaded> {
         name,
         model,
         builtin: false,
+        path: Some(path.to_owned()),
+        carried,
     })
 }
 

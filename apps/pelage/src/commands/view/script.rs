@@ -39,6 +39,11 @@ pub enum Step {
     Shows(String),
     /// Resize the window's inner area to [width, height] (as a person dragging its border).
     Resize([u32; 2]),
+    /// Paint a brush stroke on the groom, as a drag of the brush over these points would
+    /// (after its hit test): `{ brush = "density", value = 0.0, points = [[x, y, z], ...] }`
+    /// (model space at rest) or `at = ["node name", ...]`, with `radius` (a fraction of the
+    /// rest diagonal), `strength`, `falloff` and `mirror_x` as in a `pelage groom` strokes file.
+    Stroke(crate::commands::groom::StrokeSpec),
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
@@ -118,6 +123,7 @@ pub fn parse(text: &str) -> Result<Vec<Step>, String> {
                     "resize to {w}x{h} is outside 1..={MAX_WINDOW_SIDE} a side"
                 ))
             }
+            Step::Stroke(st) => check_stroke(st).err(),
             _ => None,
         };
         if let Some(b) = bad {
@@ -125,6 +131,25 @@ pub fn parse(text: &str) -> Result<Vec<Step>, String> {
         }
     }
     Ok(f.step)
+}
+
+/// What can be checked of a stroke step before a model is loaded (its nodes and the groom's
+/// length scale are checked when it is painted).
+fn check_stroke(st: &crate::commands::groom::StrokeSpec) -> Result<(), String> {
+    use crate::commands::groom as g;
+    let bad = |e: String| format!("stroke: {e}");
+    g::brush_from_spec(
+        &st.brush,
+        st.value.as_ref(),
+        pelage_core::groom::MAX_LENGTH_SCALE,
+    )
+    .map_err(bad)?;
+    g::check_radius_strength(st.radius, st.strength).map_err(bad)?;
+    match (&st.at, &st.points) {
+        (Some(_), Some(_)) => Err(bad("give `at` or `points`, not both".into())),
+        (None, None) => Err(bad("give `at` (node names) or `points`".into())),
+        _ => Ok(()),
+    }
 }
 
 /// Where a named widget was drawn last frame, the part of it that was visible, and for a
@@ -203,6 +228,8 @@ pub enum Request {
     Nothing,
     Screenshot(PathBuf),
     Resize([u32; 2]),
+    /// Paint this stroke; the app answers with [`Runner::stroke_done`].
+    Stroke(Box<crate::commands::groom::StrokeSpec>),
     /// The script ended (Ok) or failed (Err): close the window.
     Finish(Result<(), String>),
 }
@@ -510,6 +537,12 @@ impl Runner {
                     )));
                 }
             }
+            Step::Stroke(spec) => {
+                if self.phase == 0 {
+                    self.phase = 1;
+                    return Request::Stroke(Box::new(spec.clone()));
+                }
+            }
             Step::Shows(name) => {
                 if placed(ctx, name).is_none() {
                     return widget_missing(name);
@@ -541,6 +574,21 @@ impl Runner {
             Request::Finish(Ok(()))
         } else {
             Request::Nothing
+        }
+    }
+
+    /// The stroke a [`Request::Stroke`] asked for was painted (the log's line) or refused.
+    pub fn stroke_done(&mut self, result: Result<String, String>) -> Request {
+        match result {
+            Ok(line) => {
+                self.next(line);
+                if self.at >= self.steps.len() {
+                    Request::Finish(Ok(()))
+                } else {
+                    Request::Nothing
+                }
+            }
+            Err(e) => Request::Finish(Err(format!("step {}: {e}", self.at + 1))),
         }
     }
 
@@ -598,10 +646,13 @@ mod tests {
             resize = [320, 200]
             [[step]]
             screenshot = "s.png"
+            [[step]]
+            stroke = { brush = "density", value = 0.0, at = ["head"], radius = 0.2 }
             "#,
         )
         .unwrap();
-        assert_eq!(steps.len(), 11);
+        assert_eq!(steps.len(), 12);
+        assert!(matches!(&steps[11], Step::Stroke(s) if s.brush == "density" && s.radius == 0.2));
         assert_eq!(
             steps[1],
             Step::Drag {
@@ -624,6 +675,22 @@ mod tests {
             ("[[step]]\nwait = \"forever\"", "forever"),
             ("[[step]]\nresize = [0, 100]", "outside"),
             ("[[step]]\nresize = [100]", "resize"),
+            (
+                "[[step]]\nframes = 1\n[[step]]\nstroke = { brush = \"fur\", points = [[0, 0, 0]] }",
+                "step 2: stroke: unknown brush",
+            ),
+            (
+                "[[step]]\nstroke = { brush = \"density\", value = 2.0, points = [[0, 0, 0]] }",
+                "out of range",
+            ),
+            (
+                "[[step]]\nstroke = { brush = \"clump\", value = 0.5 }",
+                "give `at`",
+            ),
+            (
+                "[[step]]\nstroke = { brush = \"comb\", points = [[0, 0, 0]], radius = 0.0 }",
+                "radius",
+            ),
         ] {
             let e = parse(bad).unwrap_err();
             assert!(e.contains(says), "{bad:?}: {e}");

@@ -97,6 +97,9 @@ impl ViewerApp {
         if let Some(e) = &self.params_error {
             ui.colored_label(Color32::from_rgb(255, 110, 90), e);
         }
+        egui::CollapsingHeader::new("Groom")
+            .default_open(true)
+            .show(ui, |ui| self.groom_panel(ui));
         ui.horizontal(|ui| {
             if self.rebaker.pending.is_some() || self.debounce.remaining(Instant::now()).is_some() {
                 ui.spinner();

@@ -37,6 +37,7 @@ impl ViewerApp {
             }
             self.target = Some(target);
         }
+        let brush = self.brush_lines();
         let (Some(target), Some(subject)) = (&self.target, self.subject.as_mut()) else {
             return Ok(false);
         };
@@ -45,6 +46,7 @@ impl ViewerApp {
         subject.gpu.advance_dynamics(&self.gpu, self.sim_time);
         let subject = &*subject;
         self.lines.clear();
+        self.lines.extend(brush);
         if self.show.hairs {
             self.lines.extend_from_slice(&self.hair_lines);
         }
@@ -99,7 +101,10 @@ impl ViewerApp {
         let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
         let shift = ui.input(|i| i.modifiers.shift);
         let delta = response.drag_delta();
-        if response.dragged_by(egui::PointerButton::Secondary)
+        let painting = self.groom_pointer(ui, &response);
+        if painting {
+            // The brush took the drag.
+        } else if response.dragged_by(egui::PointerButton::Secondary)
             || response.dragged_by(egui::PointerButton::Middle)
             || (response.dragged_by(egui::PointerButton::Primary) && shift)
         {
