@@ -441,6 +441,16 @@ click = "Redo"
 type = {{ widget = "groom path", text = "{redone}" }}
 [[step]]
 click = "Save .glb"
+[[step]]
+click = "paint with the brush"
+[[step]]
+click = "brush density"
+[[step]]
+drag_view = {{ from = [0.18, 0.48], to = [0.42, 0.5] }}
+[[step]]
+type = {{ widget = "groom path", text = "{mouse}" }}
+[[step]]
+click = "Save .glb"
 "#,
         before = p("before.png"),
         again = p("again.png"),
@@ -449,6 +459,7 @@ click = "Save .glb"
         maps = p("maps"),
         undone = p("undone.glb"),
         redone = p("redone.glb"),
+        mouse = p("mouse.glb"),
     );
     let script_path = d.join("groom.toml");
     std::fs::write(&script_path, script).unwrap();
@@ -539,6 +550,18 @@ click = "Save .glb"
         assert!(a[0] >= b[0], "undo painted something");
     }
     assert_eq!(carried_density(&d.join("redone.glb")), Some(both.clone()));
+
+    // The mouse: a drag across the Fox's body with the brush on thinned the fur under it
+    // (the brush's default: density 0, smooth falloff), and only thinned it.
+    let mouse = carried_density(&d.join("mouse.glb")).expect("a density map");
+    let thinned = (mouse.texels.chunks_exact(4))
+        .zip(both.texels.chunks_exact(4))
+        .filter(|(a, b)| {
+            assert!(a[0] <= b[0], "the brush thickened the fur");
+            a[0] < b[0]
+        })
+        .count();
+    assert!(thinned > 20, "the drag painted {thinned} texels:\n{stdout}");
 
     // The saved file opens with its groom (and its preset: its shells), and saves it again;
     // a stroke at a node the Fox lacks then fails the run, naming the step.

@@ -44,6 +44,10 @@ pub enum Step {
     /// (model space at rest) or `at = ["node name", ...]`, with `radius` (a fraction of the
     /// rest diagonal), `strength`, `falloff` and `mirror_x` as in a `pelage groom` strokes file.
     Stroke(crate::commands::groom::StrokeSpec),
+    /// Drag with the left mouse button across the 3D view, from `from` to `to` (fractions of
+    /// the view: [0, 0] its top left, [1, 1] its bottom right), in a few moves: with the
+    /// Groom panel's brush on, a stroke painted through the hit test.
+    DragView { from: [f32; 2], to: [f32; 2] },
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
@@ -73,6 +77,10 @@ pub const MAX_FRAMES: u32 = 10_000;
 /// Frames a step may take before the run gives up (a widget that never shows, a bake that
 /// never arrives).
 const STEP_FRAME_LIMIT: u32 = 3_000;
+/// The name the 3D view is registered under (for `drag_view`).
+pub const VIEW: &str = "3D view";
+/// Pointer moves a `drag_view` step takes from its start to its end (one a frame).
+const DRAG_VIEW_MOVES: u32 = 6;
 /// Frames a step waits for a widget it names to be drawn.
 const MISSING_WIDGET_FRAMES: u32 = 10;
 
@@ -124,6 +132,13 @@ pub fn parse(text: &str) -> Result<Vec<Step>, String> {
                 ))
             }
             Step::Stroke(st) => check_stroke(st).err(),
+            Step::DragView { from, to }
+                if from.iter().chain(to).any(|x| !(0.0..=1.0).contains(x)) =>
+            {
+                Some(format!(
+                    "drag_view from {from:?} to {to:?}: fractions of the view are 0..=1"
+                ))
+            }
             _ => None,
         };
         if let Some(b) = bad {
@@ -286,6 +301,30 @@ impl Runner {
         let Some(step) = self.step().cloned() else {
             return;
         };
+        if let Step::DragView { from, to } = &step {
+            if let Some(v) = placed(ctx, VIEW) {
+                let at = |f: [f32; 2]| v.rect.lerp_inside(Vec2::new(f[0], f[1]));
+                let (a, b) = (at(*from), at(*to));
+                let press = |pressed: bool, pos: Pos2| Event::PointerButton {
+                    pos,
+                    button: PointerButton::Primary,
+                    pressed,
+                    modifiers: Modifiers::NONE,
+                };
+                match self.phase {
+                    0 => raw.events.push(Event::PointerMoved(a)),
+                    1 => raw.events.push(press(true, a)),
+                    k if k < 2 + DRAG_VIEW_MOVES => {
+                        let t = (k - 1) as f32 / DRAG_VIEW_MOVES as f32;
+                        raw.events.push(Event::PointerMoved(a.lerp(b, t)));
+                    }
+                    k if k == 2 + DRAG_VIEW_MOVES => raw.events.push(press(false, b)),
+                    _ => {}
+                }
+                self.phase += 1;
+            }
+            return;
+        }
         let widget = match &step {
             Step::Drag { widget, .. } | Step::Type { widget, .. } => Some(widget.as_str()),
             Step::Click(w) => Some(w.as_str()),
@@ -410,6 +449,7 @@ impl Runner {
             && matches!(
                 step,
                 Step::Drag { .. }
+                    | Step::DragView { .. }
                     | Step::Click(_)
                     | Step::Type { .. }
                     | Step::Key(_)
@@ -537,6 +577,16 @@ impl Runner {
                     )));
                 }
             }
+            Step::DragView { from, to } => {
+                if placed(ctx, VIEW).is_none() {
+                    return widget_missing(VIEW);
+                }
+                if self.phase > 2 + DRAG_VIEW_MOVES {
+                    self.next(format!(
+                        "dragged across the 3D view from {from:?} to {to:?}"
+                    ));
+                }
+            }
             Step::Stroke(spec) => {
                 if self.phase == 0 {
                     self.phase = 1;
@@ -648,10 +698,12 @@ mod tests {
             screenshot = "s.png"
             [[step]]
             stroke = { brush = "density", value = 0.0, at = ["head"], radius = 0.2 }
+            [[step]]
+            drag_view = { from = [0.2, 0.5], to = [0.4, 0.5] }
             "#,
         )
         .unwrap();
-        assert_eq!(steps.len(), 12);
+        assert_eq!(steps.len(), 13);
         assert!(matches!(&steps[11], Step::Stroke(s) if s.brush == "density" && s.radius == 0.2));
         assert_eq!(
             steps[1],
@@ -682,6 +734,10 @@ mod tests {
             (
                 "[[step]]\nstroke = { brush = \"density\", value = 2.0, points = [[0, 0, 0]] }",
                 "out of range",
+            ),
+            (
+                "[[step]]\ndrag_view = { from = [0.2, 1.5], to = [0.4, 0.5] }",
+                "fractions",
             ),
             (
                 "[[step]]\nstroke = { brush = \"clump\", value = 0.5 }",

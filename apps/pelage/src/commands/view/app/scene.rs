@@ -99,6 +99,7 @@ impl ViewerApp {
     pub(super) fn central(&mut self, ui: &mut egui::Ui) -> bool {
         let size = ui.available_size();
         let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
+        crate::commands::view::script::named(ui, crate::commands::view::script::VIEW, &response);
         let shift = ui.input(|i| i.modifiers.shift);
         let delta = response.drag_delta();
         let painting = self.groom_pointer(ui, &response);
