@@ -20,8 +20,10 @@ use pelage_render::LineVertex;
 pub const UNDO_DEPTH: usize = 32;
 /// A new stroke point is taken when the cursor's hit has moved this fraction of the radius.
 const POINT_SPACING: f32 = 0.2;
-/// Most points one stroke takes (a longer drag ends its stroke and starts another).
-const MAX_STROKE_POINTS: usize = 512;
+/// Most points one stroke takes: each new point repaints the stroke so far, so a longer drag
+/// ends its stroke and goes on as another from its last point (where a brush weaker than 1
+/// then paints twice).
+const MAX_STROKE_POINTS: usize = 64;
 
 /// The brushes the panel offers.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
