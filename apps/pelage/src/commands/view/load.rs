@@ -49,6 +49,7 @@ pub fn load(path: Option<&Path>) -> anyhow::Result<Loaded> {
     // Tangents everywhere, as `pelage groom` imports: a comb's direction is in the tangent
     // frame, the same on the canvas strokes paint through and on the GPU.
     let model = pelage_asset::gltf::import(path, &ImportOptions::for_fur())?;
+    let carried = fur_extension::read_carried(path)?;
     let drawn: usize = model
         .drawn_nodes()
         .into_iter()
