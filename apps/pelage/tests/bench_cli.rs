@@ -31,7 +31,7 @@ fn bench_quick_json_reports_every_scene() {
     assert!(o.status.success(), "{stderr}");
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
     let scenes = v["scenes"].as_array().expect("scenes");
-    assert_eq!(scenes.len(), 30);
+    assert_eq!(scenes.len(), 31);
     for s in scenes {
         assert!(s["median_ms"].as_f64().unwrap() > 0.0, "{s}");
         assert!(s["min_ms"].as_f64().unwrap() <= s["median_ms"].as_f64().unwrap());
@@ -48,6 +48,7 @@ fn bench_quick_json_reports_every_scene() {
         "lighting_share",
         "dynamics_ms",
         "dynamics_share",
+        "groom_share",
         "dynamics_ns_per_vertex",
         "raymarch_over_16_shells",
         "raymarch_over_32_shells",
@@ -65,7 +66,7 @@ fn bench_quick_json_reports_every_scene() {
     for (i, s) in scenes.iter().enumerate() {
         let flip = s["flip_vs_reference"].as_f64();
         match i {
-            1 | 17..=29 => assert!(flip.is_none(), "{s}"),
+            1 | 17..=30 => assert!(flip.is_none(), "{s}"),
             _ => assert!(flip.is_some_and(|f| (0.0..1.0).contains(&f)), "{s}"),
         }
     }

@@ -140,6 +140,9 @@ pub struct BenchReport {
     pub dynamics_ms: Option<f64>,
     /// `dynamics_ms` over the dynamics scene's frame.
     pub dynamics_share: Option<f64>,
+    /// What a full groom (five 512x512 maps) adds to scene (1)'s frame, as a share of it:
+    /// (groomed - fur) / fur.
+    pub groom_share: f64,
     /// The ray-marched fur's frame over the 16- and the 32-shell frame (each with fins).
     pub raymarch_over_16_shells: f64,
     /// The ray-marched fur's frame over the 32-shell frame.
@@ -317,6 +320,7 @@ pub(crate) fn derive(m: Measured) -> anyhow::Result<BenchReport> {
         fur_shadows: m.fur_shadows,
         dynamics_ms,
         dynamics_share: dynamics_ms.map(|d| d / dynamics.median_ms),
+        groom_share: (ms("fur_groomed")? - ms("fur")?) / ms("fur")?,
         raymarch_over_16_shells: raymarch / ms("shells_16")?,
         raymarch_over_32_shells: raymarch / ms("shells_32")?,
         strand_count: m.strand_count,
@@ -431,6 +435,7 @@ mod tests {
         assert_eq!(r.strands_far_ratio, ms("hybrid_far") / ms("shells_far"));
         assert_eq!(r.dynamics_ms, Some(2.0));
         assert_eq!(r.dynamics_share, Some(2.0 / ms("dynamics")));
+        assert_eq!(r.groom_share, (ms("fur_groomed") - ms("fur")) / ms("fur"));
         // The probe counts one invocation a pixel: the fur's fragments are its counted ones.
         assert_eq!(r.probe_invocations_per_pixel, Some(1.0 / 16.0));
         assert_eq!(r.fur_fragments, Some(64 * 48 * 4 * 16));
@@ -489,6 +494,7 @@ mod tests {
             "fur_shadows",
             "dynamics_ms",
             "dynamics_share",
+            "groom_share",
             "raymarch_over_16_shells",
             "raymarch_over_32_shells",
             "strand_count",

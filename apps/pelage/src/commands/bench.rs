@@ -202,6 +202,10 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         report.raymarch_over_16_shells, report.raymarch_over_32_shells
     );
     println!(
+        "a full groom (five 512x512 maps):     {:+.1}% of the 16-shell frame",
+        report.groom_share * 100.0
+    );
+    println!(
         "strands (hybrid / shells at the same distance): close up {:.2}x, mid {:.2}x, far {:.2}x ({} strands)",
         report.strands_close_ratio,
         report.strands_mid_ratio,
