@@ -133,7 +133,7 @@ pub struct Street {
     pub dynamics: bool,
     /// Strands drawn (the hybrid: faded in as the fur's size on screen says).
     pub strands: bool,
-    /// The subject wears a full groom (every map, 512x512: [`crate::suite`]'s `bench_groom`)
+    /// The subject wears a full groom (every map, 512x512: the suite's `bench_groom`)
     /// instead of the neutral one.
     pub groomed: bool,
 }

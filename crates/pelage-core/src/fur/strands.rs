@@ -167,7 +167,7 @@ pub fn grow(
 }
 
 /// Most draws a root takes to land where the groom lets fur grow (see [`grow_groomed`]).
-const GROOM_TRIES: u32 = 8;
+pub const GROOM_TRIES: u32 = 8;
 
 /// [`grow`] on a groomed mesh: triangles are weighted by their area, local length and the
 /// groom's density times length (sampled at the corners and the centre, in UV set 0), and a
