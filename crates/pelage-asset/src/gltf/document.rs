@@ -25,6 +25,8 @@ pub const SUPPORTED_EXTENSIONS: &[&str] = &[
     "KHR_lights_punctual",
     "KHR_mesh_quantization",
     "KHR_texture_transform",
+    // The groom and fur preset a .glb carries (`fur_extension`, read beside the import).
+    "PELAGE_fur",
 ];
 
 /// A GLB container that does not hold together.
