@@ -85,6 +85,16 @@ fn upload(
 ) -> wgpu::TextureView {
     let one = GroomMap::filled(1, 1, [255; 4]);
     let map = map.unwrap_or(&one);
+    // A full mip chain (box filter): fur far from the eye samples a coarse level instead of
+    // scattering over a large map (on a CPU rasteriser, cache misses are most of its cost).
+    let levels = pelage_core::fur::mips::full_chain_levels(map.width, map.height);
+    let mut data = map.texels.clone();
+    let (mut w, mut h, mut level) = (map.width, map.height, map.texels.clone());
+    for _ in 1..levels {
+        level = pelage_core::fur::mips::downsample(&level, w, h, 1);
+        (w, h) = ((w / 2).max(1), (h / 2).max(1));
+        data.extend_from_slice(&level);
+    }
     device
         .create_texture_with_data(
             queue,
@@ -95,15 +105,15 @@ fn upload(
                     height: map.height,
                     depth_or_array_layers: 1,
                 },
-                mip_level_count: 1,
+                mip_level_count: levels,
                 sample_count: 1,
                 dimension: wgpu::TextureDimension::D2,
                 format,
                 usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
                 view_formats: &[],
             },
-            wgpu::util::TextureDataOrder::LayerMajor,
-            &map.texels,
+            wgpu::util::TextureDataOrder::MipMajor,
+            &data,
         )
         .create_view(&Default::default())
 }
