@@ -7,13 +7,16 @@
 //! Nothing here reads a clock (`std::time::Instant` panics on `wasm32-unknown-unknown`): the
 //! page passes the time between frames in.
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
+use pelage_asset::fur_extension::{self, CarriedFur};
 use pelage_asset::fur_preset::{self, FurPreset};
 use pelage_asset::gltf::ImportOptions;
 use pelage_core::camera::DirectionalLight;
 use pelage_core::creature::{self, CreatureParams};
 use pelage_core::fur::{self, FurParams};
-use pelage_core::mesh::Aabb;
+use pelage_core::groom::{Brush, Falloff, Groom, GroomCanvas, MapKind, Stroke};
+use pelage_core::groom_pick;
+use pelage_core::mesh::{Aabb, Mesh};
 use pelage_core::model::Model;
 use pelage_core::orbit::OrbitCamera;
 use pelage_render::FrameBuffers;
@@ -32,6 +35,14 @@ const LIGHT: Vec3 = Vec3::new(-0.45, 0.75, 0.35);
 const LIGHT_COLOR: f32 = 1.1;
 /// The largest .glb the page takes (the browser holds it in memory twice while importing).
 pub const MAX_GLB_BYTES: u64 = 256 << 20;
+/// The side of the groom's maps when the subject carries none (a small canvas: the page
+/// rasterises it on its one thread).
+pub const GROOM_MAP_SIZE: u32 = 256;
+/// A new stroke point is taken when the pointer's hit has moved this fraction of the radius.
+const POINT_SPACING: f32 = 0.2;
+/// Most points one stroke takes (each new point repaints the stroke so far): a longer drag
+/// goes on as a new stroke from its last point.
+const MAX_STROKE_POINTS: usize = 64;
 
 /// A failure the page shows in words.
 pub type Error = String;
@@ -64,6 +75,94 @@ struct Subject {
     gpu: GpuModel,
     rest: Aabb,
     clip: Option<usize>,
+    /// The .glb it was opened from (what "download .glb" extends); `None` for the built-in
+    /// creature, which has no file.
+    glb: Option<Vec<u8>>,
+    groom: Grooming,
+}
+
+/// The brushes the page offers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum BrushKind {
+    /// Lays the fur along the drag.
+    Comb,
+    /// Paints the fur's length (the value: look lengths, 0 up to the groom's `length_max`).
+    Length,
+}
+
+/// The subject's groom and what painting it needs.
+#[derive(Debug)]
+struct Grooming {
+    groom: Groom,
+    /// The furry primitives at rest (the canvas's surface, the hit test's rest side).
+    rest_meshes: Vec<Mesh>,
+    /// Built at the first stroke; `Err` says why the subject cannot be painted.
+    canvas: Option<Result<GroomCanvas, Error>>,
+    /// The rest diagonal a brush radius is a fraction of.
+    diagonal: f32,
+    /// The drag under way: the groom before it and the stroke so far.
+    active: Option<(Groom, Stroke)>,
+    strokes: u64,
+}
+
+impl Grooming {
+    fn new(model: &Model, groom: Groom) -> Grooming {
+        Grooming {
+            groom,
+            rest_meshes: groom_pick::rest_meshes(model),
+            canvas: None,
+            diagonal: groom_pick::rest_diagonal(model),
+            active: None,
+            strokes: 0,
+        }
+    }
+
+    /// The canvas at the size of the groom's maps ([`GROOM_MAP_SIZE`] square when it has none).
+    fn canvas(&mut self, name: &str) -> Result<&GroomCanvas, Error> {
+        let (w, h) = (MapKind::ALL.iter())
+            .find_map(|&k| self.groom.map(k).map(|m| (m.width, m.height)))
+            .unwrap_or((GROOM_MAP_SIZE, GROOM_MAP_SIZE));
+        let meshes = &self.rest_meshes;
+        let canvas = (self.canvas)
+            .get_or_insert_with(|| groom_pick::canvas(meshes, w, h, name))
+            .as_ref();
+        canvas.map_err(Clone::clone)
+    }
+
+    /// Adds `point` (rest space) to the stroke under way and repaints the stroke so far from
+    /// the groom before it; returns whether the groom changed.
+    fn extend(&mut self, name: &str, point: Vec3) -> Result<bool, Error> {
+        self.canvas(name)?;
+        let Some((before, stroke)) = self.active.as_mut() else {
+            return Ok(false);
+        };
+        if let Some(&last) = stroke.points.last() {
+            if last.distance(point) < stroke.radius * POINT_SPACING {
+                return Ok(false);
+            }
+            if stroke.points.len() >= MAX_STROKE_POINTS {
+                // A long drag: this part is done, the rest is a new stroke from its last point.
+                *before = self.groom.clone();
+                stroke.points = vec![last];
+            }
+        }
+        stroke.points.push(point);
+        if stroke.brush == Brush::Comb && stroke.points.len() < 2 {
+            return Ok(false);
+        }
+        let mut g = before.clone();
+        if let Some(Ok(canvas)) = &self.canvas {
+            canvas.paint(&mut g, stroke);
+        }
+        let changed = g != self.groom;
+        self.groom = g;
+        Ok(changed)
+    }
+
+    fn coat_groom(&self) -> Option<&Groom> {
+        (!self.groom.is_empty()).then_some(&self.groom)
+    }
 }
 
 /// The scene of the page and everything it draws with.
@@ -80,6 +179,8 @@ pub struct Viewer {
     /// The camera, moved by the page's pointer handlers.
     pub orbit: OrbitCamera,
     clock: Clock,
+    /// The last frame's width over height (what a pointer's NDC is picked with).
+    aspect: f32,
     frames: u64,
     bakes: u64,
     stats: FrameStats,
@@ -95,7 +196,7 @@ impl Viewer {
         let preset = builtin_preset("wolf")?;
         let textures = bake_textures(&ctx, &preset.params)?;
         let ground_material = renderer.cobblestone_material(&ctx, 256, 8, 7);
-        let subject = Subject::new(&ctx, &renderer, "built-in creature".into(), model)?;
+        let subject = Subject::new(&ctx, &renderer, "built-in creature".into(), model, None)?;
         let controls = Controls::of(&preset);
         let mut viewer = Viewer {
             orbit: framing(&subject.rest),
@@ -111,6 +212,7 @@ impl Viewer {
                 sim_time: 0.0,
                 playing: true,
             },
+            aspect: 1.0,
             frames: 0,
             bakes: 1,
             stats: FrameStats::default(),
@@ -135,7 +237,19 @@ impl Viewer {
         // import says so, naming the URI.
         let model = pelage_asset::gltf::import_slice(bytes, Path::new("."), &options)
             .map_err(|e| format!("{name}: {e}"))?;
-        let subject = Subject::new(&self.ctx, &self.renderer, name.into(), model)?;
+        // A groom the file carries is where painting starts (and what the fur shows).
+        let mut subject = Subject::new(
+            &self.ctx,
+            &self.renderer,
+            name.into(),
+            model,
+            Some(bytes.to_vec()),
+        )?;
+        match fur_extension::read_carried_slice(bytes, Path::new("."), name) {
+            Ok(Some(c)) => subject.groom = Grooming::new(&subject.model, c.groom),
+            Ok(None) => {}
+            Err(e) => log::warn!("{name}: its fur is not read, the groom starts empty: {e}"),
+        }
         let mut preset = builtin_preset("guard")?;
         self.controls.apply(&mut preset);
         self.textures = bake_textures(&self.ctx, &preset.params)?;
@@ -224,6 +338,8 @@ impl Viewer {
     }
 
     fn draw(&mut self, dt: f32, views: TargetViews<'_>) -> Result<FrameStats, Error> {
+        let (w, h) = (views.buffers.width, views.buffers.height);
+        self.aspect = w.max(1) as f32 / h.max(1) as f32;
         let s = &mut self.subject;
         self.clock.advance(dt.clamp(0.0, 1.0), s.duration());
         let pose = s.model.pose(s.clip, self.clock.time);
@@ -253,6 +369,123 @@ impl Viewer {
         self.stats = stats;
         self.frames += 1;
         Ok(stats)
+    }
+
+    /// Starts a stroke of `kind` at the pointer's `ndc` (x right, y up, -1..1 across the last
+    /// frame drawn): `value` is a length brush's length in look lengths (clamped to 0 ..
+    /// the groom's `length_max`; a comb ignores it), `radius` a fraction of the subject's rest
+    /// diagonal (clamped to 0.001..=1). Returns whether the groom changed (a comb paints from
+    /// its second point on). A pointer off the subject paints nothing.
+    pub fn brush_begin(
+        &mut self,
+        kind: BrushKind,
+        value: f32,
+        radius: f32,
+        ndc: Vec2,
+    ) -> Result<bool, Error> {
+        let g = &mut self.subject.groom;
+        let brush = match kind {
+            BrushKind::Comb => Brush::Comb,
+            BrushKind::Length if value.is_finite() => {
+                Brush::Length(value.clamp(0.0, g.groom.length_max))
+            }
+            BrushKind::Length => return Err(format!("length {value} is not a number")),
+        };
+        if !radius.is_finite() {
+            return Err(format!("brush radius {radius} is not a number"));
+        }
+        self.brush_end();
+        let g = &mut self.subject.groom;
+        g.active = Some((
+            g.groom.clone(),
+            Stroke {
+                brush,
+                points: Vec::new(),
+                radius: radius.clamp(0.001, 1.0) * g.diagonal,
+                strength: 1.0,
+                falloff: Falloff::Smooth,
+                mirror_x: false,
+            },
+        ));
+        self.brush_move(ndc)
+    }
+
+    /// Carries the stroke under way on to the pointer's `ndc`; returns whether the groom
+    /// changed (its copy on the GPU is then updated). Without a stroke under way, or off the
+    /// subject, nothing changes.
+    pub fn brush_move(&mut self, ndc: Vec2) -> Result<bool, Error> {
+        let s = &mut self.subject;
+        if s.groom.active.is_none() || !ndc.is_finite() {
+            return Ok(false);
+        }
+        let vp = self.orbit.camera(FOV_Y).view_projection(self.aspect);
+        let Some((origin, dir)) = groom_pick::pick_ray(vp, ndc) else {
+            return Ok(false);
+        };
+        let pose = s.model.pose(s.clip, self.clock.time);
+        let posed = groom_pick::posed_furry_meshes(&s.model, &pose);
+        let Some(hit) = groom_pick::hit(&posed, &s.groom.rest_meshes, origin, dir) else {
+            return Ok(false);
+        };
+        if !s.groom.extend(&s.name, hit.rest)? {
+            return Ok(false);
+        }
+        let groom = s.groom.coat_groom();
+        (s.gpu).set_groom(&self.ctx, &self.renderer, &s.model, &self.textures, groom);
+        Ok(true)
+    }
+
+    /// Ends the stroke under way (if any).
+    pub fn brush_end(&mut self) {
+        let g = &mut self.subject.groom;
+        if let Some((before, _)) = g.active.take()
+            && before != g.groom
+        {
+            g.strokes += 1;
+        }
+    }
+
+    /// One drag of a brush through `points` (NDC, as [`Viewer::brush_begin`]'s): begin, move,
+    /// end. Returns whether the groom changed.
+    pub fn brush_stroke(
+        &mut self,
+        kind: BrushKind,
+        value: f32,
+        radius: f32,
+        points: &[Vec2],
+    ) -> Result<bool, Error> {
+        let Some((&first, rest)) = points.split_first() else {
+            return Ok(false);
+        };
+        let mut changed = self.brush_begin(kind, value, radius, first)?;
+        for &p in rest {
+            changed |= self.brush_move(p)?;
+        }
+        self.brush_end();
+        Ok(changed)
+    }
+
+    /// The subject's groom (what the brushes paint).
+    pub fn groom(&self) -> &Groom {
+        &self.subject.groom.groom
+    }
+
+    /// The .glb the subject was opened from with the groom and the current fur preset as its
+    /// `PELAGE_fur` extension. The built-in creature has no file to extend: an error says so
+    /// (the page disables its download button; see [`Report::downloadable`]).
+    pub fn groomed_glb(&self) -> Result<Vec<u8>, Error> {
+        let s = &self.subject;
+        let glb = (s.glb.as_deref()).ok_or_else(|| {
+            format!(
+                "the {} has no .glb to carry its groom: open a .glb file to download one",
+                s.name
+            )
+        })?;
+        let fur = CarriedFur {
+            groom: s.groom.groom.clone(),
+            preset: Some(self.preset.clone()),
+        };
+        fur_extension::with_fur(glb, &fur).map_err(|e| format!("{}: {e}", s.name))
     }
 
     /// Where the clip is, in seconds.
@@ -290,6 +523,8 @@ impl Viewer {
             time: self.clock.time,
             duration: self.duration(),
             adapter: self.ctx.choice.to_string(),
+            strokes: s.groom.strokes,
+            downloadable: s.glb.as_deref().is_some_and(|b| b.starts_with(b"glTF")),
         }
     }
 
@@ -311,7 +546,7 @@ impl Viewer {
             params: &self.preset.params,
             look: &self.preset.look,
             dynamics: &self.preset.dynamics,
-            groom: None,
+            groom: s.groom.coat_groom(),
         };
         if let Err(e) = (s.gpu).dress(&self.ctx, &self.renderer, &s.model, &coat, &s.rest) {
             log::warn!("{e}");
@@ -342,6 +577,11 @@ pub struct Report {
     pub duration: f32,
     /// The adapter drawing the page.
     pub adapter: String,
+    /// Brush strokes that changed the subject's groom since it was opened.
+    pub strokes: u64,
+    /// Whether [`Viewer::groomed_glb`] has a .glb to extend (false for the built-in creature
+    /// and for a .gltf).
+    pub downloadable: bool,
 }
 
 impl Controls {
@@ -404,6 +644,7 @@ impl Subject {
         renderer: &Renderer,
         name: String,
         model: Model,
+        glb: Option<Vec<u8>>,
     ) -> Result<Subject, Error> {
         let gpu = GpuModel::new(ctx, renderer, &model, true);
         if gpu.parts.is_empty() {
@@ -414,12 +655,15 @@ impl Subject {
         if !(rest.min.is_finite() && rest.max.is_finite()) {
             return Err(format!("{name}: the model has no finite bounds"));
         }
+        let groom = Grooming::new(&model, Groom::default());
         Ok(Subject {
             name,
             model,
             gpu,
             rest,
             clip,
+            glb,
+            groom,
         })
     }
 }

@@ -3,7 +3,7 @@
 //! the pointer and the panel; it calls [`Page::frame`] once a frame and the setters when a
 //! control moves. Every failure comes back to the script as an `Error` with a message to show.
 
-use crate::viewer::{Controls, Viewer};
+use crate::viewer::{BrushKind, Controls, Viewer};
 use pelage_render::GpuContext;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -234,6 +234,42 @@ impl Page {
     /// Shows the glTF/GLB file `bytes` named `name` with the default fur.
     pub fn load_gltf(&mut self, name: &str, bytes: &[u8]) -> Result<(), JsError> {
         self.viewer.load_gltf(name, bytes).map_err(js_error)
+    }
+
+    /// Starts a stroke of the brush `kind` ("comb" or "length") at the pointer's NDC `x`, `y`
+    /// (right and up, -1..1): `value` is a length in look lengths (a comb ignores it),
+    /// `radius` a fraction of the subject's size. Returns whether the groom changed.
+    pub fn brush_begin(
+        &mut self,
+        kind: &str,
+        value: f32,
+        radius: f32,
+        x: f32,
+        y: f32,
+    ) -> Result<bool, JsError> {
+        let kind = match kind {
+            "comb" => BrushKind::Comb,
+            "length" => BrushKind::Length,
+            other => return Err(js_error(format!("unknown brush {other:?} (comb, length)"))),
+        };
+        let ndc = glam::Vec2::new(x, y);
+        (self.viewer.brush_begin(kind, value, radius, ndc)).map_err(js_error)
+    }
+
+    /// Carries the stroke under way on to the pointer's NDC `x`, `y`.
+    pub fn brush_move(&mut self, x: f32, y: f32) -> Result<bool, JsError> {
+        (self.viewer.brush_move(glam::Vec2::new(x, y))).map_err(js_error)
+    }
+
+    /// Ends the stroke under way.
+    pub fn brush_end(&mut self) {
+        self.viewer.brush_end();
+    }
+
+    /// The opened .glb with the painted groom and the current fur as its `PELAGE_fur`
+    /// extension; an error for the built-in creature, which has no file.
+    pub fn groomed_glb(&self) -> Result<Vec<u8>, JsError> {
+        self.viewer.groomed_glb().map_err(js_error)
     }
 
     /// Frames, bakes, the last frame's counts and the clip's time, as JSON (see

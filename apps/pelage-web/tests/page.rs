@@ -9,10 +9,13 @@
 //!   open a .glb from the file picker, compile every shader pelage has, and say in words when
 //!   the browser has no WebGPU or no adapter for it.
 
+use glam::Vec2;
+use pelage_asset::fur_extension::read_carried_slice;
+use pelage_core::groom::{Groom, MapKind};
 use pelage_render::COLOR_FORMAT;
 use pelage_test::harness;
 use pelage_test::{flip_compare, gltf_assets, output_dir, tests, with_gpu, workspace_root};
-use pelage_web::viewer::{Controls, Viewer};
+use pelage_web::viewer::{BrushKind, Controls, Viewer};
 use std::path::Path;
 use std::process::{Command, ExitCode};
 
@@ -20,7 +23,12 @@ fn main() -> ExitCode {
     harness::run(
         harness::gpu_probe,
         &[
-            tests!(Adapter: viewer_draws_fur_and_its_controls_change_it, viewer_opens_gltf_bytes),
+            tests!(
+                Adapter: viewer_draws_fur_and_its_controls_change_it,
+                viewer_opens_gltf_bytes,
+                viewer_brushes_paint_the_groom_at_the_pointer,
+                viewer_downloads_the_groomed_glb
+            ),
             tests!(Browser: page_in_chromium_draws_what_the_engine_draws),
         ],
     )
@@ -128,6 +136,113 @@ fn viewer_opens_gltf_bytes() {
     let img = picture(&mut v, 96, 72);
     assert!(r.bakes == 2 && img.len() == 96 * 72 * 4);
     assert!(v.report().fins > 0, "the Fox has fur");
+}
+
+/// NDC points of a drag from left to right through the view's centre (where the framing puts
+/// the subject).
+fn across_the_middle() -> Vec<Vec2> {
+    (0..=8)
+        .map(|i| Vec2::new(-0.2 + 0.05 * i as f32, 0.0))
+        .collect()
+}
+
+/// Texels of `kind` that differ from the groom's neutral texel (0 when it has no such map).
+fn painted(groom: &Groom, kind: MapKind) -> usize {
+    let neutral = groom.neutral_texel(kind);
+    groom.map(kind).map_or(0, |m| {
+        m.texels.chunks_exact(4).filter(|t| **t != neutral).count()
+    })
+}
+
+fn viewer_brushes_paint_the_groom_at_the_pointer() {
+    let (w, h) = (128, 96);
+    let mut v = paused_viewer();
+    let before = picture(&mut v, w, h);
+    assert!(v.groom().is_empty(), "the creature starts ungroomed");
+
+    // Off the subject (a corner of the sky), and with bad input, nothing is painted.
+    let corner = [Vec2::new(0.98, 0.98), Vec2::new(0.97, 0.98)];
+    assert!(
+        !v.brush_stroke(BrushKind::Length, 2.0, 0.1, &corner)
+            .unwrap()
+    );
+    assert!(
+        v.brush_stroke(BrushKind::Length, f32::NAN, 0.1, &corner)
+            .is_err()
+    );
+    assert!(!v.brush_move(Vec2::ZERO).unwrap(), "no stroke under way");
+    assert!(v.groom().is_empty() && v.report().strokes == 0);
+
+    // Long fur across the middle (a wide brush: the wolf's fur is short, so twice as long
+    // shows on few pixels of a picture this small).
+    let drag = across_the_middle();
+    assert!(v.brush_stroke(BrushKind::Length, 2.0, 0.25, &drag).unwrap());
+    let long = painted(v.groom(), MapKind::Length);
+    assert!(long > 20, "the length brush painted {long} texels");
+    assert_eq!(painted(v.groom(), MapKind::Direction), 0);
+    assert_eq!(v.report().strokes, 1);
+    let after = picture(&mut v, w, h);
+    let share = changed(&before, &after);
+    // 0.0069 when written (lavapipe).
+    assert!(
+        share > 0.003,
+        "the longer fur changes {share:.4} of the picture"
+    );
+
+    // A comb along the same drag lays the fur: the direction map.
+    let length = v.groom().map(MapKind::Length).cloned();
+    assert!(v.brush_stroke(BrushKind::Comb, 0.0, 0.08, &drag).unwrap());
+    let combed = painted(v.groom(), MapKind::Direction);
+    assert!(combed > 20, "the comb painted {combed} texels");
+    assert_eq!(
+        v.groom().map(MapKind::Length).cloned(),
+        length,
+        "a comb leaves the length"
+    );
+    assert_eq!(v.report().strokes, 2);
+    // The same drag again paints the same: deterministic.
+    let groom = v.groom().clone();
+    let mut again = paused_viewer();
+    picture(&mut again, w, h);
+    again
+        .brush_stroke(BrushKind::Length, 2.0, 0.25, &drag)
+        .unwrap();
+    again
+        .brush_stroke(BrushKind::Comb, 0.0, 0.08, &drag)
+        .unwrap();
+    assert!(
+        *again.groom() == groom,
+        "the same strokes paint the same groom"
+    );
+}
+
+fn viewer_downloads_the_groomed_glb() {
+    let mut v = paused_viewer();
+    assert!(!v.report().downloadable);
+    let e = v.groomed_glb().unwrap_err();
+    assert!(e.contains("no .glb"), "{e}");
+
+    let fox = gltf_assets().join("Fox/Fox.glb");
+    let bytes = std::fs::read(&fox).unwrap_or_else(|e| panic!("{}: {e}", fox.display()));
+    v.load_gltf("Fox.glb", &bytes).expect("the Fox opens");
+    assert!(v.report().downloadable);
+    picture(&mut v, 96, 72);
+    assert!(
+        v.brush_stroke(BrushKind::Length, 0.3, 0.1, &across_the_middle())
+            .unwrap()
+    );
+    assert!(painted(v.groom(), MapKind::Length) > 0);
+
+    let glb = v.groomed_glb().expect("the groomed .glb");
+    let carried = read_carried_slice(&glb, Path::new("."), "groomed.glb")
+        .expect("it reads back")
+        .expect("it carries fur");
+    assert!(carried.groom == *v.groom(), "it carries the painted groom");
+    assert!(carried.preset.is_some(), "and the page's preset");
+    // The file opens again, groom and all.
+    v.load_gltf("groomed.glb", &glb)
+        .expect("the groomed .glb opens");
+    assert!(*v.groom() == carried.groom);
 }
 
 /// Reads a PNG the browser wrote as RGBA8.

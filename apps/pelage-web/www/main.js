@@ -1,7 +1,7 @@
 // The page's script: checks for WebGPU, starts the wasm viewer on the canvas, runs the frame
 // loop and connects the pointer, the panel and the timeline to it. State for scripts and tests
 // is on window.pelage: {state, frames, firstFrameMs, meanFrameMs, bakes, lastBakeMs, error,
-// report, adapter}.
+// report, adapter, strokes, downloads}.
 
 import init, { start } from "./pelage_web.js";
 
@@ -17,6 +17,8 @@ const pelage = (window.pelage = {
   lastBakeMs: null,
   error: null,
   report: null,
+  strokes: 0, // brush drags that changed the groom
+  downloads: 0, // groomed .glb files handed to the browser
 });
 
 function show(text, state) {
@@ -141,6 +143,8 @@ async function main() {
       const r = JSON.parse(page.report());
       pelage.report = r;
       pelage.bakes = r.bakes;
+      pelage.strokes = r.strokes;
+      $("download").disabled = !r.downloadable;
       const bake = pelage.lastBakeMs === null ? "" : `, last bake ${pelage.lastBakeMs.toFixed(0)} ms`;
       const first = pelage.firstFrameMs === null ? "…" : pelage.firstFrameMs.toFixed(0);
       status(
@@ -213,14 +217,44 @@ function connect(page) {
   $("scale").addEventListener("change", sizeCanvas);
   window.addEventListener("resize", sizeCanvas);
 
-  // Orbit (drag), pan (right- or shift-drag), zoom (wheel, two-finger pinch).
+  // The brush: its value and radius, and the download of the groomed .glb.
+  for (const id of ["brush_value", "brush_radius"]) {
+    label(id);
+    $(id).addEventListener("input", () => label(id));
+  }
+  $("brush").addEventListener("change", () => {
+    $("brush_value").disabled = $("brush").value !== "length";
+  });
+  $("brush_value").disabled = $("brush").value !== "length";
+  $("download").addEventListener("click", () => download(page));
+
+  // Orbit (drag), pan (right- or shift-drag), zoom (wheel, two-finger pinch); with a brush
+  // on, a left-drag paints.
   const pointers = new Map();
   let pinch = null;
+  const ndc = (e) => {
+    const r = canvas.getBoundingClientRect();
+    return [((e.clientX - r.left) / r.width) * 2 - 1, 1 - ((e.clientY - r.top) / r.height) * 2];
+  };
+  const brushError = (e) => {
+    status(`${e.message ?? e}`);
+    for (const p of pointers.values()) p.paint = false;
+  };
   canvas.addEventListener("contextmenu", (e) => e.preventDefault());
   canvas.addEventListener("pointerdown", (e) => {
     canvas.setPointerCapture(e.pointerId);
-    pointers.set(e.pointerId, { x: e.clientX, y: e.clientY, button: e.button, shift: e.shiftKey });
+    const brush = $("brush").value;
+    const paint = brush !== "off" && e.button === 0 && !e.shiftKey && pointers.size === 0;
+    pointers.set(e.pointerId, { x: e.clientX, y: e.clientY, button: e.button, shift: e.shiftKey, paint });
     pinch = null;
+    if (paint) {
+      const [x, y] = ndc(e);
+      try {
+        page.brush_begin(brush, Number($("brush_value").value), Number($("brush_radius").value), x, y);
+      } catch (err) {
+        brushError(err);
+      }
+    }
   });
   canvas.addEventListener("pointermove", (e) => {
     const p = pointers.get(e.pointerId);
@@ -228,7 +262,14 @@ function connect(page) {
     const dx = e.clientX - p.x, dy = e.clientY - p.y;
     p.x = e.clientX;
     p.y = e.clientY;
-    if (pointers.size === 2) {
+    if (p.paint) {
+      const [x, y] = ndc(e);
+      try {
+        page.brush_move(x, y);
+      } catch (err) {
+        brushError(err);
+      }
+    } else if (pointers.size === 2) {
       const [a, b] = [...pointers.values()];
       const d = Math.hypot(a.x - b.x, a.y - b.y);
       if (pinch !== null && d > 0) page.zoom(Math.log(d / pinch) / Math.log(1 / 0.9));
@@ -239,7 +280,15 @@ function connect(page) {
       page.orbit(dx, dy);
     }
   });
-  const up = (e) => { pointers.delete(e.pointerId); pinch = null; };
+  const up = (e) => {
+    const p = pointers.get(e.pointerId);
+    if (p && p.paint) {
+      page.brush_end();
+      pelage.strokes = JSON.parse(page.report()).strokes;
+    }
+    pointers.delete(e.pointerId);
+    pinch = null;
+  };
   canvas.addEventListener("pointerup", up);
   canvas.addEventListener("pointercancel", up);
   canvas.addEventListener("wheel", (e) => {
@@ -270,6 +319,31 @@ function connect(page) {
     const file = e.dataTransfer.files[0];
     if (file) open(file);
   });
+}
+
+// Hands the opened .glb, with the painted groom and the current fur, to the browser as a
+// download (a temporary object URL clicked through a temporary link).
+function download(page) {
+  let bytes;
+  try {
+    bytes = page.groomed_glb();
+  } catch (e) {
+    status(`${e.message ?? e}`);
+    return;
+  }
+  const subject = (pelage.report && pelage.report.subject) || "model";
+  const name = `${subject.replace(/\.(glb|gltf)$/i, "")}-groomed.glb`;
+  const url = URL.createObjectURL(new Blob([bytes], { type: "model/gltf-binary" }));
+  const a = document.createElement("a");
+  a.href = url;
+  a.download = name;
+  a.hidden = true;
+  document.body.append(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(url), 10_000);
+  pelage.downloads += 1;
+  status(`${name}: ${bytes.length} bytes`);
 }
 
 function apply(page, fields) {

@@ -16,6 +16,7 @@ pub mod field_table;
 pub mod fur;
 pub mod fur_look;
 pub mod groom;
+pub mod groom_pick;
 pub mod hair_lighting;
 pub mod herd;
 pub mod material;

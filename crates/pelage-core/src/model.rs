@@ -432,6 +432,24 @@ impl Model {
     }
 }
 
+/// World-space bounds of `model` posed by `pose` (CPU skinning; for framing a camera).
+pub fn posed_bounds(model: &Model, pose: &Pose) -> crate::mesh::Aabb {
+    let m = model.evaluate(pose);
+    let mut b = crate::mesh::Aabb::EMPTY;
+    for node in model.drawn_nodes() {
+        for v in model.pose_node(node, &m) {
+            b = b.union(crate::mesh::Aabb::from_points(&v.positions));
+        }
+    }
+    b
+}
+
+/// Whether `mesh` asks for no fur: it has vertex colours and their alpha (the local fur
+/// length) is zero everywhere (eyes, a nose, claws on a furry character).
+pub fn bare(mesh: &Mesh) -> bool {
+    !mesh.colors.is_empty() && mesh.colors.iter().all(|c| c.w <= 0.0)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

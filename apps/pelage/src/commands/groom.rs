@@ -30,11 +30,10 @@ use pelage_asset::fur_extension::{self, CarriedFur};
 use pelage_asset::fur_preset;
 use pelage_asset::gltf::{ImportOptions, TangentPolicy};
 use pelage_asset::groom_maps;
-use pelage_core::animation::Pose;
 use pelage_core::groom::{
     Brush, Falloff, Groom, GroomCanvas, MAX_LENGTH_SCALE, MAX_MAP_SIZE, MapKind, Stroke,
 };
-use pelage_core::mesh::Mesh;
+use pelage_core::groom_pick::{rest_diagonal, rest_meshes};
 use pelage_core::model::Model;
 
 use crate::cli::{Size, parse_size};
@@ -143,52 +142,6 @@ fn groom_size(groom: &Groom) -> Option<(u32, u32)> {
         .find_map(|&k| groom.map(k).map(|m| (m.width, m.height)))
 }
 
-/// Whether a mesh asks for no fur (pelage-render's rule: vertex colours whose alpha, the local
-/// fur length, is zero everywhere).
-fn bare(mesh: &Mesh) -> bool {
-    !mesh.colors.is_empty() && mesh.colors.iter().all(|c| c.w <= 0.0)
-}
-
-/// The furry primitives of the default scene at the rest pose, in world space (skinned at rest
-/// where skinned), normals welded as the fur's are: what a [`GroomCanvas`] is made of.
-pub fn rest_meshes(model: &Model) -> Vec<Mesh> {
-    posed_furry_meshes(model, &model.pose(None, 0.0))
-}
-
-/// [`rest_meshes`] at `pose`: the same meshes in the same order, vertex for vertex, so that a
-/// point found on one (triangle and barycentrics) is found on the other.
-pub fn posed_furry_meshes(model: &Model, pose: &Pose) -> Vec<Mesh> {
-    let m = model.evaluate(pose);
-    let mut out = Vec::new();
-    for node in model.drawn_nodes() {
-        let n = &model.hierarchy.nodes()[node];
-        let Some(mi) = n.mesh else { continue };
-        for p in &model.meshes[mi].primitives {
-            if p.mesh.triangle_count() == 0 || bare(&p.mesh) {
-                continue;
-            }
-            let welded = Mesh {
-                normals: pelage_core::edges::welded_normals(&p.mesh),
-                ..p.mesh.clone()
-            };
-            let mut posed = pelage_core::skinning::SkinnedVertices::default();
-            match n.skin {
-                Some(s) if model.is_skinned(node, p) => {
-                    pelage_core::skinning::skin(&welded, &m.joints[s], &mut posed)
-                }
-                _ => pelage_core::skinning::transform_rigid(&welded, &m.world[node], &mut posed),
-            }
-            out.push(Mesh {
-                positions: posed.positions,
-                normals: posed.normals,
-                tangents: posed.tangents,
-                ..welded
-            });
-        }
-    }
-    out
-}
-
 /// The strokes of `path`, in model space (radius from a fraction of `diagonal`).
 fn read_strokes(
     path: &Path,
@@ -208,11 +161,6 @@ fn read_strokes(
         out.push(stroke);
     }
     Ok(out)
-}
-
-/// The model's rest bounding-box diagonal: what a stroke's radius is a fraction of.
-pub fn rest_diagonal(model: &Model) -> f32 {
-    pelage_render::posed_bounds(model, &model.pose(None, 0.0)).diagonal()
 }
 
 /// The brush of a stroke's `brush` and `value` (`length_max`: the groom's, the longest a
@@ -356,23 +304,6 @@ pub fn stroke_from_spec(
     })
 }
 
-/// The canvas of `meshes` (from [`rest_meshes`]) at `width x height`; an error when they cover
-/// no texel (`name` names the model).
-pub fn canvas(meshes: &[Mesh], width: u32, height: u32, name: &str) -> anyhow::Result<GroomCanvas> {
-    if meshes.is_empty() {
-        bail!("{name}: no furry primitive to paint on");
-    }
-    let parts: Vec<(&Mesh, Mat4)> = meshes.iter().map(|m| (m, Mat4::IDENTITY)).collect();
-    let canvas = GroomCanvas::new(&parts, width, height);
-    if canvas.covered == 0 {
-        bail!(
-            "{name}: the furry primitives cover no texel of a {width}x{height} map (no texture \
-             coordinates, normals or tangents?)"
-        );
-    }
-    Ok(canvas)
-}
-
 /// The overlap warning for `canvas` when over [`OVERLAP_WARNING`].
 pub fn overlap_warning(canvas: &GroomCanvas) -> Option<String> {
     (canvas.overlap() > OVERLAP_WARNING).then(|| {
@@ -479,7 +410,13 @@ pub fn run(args: GroomArgs) -> anyhow::Result<()> {
             groom.length_max,
         )?;
         let (w, h) = size.unwrap_or((DEFAULT_MAP_SIZE, DEFAULT_MAP_SIZE));
-        let canvas = canvas(&rest_meshes(&model), w, h, &input.display().to_string())?;
+        let canvas = pelage_core::groom_pick::canvas(
+            &rest_meshes(&model),
+            w,
+            h,
+            &input.display().to_string(),
+        )
+        .map_err(anyhow::Error::msg)?;
         if let Some(warning) = overlap_warning(&canvas) {
             eprintln!("warning: {}: {warning}", input.display());
         }

@@ -473,20 +473,6 @@ const UNBOUNDED: Aabb = Aabb {
     max: Vec3::splat(f32::MAX),
 };
 
-/// World-space bounds of `model` posed by `pose` (CPU skinning; for framing a camera).
-pub fn posed_bounds(model: &Model, pose: &Pose) -> Aabb {
-    let m = model.evaluate(pose);
-    let mut b = Aabb::EMPTY;
-    for node in model.drawn_nodes() {
-        for v in model.pose_node(node, &m) {
-            b = b.union(Aabb::from_points(&v.positions));
-        }
-    }
-    b
-}
-
-/// Whether `mesh` asks for no fur: it has vertex colours and their alpha (the local fur
-/// length) is zero everywhere (eyes, a nose, claws on a furry character).
-pub fn bare(mesh: &pelage_core::mesh::Mesh) -> bool {
-    !mesh.colors.is_empty() && mesh.colors.iter().all(|c| c.w <= 0.0)
-}
+// Moved to pelage-core (the groom picking there needs them without a GPU); kept here under
+// their old names.
+pub use pelage_core::model::{bare, posed_bounds};

@@ -10,8 +10,9 @@
 //! points paints, and a brush weaker than 1 does not pile up where the points overlap).
 
 use crate::commands::groom::{self as groom_cmd};
-use glam::{Mat4, Vec3, Vec4};
+use glam::{Vec3, Vec4};
 use pelage_core::groom::{Brush, Falloff, Groom, GroomCanvas, MapKind, Stroke};
+use pelage_core::groom_pick;
 use pelage_core::mesh::Mesh;
 use pelage_core::model::Model;
 use pelage_render::LineVertex;
@@ -110,17 +111,8 @@ impl BrushSettings {
     }
 }
 
-/// The cursor's hit on the model.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Hit {
-    /// The point on the canvas's rest surface (a stroke point).
-    pub rest: Vec3,
-    /// The point as shown (at the current pose) and the face's normal there.
-    pub posed: Vec3,
-    pub normal: Vec3,
-    /// Ray distance (for the nearest hit).
-    pub t: f32,
-}
+/// The cursor's hit on the model (pelage-core's, shared with the web page).
+pub use pelage_core::groom_pick::{Hit, pick_ray};
 
 /// A drag under way: the groom before it and the stroke so far.
 #[derive(Debug)]
@@ -154,16 +146,16 @@ impl Grooming {
     /// The groom of `model` (`groom`: the one its file carries), with its canvas at the size
     /// of the groom's maps (512 square when it has none).
     pub fn new(model: &Model, groom: Groom, name: &str) -> Grooming {
-        let rest_meshes = groom_cmd::rest_meshes(model);
+        let rest_meshes = groom_pick::rest_meshes(model);
         let (w, h) = groom_cmd::map_size(&groom);
-        let canvas = groom_cmd::canvas(&rest_meshes, w, h, name).map_err(|e| format!("{e:#}"));
+        let canvas = groom_pick::canvas(&rest_meshes, w, h, name);
         let overlap_warning = canvas.as_ref().ok().and_then(groom_cmd::overlap_warning);
         Grooming {
             groom,
             rest_meshes,
             canvas,
             overlap_warning,
-            diagonal: groom_cmd::rest_diagonal(model),
+            diagonal: groom_pick::rest_diagonal(model),
             undo: Vec::new(),
             redo: Vec::new(),
             active: None,
@@ -296,77 +288,10 @@ impl Grooming {
     }
 
     /// The nearest hit of the ray from `origin` along `dir` on the furry primitives at the pose
-    /// whose meshes are `posed` (from [`groom_cmd::posed_furry_meshes`]), carried to rest.
+    /// whose meshes are `posed` (from [`groom_pick::posed_furry_meshes`]), carried to rest.
     pub fn hit(&self, posed: &[Mesh], origin: Vec3, dir: Vec3) -> Option<Hit> {
-        let mut best: Option<Hit> = None;
-        for (pm, rm) in posed.iter().zip(&self.rest_meshes) {
-            if pm.positions.len() != rm.positions.len() {
-                continue;
-            }
-            for tri in pm.indices.chunks_exact(3) {
-                let ix = [tri[0] as usize, tri[1] as usize, tri[2] as usize];
-                let (Some(&a), Some(&b), Some(&c)) = (
-                    pm.positions.get(ix[0]),
-                    pm.positions.get(ix[1]),
-                    pm.positions.get(ix[2]),
-                ) else {
-                    continue;
-                };
-                let Some((t, u, v)) = ray_triangle(origin, dir, a, b, c) else {
-                    continue;
-                };
-                if best.is_some_and(|h| h.t <= t) {
-                    continue;
-                }
-                let w = 1.0 - u - v;
-                let r = |i: usize| rm.positions[i];
-                let rest = r(ix[0]) * w + r(ix[1]) * u + r(ix[2]) * v;
-                let n = (b - a).cross(c - a).normalize_or(Vec3::Y);
-                best = Some(Hit {
-                    rest,
-                    posed: a * w + b * u + c * v,
-                    normal: if n.dot(dir) > 0.0 { -n } else { n },
-                    t,
-                });
-            }
-        }
-        best
+        groom_pick::hit(posed, &self.rest_meshes, origin, dir)
     }
-}
-
-/// Möller–Trumbore: the distance along the ray and the barycentrics (of b and c) of its hit on
-/// the triangle a b c, either side facing.
-pub fn ray_triangle(o: Vec3, d: Vec3, a: Vec3, b: Vec3, c: Vec3) -> Option<(f32, f32, f32)> {
-    let e1 = b - a;
-    let e2 = c - a;
-    let p = d.cross(e2);
-    let det = e1.dot(p);
-    if det.abs() < 1e-12 || !det.is_finite() {
-        return None;
-    }
-    let inv = 1.0 / det;
-    let s = o - a;
-    let u = s.dot(p) * inv;
-    if !(0.0..=1.0).contains(&u) {
-        return None;
-    }
-    let q = s.cross(e1);
-    let v = d.dot(q) * inv;
-    if v < 0.0 || u + v > 1.0 {
-        return None;
-    }
-    let t = e2.dot(q) * inv;
-    (t > 0.0).then_some((t, u, v))
-}
-
-/// The ray through the view's pixel at `ndc` (x right, y up, -1..1) of a camera whose
-/// world-to-clip matrix is `view_projection`: its origin on the near plane and unit direction.
-pub fn pick_ray(view_projection: Mat4, ndc: glam::Vec2) -> Option<(Vec3, Vec3)> {
-    let inv = view_projection.inverse();
-    let near = inv.project_point3(ndc.extend(0.0));
-    let far = inv.project_point3(ndc.extend(1.0));
-    let d = far - near;
-    (near.is_finite() && d.is_finite() && d.length_squared() > 0.0).then(|| (near, d.normalize()))
 }
 
 /// A circle of `radius` around `centre` in the plane across `normal`, as line segments.
@@ -387,31 +312,4 @@ pub fn circle(centre: Vec3, normal: Vec3, radius: f32, color: Vec4, out: &mut Ve
     // The normal, a short tick.
     out.push(LineVertex::new(c, color));
     out.push(LineVertex::new(c + n * radius * 0.5, color));
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn rays_hit_triangles_inside_and_miss_outside() {
-        let (a, b, c) = (Vec3::ZERO, Vec3::X, Vec3::Y);
-        let o = Vec3::new(0.25, 0.25, 1.0);
-        let (t, u, v) = ray_triangle(o, -Vec3::Z, a, b, c).unwrap();
-        assert!((t - 1.0).abs() < 1e-6 && (u - 0.25).abs() < 1e-6 && (v - 0.25).abs() < 1e-6);
-        // From behind too; not behind the origin.
-        assert!(ray_triangle(o * Vec3::new(1.0, 1.0, -1.0), Vec3::Z, a, b, c).is_some());
-        assert!(ray_triangle(o, Vec3::Z, a, b, c).is_none());
-        assert!(ray_triangle(Vec3::new(0.9, 0.9, 1.0), -Vec3::Z, a, b, c).is_none());
-    }
-
-    #[test]
-    fn the_pick_ray_runs_from_the_eye_through_the_pixel() {
-        let cam = pelage_core::camera::Camera::look_at(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO);
-        let (o, d) = pick_ray(cam.view_projection(1.5), glam::Vec2::ZERO).unwrap();
-        assert!((d - -Vec3::Z).length() < 1e-4, "{d}");
-        assert!(o.x.abs() < 1e-4 && o.y.abs() < 1e-4 && o.z < 5.0);
-        let (_, d) = pick_ray(cam.view_projection(1.5), glam::Vec2::new(1.0, 0.0)).unwrap();
-        assert!(d.x > 0.1 && d.y.abs() < 1e-4);
-    }
 }

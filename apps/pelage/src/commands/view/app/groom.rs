@@ -279,7 +279,7 @@ impl ViewerApp {
             && self.posed.key != Some(key)
         {
             let pose = s.model.pose(self.clip, self.time);
-            self.posed.meshes = groom_cmd::posed_furry_meshes(&s.model, &pose);
+            self.posed.meshes = pelage_core::groom_pick::posed_furry_meshes(&s.model, &pose);
             self.posed.key = Some(key);
         }
     }
