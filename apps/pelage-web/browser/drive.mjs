@@ -5,7 +5,8 @@
 // pauses the clip at 0 s, waits for frames, and takes the canvas: with fur (fur.png), without
 // (nofur.png), after a density/curl re-bake through the sliders (rebaked.png), scrubbed to
 // 0.5 s (scrubbed.png), dragged (orbited.png), wheeled (zoomed.png) and pinched
-// (pinched.png), with a .glb opened through the file picker (glb.png), a broken file dropped
+// (pinched.png), with a .glb opened through the file picker (glb.png), a length stroke on it
+// (brushed.png) and its groomed .glb downloaded (report.brushed, OUT/groomed.glb), a broken file dropped
 // on it (report.brokenDrop), the same .glb from a link (?model=, report.linked) and a link to
 // nothing, the page without WebGPU (nowebgpu.png) or without an adapter, and
 // compiles every shader on shaders.html (report.shaders). With --docs, first a picture of the
@@ -196,7 +197,9 @@ try {
   await settle(page);
   await shot(page, "pinched.png");
 
-  // 5. A .glb through the file picker.
+  // 5. A .glb through the file picker; a length stroke on it and its groomed .glb downloaded
+  // (the built-in creature has no file: its download button is disabled).
+  report.downloadDisabledForCreature = await page.evaluate(() => document.getElementById("download").disabled);
   if (args.glb) {
     await page.locator("#file").setInputFiles(args.glb);
     const name = path.basename(args.glb);
@@ -204,6 +207,28 @@ try {
     await settle(page);
     report.glb = await page.evaluate(() => JSON.parse(window.pelage.page.report()));
     await shot(page, "glb.png");
+    await setControl(page, "brush", "length");
+    await setControl(page, "brush_value", 0.3);
+    await setControl(page, "brush_radius", 0.25);
+    await page.mouse.move(cx - 60, cy);
+    await page.mouse.down();
+    for (let i = 1; i <= 12; i++) await page.mouse.move(cx - 60 + 10 * i, cy);
+    await page.mouse.up();
+    await setControl(page, "brush", "off");
+    await settle(page);
+    await shot(page, "brushed.png");
+    const downloading = page.waitForEvent("download", { timeout: TIMEOUT_MS });
+    await page.click("#download", { timeout: TIMEOUT_MS });
+    const download = await downloading;
+    const file = path.join(out, "groomed.glb");
+    await download.saveAs(file);
+    report.brushed = {
+      report: await page.evaluate(() => JSON.parse(window.pelage.page.report())),
+      downloads: await page.evaluate(() => window.pelage.downloads),
+      name: download.suggestedFilename(),
+      file,
+    };
+    log(`brushed: ${report.brushed.report.strokes} stroke(s), downloaded ${report.brushed.name}`);
   }
   report.errors = await page.evaluate(() => window.pelage.error);
   // A broken file dropped on the view: the page names it and keeps the subject.

@@ -6,7 +6,7 @@
 //!   `browser/drive.mjs` through Playwright: it must start, draw the creature with its fur
 //!   (the canvas matches the same view drawn natively, by FLIP), re-bake from the sliders,
 //!   scrub, orbit, zoom and pinch, name a broken file dropped on it, open a .glb from a link,
-//!   open a .glb from the file picker, compile every shader pelage has, and say in words when
+//!   open a .glb from the file picker, paint a length stroke on it and download it groomed, compile every shader pelage has, and say in words when
 //!   the browser has no WebGPU or no adapter for it.
 
 use glam::Vec2;
@@ -329,6 +329,22 @@ fn page_in_chromium_draws_what_the_engine_draws() {
         num(&paused["bakes"]) + 2.0
     );
     assert_eq!(report["glb"]["subject"], "Fox.glb");
+    // A length stroke dragged on the Fox, and its groomed .glb downloaded.
+    assert_eq!(report["downloadDisabledForCreature"], true, "{report:#}");
+    let brushed = &report["brushed"];
+    assert!(num(&brushed["report"]["strokes"]) >= 1.0, "{brushed:#}");
+    assert_eq!(
+        (&brushed["name"], &brushed["downloads"]),
+        (&"Fox-groomed.glb".into(), &1.into())
+    );
+    let groomed = std::fs::read(dir.join("groomed.glb")).expect("the downloaded .glb");
+    let carried = pelage_asset::fur_extension::read_carried_slice(&groomed, Path::new("."), "")
+        .expect("the download reads back")
+        .expect("it carries fur");
+    assert!(
+        carried.groom.map(MapKind::Length).is_some() && carried.preset.is_some(),
+        "it carries the painted length map and the preset"
+    );
 
     // The canvas, paused at 0 s, against the same view drawn natively.
     let (w, h) = (
