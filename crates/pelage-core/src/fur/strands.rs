@@ -76,11 +76,9 @@ pub struct GrowOptions<'a> {
 pub const STRANDS_PER_CLUMP: f32 = 6.0;
 
 /// The bake's clump cell (`clump_size` tile widths) in the units of a fur `length` long: a tile
-/// is `length / shell_height` across.
+/// is `length / shell_height` across. (Strands get clumps even where the bake's `clumping` is 0:
+/// the groom's clump map can pull them.)
 pub fn clump_cell(params: &FurParams, length: f32) -> f32 {
-    if params.clumping <= 0.0 {
-        return 0.0;
-    }
     params.clump_size * length / params.shell_height.max(1e-6)
 }
 
@@ -243,7 +241,8 @@ pub fn grow_groomed(
                 (t, [r1 * (1.0 - r2), r1 * r2])
             };
             let (mut t, mut bary) = draw(&mut rng);
-            if let Some(g) = groom {
+            // Only a density map says where within a triangle fur grows.
+            if let Some(g) = groom.filter(|g| g.density.is_some()) {
                 for _ in 1..GROOM_TRIES {
                     let ix = &mesh.indices[3 * t..3 * t + 3];
                     let uv = mesh.uvs[ix[0] as usize] * (1.0 - bary[0] - bary[1])
@@ -268,7 +267,7 @@ pub fn grow_groomed(
     let spacing = (mesh.area() / count as f32).sqrt();
     let cell = (options.clump_cell).max(STRANDS_PER_CLUMP.sqrt() * spacing);
     let cell = if options.clump_cell > 0.0 { cell } else { 0.0 };
-    let (clumps, clumping) = if cell > 0.0 && cell.is_finite() && params.clumping > 0.0 {
+    let (clumps, clumping) = if cell > 0.0 && cell.is_finite() {
         let mut first: std::collections::HashMap<[i64; 3], u32> = Default::default();
         let clumps = (roots.iter().enumerate())
             .map(|(i, r)| {
@@ -511,6 +510,7 @@ mod clump_tests {
                 .enumerate()
                 .all(|(i, &c)| c as usize == i)
         );
-        assert_eq!(clump_cell(&FurParams::default(), 1.0), 0.0);
+        let p = FurParams::default();
+        assert_eq!(clump_cell(&p, 2.0), p.clump_size * 2.0 / p.shell_height);
     }
 }

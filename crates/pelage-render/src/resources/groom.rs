@@ -82,8 +82,9 @@ fn upload(
     label: &str,
     map: Option<&GroomMap>,
     format: wgpu::TextureFormat,
+    neutral: [u8; 4],
 ) -> wgpu::TextureView {
-    let one = GroomMap::filled(1, 1, [255; 4]);
+    let one = GroomMap::filled(1, 1, neutral);
     let map = map.unwrap_or(&one);
     // A full mip chain (box filter): fur far from the eye samples a coarse level instead of
     // scattering over a large map (on a CPU rasteriser, cache misses are most of its cost).
@@ -146,6 +147,8 @@ impl GpuGroom {
                 "GpuGroom::shape",
                 shape.as_ref(),
                 wgpu::TextureFormat::Rgba8Unorm,
+                // Length 1 (over a length_max of 1), density 1, no clumping.
+                [255, 255, 0, 255],
             ),
             tint: upload(
                 device,
@@ -153,6 +156,7 @@ impl GpuGroom {
                 "GpuGroom::tint",
                 groom.and_then(|g| g.color.as_ref()),
                 wgpu::TextureFormat::Rgba8UnormSrgb,
+                [255; 4],
             ),
             vertices,
             length_max,

@@ -104,6 +104,17 @@ pub(crate) fn furry_mesh_groomed(
         let layouts = &renderer.layouts;
         fur.set_groom(&ctx.device, &ctx.queue, layouts, &textures, groom, mesh);
     }
+    if look.strands > 0 {
+        use pelage_core::fur::strands;
+        let options = strands::GrowOptions {
+            groom,
+            clump_cell: strands::clump_cell(&bake().params, length),
+        };
+        let (n, segments) = (look.strands, look.strand_segments);
+        let s =
+            strands::grow_groomed(mesh, &bake().params, n, segments, 5, &options).expect("strands");
+        fur.set_strands(&ctx.device, &renderer.layouts, mesh, Some(&s));
+    }
     let root = Vec3::from(bake().params.root_color).extend(1.0);
     let material = renderer.material(
         ctx,

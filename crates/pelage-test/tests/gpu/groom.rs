@@ -15,6 +15,7 @@ pub(crate) const TESTS: &[pelage_test::harness::Test] = pelage_test::tests!(Adap
     a_length_map_is_a_shorter_look,
     a_comb_map_lays_the_fur,
     a_tint_map_colours_the_fur,
+    a_clump_map_gathers_the_strands,
 );
 
 const SIZE: u32 = 96;
@@ -173,4 +174,37 @@ fn a_tint_map_colours_the_fur() {
     // Only the colour: as much of the image is covered.
     let (a, b) = (covered(&plain) as f64, covered(&tinted) as f64);
     assert!((a - b).abs() < 0.02 * a, "{a} {b}");
+}
+
+fn a_clump_map_gathers_the_strands() {
+    // Strands alone (the bake's own clumping, if any, is the same in both): a full clump map
+    // pulls each strand's tip to its clump's centre, so tufts stand where single hairs were.
+    let l = FurLook {
+        strands: 6000,
+        strand_segments: 4,
+        length: 0.15,
+        ..look(false)
+    };
+    let strands_only = FurToggles {
+        shells: false,
+        fins: false,
+        strands: true,
+        ..FurToggles::default()
+    };
+    let clumped = Groom {
+        clump: Some(GroomMap::filled(2, 2, [255, 255, 255, 255])),
+        ..Groom::default()
+    };
+    // A clump map of zeros is no clumping (the neutral groom's), one of ones gathers them.
+    let none = Groom {
+        clump: Some(GroomMap::filled(2, 2, [0, 0, 0, 255])),
+        ..Groom::default()
+    };
+    let loose = draw(None, &l, strands_only);
+    let zero = draw(Some(&none), &l, strands_only);
+    let tufts = draw(Some(&clumped), &l, strands_only);
+    let (same, d) = (mean_flip(&loose, &zero), mean_flip(&loose, &tufts));
+    println!("clump map: zeros vs none {same:.4}, ones vs none {d:.4}");
+    assert!(same < 0.001, "{same}");
+    assert!(d > 0.01, "{d}");
 }
