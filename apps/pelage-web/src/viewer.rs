@@ -123,9 +123,9 @@ impl Grooming {
         let (w, h) = (MapKind::ALL.iter())
             .find_map(|&k| self.groom.map(k).map(|m| (m.width, m.height)))
             .unwrap_or((GROOM_MAP_SIZE, GROOM_MAP_SIZE));
-        let meshes = &self.rest_meshes;
+        let (meshes, set) = (&self.rest_meshes, self.groom.tex_coord);
         let canvas = (self.canvas)
-            .get_or_insert_with(|| groom_pick::canvas(meshes, w, h, name))
+            .get_or_insert_with(|| groom_pick::canvas(meshes, w, h, set, name))
             .as_ref();
         canvas.map_err(Clone::clone)
     }

@@ -16,7 +16,10 @@ fn main() -> std::process::ExitCode {
     pelage_test::harness::run(
         || pelage_test::harness::cli_probe(env!("CARGO_BIN_EXE_pelage")),
         &[
-            pelage_test::tests!(Adapter: render_grows_the_fur_the_file_carries),
+            pelage_test::tests!(Adapter:
+                render_grows_the_fur_the_file_carries,
+                an_exported_creature_carries_its_fur_and_a_groom_uv_set,
+            ),
             pelage_test::tests!(Nothing:
                 a_density_map_goes_in_and_info_reads_it_back,
                 strokes_paint_where_the_named_joints_are,
@@ -453,4 +456,108 @@ fn render_grows_the_fur_the_file_carries() {
     assert_eq!(shells(&flag), sphere.look.shells, "{flag}");
     let no_fur = render(&groomed, &["--no-fur"]);
     assert_eq!(shells(&no_fur), 0, "{no_fur}");
+}
+
+/// `pelage export-creature` writes the wolf as a user's groomed character: `pelage render` of
+/// it with no --fur draws exactly what `--fur wolf` draws (its preset carried, its coat per
+/// vertex), `--fur none` carries nothing, and a stroke painted in its groom UV set (TEXCOORD_1)
+/// on one foreleg leaves the other alone, which set 0 (overlapping charts) cannot.
+fn an_exported_creature_carries_its_fur_and_a_groom_uv_set() {
+    let dir = tempfile::tempdir().unwrap();
+    let (wolf, bare) = (dir.path().join("wolf.glb"), dir.path().join("bare.glb"));
+    ok(&pelage([
+        "export-creature".as_ref(),
+        wolf.as_os_str(),
+        "--detail".as_ref(),
+        "0.4".as_ref(),
+    ]));
+    ok(&pelage([
+        "export-creature".as_ref(),
+        bare.as_os_str(),
+        "--detail".as_ref(),
+        "0.4".as_ref(),
+        "--fur".as_ref(),
+        "none".as_ref(),
+    ]));
+    let info = ok(&pelage(["info".as_ref(), wolf.as_os_str()]));
+    assert!(
+        info.contains("in TEXCOORD_1") && info.contains("`wolf`"),
+        "{info}"
+    );
+    assert!(read_carried(&bare).unwrap().is_none());
+    let render = |asset: &Path, name: &str, extra: &[&str]| -> Vec<u8> {
+        let out = dir.path().join(name);
+        let mut args: Vec<std::ffi::OsString> = vec!["render".into(), asset.into()];
+        for a in [
+            "--size",
+            "64x64",
+            "--fur-mode",
+            "shells",
+            "--no-ground",
+            "--out",
+        ] {
+            args.push(a.into());
+        }
+        args.push(out.clone().into());
+        args.extend(extra.iter().map(Into::into));
+        ok(&pelage(args));
+        std::fs::read(out).unwrap()
+    };
+    let carried = render(&wolf, "carried.png", &[]);
+    let flag = render(&bare, "flag.png", &["--fur", "wolf"]);
+    let none = render(&bare, "none.png", &[]);
+    assert!(
+        carried == flag,
+        "the carried preset draws other fur than --fur wolf"
+    );
+    assert!(carried != none, "the carried fur drew nothing");
+    // One stroke on the left foreleg (the creature's +x side), in each UV set.
+    let strokes = dir.path().join("leg.toml");
+    std::fs::write(
+        &strokes,
+        "[[stroke]]\nbrush = \"density\"\nvalue = 0.0\nat = [\"hand_L\"]\nradius = 0.08\n",
+    )
+    .unwrap();
+    let painted = |set: &str| -> (usize, usize, String) {
+        let out = dir.path().join(format!("groomed{set}.glb"));
+        let run = pelage([
+            "groom".as_ref(),
+            wolf.as_os_str(),
+            "--out".as_ref(),
+            out.as_os_str(),
+            "--strokes".as_ref(),
+            strokes.as_os_str(),
+            "--tex-coord".as_ref(),
+            set.as_ref(),
+            "--map-size".as_ref(),
+            "512x512".as_ref(),
+        ]);
+        ok(&run);
+        let groom = read_carried(&out).unwrap().unwrap().groom;
+        assert_eq!(groom.tex_coord.to_string(), set);
+        let model = pelage_asset::gltf::import(&out, &Default::default()).unwrap();
+        let mesh = &model.meshes[0].primitives[0].mesh;
+        // Bald vertices (density under a half) on each side of the body.
+        let (mut left, mut right) = (0, 0);
+        for (p, uv) in mesh.positions.iter().zip(groom.uvs(mesh)) {
+            if groom.at(*uv).density < 0.5 {
+                if p.x > 0.0 { left += 1 } else { right += 1 }
+            }
+        }
+        (
+            left,
+            right,
+            String::from_utf8_lossy(&run.stderr).into_owned(),
+        )
+    };
+    let (l1, r1, said1) = painted("1");
+    println!("bald vertices left/right in set 1: {l1}/{r1}");
+    assert!(l1 > 3 && r1 == 0, "set 1: {l1} left, {r1} right");
+    assert!(!said1.contains("covered twice"), "{said1}");
+    // Set 0's charts (metres along each part, for the tiling fur) overlap: said so.
+    let (_, _, said0) = painted("0");
+    assert!(
+        said0.contains("covered twice or more") && said0.contains("--tex-coord 1"),
+        "{said0}"
+    );
 }

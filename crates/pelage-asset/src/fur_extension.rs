@@ -263,12 +263,13 @@ fn read_groom(
     if let Some(v) = g.get("uvSet") {
         let path = format!("{gpath}.uvSet");
         let n = index(v, &path)?;
-        if n != 0 {
+        if n > 1 {
             return Err(field(
                 path,
-                format!("{n}: only texture coordinate set 0 is supported"),
+                format!("{n}: a groom's maps are in texture coordinate set 0 or 1"),
             ));
         }
+        groom.tex_coord = n as u32;
     }
     for k in MapKind::ALL {
         let Some(m) = g.get(k.name()) else { continue };
@@ -430,7 +431,7 @@ fn read_preset(p: &Value, name: &str) -> Result<FurPreset, ExtProblem> {
 fn extension_json(fur: &CarriedFur, first_image: usize) -> Result<Value, ExtProblem> {
     let mut groom = Map::new();
     groom.insert("lengthMax".into(), json!(fur.groom.length_max));
-    groom.insert("uvSet".into(), json!(0));
+    groom.insert("uvSet".into(), json!(fur.groom.tex_coord));
     let mut next = first_image;
     for k in MapKind::ALL {
         if fur.groom.map(k).is_some() {
@@ -790,6 +791,7 @@ mod tests {
     fn fur() -> CarriedFur {
         let mut groom = Groom {
             length_max: 3.5,
+            tex_coord: 1,
             ..Groom::default()
         };
         groom.density = Some(map(5, 3, 1));
@@ -936,8 +938,8 @@ mod tests {
                 "extensions.PELAGE_fur.groom.lengthMax: 0.5 is out of range",
             ),
             (
-                Box::new(|d| d["extensions"][EXTENSION]["groom"]["uvSet"] = json!(1)),
-                "extensions.PELAGE_fur.groom.uvSet: 1: only texture coordinate set 0",
+                Box::new(|d| d["extensions"][EXTENSION]["groom"]["uvSet"] = json!(2)),
+                "extensions.PELAGE_fur.groom.uvSet: 2: a groom's maps are in texture coordinate set 0 or 1",
             ),
             (
                 Box::new(|d| d["extensions"][EXTENSION]["version"] = json!(2)),

@@ -1,5 +1,5 @@
 //! glTF 2.0 binary (.glb) output of a [`Model`]: nodes, scenes, meshes (POSITION, NORMAL,
-//! TANGENT, TEXCOORD_0, COLOR_0, JOINTS_0, WEIGHTS_0, indices), skins with inverse bind
+//! TANGENT, TEXCOORD_0, TEXCOORD_1, COLOR_0, JOINTS_0, WEIGHTS_0, indices), skins with inverse bind
 //! matrices, animations and untextured metallic-roughness materials. Written by hand because
 //! the `gltf` crate only reads; its `gltf::json` types describe the JSON (serialised with the
 //! serde_json it re-exports), so field names and enum spellings come from the crate.
@@ -244,6 +244,13 @@ impl Writer {
             let v: Vec<[f32; 2]> = mesh.uvs.iter().map(|p| p.to_array()).collect();
             attributes.insert(
                 Checked::Valid(Semantic::TexCoords(0)),
+                self.floats(&v, Type::Vec2, vertex, false),
+            );
+        }
+        if !mesh.uvs1.is_empty() {
+            let v: Vec<[f32; 2]> = mesh.uvs1.iter().map(|p| p.to_array()).collect();
+            attributes.insert(
+                Checked::Valid(Semantic::TexCoords(1)),
                 self.floats(&v, Type::Vec2, vertex, false),
             );
         }
@@ -530,6 +537,7 @@ mod tests {
         );
         assert_eq!(m0.colors, m1.colors);
         assert_eq!(m0.uvs, m1.uvs);
+        assert_eq!(m0.uvs1, m1.uvs1);
         assert_eq!(m0.joints, m1.joints);
         assert_eq!(m0.tangents, m1.tangents);
         let names = |m: &Model| m.clips.iter().map(|c| c.name.clone()).collect::<Vec<_>>();

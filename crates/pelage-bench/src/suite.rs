@@ -823,6 +823,7 @@ fn bench_groom(model: &Model) -> pelage_core::groom::Groom {
     };
     let wave = |x: u32, y: u32, k: u32| ((x * 7 + y * 13 + k) % 32) as u8;
     Groom {
+        tex_coord: 0,
         length: Some(map(&|x, y| [112 + wave(x, y, 0), 0, 0, 255])),
         length_max: 2.0,
         density: Some(map(&|x, y| [224 + wave(x, y, 5), 0, 0, 255])),

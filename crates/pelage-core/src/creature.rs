@@ -115,6 +115,7 @@ fn skin_mesh(p: &CreatureParams, rig: &rig::Rig) -> Result<Skinned, CreatureErro
                     .extend(1.0)
             })
             .collect(),
+        uvs1: uv::atlas(&charted),
         uvs: charted.uvs,
         colors: charted.source.iter().map(|i| src(i).color).collect(),
         joints: charted.source.iter().map(|i| src(i).joints).collect(),

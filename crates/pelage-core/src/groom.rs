@@ -1,5 +1,8 @@
 //! The groom: where fur grows on a character, how long it is, which way it lies, where it clumps
-//! and what colour it takes, as maps in the mesh's UV space (texture coordinate set 0).
+//! and what colour it takes, as maps in the mesh's UV space: texture coordinate set 0, or set 1
+//! ([`Groom::tex_coord`]) where set 0 mirrors or overlaps islands and a second UV set was made
+//! for the groom. Directions are always in the tangent frame of the mesh's TANGENT attribute
+//! (set 0's), whichever set the maps are stored in.
 //!
 //! Each map is optional; a groom without maps changes nothing (every technique samples neutral
 //! values). The maps are 8-bit RGBA, as a paint tool writes them:
@@ -21,7 +24,9 @@
 //! [`GroomCanvas`] maps texels back to the surface (which point of the rest mesh each texel
 //! covers), which is what brushes ([`Stroke`]) paint through, and what tells overlapping or
 //! mirrored UV islands ([`GroomCanvas::overlap`]): two triangles covering one texel cannot be
-//! groomed apart in that UV set.
+//! groomed apart in that UV set. A second UV set made for the groom (`tex_coord = 1`, glTF's
+//! TEXCOORD_1: a Blender UV map unwrapped with every island apart, for instance) lets each
+//! side be painted on its own.
 
 use crate::mesh::Mesh;
 use glam::{Mat4, Vec2, Vec3, Vec4};
@@ -71,6 +76,9 @@ pub enum GroomError {
     /// The length scale is not finite or out of range.
     #[error("groom lengthMax: {0} is not in 0..={MAX_LENGTH_SCALE}")]
     LengthMax(f32),
+    /// The UV set is neither 0 nor 1.
+    #[error("groom texCoord: {0} is not a UV set a groom can use (0 or 1)")]
+    TexCoord(u32),
 }
 
 impl GroomMap {
@@ -204,9 +212,13 @@ impl MapKind {
     }
 }
 
-/// The groom of a character: maps in UV space (set 0), each optional (see the module's table).
+/// The groom of a character: maps in UV space (set `tex_coord`), each optional (see the module's
+/// table).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Groom {
+    /// The UV set the maps are in: 0 (TEXCOORD_0, the default) or 1 (TEXCOORD_1, a set made for
+    /// the groom). A mesh without that set takes the neutral groom.
+    pub tex_coord: u32,
     /// Length: r is the fraction of `length_max` (so 1 / `length_max` keeps the look's length).
     pub length: Option<GroomMap>,
     /// The longest the length map can make the fur, in look lengths (1..=16; default 2).
@@ -224,6 +236,7 @@ pub struct Groom {
 impl Default for Groom {
     fn default() -> Groom {
         Groom {
+            tex_coord: 0,
             length: None,
             length_max: 2.0,
             density: None,
@@ -330,12 +343,21 @@ impl Groom {
         if !(self.length_max.is_finite() && (1.0..=MAX_LENGTH_SCALE).contains(&self.length_max)) {
             return Err(GroomError::LengthMax(self.length_max));
         }
+        if self.tex_coord > 1 {
+            return Err(GroomError::TexCoord(self.tex_coord));
+        }
         for kind in MapKind::ALL {
             if let Some(m) = self.map(kind) {
                 m.validate(kind.name())?;
             }
         }
         Ok(())
+    }
+
+    /// The texture coordinates of `mesh` the maps are sampled at (its set `tex_coord`; empty
+    /// when the mesh has none there).
+    pub fn uvs<'a>(&self, mesh: &'a Mesh) -> &'a [Vec2] {
+        mesh.uv_set(self.tex_coord)
     }
 
     /// The groom at `uv`.
@@ -417,20 +439,22 @@ pub struct CanvasTexel {
 }
 
 impl GroomCanvas {
-    /// Rasterises the triangles of `meshes` (each with its model-space transform at rest) into
-    /// a `width x height` map's texels. Meshes without UVs, normals or tangents are skipped.
-    pub fn new(meshes: &[(&Mesh, Mat4)], width: u32, height: u32) -> GroomCanvas {
+    /// Rasterises the triangles of `meshes` (each with its model-space transform at rest) in
+    /// UV set `tex_coord` into a `width x height` map's texels. Meshes without that UV set,
+    /// normals or tangents are skipped.
+    pub fn new(meshes: &[(&Mesh, Mat4)], width: u32, height: u32, tex_coord: u32) -> GroomCanvas {
         let (w, h) = (width.clamp(1, MAX_MAP_SIZE), height.clamp(1, MAX_MAP_SIZE));
         let mut texels: Vec<Option<CanvasTexel>> = vec![None; w as usize * h as usize];
         let mut hits = vec![0u8; w as usize * h as usize];
         for (mesh, at) in meshes {
-            if mesh.uvs.is_empty() || mesh.normals.is_empty() || mesh.tangents.is_empty() {
+            let uvs = mesh.uv_set(tex_coord);
+            if uvs.is_empty() || mesh.normals.is_empty() || mesh.tangents.is_empty() {
                 continue;
             }
             let normal_matrix = at.inverse().transpose();
             for tri in mesh.indices.chunks_exact(3) {
                 let ix = [tri[0] as usize, tri[1] as usize, tri[2] as usize];
-                let uv = ix.map(|i| mesh.uvs[i] * Vec2::new(w as f32, h as f32));
+                let uv = ix.map(|i| uvs[i] * Vec2::new(w as f32, h as f32));
                 let min = uv[0].min(uv[1]).min(uv[2]);
                 let max = uv[0].max(uv[1]).max(uv[2]);
                 let area = (uv[1] - uv[0]).perp_dot(uv[2] - uv[0]);
@@ -804,7 +828,7 @@ mod tests {
     #[test]
     fn the_canvas_covers_a_quad_once_and_finds_its_points() {
         let mesh = quad();
-        let c = GroomCanvas::new(&[(&mesh, Mat4::IDENTITY)], 8, 8);
+        let c = GroomCanvas::new(&[(&mesh, Mat4::IDENTITY)], 8, 8, 0);
         assert_eq!(c.covered, 64);
         assert_eq!(c.overlapping, 0);
         let t = c.texels[8 + 3].unwrap(); // x = 3, y = 1: uv (0.4375, 0.1875)
@@ -822,16 +846,16 @@ mod tests {
         for p in &mut b.positions {
             p.x = -p.x;
         }
-        let c = GroomCanvas::new(&[(&a, Mat4::IDENTITY), (&b, Mat4::IDENTITY)], 8, 8);
+        let c = GroomCanvas::new(&[(&a, Mat4::IDENTITY), (&b, Mat4::IDENTITY)], 8, 8, 0);
         assert!((c.overlap() - 1.0).abs() < 1e-6, "{}", c.overlap());
-        let one = GroomCanvas::new(&[(&a, Mat4::IDENTITY)], 8, 8);
+        let one = GroomCanvas::new(&[(&a, Mat4::IDENTITY)], 8, 8, 0);
         assert_eq!(one.overlap(), 0.0);
     }
 
     #[test]
     fn a_density_stroke_paints_a_bald_patch_inside_its_radius_only() {
         let mesh = quad();
-        let c = GroomCanvas::new(&[(&mesh, Mat4::IDENTITY)], 16, 16);
+        let c = GroomCanvas::new(&[(&mesh, Mat4::IDENTITY)], 16, 16, 0);
         let mut g = Groom::default();
         let n = c.paint(
             &mut g,
@@ -847,7 +871,7 @@ mod tests {
     #[test]
     fn a_length_stroke_reaches_its_value_in_look_lengths() {
         let mesh = quad();
-        let c = GroomCanvas::new(&[(&mesh, Mat4::IDENTITY)], 16, 16);
+        let c = GroomCanvas::new(&[(&mesh, Mat4::IDENTITY)], 16, 16, 0);
         let mut g = Groom::default();
         c.paint(
             &mut g,
@@ -861,7 +885,7 @@ mod tests {
     #[test]
     fn a_comb_stroke_lays_the_hair_along_the_drag() {
         let mesh = quad();
-        let c = GroomCanvas::new(&[(&mesh, Mat4::IDENTITY)], 16, 16);
+        let c = GroomCanvas::new(&[(&mesh, Mat4::IDENTITY)], 16, 16, 0);
         let mut g = Groom::default();
         // Drag toward +z, which is -B on this quad (B = -z).
         let s = stroke(
@@ -881,7 +905,7 @@ mod tests {
         for p in &mut mesh.positions {
             p.x = p.x * 2.0 - 1.0;
         }
-        let c = GroomCanvas::new(&[(&mesh, Mat4::IDENTITY)], 32, 32);
+        let c = GroomCanvas::new(&[(&mesh, Mat4::IDENTITY)], 32, 32, 0);
         let mut g = Groom::default();
         let mut s = stroke(Brush::Density(0.0), vec![Vec3::new(0.6, 0.0, 0.5)], 0.2);
         s.mirror_x = true;
@@ -895,7 +919,7 @@ mod tests {
     #[test]
     fn smoothing_softens_an_edge() {
         let mesh = quad();
-        let c = GroomCanvas::new(&[(&mesh, Mat4::IDENTITY)], 16, 16);
+        let c = GroomCanvas::new(&[(&mesh, Mat4::IDENTITY)], 16, 16, 0);
         let mut g = Groom::default();
         c.paint(
             &mut g,

@@ -60,18 +60,24 @@ pub fn rest_diagonal(model: &Model) -> f32 {
     posed_bounds(model, &model.pose(None, 0.0)).diagonal()
 }
 
-/// The canvas of `meshes` (from [`rest_meshes`]) at `width x height`; an error in words when
-/// they cover no texel (`name` names the model).
-pub fn canvas(meshes: &[Mesh], width: u32, height: u32, name: &str) -> Result<GroomCanvas, String> {
+/// The canvas of `meshes` (from [`rest_meshes`]) at `width x height` in UV set `tex_coord`
+/// (the groom's); an error in words when they cover no texel (`name` names the model).
+pub fn canvas(
+    meshes: &[Mesh],
+    width: u32,
+    height: u32,
+    tex_coord: u32,
+    name: &str,
+) -> Result<GroomCanvas, String> {
     if meshes.is_empty() {
         return Err(format!("{name}: no furry primitive to paint on"));
     }
     let parts: Vec<(&Mesh, Mat4)> = meshes.iter().map(|m| (m, Mat4::IDENTITY)).collect();
-    let canvas = GroomCanvas::new(&parts, width, height);
+    let canvas = GroomCanvas::new(&parts, width, height, tex_coord);
     if canvas.covered == 0 {
         return Err(format!(
-            "{name}: the furry primitives cover no texel of a {width}x{height} map (no texture \
-             coordinates, normals or tangents?)"
+            "{name}: the furry primitives cover no texel of a {width}x{height} map (no \
+             TEXCOORD_{tex_coord}, normals or tangents?)"
         ));
     }
     Ok(canvas)

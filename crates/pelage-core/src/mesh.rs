@@ -84,6 +84,9 @@ pub struct Mesh {
     pub tangents: Vec<Vec4>,
     /// Texture coordinates, set 0 (empty when absent).
     pub uvs: Vec<Vec2>,
+    /// Texture coordinates, set 1 (empty when absent): a second UV set, such as one made for
+    /// the groom where set 0 mirrors or overlaps islands ([`crate::groom::Groom::tex_coord`]).
+    pub uvs1: Vec<Vec2>,
     /// Linear RGBA vertex colours (empty when absent).
     pub colors: Vec<Vec4>,
     /// Joint indices into the skin's joint list, four per vertex (empty when unskinned).
@@ -168,6 +171,16 @@ impl Mesh {
         self.triangles().map(|t| self.triangle_area(t)).sum()
     }
 
+    /// The texture coordinates of UV set `set` (0 or 1; empty for any other set or when the
+    /// mesh has none).
+    pub fn uv_set(&self, set: u32) -> &[Vec2] {
+        match set {
+            0 => &self.uvs,
+            1 => &self.uvs1,
+            _ => &[],
+        }
+    }
+
     /// Iterator over triangles as index triples.
     pub fn triangles(&self) -> impl Iterator<Item = [u32; 3]> + '_ {
         self.indices.chunks_exact(3).map(|t| [t[0], t[1], t[2]])
@@ -190,6 +203,7 @@ impl Mesh {
         check("normals", self.normals.len())?;
         check("tangents", self.tangents.len())?;
         check("uvs", self.uvs.len())?;
+        check("uvs1", self.uvs1.len())?;
         check("colors", self.colors.len())?;
         check("joints", self.joints.len())?;
         check("weights", self.weights.len())?;

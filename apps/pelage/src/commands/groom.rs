@@ -82,6 +82,11 @@ pub struct GroomArgs {
     /// groom's, else 2).
     #[arg(long)]
     pub length_max: Option<f32>,
+    /// The UV set the maps are in: 0 (TEXCOORD_0) or 1 (TEXCOORD_1, a second UV set made for
+    /// the groom, where set 0 mirrors or overlaps islands). Default: the input groom's, else 0.
+    /// Changing it keeps the maps' texels (they are not moved between the sets).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(0..=1))]
+    pub tex_coord: Option<u32>,
     /// Also write each map of the result as PNG into this folder (length.png, density.png,
     /// ...).
     #[arg(long)]
@@ -310,7 +315,8 @@ pub fn overlap_warning(canvas: &GroomCanvas) -> Option<String> {
         format!(
             "{:.0}% of the texels the mesh covers are covered twice or more (mirrored or \
              overlapping UV islands): both sides share texels, so a stroke on one side paints \
-             the other too",
+             the other too (a second UV set with the islands apart, TEXCOORD_1, and \
+             --tex-coord 1 groom them apart)",
             canvas.overlap() * 100.0
         )
     })
@@ -379,6 +385,18 @@ pub fn run(args: GroomArgs) -> anyhow::Result<()> {
     if let Some(l) = args.length_max {
         groom.length_max = l;
     }
+    if let Some(set) = args.tex_coord {
+        groom.tex_coord = set;
+    }
+    let furry = rest_meshes(&model);
+    if !furry.is_empty() && furry.iter().all(|m| groom.uvs(m).is_empty()) {
+        bail!(
+            "{}: the groom's maps are in UV set {set}, but no furry primitive has \
+             TEXCOORD_{set}",
+            input.display(),
+            set = groom.tex_coord
+        );
+    }
     let mut given = Vec::new();
     for (kind, path) in map_args(&args) {
         given.push((kind, groom_maps::read_map(path, kind)?));
@@ -411,9 +429,10 @@ pub fn run(args: GroomArgs) -> anyhow::Result<()> {
         )?;
         let (w, h) = size.unwrap_or((DEFAULT_MAP_SIZE, DEFAULT_MAP_SIZE));
         let canvas = pelage_core::groom_pick::canvas(
-            &rest_meshes(&model),
+            &furry,
             w,
             h,
+            groom.tex_coord,
             &input.display().to_string(),
         )
         .map_err(anyhow::Error::msg)?;

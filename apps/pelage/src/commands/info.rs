@@ -58,6 +58,8 @@ pub struct FurInfo {
     pub maps: Vec<MapInfo>,
     /// The longest the length map makes the fur, in look lengths.
     pub length_max: f32,
+    /// The UV set the maps are in (0: TEXCOORD_0, 1: TEXCOORD_1).
+    pub uv_set: u32,
     /// The carried preset, if any.
     pub preset: Option<PresetInfo>,
 }
@@ -95,6 +97,7 @@ pub fn describe_fur(fur: &pelage_asset::fur_extension::CarriedFur) -> FurInfo {
             })
             .collect(),
         length_max: fur.groom.length_max,
+        uv_set: fur.groom.tex_coord,
         preset: fur.preset.as_ref().map(|p| PresetInfo {
             name: p.source.clone(),
             shells: p.look.shells,
@@ -298,12 +301,13 @@ fn text(i: &Info) -> String {
                 .collect();
             let _ = writeln!(
                 s,
-                "fur        PELAGE_fur: groom maps [{}], lengthMax {}",
+                "fur        PELAGE_fur: groom maps [{}] in TEXCOORD_{}, lengthMax {}",
                 if maps.is_empty() {
                     "none".to_owned()
                 } else {
                     maps.join(", ")
                 },
+                f.uv_set,
                 f.length_max
             );
             match &f.preset {

@@ -5,7 +5,7 @@
 //! Attributes may be float, or integer / normalized integer (KHR_mesh_quantization), decoded
 //! with §3.11's formulas. Missing normals are computed (area-weighted); missing tangents are
 //! generated with MikkTSpace as the [`TangentPolicy`] says; a KHR_texture_transform is baked
-//! into TEXCOORD_0. All JOINTS_n/WEIGHTS_n sets are merged; a vertex with more than four
+//! into TEXCOORD_0 (TEXCOORD_1 is read as it is: a groom's second UV set). All JOINTS_n/WEIGHTS_n sets are merged; a vertex with more than four
 //! influences keeps the four largest, renormalised to sum 1. Repairs (weights renormalised,
 //! normals computed, joints past the skin dropped) are logged.
 
@@ -99,6 +99,12 @@ fn primitive(
                     .map(Vec2::from)
                     .collect()
             }
+            Semantic::TexCoords(1) => {
+                mesh.uvs1 = read_f32::<2>(cx, a, &place("TEXCOORD_1"), &[Dimensions::Vec2], 0.0)?
+                    .into_iter()
+                    .map(Vec2::from)
+                    .collect()
+            }
             Semantic::Colors(0) => {
                 mesh.colors = read_f32::<4>(
                     cx,
@@ -140,6 +146,7 @@ fn primitive(
         ("NORMAL", mesh.normals.len()),
         ("TANGENT", mesh.tangents.len()),
         ("TEXCOORD_0", mesh.uvs.len()),
+        ("TEXCOORD_1", mesh.uvs1.len()),
         ("COLOR_0", mesh.colors.len()),
     ]
     .into_iter()

@@ -110,6 +110,30 @@ fn weights_are_four_normalised_influences() {
 }
 
 #[test]
+fn the_groom_atlas_keeps_every_part_apart() {
+    // Set 0's charts overlap (each starts at its own origin); set 1 holds them apart in the
+    // unit square, so that a groom painted on the left leg leaves the right one alone.
+    let mesh = skin(default_model());
+    assert_eq!(mesh.uvs1.len(), mesh.vertex_count());
+    assert!(
+        (mesh.uvs1.iter()).all(|uv| (0.0..=1.0).contains(&uv.x) && (0.0..=1.0).contains(&uv.y))
+    );
+    let at = [(mesh, glam::Mat4::IDENTITY)];
+    let set0 = crate::groom::GroomCanvas::new(&at, 512, 512, 0);
+    let set1 = crate::groom::GroomCanvas::new(&at, 512, 512, 1);
+    println!(
+        "overlap: set 0 {:.3}, set 1 {:.4} ({} texels covered of 512^2)",
+        set0.overlap(),
+        set1.overlap(),
+        set1.covered
+    );
+    assert!(set0.overlap() > 0.2, "{}", set0.overlap());
+    assert!(set1.overlap() < 0.01, "{}", set1.overlap());
+    // The square is used: the charts cover a good part of it.
+    assert!(set1.covered > 512 * 512 / 4, "{}", set1.covered);
+}
+
+#[test]
 fn uvs_normals_tangents_and_colours_are_usable() {
     let mesh = skin(default_model());
     let n = mesh.vertex_count();

@@ -120,12 +120,66 @@ impl Chart {
     }
 }
 
-/// A mesh with split vertices: `source[i]` is the welded vertex new vertex `i` copies.
+/// A mesh with split vertices: `source[i]` is the welded vertex new vertex `i` copies, in
+/// chart `charts[i]`.
 pub(crate) struct Charted {
     pub source: Vec<u32>,
     pub uvs: Vec<Vec2>,
+    pub charts: Vec<u32>,
     pub indices: Vec<u32>,
 }
+
+/// The groom's UV set (TEXCOORD_1): every chart of `charted` moved, at one common scale, into
+/// its own cell of the unit square, so that no two charts share texels and a groom map painted
+/// on one part (a left leg) leaves the others (the right leg) alone. Set 0 cannot do that: its
+/// charts all start at their own origin and overlap, which suits the tiling fur volume and
+/// nothing else. Charts are packed in rows (tallest first), each with a gutter of
+/// `ATLAS_GUTTER` of the square's side so that filtering and mip levels do not bleed across.
+pub(crate) fn atlas(charted: &Charted) -> Vec<Vec2> {
+    let mut boxes: std::collections::BTreeMap<u32, (Vec2, Vec2)> = Default::default();
+    for (uv, &c) in charted.uvs.iter().zip(&charted.charts) {
+        let b = boxes.entry(c).or_insert((*uv, *uv));
+        b.0 = b.0.min(*uv);
+        b.1 = b.1.max(*uv);
+    }
+    let area: f32 = boxes
+        .values()
+        .map(|(lo, hi)| (*hi - *lo).element_product())
+        .sum();
+    let side = area.max(1e-12).sqrt();
+    let gutter = ATLAS_GUTTER * 1.3 * side;
+    // Rows as wide as a square holding the padded charts (area over the packing's ~75%).
+    let row_width = side * 1.3;
+    let mut order: Vec<(u32, Vec2, Vec2)> = boxes.iter().map(|(&c, &(l, h))| (c, l, h)).collect();
+    order.sort_by(|a, b| {
+        (b.2.y - b.1.y)
+            .total_cmp(&(a.2.y - a.1.y))
+            .then(a.0.cmp(&b.0))
+    });
+    let mut place: std::collections::HashMap<u32, Vec2> = Default::default();
+    let (mut x, mut y, mut row_h, mut width) = (gutter, gutter, 0.0f32, 0.0f32);
+    for (c, lo, hi) in order {
+        let size = hi - lo;
+        if x > gutter && x + size.x + gutter > row_width {
+            x = gutter;
+            y += row_h + gutter;
+            row_h = 0.0;
+        }
+        // Offset that moves the chart's corner `lo` to (x, y).
+        place.insert(c, Vec2::new(x, y) - lo);
+        x += size.x + gutter;
+        width = width.max(x);
+        row_h = row_h.max(size.y);
+    }
+    let extent = width.max(y + row_h + gutter).max(1e-12);
+    (charted.uvs.iter().zip(&charted.charts))
+        .map(|(uv, c)| (*uv + place[c]) / extent)
+        .collect()
+}
+
+/// The gutter between charts in the groom's atlas, as a fraction of its side (about 4 texels
+/// of a 512 map).
+pub(crate) const ATLAS_GUTTER: f32 = 0.008;
 
 /// Charts `positions`/`indices` (welded) given each vertex's part membership.
 pub(crate) fn chart(
@@ -178,6 +232,7 @@ pub(crate) fn chart(
     let mut out = Charted {
         source: Vec::new(),
         uvs: Vec::new(),
+        charts: Vec::new(),
         indices: Vec::with_capacity(indices.len()),
     };
     for tri in indices.chunks_exact(3) {
@@ -228,6 +283,7 @@ pub(crate) fn chart(
             let index = *map.entry((v, id, wrap)).or_insert_with(|| {
                 out.source.push(v);
                 out.uvs.push(uv);
+                out.charts.push(id);
                 next
             });
             out.indices.push(index);

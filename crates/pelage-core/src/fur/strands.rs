@@ -184,7 +184,9 @@ pub fn grow_groomed(
     seed: u64,
     options: &GrowOptions<'_>,
 ) -> Result<Strands, StrandError> {
-    let groom = (options.groom).filter(|g| !g.is_empty() && !mesh.uvs.is_empty());
+    let groom = (options.groom).filter(|g| !g.is_empty() && !g.uvs(mesh).is_empty());
+    // The groom's UV set (empty without a groom: nothing reads it then).
+    let guv = groom.map_or(&[][..], |g| g.uvs(mesh));
     if !(1..=MAX_STRANDS).contains(&count) {
         return Err(StrandError::Count(count));
     }
@@ -205,7 +207,7 @@ pub fn grow_groomed(
         let area = mesh.triangle_area([a, b, c]);
         let mut groomed = 1.0;
         if let Some(g) = groom {
-            let uv = [a, b, c].map(|i| mesh.uvs[i as usize]);
+            let uv = [a, b, c].map(|i| guv[i as usize]);
             let centre = (uv[0] + uv[1] + uv[2]) / 3.0;
             let samples = [uv[0], uv[1], uv[2], centre].map(|p| g.at(p));
             groomed = samples.iter().map(|s| s.density * s.length).sum::<f32>() / 4.0;
@@ -245,9 +247,9 @@ pub fn grow_groomed(
             if let Some(g) = groom.filter(|g| g.density.is_some()) {
                 for _ in 1..GROOM_TRIES {
                     let ix = &mesh.indices[3 * t..3 * t + 3];
-                    let uv = mesh.uvs[ix[0] as usize] * (1.0 - bary[0] - bary[1])
-                        + mesh.uvs[ix[1] as usize] * bary[0]
-                        + mesh.uvs[ix[2] as usize] * bary[1];
+                    let uv = guv[ix[0] as usize] * (1.0 - bary[0] - bary[1])
+                        + guv[ix[1] as usize] * bary[0]
+                        + guv[ix[2] as usize] * bary[1];
                     let keep = g.at(uv).density / densest[t].max(1e-6);
                     if rng.next_f32() < keep {
                         break;

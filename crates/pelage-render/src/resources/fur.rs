@@ -231,14 +231,15 @@ pub fn coat_layers(look: &FurLook) -> u32 {
 
 /// Fur uniforms for `look` with fur `length` in world units and a base colour factor;
 /// `coat_depth` is the mean optical depth of one shell ([`AlphaHistogram::coat_depth`]);
-/// `length_max` the groom's ([`GpuGroom::length_max`]).
+/// `groom` the groom's uniform terms ([`GpuGroom::terms`]: length_max, whether its maps are in
+/// UV set 0).
 pub fn fur_uniforms(
     look: &FurLook,
     length: f32,
     slices: u32,
     base_color: Vec4,
     coat_depth: f32,
-    length_max: f32,
+    (length_max, in_set0): (f32, f32),
 ) -> FurUniforms {
     // The coat's optical depth along the normal: what every shell draws, through all of them
     // (the ray march is as dense as the converged reference's shells).
@@ -278,8 +279,9 @@ pub fn fur_uniforms(
             (-0.5 * shift).sin(),
             (-1.5 * shift).sin(),
         ),
-        // y: what the groom's shape map means by length 1 (GpuGroom::length_max; 1 neutral).
-        groom: Vec4::new(look.groom, length_max, 0.0, 0.0),
+        // y: what the groom's shape map means by length 1 (GpuGroom::length_max; 1 neutral);
+        // z: 1 when its maps are in UV set 0 (the ray march follows its ray through them).
+        groom: Vec4::new(look.groom, length_max, in_set0, 0.0),
     }
 }
 
@@ -383,7 +385,7 @@ impl GpuFur {
                 textures.slices,
                 base_color,
                 textures.alpha.coat_depth(look.density),
-                groom.length_max,
+                groom.terms(),
             )),
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
@@ -488,7 +490,7 @@ impl GpuFur {
                 self.slices,
                 self.base_color,
                 self.alpha.coat_depth(self.look.density),
-                self.groom.length_max,
+                self.groom.terms(),
             )),
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
@@ -590,7 +592,7 @@ impl GpuFur {
                 slices,
                 base_color,
                 self.alpha.coat_depth(look.density),
-                self.groom.length_max,
+                self.groom.terms(),
             )),
         );
     }

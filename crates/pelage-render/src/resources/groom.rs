@@ -1,10 +1,11 @@
 //! A character's groom on the GPU ([`GpuGroom`]): what every fur technique samples of
-//! [`pelage_core::groom::Groom`]. Per pixel, two maps in UV set 0: the shape (r length in
-//! look lengths over `length_max`, g density, b clump) and the tint (sRGB); per vertex, the comb
-//! in the tangent frame and the length, sampled from the maps at the vertex's UV (the shells,
-//! fins, strands, ray march and simulation bend and stretch the hair per vertex, and cut and
-//! thin it per pixel). Without a groom, 1x1 neutral maps and neutral vertices: every product
-//! and sum they enter is exact, so the picture does not change by a bit.
+//! [`pelage_core::groom::Groom`]. Per pixel, two maps in the groom's UV set (0 or 1): the shape
+//! (r length in look lengths over `length_max`, g density, b clump) and the tint (sRGB). Per
+//! vertex, the comb in the tangent frame and the length, sampled from the maps at the vertex's
+//! groom UV, and that UV, which the shells, fins, strands and ray march interpolate to sample the
+//! maps per pixel (they bend and stretch the hair per vertex, and cut, thin and tint it per
+//! pixel). Without a groom, 1x1 neutral maps and neutral vertices at UV set 0: every product and
+//! sum they enter is exact, so the picture does not change by a bit.
 
 use pelage_core::groom::{Groom, GroomMap, MapKind};
 use pelage_core::mesh::Mesh;
@@ -17,27 +18,36 @@ pub struct GpuGroom {
     pub shape: wgpu::TextureView,
     /// Rgba8UnormSrgb tint (fur group 1 binding 8).
     pub tint: wgpu::TextureView,
-    /// Per vertex `vec4<f32>`: comb along T and B, length in look lengths, 1 (binding 6; the
-    /// simulation's binding 5).
+    /// Per vertex two `vec4<f32>` ([`vertex_groom`]): comb along T and B, length in look
+    /// lengths, 1; the vertex's groom UV (binding 6; the simulation's binding 5).
     pub vertices: wgpu::Buffer,
     /// What r = 1 of the shape map means, in look lengths (the uniform's `groom.y`).
     pub length_max: f32,
     /// Whether any map is set (false: the neutral groom).
     pub painted: bool,
+    /// The UV set its maps are in ([`Groom::tex_coord`]; 0 for the neutral groom).
+    pub tex_coord: u32,
 }
 
-/// One vertex's groom as the shaders read it: comb x (along T), comb y (along B), length in
-/// look lengths, 1.
-pub fn vertex_groom(groom: Option<&Groom>, mesh: &Mesh) -> Vec<[f32; 4]> {
+/// One vertex's groom as the shaders read it (fur_common.wgsl's `GroomVertex`): comb x (along
+/// T), comb y (along B), length in look lengths, 1; then where the vertex lies in the groom's
+/// UV set, 0, 0. Neutral (and at UV set 0) without a groom or where the mesh lacks its UV set.
+pub fn vertex_groom(groom: Option<&Groom>, mesh: &Mesh) -> Vec<[f32; 8]> {
     let n = mesh.vertex_count().max(1);
+    let uv0 = |i: usize| mesh.uvs.get(i).copied().unwrap_or_default();
     match groom {
-        Some(g) if !g.is_empty() && !mesh.uvs.is_empty() => (mesh.uvs.iter())
+        Some(g) if !g.is_empty() && !g.uvs(mesh).is_empty() => (g.uvs(mesh).iter())
             .map(|&uv| {
                 let s = g.at(uv);
-                [s.comb.x, s.comb.y, s.length, 1.0]
+                [s.comb.x, s.comb.y, s.length, 1.0, uv.x, uv.y, 0.0, 0.0]
             })
             .collect(),
-        _ => vec![[0.0, 0.0, 1.0, 1.0]; n],
+        _ => (0..n)
+            .map(|i| {
+                let uv = uv0(i);
+                [0.0, 0.0, 1.0, 1.0, uv.x, uv.y, 0.0, 0.0]
+            })
+            .collect(),
     }
 }
 
@@ -161,7 +171,14 @@ impl GpuGroom {
             vertices,
             length_max,
             painted: groom.is_some(),
+            tex_coord: groom.map_or(0, |g| g.tex_coord),
         }
+    }
+
+    /// The fur uniform's groom terms: `length_max`, and 1 when the maps are in UV set 0 (the
+    /// ray march follows its ray through them), 0 in set 1.
+    pub fn terms(&self) -> (f32, f32) {
+        (self.length_max, if self.tex_coord == 0 { 1.0 } else { 0.0 })
     }
 }
 
@@ -211,6 +228,32 @@ mod tests {
         let mesh = pelage_core::procedural::uv_sphere(1.0, 8, 4);
         let v = vertex_groom(None, &mesh);
         assert_eq!(v.len(), mesh.vertex_count());
-        assert!(v.iter().all(|g| *g == [0.0, 0.0, 1.0, 1.0]));
+        assert!(v.iter().all(|g| g[..4] == [0.0, 0.0, 1.0, 1.0]));
+        assert!((v.iter().zip(&mesh.uvs)).all(|(g, uv)| g[4..] == [uv.x, uv.y, 0.0, 0.0]));
+    }
+
+    #[test]
+    fn a_groom_in_uv_set_1_samples_its_maps_there() {
+        let mut mesh = pelage_core::procedural::uv_sphere(1.0, 8, 4);
+        // Set 1: every vertex at u = 0.75, the right texel of a 2 x 1 length map (0).
+        mesh.uvs1 = vec![glam::Vec2::new(0.75, 0.5); mesh.vertex_count()];
+        let g = Groom {
+            tex_coord: 1,
+            length: Some(GroomMap {
+                width: 2,
+                height: 1,
+                texels: vec![255, 0, 0, 255, 0, 0, 0, 255],
+            }),
+            ..Groom::default()
+        };
+        let v = vertex_groom(Some(&g), &mesh);
+        assert!(
+            v.iter().all(|g| g[2] == 0.0 && g[4..6] == [0.75, 0.5]),
+            "{:?}",
+            v[0]
+        );
+        // Without set 1 the mesh takes the neutral groom.
+        mesh.uvs1.clear();
+        assert!(vertex_groom(Some(&g), &mesh).iter().all(|g| g[2] == 1.0));
     }
 }

@@ -31,7 +31,8 @@ struct HairState {
 @group(0) @binding(2) var<storage, read> attributes: array<f32>;
 @group(0) @binding(3) var<storage, read_write> hairs: array<HairState>;
 @group(0) @binding(4) var<storage, read_write> tips: array<vec4<f32>>;
-// The groom per vertex (fur_common.wgsl's fur_groom): comb along T and B, length.
+// The groom per vertex (fur_common.wgsl's fur_groom: two vec4 a vertex, its GroomVertex):
+// groom[2 i] = comb along T and B, length, 1; groom[2 i + 1] its groom UV (unused here).
 @group(0) @binding(5) var<storage, read> groom: array<vec4<f32>>;
 
 const STEP: f32 = 1.0 / 120.0;
@@ -157,7 +158,7 @@ fn cs_main(@builtin(global_invocation_id) id: vec3<u32>) {
     var hair: Hair;
     hair.n = normalize((sim.normal_matrix * vec4<f32>(v.normal.xyz, 0.0)).xyz);
     let t = normalize((sim.model * vec4<f32>(v.tangent.xyz, 0.0)).xyz);
-    let g = groom[i];
+    let g = groom[2u * i];
     hair.d = groomed_direction(hair.n, t, v.tangent.w, sim.comb, sim.groom.x, g.xy);
     hair.root = world / upm;
     hair.len = sim.shape.x * attributes[i * 6u + 5u] * g.z / upm;

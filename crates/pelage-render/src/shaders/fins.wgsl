@@ -27,6 +27,8 @@ struct FinOut {
     @location(4) fin_uv: vec2<f32>,
     @location(5) alpha: f32,
     @location(6) color: vec4<f32>,
+    // Where it lies in the groom's UV set (fur_common.wgsl's GroomVertex).
+    @location(7) groom_uv: vec2<f32>,
 };
 
 fn world_position(i: u32) -> vec3<f32> {
@@ -83,7 +85,7 @@ fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) ei: u32) -> 
     let p = select(p0, p1, corner == 1u);
     let n0 = select(nv0, nv1, corner == 1u);
     let tv = vertices[i].tangent;
-    let g = fur_groom[i];
+    let g = fur_groom[i].lay;
     let dir = groomed_direction(n0, normalize((object.model * vec4<f32>(tv.xyz, 0.0)).xyz), tv.w, fur.comb, fur.groom.x, g.xy);
     let c = attr_color(i);
     // The fin's top edge is the hairs' tips: bent as the shells are (fur_common.wgsl).
@@ -96,6 +98,7 @@ fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) ei: u32) -> 
     out.normal = n;
     out.edge_dir = normalize(p1 - p0);
     out.uv = attr_uv(i);
+    out.groom_uv = fur_groom[i].uv.xy;
     // Along the edge the fin texture advances by the edge's length in tiles.
     let uv_len = length(attr_uv(e.v1) - attr_uv(e.v0)) * fur.shape.y;
     out.fin_uv = vec2<f32>(f32(corner) * uv_len, 1.0 - up);
@@ -109,7 +112,7 @@ fn fs_main(in: FinOut) -> @location(0) vec4<f32> {
     let texel = textureSample(fin_texture, fur_sampler, in.fin_uv);
     // Strands draw the silhouette where they are drawn: the fins fade out as they fade in.
     // The groom's density per pixel; its length is the fin's height, per vertex.
-    let groom = textureSample(groom_shape, fur_sampler, in.uv).g;
+    let groom = textureSample(groom_shape, fur_sampler, in.groom_uv).g;
     let alpha = clamp(texel.a * in.alpha * fur.color.a * (1.0 - object.fur.y) * groom, 0.0, 1.0);
     if (alpha < 0.004) {
         discard;
@@ -120,7 +123,7 @@ fn fs_main(in: FinOut) -> @location(0) vec4<f32> {
     var s: HairSample;
     s.t = decode_tangent(texel.rgb, e, cross(n, e), n);
     s.albedo = fur.color.rgb * in.color.rgb * textureSample(fur_color_map, fur_sampler, in.uv).rgb
-        * textureSample(groom_tint, fur_sampler, in.uv).rgb;
+        * textureSample(groom_tint, fur_sampler, in.groom_uv).rgb;
     s.n = n;
     s.h = 1.0 - in.fin_uv.y;
     s.random = 0.5;

@@ -11,7 +11,7 @@ struct FurUniforms {
     hair2: vec4<f32>,    // transmission (TT), secondary noise, per-hair variation, w ray-march quality (KAJIYA_KAY is a pipeline constant)
     tip: vec4<f32>,      // rgb tip colour over root colour, w ambient occlusion depth of the coat
     coat: vec4<f32>,     // x optical depth of the coat along the normal, y shadow density, z sin(TT shift), w sin(TRT shift)
-    groom: vec4<f32>,    // x grooming strength along the bitangent (groomed_direction), y the groom's length_max (1 without a length map), zw 0
+    groom: vec4<f32>,    // x grooming strength along the bitangent (groomed_direction), y the groom's length_max (1 without a length map), z 1 when the groom's maps are in UV set 0 (the ray march follows its ray through them) and 0 in set 1 (sampled where the ray enters), w 0
 };
 
 @group(1) @binding(0) var<uniform> fur: FurUniforms;
@@ -24,9 +24,15 @@ struct FurUniforms {
 // root + d L h + tip h^2 leaves the root along the rest direction d, so the root never moves.
 @group(1) @binding(5) var<storage, read> fur_tips: array<vec4<f32>>;
 // The groom (pelage-core groom.rs; resources/groom.rs), neutral where there is none. Per vertex:
-// the comb along T and B (groomed_direction's `lay`) and the length in look lengths, 1.
-@group(1) @binding(6) var<storage, read> fur_groom: array<vec4<f32>>;
-// Per pixel, in UV set 0: r length over groom.y, g density, b clump; and the tint (sRGB map).
+// lay = the comb along T and B (groomed_direction's `lay`), the length in look lengths, 1; uv =
+// where the vertex lies in the groom's UV set (set 0 or 1: Groom::tex_coord), 0, 0.
+struct GroomVertex {
+    lay: vec4<f32>,
+    uv: vec4<f32>,
+};
+@group(1) @binding(6) var<storage, read> fur_groom: array<GroomVertex>;
+// Per pixel, in the groom's UV set (GroomVertex.uv interpolated): r length over groom.y, g
+// density, b clump; and the tint (sRGB map).
 @group(1) @binding(7) var groom_shape: texture_2d<f32>;
 @group(1) @binding(8) var groom_tint: texture_2d<f32>;
 

@@ -40,6 +40,8 @@ struct MarchOut {
     @location(7) tip: vec3<f32>,
     // The groom's length at the vertices, look lengths (fur_groom).
     @location(8) groom_length: f32,
+    // Where it lies in the groom's UV set (fur_common.wgsl's GroomVertex).
+    @location(9) groom_uv: vec2<f32>,
 };
 
 // Most steps a ray takes.
@@ -53,7 +55,7 @@ fn vs_main(v: VertexIn, @builtin(vertex_index) i: u32) -> MarchOut {
     let world = (object.model * vec4<f32>(v.position.xyz, 1.0)).xyz;
     let n0 = normalize((object.normal_matrix * vec4<f32>(v.normal.xyz, 0.0)).xyz);
     let t = normalize((object.model * vec4<f32>(v.tangent.xyz, 0.0)).xyz);
-    let g = fur_groom[i];
+    let g = fur_groom[i].lay;
     let dir = groomed_direction(n0, t, v.tangent.w, fur.comb, fur.groom.x, g.xy);
     let len = fur.shape.x * v.color.a * g.z;
     let tip = fur_tips[i].xyz;
@@ -63,6 +65,7 @@ fn vs_main(v: VertexIn, @builtin(vertex_index) i: u32) -> MarchOut {
     out.normal = n0;
     out.tangent = vec4<f32>(t, v.tangent.w);
     out.uv = v.uv;
+    out.groom_uv = fur_groom[i].uv.xy;
     out.color = v.color;
     out.axis = dir * len + tip;
     out.tip = tip;
@@ -138,7 +141,7 @@ fn march_length(b: f32, c: f32, far: f32) -> vec2<f32> {
 @fragment
 fn fs_main(in: MarchOut) -> @location(0) vec4<f32> {
     let base = textureSample(fur_color_map, fur_sampler, in.uv).rgb
-        * textureSample(groom_tint, fur_sampler, in.uv).rgb;
+        * textureSample(groom_tint, fur_sampler, in.groom_uv).rgb;
     // The boundary triangle's own normal (screen derivatives: flat across the triangle).
     let facet = cross(dpdx(in.world_pos), dpdy(in.world_pos));
     let len = fur.shape.x * in.color.a * in.groom_length;
@@ -214,8 +217,10 @@ fn fs_main(in: MarchOut) -> @location(0) vec4<f32> {
         let slice = u32(clamp(h, 0.0, 0.9999) * slices);
         let texel = textureSampleLevel(fur_volume, fur_sampler, uv * fur.shape.y, slice, level);
         // The groom where the ray is: its density, and its length (the ray's height in look
-        // lengths against the painted one).
-        let shape = textureSampleLevel(groom_shape, fur_sampler, uv, 0.0);
+        // lengths against the painted one). In UV set 1 (groom.z 0) the ray's path in set 0
+        // says nothing of its path there: sampled where the ray enters.
+        let guv = in.groom_uv + d.xy * (t * fur.groom.z);
+        let shape = textureSampleLevel(groom_shape, fur_sampler, guv, 0.0);
         // (The height clamped as the slice is: a ray above the top samples the top slice.)
         let reach = clamp(h, 0.0, 1.0) * in.groom_length;
         let a = clamp(texel.a * fur.color.a * groom_coverage(shape, reach), 0.0, 0.995);

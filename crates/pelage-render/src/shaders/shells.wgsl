@@ -18,6 +18,8 @@ struct ShellOut {
     @location(8) light: vec2<f32>,
     // The height it reaches in look lengths (groom_coverage).
     @location(9) reach: f32,
+    // Where it lies in the groom's UV set (fur_common.wgsl's GroomVertex).
+    @location(10) groom_uv: vec2<f32>,
 };
 
 fn shell_height(k: u32) -> f32 {
@@ -65,8 +67,9 @@ fn lit_shell_vertex(out: ShellOut, i: u32, k: u32) -> ShellOut {
 override LIGHT_PER_VERTEX: bool = false;
 
 // Shell k's vertex of `v`, bent toward the simulated `tip` offset (fur_common.wgsl), combed and
-// lengthened by its groom `g` (fur_groom).
-fn shell_vertex(v: VertexIn, k: u32, tip: vec3<f32>, g: vec4<f32>) -> ShellOut {
+// lengthened by its groom `groom` (fur_groom).
+fn shell_vertex(v: VertexIn, k: u32, tip: vec3<f32>, groom: GroomVertex) -> ShellOut {
+    let g = groom.lay;
     var out: ShellOut;
     let world = (object.model * vec4<f32>(v.position.xyz, 1.0)).xyz;
     let n0 = normalize((object.normal_matrix * vec4<f32>(v.normal.xyz, 0.0)).xyz);
@@ -81,6 +84,7 @@ fn shell_vertex(v: VertexIn, k: u32, tip: vec3<f32>, g: vec4<f32>) -> ShellOut {
     out.normal = n;
     out.tangent = vec4<f32>(t, v.tangent.w);
     out.uv = v.uv;
+    out.groom_uv = groom.uv.xy;
     let slices = u32(fur.shape.w);
     let mid = pow((f32(k) + 0.5) / fur.shape.z, fur.shade.y);
     out.slice = min(u32(mid * f32(slices)), slices - 1u);
@@ -101,7 +105,7 @@ fn fs_main(in: ShellOut) -> @location(0) vec4<f32> {
         let w = object.fur.y * strand_silhouette(normalize(in.normal), in.world_pos);
         strands = 1.0 - w * smoothstep(0.35, 0.85, in.height);
     }
-    let groom = groom_coverage(textureSample(groom_shape, fur_sampler, in.uv), in.reach);
+    let groom = groom_coverage(textureSample(groom_shape, fur_sampler, in.groom_uv), in.reach);
     let a = clamp(texel.a * fur.color.a * strands * groom, 0.0, 1.0);
     // A shell standing for itself keeps its alpha exactly (pow is exp2(log2) on GPUs).
     let alpha = select(1.0 - pow(1.0 - min(a, 0.9999), in.stands_for), a, in.stands_for == 1.0);
@@ -114,7 +118,7 @@ fn fs_main(in: ShellOut) -> @location(0) vec4<f32> {
     var s: HairSample;
     s.t = decode_tangent(texel.rgb, tw, bw, n);
     s.albedo = fur.color.rgb * in.color.rgb * textureSample(fur_color_map, fur_sampler, in.uv).rgb
-        * textureSample(groom_tint, fur_sampler, in.uv).rgb;
+        * textureSample(groom_tint, fur_sampler, in.groom_uv).rgb;
     s.n = n;
     s.h = in.height;
     s.random = decode_random(texel.rgb);
@@ -139,6 +143,7 @@ struct ShellShadowOut {
     @location(1) @interpolate(flat) slice: u32,
     @location(2) @interpolate(flat) stands_for: f32,
     @location(3) reach: f32,
+    @location(4) groom_uv: vec2<f32>,
 };
 
 @vertex
@@ -160,6 +165,7 @@ fn vs_shadow(
     var out: ShellShadowOut;
     out.clip = frame.light_view_proj * vec4<f32>(s.world_pos, 1.0);
     out.uv = s.uv;
+    out.groom_uv = s.groom_uv;
     out.reach = s.reach;
     out.slice = s.slice;
     out.stands_for = f32(n) / f32(m);
@@ -176,7 +182,7 @@ fn hash_u32(x: u32) -> u32 {
 @fragment
 fn fs_shadow(in: ShellShadowOut) {
     let uv = in.uv * fur.shape.y;
-    let groom = groom_coverage(textureSample(groom_shape, fur_sampler, in.uv), in.reach);
+    let groom = groom_coverage(textureSample(groom_shape, fur_sampler, in.groom_uv), in.reach);
     let a = clamp(textureSample(fur_volume, fur_sampler, uv, in.slice).a * fur.color.a * groom, 0.0, 1.0);
     let alpha = 1.0 - pow(1.0 - a, in.stands_for);
     let cell = vec2<u32>(vec2<i32>(floor(uv * 256.0)) & vec2<i32>(0xffff));
@@ -208,7 +214,7 @@ fn fs_outer(@builtin(position) p: vec4<f32>) -> @location(0) vec4<f32> {
 @fragment
 fn fs_opacity(in: ShellShadowOut) -> @location(0) vec4<f32> {
     let uv = in.uv * fur.shape.y;
-    let groom = groom_coverage(textureSample(groom_shape, fur_sampler, in.uv), in.reach);
+    let groom = groom_coverage(textureSample(groom_shape, fur_sampler, in.groom_uv), in.reach);
     let a = clamp(textureSample(fur_volume, fur_sampler, uv, in.slice).a * fur.color.a * groom, 0.0, 0.995);
     let sigma = -log(1.0 - a) * in.stands_for * fur.coat.y;
     let z0 = textureLoad(fur_depth_map, vec2<i32>(in.clip.xy), 0).r;

@@ -50,6 +50,8 @@ struct Root {
     color: vec4<f32>,
     // The groom's length there, look lengths.
     groom_length: f32,
+    // Where it lies in the groom's UV set (fur_common.wgsl's GroomVertex).
+    groom_uv: vec2<f32>,
 };
 
 fn strand_root(r: StrandRoot) -> Root {
@@ -66,9 +68,10 @@ fn strand_root(r: StrandRoot) -> Root {
     let tw = (object.model * vec4<f32>(t, 0.0)).xyz;
     out.t = normalize(tw - out.n * dot(tw, out.n) + vec3<f32>(1e-7, 0.0, 0.0));
     out.b = cross(out.n, out.t) * select(1.0, -1.0, a.tangent.w < 0.0);
-    let lay = fur_groom[r.v0].xy * w.x + fur_groom[r.v1].xy * w.y + fur_groom[r.v2].xy * w.z;
+    let lay = fur_groom[r.v0].lay.xy * w.x + fur_groom[r.v1].lay.xy * w.y + fur_groom[r.v2].lay.xy * w.z;
     out.dir = groomed_direction(out.n, out.t, a.tangent.w, fur.comb, fur.groom.x, lay);
-    out.groom_length = fur_groom[r.v0].z * w.x + fur_groom[r.v1].z * w.y + fur_groom[r.v2].z * w.z;
+    out.groom_length = fur_groom[r.v0].lay.z * w.x + fur_groom[r.v1].lay.z * w.y + fur_groom[r.v2].lay.z * w.z;
+    out.groom_uv = fur_groom[r.v0].uv.xy * w.x + fur_groom[r.v1].uv.xy * w.y + fur_groom[r.v2].uv.xy * w.z;
     out.tip = fur_tips[r.v0].xyz * w.x + fur_tips[r.v1].xyz * w.y + fur_tips[r.v2].xyz * w.z;
     out.uv = vec2<f32>(
         strand_attr(r.v0, 0u) * w.x + strand_attr(r.v1, 0u) * w.y + strand_attr(r.v2, 0u) * w.z,
@@ -95,7 +98,7 @@ fn root_position(r: StrandRoot) -> vec3<f32> {
 // length (a centre across a fold of the skin). World units at the tip.
 fn clump_pull(r: StrandRoot, root: Root, len: f32) -> vec3<f32> {
     let strength = f32(r.clump >> 24u) / 255.0
-        + textureSampleLevel(groom_shape, fur_sampler, root.uv, 0.0).b;
+        + textureSampleLevel(groom_shape, fur_sampler, root.groom_uv, 0.0).b;
     let to_centre = root_position(roots[r.clump & 0xffffffu]) - root.p;
     let d = length(to_centre);
     if (d <= 1e-9 * len || strength <= 0.0) {
@@ -142,7 +145,8 @@ fn cs_expand(@builtin(global_invocation_id) id: vec3<u32>) {
     var q_next = strand_point(root, shapes[base], len, pull);
     let least = 0.5 * strand.params.z;
     let albedo = fur.color.rgb * root.color.rgb
-        * textureSampleLevel(fur_color_map, fur_sampler, root.uv, 0.0).rgb;
+        * textureSampleLevel(fur_color_map, fur_sampler, root.uv, 0.0).rgb
+        * textureSampleLevel(groom_tint, fur_sampler, root.groom_uv, 0.0).rgb;
     for (var k = 0u; k < np; k = k + 1u) {
         q_prev = q;
         q = q_next;

@@ -16,6 +16,7 @@ pub(crate) const TESTS: &[pelage_test::harness::Test] = pelage_test::tests!(Adap
     a_comb_map_lays_the_fur,
     a_tint_map_colours_the_fur,
     a_clump_map_gathers_the_strands,
+    a_groom_in_uv_set_1_is_sampled_there,
 );
 
 const SIZE: u32 = 96;
@@ -52,7 +53,16 @@ fn covered(img: &[u8]) -> usize {
 }
 
 fn draw(groom: Option<&Groom>, look: &FurLook, toggles: FurToggles) -> Vec<u8> {
-    let mesh = Shape::Sphere.build();
+    draw_on(&Shape::Sphere.build(), groom, look, toggles)
+}
+
+fn draw_on(
+    mesh: &pelage_core::mesh::Mesh,
+    groom: Option<&Groom>,
+    look: &FurLook,
+    toggles: FurToggles,
+) -> Vec<u8> {
+    let mesh = mesh.clone();
     let camera = mesh_camera(&mesh.bounds(), VIEW, 1.1);
     with_gpu(|ctx| furry_mesh_groomed(ctx, &mesh, camera, toggles, look, SIZE, groom))
 }
@@ -207,4 +217,55 @@ fn a_clump_map_gathers_the_strands() {
     println!("clump map: zeros vs none {same:.4}, ones vs none {d:.4}");
     assert!(same < 0.001, "{same}");
     assert!(d > 0.01, "{d}");
+}
+
+/// A sphere whose UV set 1 runs the other way round (u' = 1 - u): a groom bald for u' < 0.5 in
+/// set 1 is the groom bald for u >= 0.5 in set 0, per vertex and per pixel alike, and not the
+/// one bald for u < 0.5. Shells and fins, and the ray march (which samples set 1 where its ray
+/// enters, so the edge between the halves moves a little).
+fn a_groom_in_uv_set_1_is_sampled_there() {
+    let half = |bald_left: bool| {
+        map(64, move |x| {
+            if (x < 32) == bald_left {
+                [0, 0, 0, 255]
+            } else {
+                [255; 4]
+            }
+        })
+    };
+    let mut mesh = Shape::Sphere.build();
+    mesh.uvs1 = (mesh.uvs.iter())
+        .map(|uv| glam::Vec2::new(1.0 - uv.x, uv.y))
+        .collect();
+    let groom = |tex_coord: u32, bald_left: bool| Groom {
+        tex_coord,
+        density: Some(half(bald_left)),
+        // A longer half too: the per-vertex length follows set 1 as well.
+        length: Some(map(64, move |x| {
+            if (x < 32) == bald_left {
+                [64, 0, 0, 255]
+            } else {
+                [128, 0, 0, 255]
+            }
+        })),
+        ..Groom::default()
+    };
+    for raymarch in [false, true] {
+        let l = look(raymarch);
+        let set1 = draw_on(&mesh, Some(&groom(1, true)), &l, FurToggles::default());
+        let same = draw_on(&mesh, Some(&groom(0, false)), &l, FurToggles::default());
+        let other = draw_on(&mesh, Some(&groom(0, true)), &l, FurToggles::default());
+        let (to_same, to_other) = (mean_flip(&set1, &same), mean_flip(&set1, &other));
+        println!(
+            "raymarch {raymarch}: set 1 vs its set-0 mirror {to_same:.4}, vs set 0 as is {to_other:.4}"
+        );
+        // The march's edge between the halves moves where it samples set 1 at the entry
+        // point instead of along its ray (measured 0.019 against 0.000 for the shells).
+        let tolerance = if raymarch { 0.03 } else { 0.01 };
+        assert!(to_same < tolerance, "{to_same}");
+        assert!(
+            to_other > 0.03 && to_other > 5.0 * to_same,
+            "{to_other} {to_same}"
+        );
+    }
 }

@@ -148,7 +148,7 @@ impl Grooming {
     pub fn new(model: &Model, groom: Groom, name: &str) -> Grooming {
         let rest_meshes = groom_pick::rest_meshes(model);
         let (w, h) = groom_cmd::map_size(&groom);
-        let canvas = groom_pick::canvas(&rest_meshes, w, h, name);
+        let canvas = groom_pick::canvas(&rest_meshes, w, h, groom.tex_coord, name);
         let overlap_warning = canvas.as_ref().ok().and_then(groom_cmd::overlap_warning);
         Grooming {
             groom,
