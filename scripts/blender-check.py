@@ -1,6 +1,6 @@
 # Opens a glTF file in Blender (headless) and prints what came in, as one JSON line after
 # "PELAGE_BLENDER ": each object's type, a mesh's vertex, edge and face counts and material
-# slots, an armature's bones, a camera's vertical field of view, a light's type, and under
+# slots and UV maps, an armature's bones, a camera's vertical field of view, a light's type, and under
 # "_actions" the animation clips. Usage: blender -b --factory-startup --python
 # scripts/blender-check.py -- FILE.glb
 import bpy, sys, json
@@ -16,6 +16,7 @@ for o in bpy.data.objects:
     if o.type == "MESH":
         d["vertices"] = len(o.data.vertices); d["edges"] = len(o.data.edges); d["faces"] = len(o.data.polygons)
         d["materials"] = len(o.data.materials)
+        d["uv_maps"] = len(o.data.uv_layers)
     if o.type == "ARMATURE":
         d["bones"] = len(o.data.bones)
     if o.type == "CAMERA":
