@@ -421,27 +421,32 @@ fn bad_strokes_are_refused_naming_the_stroke() {
     }
 }
 
+/// `pelage render ASSET --size 64x64 --fur-mode shells --no-ground --out OUT EXTRA`, which must
+/// succeed: what it printed.
+fn render_small(asset: &Path, out: &Path, extra: &[&str]) -> String {
+    let mut args: Vec<std::ffi::OsString> = vec!["render".into(), asset.into()];
+    for a in [
+        "--size",
+        "64x64",
+        "--fur-mode",
+        "shells",
+        "--no-ground",
+        "--out",
+    ] {
+        args.push(a.into());
+    }
+    args.push(out.into());
+    args.extend(extra.iter().map(Into::into));
+    ok(&pelage(args))
+}
+
 /// `pelage render` of a file that carries fur grows it without --fur; the plain Fox grows none.
 fn render_grows_the_fur_the_file_carries() {
     let dir = tempfile::tempdir().unwrap();
     let groomed = dir.path().join("fox.glb");
     groomed_fox(dir.path(), &groomed, &[]);
-    let render = |asset: &Path, extra: &[&str]| {
-        let mut args: Vec<std::ffi::OsString> = vec!["render".into(), asset.into()];
-        for a in [
-            "--size",
-            "64x64",
-            "--fur-mode",
-            "shells",
-            "--no-ground",
-            "--out",
-        ] {
-            args.push(a.into());
-        }
-        args.push(dir.path().join("frame.png").into());
-        args.extend(extra.iter().map(Into::into));
-        ok(&pelage(args))
-    };
+    let render =
+        |asset: &Path, extra: &[&str]| render_small(asset, &dir.path().join("frame.png"), extra);
     let shells = |said: &str| -> u32 {
         let (before, _) = said.split_once(" shells").expect("says its shells");
         before.rsplit(' ').next().unwrap().parse().unwrap()
@@ -487,20 +492,7 @@ fn an_exported_creature_carries_its_fur_and_a_groom_uv_set() {
     assert!(read_carried(&bare).unwrap().is_none());
     let render = |asset: &Path, name: &str, extra: &[&str]| -> Vec<u8> {
         let out = dir.path().join(name);
-        let mut args: Vec<std::ffi::OsString> = vec!["render".into(), asset.into()];
-        for a in [
-            "--size",
-            "64x64",
-            "--fur-mode",
-            "shells",
-            "--no-ground",
-            "--out",
-        ] {
-            args.push(a.into());
-        }
-        args.push(out.clone().into());
-        args.extend(extra.iter().map(Into::into));
-        ok(&pelage(args));
+        render_small(asset, &out, extra);
         std::fs::read(out).unwrap()
     };
     let carried = render(&wolf, "carried.png", &[]);

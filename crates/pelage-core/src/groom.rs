@@ -31,6 +31,8 @@
 use crate::mesh::Mesh;
 use glam::{Mat4, Vec2, Vec3, Vec4};
 
+/// How many texels a painted map bleeds out of its UV islands ([`GroomCanvas::paint`]).
+pub const DILATE_RINGS: usize = 4;
 /// Widest or tallest map a groom takes (texels).
 pub const MAX_MAP_SIZE: u32 = 4096;
 /// How far a comb of strength 1 lays the hair: the comb vector is added to the unit normal
@@ -621,8 +623,53 @@ impl GroomCanvas {
             .zip(before.texels.chunks_exact(4))
             .filter(|(a, b)| a != b)
             .count();
+        self.dilate(&mut map);
         *groom.map_mut(kind) = Some(map);
         changed
+    }
+
+    /// Bleeds the covered texels of `map` [`DILATE_RINGS`] texels out into the uncovered ones
+    /// round them (each ring the mean of its covered or already bled 4-neighbours), so that
+    /// bilinear filtering and the coarser mip levels at an island's edge read what was painted
+    /// inside it, not the neutral texels between the islands (a bald patch across a seam would
+    /// show a line of fur along it).
+    fn dilate(&self, map: &mut GroomMap) {
+        let (w, h) = (self.width as usize, self.height as usize);
+        let mut known: Vec<bool> = self.texels.iter().map(Option::is_some).collect();
+        for _ in 0..DILATE_RINGS {
+            let mut ring = Vec::new();
+            for y in 0..h {
+                for x in 0..w {
+                    let k = y * w + x;
+                    if known[k] {
+                        continue;
+                    }
+                    let mut sum = Vec4::ZERO;
+                    let mut n = 0.0;
+                    for (dx, dy) in [(-1i64, 0i64), (1, 0), (0, -1), (0, 1)] {
+                        let (nx, ny) = (x as i64 + dx, y as i64 + dy);
+                        if nx < 0 || ny < 0 || nx >= w as i64 || ny >= h as i64 {
+                            continue;
+                        }
+                        let j = ny as usize * w + nx as usize;
+                        if known[j] {
+                            sum += map.get(j);
+                            n += 1.0;
+                        }
+                    }
+                    if n > 0.0 {
+                        ring.push((k, sum / n));
+                    }
+                }
+            }
+            if ring.is_empty() {
+                break;
+            }
+            for (k, v) in ring {
+                map.put(k, v);
+                known[k] = true;
+            }
+        }
     }
 }
 
@@ -936,5 +983,33 @@ mod tests {
             ),
         );
         assert_ne!(edge(&g), before);
+    }
+
+    #[test]
+    fn paint_bleeds_out_of_its_island_and_no_further() {
+        // The quad's UVs squeezed into the left half of a 32 x 8 map: texels x >= 16 are
+        // outside every island.
+        let mut mesh = quad();
+        for uv in &mut mesh.uvs {
+            uv.x *= 0.5;
+        }
+        let c = GroomCanvas::new(&[(&mesh, Mat4::IDENTITY)], 32, 8, 0);
+        let mut g = Groom::default();
+        let changed = c.paint(
+            &mut g,
+            &stroke(Brush::Density(0.0), vec![Vec3::new(0.5, 0.0, 0.5)], 2.0),
+        );
+        // Only covered texels count as painted.
+        assert_eq!(changed, 16 * 8);
+        let m = g.density.as_ref().unwrap();
+        let at = |x: i64| m.texel(x, 4).x;
+        assert_eq!(at(15), 0.0);
+        // Bled: the rings just outside the island.
+        for x in 16..16 + DILATE_RINGS as i64 {
+            assert_eq!(at(x), 0.0, "x = {x}");
+        }
+        // Beyond them, neutral.
+        assert_eq!(at(16 + DILATE_RINGS as i64), 1.0);
+        assert_eq!(at(31), 1.0);
     }
 }
