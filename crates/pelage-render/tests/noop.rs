@@ -57,6 +57,7 @@ fn make_every_pipeline(ctx: &GpuContext, color_format: wgpu::TextureFormat) {
             color: color_format,
             depth: wgpu::TextureFormat::Depth24Plus,
             samples: 1,
+            reversed_depth: true,
         },
     );
 }

@@ -9,8 +9,11 @@
 //! before its colour pass (the deep opacity map, the strands' geometry, the ray march's exit
 //! distances); `record` inside the colour pass after the opaque draws.
 //!
-//! `fur-in-your-pass [OUT.png] [--no-fur] [--technique shells|strands|raymarch] [--shadows]`
-//! writes a 256x256 PNG (default `fur-in-your-pass.png`). `--technique strands` adds single
+//! `fur-in-your-pass [OUT.png] [--no-fur] [--technique shells|strands|raymarch] [--shadows]
+//! [--reversed-depth]` writes a 256x256 PNG (default `fur-in-your-pass.png`). `--reversed-depth`
+//! makes the host keep its depth reversed (1 near, 0 far, cleared to 0, tested with `Greater`,
+//! as Bevy does) and tells the fur so ([`TargetFormat::reversed_depth`]): the picture is the
+//! same. `--technique strands` adds single
 //! hairs at the outline, `raymarch` marches the coat per pixel instead of slicing it into
 //! shells; `--shadows` draws the host's own shadow map from the light, which the fur reads, with
 //! the fur shadowing itself through the deep opacity map where the adapter can draw one (else
@@ -56,6 +59,18 @@ fn main() -> Result<(), Box<dyn Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let with_fur = !args.iter().any(|a| a == "--no-fur");
     let shadows = args.iter().any(|a| a == "--shadows");
+    let reversed = args.iter().any(|a| a == "--reversed-depth");
+    // Reversed depth: clip z' = w - z (1 at the near plane, 0 at the far one).
+    let flip = if reversed {
+        Mat4::from_cols(
+            Vec4::X,
+            Vec4::Y,
+            Vec4::new(0.0, 0.0, -1.0, 0.0),
+            Vec4::new(0.0, 0.0, 1.0, 1.0),
+        )
+    } else {
+        Mat4::IDENTITY
+    };
     let technique = match args.iter().position(|a| a == "--technique") {
         Some(i) => args.get(i + 1).map(String::as_str).unwrap_or(""),
         None => "shells",
@@ -112,7 +127,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     let ortho = glam::camera::rh::proj::directx::orthographic(-1.6, 1.6, -1.6, 1.6, 0.5, 5.5);
     let light_view_proj = ortho * light_view;
     let host_uniforms: [Vec4; 9] = {
-        let m = camera.view_projection(1.0).to_cols_array_2d();
+        let m = (flip * camera.view_projection(1.0)).to_cols_array_2d();
         let l = light_view_proj.to_cols_array_2d();
         [
             m[0].into(),
@@ -183,7 +198,11 @@ fn main() -> Result<(), Box<dyn Error>> {
         depth_stencil: Some(wgpu::DepthStencilState {
             format: DEPTH,
             depth_write_enabled: Some(true),
-            depth_compare: Some(wgpu::CompareFunction::Less),
+            depth_compare: Some(if reversed {
+                wgpu::CompareFunction::Greater
+            } else {
+                wgpu::CompareFunction::Less
+            }),
             stencil: Default::default(),
             bias: Default::default(),
         }),
@@ -245,6 +264,7 @@ fn main() -> Result<(), Box<dyn Error>> {
             color: COLOR,
             depth: DEPTH,
             samples: 1,
+            reversed_depth: reversed,
         },
     );
     let bake = fur::bake(&FurParams {
@@ -288,6 +308,7 @@ fn main() -> Result<(), Box<dyn Error>> {
 
     // One frame: upload the fur's view, then the host's pass with the fur recorded last.
     let mut view = FurView::new(&camera, SIZE, SIZE);
+    view.view_proj = flip * view.view_proj;
     view.light.direction = light;
     if shadows {
         view.shadow = Some(FurShadow {
@@ -386,7 +407,7 @@ fn main() -> Result<(), Box<dyn Error>> {
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                 view: &depth_view,
                 depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(1.0),
+                    load: wgpu::LoadOp::Clear(if reversed { 0.0 } else { 1.0 }),
                     store: wgpu::StoreOp::Discard,
                 }),
                 stencil_ops: None,

@@ -105,3 +105,31 @@ fn every_technique_draws_through_the_four_phases() {
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("felt"));
 }
+
+#[test]
+fn a_host_with_reversed_depth_gets_the_same_fur() {
+    // The host clears its depth to 0 and tests with Greater (1 near, 0 far); the fur, told so by
+    // TargetFormat::reversed_depth, draws the same picture for every technique (within the
+    // depth buffer's rounding, which now favours other distances).
+    let dir = tempfile::tempdir().unwrap();
+    for technique in ["shells", "strands", "raymarch"] {
+        let (plain, _) = run(dir.path(), "plain.png", &["--technique", technique]);
+        let (reversed, _) = run(
+            dir.path(),
+            "reversed.png",
+            &["--technique", technique, "--reversed-depth"],
+        );
+        let (bare, _) = run(dir.path(), "bare.png", &["--no-fur", "--reversed-depth"]);
+        let differ = changed(&plain, &reversed);
+        println!("{technique}: {differ} pixels differ with reversed depth");
+        assert!(
+            differ < 256 * 256 / 200,
+            "{technique}: {differ} pixels differ"
+        );
+        // And the fur is drawn at all (a fur that failed every depth test would equal bare).
+        assert!(
+            changed(&bare, &reversed) > 256 * 256 / 10,
+            "{technique}: no fur"
+        );
+    }
+}

@@ -79,7 +79,7 @@ pub(crate) fn blended_pipeline(
             ..Default::default()
         },
         // Alpha-to-coverage resolves order by depth, so it writes depth; blending must not.
-        depth_stencil: target.depth_state(a2c, wgpu::CompareFunction::Less),
+        depth_stencil: target.depth_state(a2c, target.nearer()),
         multisample: target.multisample(a2c),
         multiview_mask: None,
         cache: None,

@@ -39,6 +39,8 @@ pub struct RaymarchPass {
     exit: Variants,
     /// The exit distances at the uploaded frame's size, while some fur is ray-marched.
     exits: Option<RaymarchExits>,
+    /// The host's depth is reversed (`TargetFormat::reversed_depth`): so is the exits'.
+    reversed_depth: bool,
     /// Each instance's draw group reading `exits` (`None` for fur that is not ray-marched).
     groups: Vec<Option<wgpu::BindGroup>>,
 }
@@ -55,11 +57,14 @@ pub struct RaymarchExits {
     /// The distances (`EXIT_FORMAT`), read by the march.
     pub view: wgpu::TextureView,
     depth: wgpu::TextureView,
+    /// What its depth is cleared to (the far end: 1, or 0 under reversed depth).
+    far: f32,
 }
 
 impl RaymarchExits {
-    /// An exit target of `size` pixels.
-    pub fn new(device: &wgpu::Device, size: (u32, u32)) -> RaymarchExits {
+    /// An exit target of `size` pixels, its depth cleared to `far` (1; 0 for a host with
+    /// reversed depth).
+    pub fn new(device: &wgpu::Device, size: (u32, u32), far: f32) -> RaymarchExits {
         let extent = wgpu::Extent3d {
             width: size.0.max(1),
             height: size.1.max(1),
@@ -88,6 +93,7 @@ impl RaymarchExits {
                 attachment | wgpu::TextureUsages::TEXTURE_BINDING,
             ),
             depth: texture("RaymarchExits::depth", DEPTH_FORMAT, attachment),
+            far,
         }
     }
 
@@ -107,7 +113,7 @@ impl RaymarchExits {
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                 view: &self.depth,
                 depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(1.0),
+                    load: wgpu::LoadOp::Clear(self.far),
                     store: wgpu::StoreOp::Discard,
                 }),
                 stencil_ops: None,
@@ -161,6 +167,7 @@ impl RaymarchPass {
             ],
         );
         let (device, module) = (device.clone(), module.clone());
+        let nearer = target.nearer();
         let exit = Variants::new(move |_| {
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some("RaymarchPass::exit_pipeline"),
@@ -184,7 +191,8 @@ impl RaymarchPass {
                 depth_stencil: Some(wgpu::DepthStencilState {
                     format: DEPTH_FORMAT,
                     depth_write_enabled: Some(true),
-                    depth_compare: Some(wgpu::CompareFunction::Less),
+                    // The nearest back face, in the host's depth order.
+                    depth_compare: Some(nearer),
                     stencil: Default::default(),
                     bias: Default::default(),
                 }),
@@ -198,6 +206,7 @@ impl RaymarchPass {
             pipelines_a2c: each(true),
             exit,
             exits: None,
+            reversed_depth: target.reversed_depth,
             groups: Vec::new(),
         }
     }
@@ -273,7 +282,8 @@ impl RaymarchPass {
             return;
         }
         if self.exits.as_ref().is_none_or(|e| e.size != size) {
-            self.exits = Some(RaymarchExits::new(device, size));
+            let far = if self.reversed_depth { 0.0 } else { 1.0 };
+            self.exits = Some(RaymarchExits::new(device, size, far));
         }
         let exits = self.exits.as_ref().expect("made above");
         self.groups = (draws.instances.iter())

@@ -27,6 +27,11 @@ pub struct TargetFormat {
     pub depth: wgpu::TextureFormat,
     /// MSAA sample count of both attachments (1 or 4 on every WebGPU adapter).
     pub samples: u32,
+    /// The host's depth runs the other way: 1 at the near plane, 0 far (reversed Z, as Bevy
+    /// and many engines keep it: cleared to 0, tested with `Greater`). The fur then tests with
+    /// `Greater` ([`TargetFormat::nearer`]) and its own depth targets (the ray march's exits)
+    /// follow the host's projection.
+    pub reversed_depth: bool,
 }
 
 impl TargetFormat {
@@ -36,7 +41,23 @@ impl TargetFormat {
             color,
             depth: DEPTH_FORMAT,
             samples: SAMPLE_COUNT,
+            reversed_depth: false,
         }
+    }
+
+    /// The depth test that passes a fragment nearer than what is drawn: `Less`, or `Greater`
+    /// with [`TargetFormat::reversed_depth`].
+    pub fn nearer(&self) -> wgpu::CompareFunction {
+        if self.reversed_depth {
+            wgpu::CompareFunction::Greater
+        } else {
+            wgpu::CompareFunction::Less
+        }
+    }
+
+    /// The depth a cleared depth buffer holds: 1 (far), or 0 with reversed depth.
+    pub fn far_depth(&self) -> f32 {
+        if self.reversed_depth { 0.0 } else { 1.0 }
     }
 
     /// Depth state of a pipeline drawing into this target's depth buffer.

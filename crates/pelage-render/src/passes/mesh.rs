@@ -131,7 +131,7 @@ impl MeshPass {
                 cull_mode: Some(wgpu::Face::Back),
                 ..Default::default()
             },
-            depth_stencil: target.depth_state(true, wgpu::CompareFunction::Less),
+            depth_stencil: target.depth_state(true, target.nearer()),
             multisample: target.multisample(false),
             multiview_mask: None,
             cache: None,
