@@ -168,7 +168,7 @@ pub fn grow(
 pub const GROOM_TRIES: u32 = 8;
 
 /// [`grow`] on a groomed mesh: triangles are weighted by their area, local length and the
-/// groom's density times length (sampled at the corners and the centre, in UV set 0), and a
+/// groom's density times length (sampled at the corners and the centre, in its UV set), and a
 /// root lands inside its triangle where the groom's density at its UV says, by rejection
 /// against the triangle's densest sample (at most [`GROOM_TRIES`] draws; the last is kept), so
 /// a bald patch painted finer than the mesh stays bald. `None`, or a groom without maps, grows

@@ -597,7 +597,7 @@ impl GpuFur {
         );
     }
 
-    /// Grooms this fur with `groom` (its maps in UV set 0 of `mesh`, this fur's mesh; `None`
+    /// Grooms this fur with `groom` (its maps in its UV set of `mesh`, this fur's mesh; `None`
     /// or a groom without maps: the neutral groom). `textures` are the ones it was made with.
     /// Strands grown before keep their roots: grow them again to follow a new density.
     pub fn set_groom(

@@ -26,7 +26,7 @@ pub struct Coat<'a> {
     pub look: &'a FurLook,
     /// How the fur moves (on when `enabled`).
     pub dynamics: &'a FurDynamics,
-    /// The character's groom (painted length, density, direction, clumps, tint), in UV set 0
+    /// The character's groom (painted length, density, direction, clumps, tint), in its UV set
     /// of the furry meshes; `None` grows the preset's fur everywhere alike.
     pub groom: Option<&'a Groom>,
 }
@@ -56,7 +56,7 @@ pub enum DressError {
 }
 
 impl GpuModel {
-    /// Grooms the fur of every furry part with `groom` (maps in UV set 0, shared by the parts;
+    /// Grooms the fur of every furry part with `groom` (maps in its UV set, shared by the parts;
     /// `None`: the neutral groom), `textures` the ones the fur was grown with. Strands grown
     /// after it root where its density says; those grown before keep their roots.
     pub fn set_groom(
