@@ -72,6 +72,9 @@ fn look_rotation(forward: Vec3, up: Vec3) -> Quat {
 }
 
 /// The frame as GLB bytes.
+// The extension structs' `..Default::default()` fills fields that only exist when another crate
+// in the build (Bevy) turns on the gltf crate's `extensions` feature.
+#[allow(clippy::needless_update)]
 pub fn to_glb(scene: &SceneExport) -> Result<Vec<u8>, GlbError> {
     let mut w = Writer::default();
     let mut root = json::Root {
@@ -198,6 +201,7 @@ pub fn to_glb(scene: &SceneExport) -> Result<Vec<u8>, GlbError> {
                 type_: Checked::Valid(lights::Type::Directional),
             }],
         }),
+        ..Default::default()
     });
     root.extensions_used.push("KHR_lights_punctual".into());
     let up = if to_light.normalize_or(Vec3::Y).y.abs() > 0.99 {
@@ -212,6 +216,7 @@ pub fn to_glb(scene: &SceneExport) -> Result<Vec<u8>, GlbError> {
         )),
         extensions: Some(json::extensions::scene::Node {
             khr_lights_punctual: Some(lights::KhrLightsPunctual { light: idx(0) }),
+            ..Default::default()
         }),
         ..Default::default()
     });

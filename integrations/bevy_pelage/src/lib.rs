@@ -1,1 +1,485 @@
-fn main(){}
+//! pelage fur in Bevy 0.20: [`FurPlugin`] and the [`Fur`] component.
+//!
+//! Put `Fur::preset("fox")` (any spec `pelage render --fur` takes: a built-in preset or a TOML
+//! file) on an entity, typically the `WorldAssetRoot` of a glTF character loaded by Bevy's own
+//! loader; every mesh under it grows that fur. Each frame the plugin rebuilds the skin's joint
+//! matrices from the mesh's `SkinnedMesh` and its joints' global transforms (Bevy skins in its
+//! vertex shader and keeps no skinned positions), runs pelage's compute skinning into the fur's
+//! vertex buffer, and draws the fur (shells, fins, strands where the preset grows them) in
+//! Bevy's 3D frame between the opaque and the transparent pass, with Bevy's camera, its
+//! reversed depth, MSAA and view target format, and the first `DirectionalLight` as the key.
+//!
+//! The fur's length is the preset's look length times the character's rest diagonal, as in
+//! `pelage render`. What is not yet carried over from pelage's own frame: the fur dynamics, the
+//! ray march, the deep opacity map and shadows (the fur is lit, not shadowed), a groom carried in
+//! the .glb, and Bevy's exposure beyond a fixed scale (see [`LIGHT_SCALE`]).
+//!
+//! Bad input never panics the render world: a preset that does not parse, a mesh without normals
+//! or of another topology is logged once through Bevy's log (naming the entity and the problem)
+//! and that mesh is drawn without fur.
+
+pub mod skinning;
+
+use std::collections::{HashMap, HashSet};
+use std::sync::Arc;
+
+use bevy::core_pipeline::core_3d::{
+    CORE_3D_DEPTH_FORMAT, main_opaque_pass_3d, main_transparent_pass_3d,
+};
+use bevy::core_pipeline::schedule::Core3d;
+use bevy::mesh::skinning::{SkinnedMesh, SkinnedMeshInverseBindposes};
+use bevy::prelude::*;
+use bevy::render::renderer::{RenderContext, RenderDevice, RenderQueue, ViewQuery};
+use bevy::render::view::{ExtractedView, Msaa, ViewDepthStencilTexture, ViewTarget};
+use bevy::render::{Extract, ExtractSchedule, RenderApp};
+use glam::{Mat4 as PMat4, Vec3 as PVec3, Vec4 as PVec4};
+use pelage_asset::fur_preset::{self, FurPreset};
+use pelage_core::fur::FurBake;
+use pelage_core::mesh::{Aabb, Mesh as PMesh};
+use pelage_render::{
+    FrameStats, FurDesc, FurDraws, FurInstance, FurRenderer, FurView, GpuFur, GpuFurTextures,
+    GpuSkin, GpuVertex, NoHooks, SkinPass, TargetFormat,
+};
+
+/// Bevy's light units (lux) to pelage's light colour: a directional light of Bevy's default
+/// `light_consts::lux::AMBIENT_DAYLIGHT` (10,000 lux) lights the fur as pelage's default key
+/// light of intensity 1 does, Bevy's default exposure applied.
+pub const LIGHT_SCALE: f32 = 1.0 / 10_000.0;
+
+/// Fur from a pelage fur preset on this entity's meshes and every mesh below it.
+#[derive(Component, Debug, Clone, PartialEq)]
+pub struct Fur {
+    /// A built-in preset (`fox`, `wolf`, `sphere`, a bake preset) or a fur preset TOML file.
+    pub preset: String,
+}
+
+impl Fur {
+    /// Fur from the preset `spec` (as `pelage render --fur` takes it).
+    pub fn preset(spec: impl Into<String>) -> Fur {
+        Fur {
+            preset: spec.into(),
+        }
+    }
+}
+
+/// Draws pelage fur on entities with [`Fur`]. Needs Bevy's render, core pipeline and PBR
+/// plugins (`DefaultPlugins`).
+pub struct FurPlugin;
+
+impl Plugin for FurPlugin {
+    fn build(&self, app: &mut App) {
+        app.init_resource::<FurPrepared>()
+            .init_resource::<FurFrame>()
+            .add_systems(
+                PostUpdate,
+                (prepare_fur, pose_fur)
+                    .chain()
+                    .after(TransformSystems::Propagate),
+            );
+        let Some(render_app) = app.get_sub_app_mut(RenderApp) else {
+            warn!("FurPlugin: no render app (a headless app without rendering): no fur drawn");
+            return;
+        };
+        render_app
+            .init_resource::<FurFrame>()
+            .init_resource::<FurGpu>()
+            .add_systems(ExtractSchedule, extract_fur)
+            .add_systems(
+                Core3d,
+                draw_fur
+                    .after(main_opaque_pass_3d)
+                    .before(main_transparent_pass_3d),
+            );
+    }
+}
+
+/// A mesh's fur, ready to draw: pelage's copy of the mesh, the preset, its bake, the colour map.
+pub struct PreparedFur {
+    /// The mesh as pelage reads it (rest pose).
+    pub mesh: PMesh,
+    /// The preset.
+    pub preset: FurPreset,
+    /// The preset's bake (volume and fin textures).
+    pub bake: FurBake,
+    /// Fur length in world units (look length times the rest diagonal).
+    pub length: f32,
+    /// The material's base colour texture, RGBA8 sRGB, when Bevy kept its pixels.
+    pub color_map: Option<(u32, u32, Vec<u8>)>,
+    /// The material's base colour factor (linear RGBA).
+    pub base_color: PVec4,
+}
+
+/// Per mesh entity: its prepared fur, or why it has none (said once).
+#[derive(Resource, Default)]
+struct FurPrepared(HashMap<Entity, Result<Arc<PreparedFur>, String>>);
+
+/// What the render world draws this frame (a main-world resource, extracted each frame): each
+/// furry mesh with this frame's joint matrices, and the key light.
+#[derive(Resource, Default, Clone)]
+pub struct FurFrame {
+    /// The furry meshes, by entity.
+    pub items: Vec<FurItem>,
+    /// Toward the light (world) and its colour, from the first directional light.
+    pub light: Option<(PVec3, PVec3)>,
+    /// Frames in a row that posed at least one fur (0 while none is ready).
+    pub ticks_posed: u32,
+}
+
+/// One furry mesh in a frame.
+#[derive(Clone)]
+pub struct FurItem {
+    /// The mesh entity.
+    pub entity: Entity,
+    /// Its fur.
+    pub fur: Arc<PreparedFur>,
+    /// World-space joint matrices (`jointWorld * inverseBind`), or the model matrix of a mesh
+    /// without a skin as its one joint.
+    pub joints: Vec<PMat4>,
+}
+
+type MeshEntity<'a> = (
+    Entity,
+    &'a Mesh3d,
+    Option<&'a SkinnedMesh>,
+    Option<&'a MeshMaterial3d<StandardMaterial>>,
+    &'a GlobalTransform,
+);
+
+/// Finds the meshes under each [`Fur`] and prepares their fur once their assets are loaded.
+#[allow(clippy::too_many_arguments)]
+fn prepare_fur(
+    furs: Query<(Entity, &Fur)>,
+    children: Query<&Children>,
+    meshes: Query<MeshEntity<'_>>,
+    mesh_assets: Res<Assets<Mesh>>,
+    materials: Res<Assets<StandardMaterial>>,
+    images: Res<Assets<Image>>,
+    bindposes: Res<Assets<SkinnedMeshInverseBindposes>>,
+    globals: Query<&GlobalTransform>,
+    mut prepared: ResMut<FurPrepared>,
+) {
+    for (root, fur) in &furs {
+        for e in std::iter::once(root).chain(children.iter_descendants(root)) {
+            if prepared.0.contains_key(&e) {
+                continue;
+            }
+            let Ok((_, mesh3d, skin, material, global)) = meshes.get(e) else {
+                continue;
+            };
+            let Some(mesh) = mesh_assets.get(&mesh3d.0) else {
+                continue;
+            };
+            let joints = match skin {
+                Some(s) => match joint_matrices(s, &bindposes, &globals) {
+                    Some(j) => j,
+                    None => continue,
+                },
+                None => vec![skinning::mat4(&global.to_matrix())],
+            };
+            let result = prepare_one(mesh, skin.is_some(), &joints, fur, material, &materials, &images);
+            if let Err(problem) = &result {
+                error!("pelage fur on entity {e}: {problem}; it is drawn without fur");
+            }
+            prepared.0.insert(e, result.map(Arc::new));
+        }
+    }
+}
+
+fn prepare_one(
+    mesh: &Mesh,
+    skinned: bool,
+    joints: &[PMat4],
+    fur: &Fur,
+    material: Option<&MeshMaterial3d<StandardMaterial>>,
+    materials: &Assets<StandardMaterial>,
+    images: &Assets<Image>,
+) -> Result<PreparedFur, String> {
+    let mut mesh = skinning::pelage_mesh(mesh).map_err(|e| e.to_string())?;
+    if !skinned {
+        // One joint: the entity's transform, every vertex bound to it.
+        mesh.joints = vec![[0; 4]; mesh.vertex_count()];
+        mesh.weights = vec![[1.0, 0.0, 0.0, 0.0]; mesh.vertex_count()];
+    }
+    let preset = fur_preset::load(&fur.preset).map_err(|e| format!("fur preset: {e}"))?;
+    let bake = pelage_core::fur::bake(&preset.params).map_err(|e| format!("fur bake: {e}"))?;
+    let rest = Aabb::from_points(&skinning::skin_positions(&mesh, joints));
+    let length = preset.look.length * rest.diagonal();
+    let material = material.and_then(|m| materials.get(&m.0));
+    let base_color = material.map_or(PVec4::ONE, |m| {
+        let c = m.base_color.to_linear();
+        PVec4::new(c.red, c.green, c.blue, c.alpha)
+    });
+    let color_map = material
+        .and_then(|m| m.base_color_texture.as_ref())
+        .and_then(|h| images.get(h))
+        .and_then(|img| {
+            let (w, h) = (img.width(), img.height());
+            let data = img.data.as_ref()?;
+            (data.len() == (w * h * 4) as usize).then(|| (w, h, data.clone()))
+        });
+    Ok(PreparedFur {
+        mesh,
+        preset,
+        bake,
+        length,
+        color_map,
+        base_color,
+    })
+}
+
+/// World-space joint matrices of `skin`; `None` while its bind poses are not loaded.
+fn joint_matrices(
+    skin: &SkinnedMesh,
+    bindposes: &Assets<SkinnedMeshInverseBindposes>,
+    globals: &Query<&GlobalTransform>,
+) -> Option<Vec<PMat4>> {
+    let ibm = bindposes.get(&skin.inverse_bindposes)?;
+    let joints: Option<Vec<PMat4>> = (skin.joints.iter())
+        .map(|&j| globals.get(j).ok().map(|g| skinning::mat4(&g.to_matrix())))
+        .collect();
+    let ibm: Vec<PMat4> = ibm.iter().map(skinning::mat4).collect();
+    Some(skinning::joint_matrices(&joints?, &ibm))
+}
+
+/// This frame's joint matrices of every prepared fur, and the key light.
+fn pose_fur(
+    prepared: Res<FurPrepared>,
+    meshes: Query<MeshEntity<'_>>,
+    bindposes: Res<Assets<SkinnedMeshInverseBindposes>>,
+    globals: Query<&GlobalTransform>,
+    lights: Query<(&DirectionalLight, &GlobalTransform)>,
+    mut frame: ResMut<FurFrame>,
+) {
+    frame.items.clear();
+    for (&e, fur) in &prepared.0 {
+        let Ok(fur) = fur else { continue };
+        let Ok((_, _, skin, _, global)) = meshes.get(e) else {
+            continue;
+        };
+        let joints = match skin {
+            Some(s) => match joint_matrices(s, &bindposes, &globals) {
+                Some(j) => j,
+                None => continue,
+            },
+            None => vec![skinning::mat4(&global.to_matrix())],
+        };
+        frame.items.push(FurItem {
+            entity: e,
+            fur: fur.clone(),
+            joints,
+        });
+    }
+    frame.items.sort_by_key(|i| i.entity);
+    frame.ticks_posed = if frame.items.is_empty() {
+        0
+    } else {
+        frame.ticks_posed + 1
+    };
+    frame.light = lights.iter().next().map(|(l, g)| {
+        let toward = -g.forward().as_vec3();
+        let c = l.color.to_linear();
+        let s = l.illuminance * LIGHT_SCALE;
+        (
+            PVec3::new(toward.x, toward.y, toward.z),
+            PVec3::new(c.red, c.green, c.blue) * s,
+        )
+    });
+}
+
+fn extract_fur(mut commands: Commands, frame: Extract<Res<FurFrame>>) {
+    commands.insert_resource(frame.clone());
+}
+
+/// One fur on the GPU: its skinned vertex buffer, skin, textures and fur.
+struct GpuItem {
+    fur: Arc<PreparedFur>,
+    skin: GpuSkin,
+    _vertices: wgpu::Buffer,
+    _textures: GpuFurTextures,
+    gpu: GpuFur,
+}
+
+/// The render world's fur: a renderer for the view's formats and each mesh's GPU fur.
+#[derive(Resource, Default)]
+struct FurGpu {
+    renderer: Option<(TargetFormat, FurRenderer, SkinPass)>,
+    items: HashMap<Entity, GpuItem>,
+    /// Meshes whose GPU fur failed (said once).
+    failed: HashSet<Entity>,
+}
+
+fn gpu_item(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    renderer: &FurRenderer,
+    skin_pass: &SkinPass,
+    fur: &Arc<PreparedFur>,
+    joint_count: u32,
+) -> Result<GpuItem, String> {
+    let mesh = &fur.mesh;
+    let vertices = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("bevy_pelage::vertices"),
+        size: (mesh.vertex_count().max(1) * size_of::<GpuVertex>()) as u64,
+        usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::STORAGE,
+        mapped_at_creation: false,
+    });
+    let skin = GpuSkin::new(device, &skin_pass.layout, mesh, &vertices, joint_count);
+    let textures = GpuFurTextures::new(device, queue, &fur.bake);
+    let color_map = fur.color_map.as_ref().map(|(w, h, rgba)| pelage_render::ImageRef {
+        width: *w,
+        height: *h,
+        rgba,
+    });
+    let desc = FurDesc {
+        textures: &textures,
+        look: &fur.preset.look,
+        length: fur.length,
+        mesh,
+        color_map,
+        base_color: fur.base_color,
+    };
+    let mut gpu = renderer
+        .create_fur(device, queue, &desc, &vertices)
+        .map_err(|e| e.to_string())?;
+    let look = &fur.preset.look;
+    if look.strands > 0 {
+        let strands = pelage_core::fur::strands::grow(
+            mesh,
+            &fur.bake.params,
+            look.strands,
+            look.strand_segments,
+            fur.bake.params.seed,
+        )
+        .map_err(|e| format!("strands: {e}"))?;
+        gpu.set_strands(device, renderer.layouts(), mesh, Some(&strands));
+    }
+    Ok(GpuItem {
+        fur: fur.clone(),
+        skin,
+        _vertices: vertices,
+        _textures: textures,
+        gpu,
+    })
+}
+
+/// Draws the fur into the view, after Bevy's opaque pass: skinning, the fur's pre-passes, then
+/// a render pass over the view's colour and depth.
+#[allow(clippy::too_many_arguments)]
+fn draw_fur(
+    view: ViewQuery<(
+        &ExtractedView,
+        &ViewTarget,
+        &ViewDepthStencilTexture,
+        Option<&Msaa>,
+    )>,
+    frame: Res<FurFrame>,
+    mut gpu: ResMut<FurGpu>,
+    device: Res<RenderDevice>,
+    queue: Res<RenderQueue>,
+    mut ctx: RenderContext,
+) {
+    if frame.items.is_empty() {
+        return;
+    }
+    let (extracted, target, depth, msaa) = view.into_inner();
+    let device = device.wgpu_device();
+    let queue: &wgpu::Queue = &queue;
+    let format = TargetFormat {
+        color: target.main_texture_format(),
+        depth: CORE_3D_DEPTH_FORMAT,
+        samples: msaa.map_or(1, Msaa::samples),
+        reversed_depth: true,
+    };
+    let FurGpu {
+        renderer,
+        items,
+        failed,
+    } = &mut *gpu;
+    if renderer.as_ref().is_none_or(|(f, _, _)| *f != format) {
+        *renderer = Some((format, FurRenderer::new(device, format), SkinPass::new(device)));
+        items.clear();
+    }
+    let (_, renderer, skin_pass) = renderer.as_mut().expect("made above");
+    // Fur whose mesh entity left, or whose fur was prepared anew, is dropped.
+    items.retain(|e, item| {
+        (frame.items.iter()).any(|i| i.entity == *e && Arc::ptr_eq(&i.fur, &item.fur))
+    });
+    for item in &frame.items {
+        if items.contains_key(&item.entity) || failed.contains(&item.entity) {
+            continue;
+        }
+        let joints = item.joints.len() as u32;
+        match gpu_item(device, queue, renderer, skin_pass, &item.fur, joints) {
+            Ok(g) => {
+                items.insert(item.entity, g);
+            }
+            Err(problem) => {
+                error!("pelage fur on entity {}: {problem}; it is drawn without fur", item.entity);
+                failed.insert(item.entity);
+            }
+        }
+    }
+    // The view, as pelage's shaders read it.
+    let world_from_view = skinning::mat4(&extracted.world_from_view.to_matrix());
+    let view_m = world_from_view.inverse();
+    let view_proj = match extracted.clip_from_world {
+        Some(m) => skinning::mat4(&m),
+        None => skinning::mat4(&extracted.clip_from_view) * view_m,
+    };
+    let (w, h) = (extracted.viewport.z.max(1), extracted.viewport.w.max(1));
+    let eye = world_from_view.w_axis.truncate();
+    let mut fur_view = FurView {
+        view_proj,
+        view: view_m,
+        eye,
+        viewport: (w, h),
+        time: 0.0,
+        light: Default::default(),
+        sky: pelage_render::DEFAULT_SKY,
+        ground: pelage_render::DEFAULT_GROUND,
+        fog: PVec4::ZERO,
+        shadow: None,
+    };
+    if let Some((toward, color)) = frame.light {
+        fur_view.light.direction = toward.normalize_or(PVec3::Y);
+        fur_view.light.color = color;
+    }
+    let mut instances = Vec::new();
+    let mut skins = Vec::new();
+    for item in &frame.items {
+        let Some(g) = items.get(&item.entity) else {
+            continue;
+        };
+        g.skin.update_joints(queue, &item.joints);
+        skins.push(&g.skin);
+        let centre = PVec3::from(
+            skinning::skin_positions_centre(&g.fur.mesh, &item.joints).to_array(),
+        );
+        let pixels = pelage_render::fur_pixels(
+            &view_proj,
+            &view_m,
+            g.fur.length,
+            centre.distance(eye),
+            h,
+        );
+        instances.push(FurInstance::new(&g.gpu, PMat4::IDENTITY, pixels));
+    }
+    if instances.is_empty() {
+        return;
+    }
+    let draws = FurDraws::new(instances);
+    renderer.prepare(device, queue, &fur_view, &draws);
+    let encoder = ctx.command_encoder();
+    skin_pass.record(encoder, &skins);
+    let mut stats = FrameStats::default();
+    renderer.record_pre_passes(encoder, &draws, &mut NoHooks, &mut stats);
+    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some("bevy_pelage::fur"),
+        color_attachments: &[Some(target.get_color_attachment())],
+        depth_stencil_attachment: Some(depth.get_attachment(wgpu::StoreOp::Store)),
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    });
+    renderer.record(&mut pass, &draws);
+}

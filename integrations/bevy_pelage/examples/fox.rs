@@ -1,0 +1,299 @@
+//! The Khronos Fox walking with pelage fur in a Bevy scene, loaded by Bevy's own glTF loader
+//! and animated by its `AnimationPlayer`.
+//!
+//! `cargo +nightly run --ignore-rust-version --example fox -- [--window] [--out DIR]
+//! [--frames N] [--size WxH] [--fur PRESET] [--no-fur] [--asset FILE.glb] [--clip N]`
+//!
+//! Headless (the default) renders into an image and writes `DIR/frame-NNN.png` (default
+//! `fox-frames`, 8 frames at 15 fps of animation time, 384x384); `--window` opens a window with
+//! an orbiting camera instead. `--asset` takes any skinned .glb (the wolf from `pelage
+//! export-creature`, say); the default is the Fox from the shared sample models
+//! (`PELAGE_GLTF_ASSETS`, else `../shared/assets/gltf` beside the checkout).
+
+use std::path::PathBuf;
+use std::time::Duration;
+
+use bevy::app::ScheduleRunnerPlugin;
+use bevy::camera::RenderTarget;
+use bevy::prelude::*;
+use bevy::render::gpu_readback::{Readback, ReadbackComplete};
+use bevy::render::render_resource::{TextureFormat, TextureUsages};
+use bevy::time::TimeUpdateStrategy;
+use bevy::window::ExitCondition;
+use bevy::winit::WinitPlugin;
+use bevy_pelage::{Fur, FurPlugin};
+
+#[derive(Resource, Clone)]
+struct Options {
+    window: bool,
+    out: PathBuf,
+    frames: u32,
+    size: (u32, u32),
+    fur: Option<String>,
+    asset: PathBuf,
+    clip: usize,
+}
+
+fn options() -> Result<Options, String> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let value = |flag: &str| -> Option<String> {
+        args.iter()
+            .position(|a| a == flag)
+            .and_then(|i| args.get(i + 1).cloned())
+    };
+    let assets = std::env::var_os("PELAGE_GLTF_ASSETS")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| {
+            PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/assets/gltf")
+        });
+    let size = match value("--size") {
+        Some(s) => {
+            let (w, h) = s.split_once('x').ok_or(format!("--size {s}: not WxH"))?;
+            let p = |v: &str| {
+                v.parse::<u32>()
+                    .ok()
+                    .filter(|n| (16..=4096).contains(n))
+                    .ok_or(format!("--size {s}: each side 16..=4096"))
+            };
+            (p(w)?, p(h)?)
+        }
+        None => (384, 384),
+    };
+    let frames = match value("--frames") {
+        Some(n) => n
+            .parse::<u32>()
+            .ok()
+            .filter(|n| (1..=10_000).contains(n))
+            .ok_or(format!("--frames {n}: 1..=10000"))?,
+        None => 8,
+    };
+    let asset = value("--asset")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| assets.join("Fox/Fox.glb"));
+    if !asset.is_file() {
+        return Err(format!(
+            "{}: no such model (set PELAGE_GLTF_ASSETS to the glTF sample models' folder, or \
+             give --asset FILE.glb)",
+            asset.display()
+        ));
+    }
+    let asset = asset.canonicalize().map_err(|e| e.to_string())?;
+    Ok(Options {
+        window: args.iter().any(|a| a == "--window"),
+        out: PathBuf::from(value("--out").unwrap_or_else(|| "fox-frames".into())),
+        frames,
+        size,
+        fur: if args.iter().any(|a| a == "--no-fur") {
+            None
+        } else {
+            Some(value("--fur").unwrap_or_else(|| "fox".into()))
+        },
+        asset,
+        clip: match value("--clip") {
+            Some(c) => c.parse().map_err(|_| format!("--clip {c}: not a number"))?,
+            None => 2,
+        },
+    })
+}
+
+fn main() -> AppExit {
+    let options = match options() {
+        Ok(o) => o,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return AppExit::from_code(2);
+        }
+    };
+    let root = options
+        .asset
+        .parent()
+        .expect("a file has a folder")
+        .to_path_buf();
+    let mut app = App::new();
+    let asset_plugin = AssetPlugin {
+        file_path: root.display().to_string(),
+        ..default()
+    };
+    if options.window {
+        app.add_plugins(DefaultPlugins.set(asset_plugin));
+    } else {
+        app.add_plugins(
+            DefaultPlugins
+                .set(asset_plugin)
+                .set(WindowPlugin {
+                    primary_window: None,
+                    exit_condition: ExitCondition::DontExit,
+                    ..default()
+                })
+                .disable::<WinitPlugin>(),
+        )
+        .add_plugins(ScheduleRunnerPlugin::run_loop(Duration::ZERO))
+        // Animation time steps by the frame, not the wall clock: the same frames every run.
+        .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_secs_f64(
+            1.0 / 15.0,
+        )));
+    }
+    app.add_plugins(FurPlugin)
+        .insert_resource(options)
+        .init_resource::<Capture>()
+        .add_systems(Startup, setup)
+        .add_systems(Update, (start_animation, orbit, capture));
+    app.run()
+}
+
+#[derive(Resource, Default)]
+struct Capture {
+    /// Frames run so far.
+    ticks: u32,
+    /// Frames written.
+    written: u32,
+    /// The image target (headless).
+    image: Option<Handle<Image>>,
+}
+
+#[derive(Resource)]
+struct Walk(Handle<AnimationGraph>, AnimationNodeIndex);
+
+#[derive(Component)]
+struct Orbit;
+
+fn setup(
+    mut commands: Commands,
+    assets: Res<AssetServer>,
+    options: Res<Options>,
+    mut graphs: ResMut<Assets<AnimationGraph>>,
+    mut meshes: ResMut<Assets<Mesh>>,
+    mut materials: ResMut<Assets<StandardMaterial>>,
+    mut images: ResMut<Assets<Image>>,
+    mut capture: ResMut<Capture>,
+) {
+    let file = options
+        .asset
+        .file_name()
+        .expect("a file")
+        .to_string_lossy()
+        .into_owned();
+    let (graph, node) = AnimationGraph::from_clip(
+        assets.load(GltfAssetLabel::Animation(options.clip).from_asset(file.clone())),
+    );
+    commands.insert_resource(Walk(graphs.add(graph), node));
+    let mut fox = commands.spawn(WorldAssetRoot(
+        assets.load(GltfAssetLabel::Scene(0).from_asset(file)),
+    ));
+    if let Some(preset) = &options.fur {
+        fox.insert(Fur::preset(preset.clone()));
+    }
+    commands.spawn((
+        Mesh3d(meshes.add(Plane3d::default().mesh().size(1000.0, 1000.0))),
+        MeshMaterial3d(materials.add(StandardMaterial {
+            base_color: Color::srgb(0.35, 0.34, 0.32),
+            perceptual_roughness: 0.9,
+            ..default()
+        })),
+    ));
+    commands.spawn((
+        DirectionalLight {
+            illuminance: light_consts::lux::AMBIENT_DAYLIGHT,
+            ..default()
+        },
+        Transform::from_xyz(-120.0, 200.0, 150.0).looking_at(Vec3::ZERO, Vec3::Y),
+    ));
+    let camera = Transform::from_xyz(160.0, 90.0, 160.0).looking_at(Vec3::new(0.0, 35.0, 0.0), Vec3::Y);
+    if options.window {
+        commands.spawn((Camera3d::default(), camera, Orbit));
+    } else {
+        let mut image = Image::new_target_texture(
+            options.size.0,
+            options.size.1,
+            TextureFormat::Rgba8UnormSrgb,
+            None,
+        );
+        image.texture_descriptor.usage |= TextureUsages::COPY_SRC;
+        let handle = images.add(image);
+        commands.spawn((
+            Camera3d::default(),
+            camera,
+            RenderTarget::Image(handle.clone().into()),
+        ));
+        capture.image = Some(handle);
+    }
+}
+
+/// Plays the clip on the scene's animation player once Bevy has spawned it.
+fn start_animation(
+    mut commands: Commands,
+    walk: Res<Walk>,
+    mut players: Query<(Entity, &mut AnimationPlayer), Added<AnimationPlayer>>,
+) {
+    for (e, mut player) in &mut players {
+        player.play(walk.1).repeat();
+        commands.entity(e).insert(AnimationGraphHandle(walk.0.clone()));
+    }
+}
+
+fn orbit(time: Res<Time>, mut cameras: Query<&mut Transform, With<Orbit>>) {
+    for mut t in &mut cameras {
+        let a = time.elapsed_secs() * 0.3;
+        *t = Transform::from_xyz(220.0 * a.cos(), 90.0, 220.0 * a.sin())
+            .looking_at(Vec3::new(0.0, 35.0, 0.0), Vec3::Y);
+    }
+}
+
+/// Headless: after a warm-up (the assets load, the fur bakes), reads back one frame in every
+/// tick and writes it as PNG; exits after the last.
+fn capture(
+    mut commands: Commands,
+    mut capture: ResMut<Capture>,
+    options: Res<Options>,
+    mut exit: MessageWriter<AppExit>,
+) {
+    let Some(image) = capture.image.clone() else {
+        return;
+    };
+    capture.ticks += 1;
+    // Warm-up frames: the scene loads and the animation starts.
+    const WARM_UP: u32 = 20;
+    if capture.ticks <= WARM_UP {
+        return;
+    }
+    let frame = capture.ticks - WARM_UP - 1;
+    if frame < options.frames {
+        let (out, size) = (options.out.clone(), options.size);
+        commands
+            .spawn(Readback::texture(image))
+            .observe(move |event: On<ReadbackComplete>, mut commands: Commands| {
+                if let Err(e) = std::fs::create_dir_all(&out) {
+                    eprintln!("error: {}: {e}", out.display());
+                    return;
+                }
+                let path = out.join(format!("frame-{frame:03}.png"));
+                let tmp = path.with_extension("png.tmp");
+                // Rows come back padded to wgpu's 256-byte copy alignment.
+                let row = size.0 as usize * 4;
+                let padded = row.div_ceil(256) * 256;
+                let pixels: Vec<u8> = if event.data.len() == padded * size.1 as usize {
+                    event.data.chunks_exact(padded).flat_map(|r| &r[..row]).copied().collect()
+                } else {
+                    event.data.clone()
+                };
+                let ok = image::save_buffer_with_format(
+                    &tmp,
+                    &pixels,
+                    size.0,
+                    size.1,
+                    image::ExtendedColorType::Rgba8,
+                    image::ImageFormat::Png,
+                )
+                .map_err(|e| e.to_string())
+                .and_then(|_| std::fs::rename(&tmp, &path).map_err(|e| e.to_string()));
+                match ok {
+                    Ok(()) => println!("wrote {}", path.display()),
+                    Err(e) => eprintln!("error: {}: {e}", path.display()),
+                }
+                commands.entity(event.entity).despawn();
+            });
+    } else if frame > options.frames + 4 {
+        capture.written = options.frames;
+        exit.write(AppExit::Success);
+    }
+}
