@@ -137,19 +137,27 @@ fn main() -> AppExit {
         .insert_resource(options)
         .init_resource::<Capture>()
         .add_systems(Startup, setup)
-        .add_systems(Update, (start_animation, orbit, capture));
+        .add_systems(Update, (start_animation, orbit, capture).chain());
     app.run()
 }
 
 #[derive(Resource, Default)]
 struct Capture {
-    /// Frames run so far.
+    /// Frames run since the character's animation player appeared (the scene spawned).
     ticks: u32,
-    /// Frames written.
-    written: u32,
+    /// When it appeared.
+    ready: Option<std::time::Instant>,
     /// The image target (headless).
     image: Option<Handle<Image>>,
 }
+
+/// Headless: frames run after the scene spawned before the first is written, and the least
+/// wall-clock time (Bevy compiles its pipelines in the background; until they are ready a frame
+/// is drawn without them).
+const WARM_UP_TICKS: u32 = 30;
+const WARM_UP: Duration = Duration::from_secs(3);
+/// Headless: animation time between written frames (15 fps).
+const FRAME_TIME: f32 = 1.0 / 15.0;
 
 #[derive(Resource)]
 struct Walk(Handle<AnimationGraph>, AnimationNodeIndex);
@@ -200,7 +208,7 @@ fn setup(
     ));
     let camera = Transform::from_xyz(160.0, 90.0, 160.0).looking_at(Vec3::new(0.0, 35.0, 0.0), Vec3::Y);
     if options.window {
-        commands.spawn((Camera3d::default(), camera, Orbit));
+        commands.spawn((Camera3d::default(), bevy::camera::Hdr, camera, Orbit));
     } else {
         let mut image = Image::new_target_texture(
             options.size.0,
@@ -212,6 +220,8 @@ fn setup(
         let handle = images.add(image);
         commands.spawn((
             Camera3d::default(),
+            // HDR: the fur goes through Bevy's tonemapping with the rest of the frame.
+            bevy::camera::Hdr,
             camera,
             RenderTarget::Image(handle.clone().into()),
         ));
@@ -219,15 +229,28 @@ fn setup(
     }
 }
 
-/// Plays the clip on the scene's animation player once Bevy has spawned it.
+/// Plays the clip on the scene's animation player once Bevy has spawned it. Headless, the
+/// player is paused and each frame seeks to its own time, so the frames do not depend on how
+/// long the assets took to load.
 fn start_animation(
     mut commands: Commands,
     walk: Res<Walk>,
-    mut players: Query<(Entity, &mut AnimationPlayer), Added<AnimationPlayer>>,
+    options: Res<Options>,
+    mut capture: ResMut<Capture>,
+    mut players: Query<(Entity, &mut AnimationPlayer)>,
 ) {
     for (e, mut player) in &mut players {
-        player.play(walk.1).repeat();
-        commands.entity(e).insert(AnimationGraphHandle(walk.0.clone()));
+        if player.animation(walk.1).is_none() {
+            player.play(walk.1).repeat();
+            commands.entity(e).insert(AnimationGraphHandle(walk.0.clone()));
+            capture.ready.get_or_insert_with(std::time::Instant::now);
+        }
+        if !options.window {
+            let frame = capture.ticks.saturating_sub(WARM_UP_TICKS);
+            if let Some(a) = player.animation_mut(walk.1) {
+                a.seek_to(frame as f32 * FRAME_TIME).pause();
+            }
+        }
     }
 }
 
@@ -250,13 +273,20 @@ fn capture(
     let Some(image) = capture.image.clone() else {
         return;
     };
-    capture.ticks += 1;
-    // Warm-up frames: the scene loads and the animation starts.
-    const WARM_UP: u32 = 20;
-    if capture.ticks <= WARM_UP {
+    let Some(ready) = capture.ready else {
+        return;
+    };
+    if capture.ticks < WARM_UP_TICKS && ready.elapsed() < WARM_UP {
+        // Hold the warm-up's last tick until its time has passed as well.
+        capture.ticks = (capture.ticks + 1).min(WARM_UP_TICKS - 1);
         return;
     }
-    let frame = capture.ticks - WARM_UP - 1;
+    if capture.ticks < WARM_UP_TICKS {
+        capture.ticks += 1;
+        return;
+    }
+    let frame = capture.ticks - WARM_UP_TICKS;
+    capture.ticks += 1;
     if frame < options.frames {
         let (out, size) = (options.out.clone(), options.size);
         commands
@@ -293,7 +323,6 @@ fn capture(
                 commands.entity(event.entity).despawn();
             });
     } else if frame > options.frames + 4 {
-        capture.written = options.frames;
         exit.write(AppExit::Success);
     }
 }

@@ -12,7 +12,8 @@
 //! The fur's length is the preset's look length times the character's rest diagonal, as in
 //! `pelage render`. What is not yet carried over from pelage's own frame: the fur dynamics, the
 //! ray march, the deep opacity map and shadows (the fur is lit, not shadowed), a groom carried in
-//! the .glb, and Bevy's exposure beyond a fixed scale (see [`LIGHT_SCALE`]).
+//! the .glb, Bevy's ambient light (pelage's default sky and ground light the fur), and more than
+//! one camera (the fur's uniforms follow the first).
 //!
 //! Bad input never panics the render world: a preset that does not parse, a mesh without normals
 //! or of another topology is logged once through Bevy's log (naming the entity and the problem)
@@ -41,10 +42,12 @@ use pelage_render::{
     GpuSkin, GpuVertex, NoHooks, SkinPass, TargetFormat,
 };
 
-/// Bevy's light units (lux) to pelage's light colour: a directional light of Bevy's default
-/// `light_consts::lux::AMBIENT_DAYLIGHT` (10,000 lux) lights the fur as pelage's default key
-/// light of intensity 1 does, Bevy's default exposure applied.
-pub const LIGHT_SCALE: f32 = 1.0 / 10_000.0;
+/// How Bevy's light reaches pelage's: pelage's key light colour is the radiance a white
+/// Lambertian surface facing it reflects, so a directional light of `illuminance` lux seen
+/// through a camera of exposure `exposure` (Bevy's `Exposure::exposure()`) becomes
+/// `colour * illuminance * exposure * LIGHT_SCALE`, with `LIGHT_SCALE` = 1 / pi, Bevy's
+/// diffuse BRDF's own factor.
+pub const LIGHT_SCALE: f32 = std::f32::consts::FRAC_1_PI;
 
 /// Fur from a pelage fur preset on this entity's meshes and every mesh below it.
 #[derive(Component, Debug, Clone, PartialEq)]
@@ -248,8 +251,13 @@ fn pose_fur(
     bindposes: Res<Assets<SkinnedMeshInverseBindposes>>,
     globals: Query<&GlobalTransform>,
     lights: Query<(&DirectionalLight, &GlobalTransform)>,
+    cameras: Query<Option<&bevy::camera::Exposure>, With<Camera3d>>,
     mut frame: ResMut<FurFrame>,
 ) {
+    let exposure = (cameras.iter().next().flatten())
+        .copied()
+        .unwrap_or_default()
+        .exposure();
     frame.items.clear();
     for (&e, fur) in &prepared.0 {
         let Ok(fur) = fur else { continue };
@@ -278,7 +286,7 @@ fn pose_fur(
     frame.light = lights.iter().next().map(|(l, g)| {
         let toward = -g.forward().as_vec3();
         let c = l.color.to_linear();
-        let s = l.illuminance * LIGHT_SCALE;
+        let s = l.illuminance * exposure * LIGHT_SCALE;
         (
             PVec3::new(toward.x, toward.y, toward.z),
             PVec3::new(c.red, c.green, c.blue) * s,
