@@ -23,19 +23,27 @@ use bevy::window::ExitCondition;
 use bevy::winit::WinitPlugin;
 use bevy_pelage::{Fur, FurPlugin};
 
-#[derive(Resource, Clone)]
-struct Options {
-    window: bool,
-    out: PathBuf,
-    frames: u32,
-    size: (u32, u32),
-    fur: Option<String>,
-    asset: PathBuf,
-    clip: usize,
+/// What the example draws (its command line).
+#[derive(Resource, Clone, Debug)]
+pub struct Options {
+    /// A window with an orbiting camera instead of PNG frames.
+    pub window: bool,
+    /// Where the frames go.
+    pub out: PathBuf,
+    /// How many frames.
+    pub frames: u32,
+    /// Their size.
+    pub size: (u32, u32),
+    /// The fur preset (`None`: no fur).
+    pub fur: Option<String>,
+    /// The character (.glb).
+    pub asset: PathBuf,
+    /// Its animation clip.
+    pub clip: usize,
 }
 
-fn options() -> Result<Options, String> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
+/// The options of a command line (`args` without the program's name).
+pub fn options(args: &[String]) -> Result<Options, String> {
     let value = |flag: &str| -> Option<String> {
         args.iter()
             .position(|a| a == flag)
@@ -96,14 +104,20 @@ fn options() -> Result<Options, String> {
     })
 }
 
+#[allow(dead_code)]
 fn main() -> AppExit {
-    let options = match options() {
-        Ok(o) => o,
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    match options(&args) {
+        Ok(o) => run(o),
         Err(e) => {
             eprintln!("error: {e}");
-            return AppExit::from_code(2);
+            AppExit::from_code(2)
         }
-    };
+    }
+}
+
+/// Runs the example's app until its frames are written (headless) or its window closes.
+pub fn run(options: Options) -> AppExit {
     let root = options
         .asset
         .parent()
