@@ -220,7 +220,8 @@ fn setup(
         },
         Transform::from_xyz(-120.0, 200.0, 150.0).looking_at(Vec3::ZERO, Vec3::Y),
     ));
-    let camera = Transform::from_xyz(160.0, 90.0, 160.0).looking_at(Vec3::new(0.0, 35.0, 0.0), Vec3::Y);
+    let camera =
+        Transform::from_xyz(160.0, 90.0, 160.0).looking_at(Vec3::new(0.0, 35.0, 0.0), Vec3::Y);
     if options.window {
         commands.spawn((Camera3d::default(), bevy::camera::Hdr, camera, Orbit));
     } else {
@@ -256,7 +257,9 @@ fn start_animation(
     for (e, mut player) in &mut players {
         if player.animation(walk.1).is_none() {
             player.play(walk.1).repeat();
-            commands.entity(e).insert(AnimationGraphHandle(walk.0.clone()));
+            commands
+                .entity(e)
+                .insert(AnimationGraphHandle(walk.0.clone()));
             capture.ready.get_or_insert_with(std::time::Instant::now);
         }
         if !options.window {
@@ -303,9 +306,8 @@ fn capture(
     capture.ticks += 1;
     if frame < options.frames {
         let (out, size) = (options.out.clone(), options.size);
-        commands
-            .spawn(Readback::texture(image))
-            .observe(move |event: On<ReadbackComplete>, mut commands: Commands| {
+        commands.spawn(Readback::texture(image)).observe(
+            move |event: On<ReadbackComplete>, mut commands: Commands| {
                 if let Err(e) = std::fs::create_dir_all(&out) {
                     eprintln!("error: {}: {e}", out.display());
                     return;
@@ -316,7 +318,12 @@ fn capture(
                 let row = size.0 as usize * 4;
                 let padded = row.div_ceil(256) * 256;
                 let pixels: Vec<u8> = if event.data.len() == padded * size.1 as usize {
-                    event.data.chunks_exact(padded).flat_map(|r| &r[..row]).copied().collect()
+                    event
+                        .data
+                        .chunks_exact(padded)
+                        .flat_map(|r| &r[..row])
+                        .copied()
+                        .collect()
                 } else {
                     event.data.clone()
                 };
@@ -335,7 +342,8 @@ fn capture(
                     Err(e) => eprintln!("error: {}: {e}", path.display()),
                 }
                 commands.entity(event.entity).despawn();
-            });
+            },
+        );
     } else if frame > options.frames + 4 {
         exit.write(AppExit::Success);
     }

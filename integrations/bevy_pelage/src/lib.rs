@@ -13,7 +13,8 @@
 //! `pelage render`. What is not yet carried over from pelage's own frame: the fur dynamics, the
 //! ray march, the deep opacity map and shadows (the fur is lit, not shadowed), a groom carried in
 //! the .glb, Bevy's ambient light (pelage's default sky and ground light the fur), and more than
-//! one camera (the fur's uniforms follow the first).
+//! one camera (the fur's uniforms are written once a view, before any is drawn: the last view's
+//! win).
 //!
 //! Bad input never panics the render world: a preset that does not parse, a mesh without normals
 //! or of another topology is logged once through Bevy's log (naming the entity and the problem)
@@ -179,7 +180,15 @@ fn prepare_fur(
                 },
                 None => vec![skinning::mat4(&global.to_matrix())],
             };
-            let result = prepare_one(mesh, skin.is_some(), &joints, fur, material, &materials, &images);
+            let result = prepare_one(
+                mesh,
+                skin.is_some(),
+                &joints,
+                fur,
+                material,
+                &materials,
+                &images,
+            );
             if let Err(problem) = &result {
                 error!("pelage fur on entity {e}: {problem}; it is drawn without fur");
             }
@@ -333,11 +342,14 @@ fn gpu_item(
     });
     let skin = GpuSkin::new(device, &skin_pass.layout, mesh, &vertices, joint_count);
     let textures = GpuFurTextures::new(device, queue, &fur.bake);
-    let color_map = fur.color_map.as_ref().map(|(w, h, rgba)| pelage_render::ImageRef {
-        width: *w,
-        height: *h,
-        rgba,
-    });
+    let color_map = fur
+        .color_map
+        .as_ref()
+        .map(|(w, h, rgba)| pelage_render::ImageRef {
+            width: *w,
+            height: *h,
+            rgba,
+        });
     let desc = FurDesc {
         textures: &textures,
         look: &fur.preset.look,
@@ -404,7 +416,11 @@ fn draw_fur(
         failed,
     } = &mut *gpu;
     if renderer.as_ref().is_none_or(|(f, _, _)| *f != format) {
-        *renderer = Some((format, FurRenderer::new(device, format), SkinPass::new(device)));
+        *renderer = Some((
+            format,
+            FurRenderer::new(device, format),
+            SkinPass::new(device),
+        ));
         items.clear();
     }
     let (_, renderer, skin_pass) = renderer.as_mut().expect("made above");
@@ -422,7 +438,10 @@ fn draw_fur(
                 items.insert(item.entity, g);
             }
             Err(problem) => {
-                error!("pelage fur on entity {}: {problem}; it is drawn without fur", item.entity);
+                error!(
+                    "pelage fur on entity {}: {problem}; it is drawn without fur",
+                    item.entity
+                );
                 failed.insert(item.entity);
             }
         }
@@ -460,16 +479,10 @@ fn draw_fur(
         };
         g.skin.update_joints(queue, &item.joints);
         skins.push(&g.skin);
-        let centre = PVec3::from(
-            skinning::skin_positions_centre(&g.fur.mesh, &item.joints).to_array(),
-        );
-        let pixels = pelage_render::fur_pixels(
-            &view_proj,
-            &view_m,
-            g.fur.length,
-            centre.distance(eye),
-            h,
-        );
+        let centre =
+            PVec3::from(skinning::skin_positions_centre(&g.fur.mesh, &item.joints).to_array());
+        let pixels =
+            pelage_render::fur_pixels(&view_proj, &view_m, g.fur.length, centre.distance(eye), h);
         instances.push(FurInstance::new(&g.gpu, PMat4::IDENTITY, pixels));
     }
     if instances.is_empty() {

@@ -7,10 +7,17 @@
 mod fox;
 
 fn frame(dir: &std::path::Path, fur: bool) -> image::RgbaImage {
-    let mut args: Vec<String> = ["--out", dir.to_str().unwrap(), "--frames", "1", "--size", "128x128"]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
+    let mut args: Vec<String> = [
+        "--out",
+        dir.to_str().unwrap(),
+        "--frames",
+        "1",
+        "--size",
+        "128x128",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
     if !fur {
         args.push("--no-fur".into());
     }
@@ -39,6 +46,9 @@ fn the_fur_component_adds_fur_to_the_frame() {
     // Far from the Fox (the corners) nothing changes.
     for (x, y) in [(2, 2), (125, 2), (2, 125), (125, 125)] {
         let (p, q) = (bare.get_pixel(x, y), furry.get_pixel(x, y));
-        assert!((0..3).all(|c| p[c].abs_diff(q[c]) <= 2), "({x}, {y}): {p:?} {q:?}");
+        assert!(
+            (0..3).all(|c| p[c].abs_diff(q[c]) <= 2),
+            "({x}, {y}): {p:?} {q:?}"
+        );
     }
 }

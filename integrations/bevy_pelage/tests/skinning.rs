@@ -19,7 +19,9 @@ use bevy_pelage::{Fur, FurFrame, FurPlugin, skinning};
 fn fox() -> PathBuf {
     std::env::var_os("PELAGE_GLTF_ASSETS")
         .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/assets/gltf"))
+        .unwrap_or_else(|| {
+            PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/assets/gltf")
+        })
         .join("Fox/Fox.glb")
 }
 
@@ -33,14 +35,20 @@ fn seek(
 ) {
     for (e, mut player) in &mut players {
         player.play(clip.1).seek_to(clip.2).pause();
-        commands.entity(e).insert(AnimationGraphHandle(clip.0.clone()));
+        commands
+            .entity(e)
+            .insert(AnimationGraphHandle(clip.0.clone()));
     }
 }
 
 /// The Fox's world-space vertex positions as Bevy poses it at `time` s of clip `clip`.
 fn bevy_pose(clip: usize, time: f32) -> Vec<glam::Vec3> {
     let path = fox();
-    assert!(path.is_file(), "{}: the shared Fox is missing (PELAGE_GLTF_ASSETS)", path.display());
+    assert!(
+        path.is_file(),
+        "{}: the shared Fox is missing (PELAGE_GLTF_ASSETS)",
+        path.display()
+    );
     let mut app = App::new();
     app.add_plugins(
         DefaultPlugins
@@ -75,13 +83,17 @@ fn bevy_pose(clip: usize, time: f32) -> Vec<glam::Vec3> {
             .resource::<AssetServer>()
             .load(GltfAssetLabel::Animation(clip).from_asset(file)),
     );
-    let graph = app.world_mut().resource_mut::<Assets<AnimationGraph>>().add(graph);
+    let graph = app
+        .world_mut()
+        .resource_mut::<Assets<AnimationGraph>>()
+        .add(graph);
     app.insert_resource(Clip(graph, node, time));
     let scene = app
         .world()
         .resource::<AssetServer>()
         .load(GltfAssetLabel::Scene(0).from_asset(file));
-    app.world_mut().spawn((WorldAssetRoot(scene), Fur::preset("fox")));
+    app.world_mut()
+        .spawn((WorldAssetRoot(scene), Fur::preset("fox")));
     for _ in 0..400 {
         app.update();
         let frame = app.world().resource::<FurFrame>();
@@ -96,10 +108,15 @@ fn bevy_pose(clip: usize, time: f32) -> Vec<glam::Vec3> {
     }
     let world = app.world_mut();
     let meshes = world.query::<&Mesh3d>().iter(world).count();
-    let skins = world.query::<&bevy::mesh::skinning::SkinnedMesh>().iter(world).count();
+    let skins = world
+        .query::<&bevy::mesh::skinning::SkinnedMesh>()
+        .iter(world)
+        .count();
     let players = world.query::<&AnimationPlayer>().iter(world).count();
     let loaded = world.resource::<Assets<Mesh>>().len();
-    panic!("the Fox never came up posed in Bevy: {meshes} meshes, {skins} skins, {players} players, {loaded} mesh assets");
+    panic!(
+        "the Fox never came up posed in Bevy: {meshes} meshes, {skins} skins, {players} players, {loaded} mesh assets"
+    );
 }
 
 /// The same, through pelage's importer, animation and skinning.
@@ -139,12 +156,25 @@ fn bevy_animation_through_the_plugin_skins_as_pelage_does() {
         let b = bevy_pose(clip, time);
         let (p, size) = pelage_pose(clip, time);
         assert_eq!(b.len(), p.len(), "vertex counts");
-        let worst = (b.iter().zip(&p)).map(|(a, c)| a.distance(*c)).fold(0.0f32, f32::max);
-        println!("clip {clip} at {time} s: worst vertex {worst:.3e} of a {size:.1} diagonal ({:.2e})", worst / size);
-        assert!(worst <= 1e-4 * size, "clip {clip} at {time}: {worst} against {size}");
+        let worst = (b.iter().zip(&p))
+            .map(|(a, c)| a.distance(*c))
+            .fold(0.0f32, f32::max);
+        println!(
+            "clip {clip} at {time} s: worst vertex {worst:.3e} of a {size:.1} diagonal ({:.2e})",
+            worst / size
+        );
+        assert!(
+            worst <= 1e-4 * size,
+            "clip {clip} at {time}: {worst} against {size}"
+        );
         // And the pose is not the rest pose: the clip moved the Fox.
         let (rest, _) = pelage_pose_rest();
-        let moved = (b.iter().zip(&rest)).map(|(a, c)| a.distance(*c)).fold(0.0f32, f32::max);
-        assert!(moved > 0.02 * size, "clip {clip} at {time}: moved only {moved}");
+        let moved = (b.iter().zip(&rest))
+            .map(|(a, c)| a.distance(*c))
+            .fold(0.0f32, f32::max);
+        assert!(
+            moved > 0.02 * size,
+            "clip {clip} at {time}: moved only {moved}"
+        );
     }
 }
