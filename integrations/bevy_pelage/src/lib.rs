@@ -173,12 +173,8 @@ fn prepare_fur(
             let Some(mesh) = mesh_assets.get(&mesh3d.0) else {
                 continue;
             };
-            let joints = match skin {
-                Some(s) => match joint_matrices(s, &bindposes, &globals) {
-                    Some(j) => j,
-                    None => continue,
-                },
-                None => vec![skinning::mat4(&global.to_matrix())],
+            let Some(joints) = joints_of(skin, global, &bindposes, &globals) else {
+                continue;
             };
             let result = prepare_one(
                 mesh,
@@ -239,6 +235,20 @@ fn prepare_one(
     })
 }
 
+/// The joint matrices of a mesh entity: its skin's, or its own transform as the one joint of a
+/// mesh without a skin; `None` while the skin's bind poses are not loaded.
+fn joints_of(
+    skin: Option<&SkinnedMesh>,
+    global: &GlobalTransform,
+    bindposes: &Assets<SkinnedMeshInverseBindposes>,
+    globals: &Query<&GlobalTransform>,
+) -> Option<Vec<PMat4>> {
+    match skin {
+        Some(s) => joint_matrices(s, bindposes, globals),
+        None => Some(vec![skinning::mat4(&global.to_matrix())]),
+    }
+}
+
 /// World-space joint matrices of `skin`; `None` while its bind poses are not loaded.
 fn joint_matrices(
     skin: &SkinnedMesh,
@@ -273,12 +283,8 @@ fn pose_fur(
         let Ok((_, _, skin, _, global)) = meshes.get(e) else {
             continue;
         };
-        let joints = match skin {
-            Some(s) => match joint_matrices(s, &bindposes, &globals) {
-                Some(j) => j,
-                None => continue,
-            },
-            None => vec![skinning::mat4(&global.to_matrix())],
+        let Some(joints) = joints_of(skin, global, &bindposes, &globals) else {
+            continue;
         };
         frame.items.push(FurItem {
             entity: e,

@@ -119,11 +119,11 @@ fn bevy_pose(clip: usize, time: f32) -> Vec<glam::Vec3> {
     );
 }
 
-/// The same, through pelage's importer, animation and skinning.
-fn pelage_pose(clip: usize, time: f32) -> (Vec<glam::Vec3>, f32) {
+/// The same, through pelage's importer, animation and skinning (`clip` `None`: at rest), and
+/// the model's rest diagonal.
+fn pelage_pose(clip: Option<usize>, time: f32) -> (Vec<glam::Vec3>, f32) {
     let model = pelage_asset::gltf::import(&fox(), &Default::default()).unwrap();
-    let pose = model.pose(Some(clip), time);
-    let m = model.evaluate(&pose);
+    let m = model.evaluate(&model.pose(clip, time));
     let node = (model.drawn_nodes().into_iter())
         .find(|&n| model.hierarchy.nodes()[n].skin.is_some())
         .unwrap();
@@ -135,26 +135,12 @@ fn pelage_pose(clip: usize, time: f32) -> (Vec<glam::Vec3>, f32) {
     (out.positions, rest)
 }
 
-/// The Fox at rest (its bind pose), through pelage.
-fn pelage_pose_rest() -> (Vec<glam::Vec3>, f32) {
-    let model = pelage_asset::gltf::import(&fox(), &Default::default()).unwrap();
-    let m = model.evaluate(&model.pose(None, 0.0));
-    let node = (model.drawn_nodes().into_iter())
-        .find(|&n| model.hierarchy.nodes()[n].skin.is_some())
-        .unwrap();
-    let n = &model.hierarchy.nodes()[node];
-    let mesh = &model.meshes[n.mesh.unwrap()].primitives[0].mesh;
-    let mut out = pelage_core::skinning::SkinnedVertices::default();
-    pelage_core::skinning::skin(mesh, &m.joints[n.skin.unwrap()], &mut out);
-    (out.positions, 0.0)
-}
-
 #[test]
 fn bevy_animation_through_the_plugin_skins_as_pelage_does() {
     // Clip 2 is the Fox's walk; 0 its run.
     for (clip, time) in [(2usize, 0.0f32), (2, 0.3), (0, 0.55)] {
         let b = bevy_pose(clip, time);
-        let (p, size) = pelage_pose(clip, time);
+        let (p, size) = pelage_pose(Some(clip), time);
         assert_eq!(b.len(), p.len(), "vertex counts");
         let worst = (b.iter().zip(&p))
             .map(|(a, c)| a.distance(*c))
@@ -168,7 +154,7 @@ fn bevy_animation_through_the_plugin_skins_as_pelage_does() {
             "clip {clip} at {time}: {worst} against {size}"
         );
         // And the pose is not the rest pose: the clip moved the Fox.
-        let (rest, _) = pelage_pose_rest();
+        let (rest, _) = pelage_pose(None, 0.0);
         let moved = (b.iter().zip(&rest))
             .map(|(a, c)| a.distance(*c))
             .fold(0.0f32, f32::max);
