@@ -6,9 +6,10 @@
 //!
 //! Headless (the default) renders into an image and writes `DIR/frame-NNN.png` (default
 //! `fox-frames`, 8 frames at 15 fps of animation time, 384x384); `--window` opens a window with
-//! an orbiting camera instead. `--asset` takes any skinned .glb (the wolf from `pelage
-//! export-creature`, say); the default is the Fox from the shared sample models
-//! (`PELAGE_GLTF_ASSETS`, else `../shared/assets/gltf` beside the checkout).
+//! an orbiting camera instead. `--asset` takes any skinned .glb; the default is the Fox from the
+//! shared sample models (`PELAGE_GLTF_ASSETS`, else `../shared/assets/gltf` beside the
+//! checkout). The built-in wolf: `pelage export-creature wolf.glb`, then `--asset wolf.glb --fur
+//! wolf --clip 0` (its walk). The camera frames whatever skinned meshes the file has.
 
 use std::path::PathBuf;
 use std::time::Duration;
@@ -151,7 +152,7 @@ pub fn run(options: Options) -> AppExit {
         .insert_resource(options)
         .init_resource::<Capture>()
         .add_systems(Startup, setup)
-        .add_systems(Update, (start_animation, orbit, capture).chain());
+        .add_systems(Update, (start_animation, frame, orbit, capture).chain());
     app.run()
 }
 
@@ -176,6 +177,14 @@ const FRAME_TIME: f32 = 1.0 / 15.0;
 #[derive(Resource)]
 struct Walk(Handle<AnimationGraph>, AnimationNodeIndex);
 
+/// The camera, framed on the character once its meshes have bounds: where it looks and how far
+/// it stands (the Fox is in centimetres, the wolf from `pelage export-creature` in metres).
+#[derive(Component, Default)]
+struct Framing {
+    target: Option<(Vec3, f32)>,
+}
+
+/// The camera orbits (windowed).
 #[derive(Component)]
 struct Orbit;
 
@@ -223,7 +232,13 @@ fn setup(
     let camera =
         Transform::from_xyz(160.0, 90.0, 160.0).looking_at(Vec3::new(0.0, 35.0, 0.0), Vec3::Y);
     if options.window {
-        commands.spawn((Camera3d::default(), bevy::camera::Hdr, camera, Orbit));
+        commands.spawn((
+            Camera3d::default(),
+            bevy::camera::Hdr,
+            camera,
+            Orbit,
+            Framing::default(),
+        ));
     } else {
         let mut image = Image::new_target_texture(
             options.size.0,
@@ -239,6 +254,7 @@ fn setup(
             bevy::camera::Hdr,
             camera,
             RenderTarget::Image(handle.clone().into()),
+            Framing::default(),
         ));
         capture.image = Some(handle);
     }
@@ -271,11 +287,55 @@ fn start_animation(
     }
 }
 
-fn orbit(time: Res<Time>, mut cameras: Query<&mut Transform, With<Orbit>>) {
-    for mut t in &mut cameras {
+/// Frames the camera on the skinned meshes' bounds the first time they have any: from the front
+/// right and a little above, far enough for the whole character at the default field of view.
+fn frame(
+    meshes: Query<(&bevy::camera::primitives::Aabb, &GlobalTransform), With<Mesh3d>>,
+    skinned: Query<(), With<bevy::mesh::skinning::SkinnedMesh>>,
+    all: Query<Entity, With<Mesh3d>>,
+    mut cameras: Query<(&mut Transform, &mut Framing)>,
+) {
+    for (mut t, mut framing) in &mut cameras {
+        if framing.target.is_none() {
+            let (mut lo, mut hi) = (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN));
+            for e in all.iter().filter(|&e| skinned.contains(e)) {
+                let Ok((aabb, g)) = meshes.get(e) else {
+                    continue;
+                };
+                // The rest-pose box, placed by the mesh's transform (skinned meshes are placed by
+                // their joints, which start near it).
+                let c = g.transform_point(Vec3::from(aabb.center));
+                let r = (g.affine().matrix3 * Vec3::from(aabb.half_extents)).abs();
+                lo = lo.min(c - r);
+                hi = hi.max(c + r);
+            }
+            if lo.x > hi.x {
+                continue;
+            }
+            let (centre, radius) = ((lo + hi) * 0.5, (hi - lo).length() * 0.5);
+            framing.target = Some((centre, radius));
+        }
+        let Some((centre, radius)) = framing.target else {
+            continue;
+        };
+        let dir = t.translation - centre;
+        let dir = if dir.length() > 0.0 {
+            dir.normalize()
+        } else {
+            Vec3::ONE.normalize()
+        };
+        *t = Transform::from_translation(centre + dir * radius * 2.6).looking_at(centre, Vec3::Y);
+    }
+}
+
+fn orbit(time: Res<Time>, mut cameras: Query<(&mut Transform, &Framing), With<Orbit>>) {
+    for (mut t, framing) in &mut cameras {
+        let Some((centre, radius)) = framing.target else {
+            continue;
+        };
         let a = time.elapsed_secs() * 0.3;
-        *t = Transform::from_xyz(220.0 * a.cos(), 90.0, 220.0 * a.sin())
-            .looking_at(Vec3::new(0.0, 35.0, 0.0), Vec3::Y);
+        let eye = centre + Vec3::new(a.cos(), 0.4, a.sin()).normalize() * radius * 2.6;
+        *t = Transform::from_translation(eye).looking_at(centre, Vec3::Y);
     }
 }
 

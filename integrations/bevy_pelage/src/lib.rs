@@ -50,6 +50,9 @@ use pelage_render::{
 /// diffuse BRDF's own factor.
 pub const LIGHT_SCALE: f32 = std::f32::consts::FRAC_1_PI;
 
+/// Why a bare primitive (fur length zero everywhere) has no fur: not an error, said nowhere.
+const BARE: &str = "bare: its vertex alpha (the fur's length) is zero everywhere";
+
 /// Fur from a pelage fur preset on this entity's meshes and every mesh below it.
 #[derive(Component, Debug, Clone, PartialEq)]
 pub struct Fur {
@@ -185,8 +188,12 @@ fn prepare_fur(
                 &materials,
                 &images,
             );
-            if let Err(problem) = &result {
-                error!("pelage fur on entity {e}: {problem}; it is drawn without fur");
+            match &result {
+                Err(problem) if problem == BARE => {}
+                Err(problem) => {
+                    error!("pelage fur on entity {e}: {problem}; it is drawn without fur")
+                }
+                Ok(_) => {}
             }
             prepared.0.insert(e, result.map(Arc::new));
         }
@@ -203,6 +210,11 @@ fn prepare_one(
     images: &Assets<Image>,
 ) -> Result<PreparedFur, String> {
     let mut mesh = skinning::pelage_mesh(mesh).map_err(|e| e.to_string())?;
+    if !mesh.colors.is_empty() && mesh.colors.iter().all(|c| c.w <= 0.0) {
+        // Vertex alpha is the fur's length: zero everywhere (the creature's eyes and nose) is a
+        // bare primitive, as pelage render draws it.
+        return Err(BARE.into());
+    }
     if !skinned {
         // One joint: the entity's transform, every vertex bound to it.
         mesh.joints = vec![[0; 4]; mesh.vertex_count()];
