@@ -12,7 +12,8 @@
 //! The fur's length is the preset's look length times the character's rest diagonal, as in
 //! `pelage render`. What is not yet carried over from pelage's own frame: the fur dynamics, the
 //! ray march, the deep opacity map and shadows (the fur is lit, not shadowed), a groom carried in
-//! the .glb, Bevy's ambient light (pelage's default sky and ground light the fur), and more than
+//! the .glb, an ambient light per camera (Bevy's `GlobalAmbientLight` is the fur's sky and
+//! ground alike), and more than
 //! one camera (the fur's uniforms are written once a view, before any is drawn: the last view's
 //! win).
 //!
@@ -128,6 +129,9 @@ pub struct FurFrame {
     pub items: Vec<FurItem>,
     /// Toward the light (world) and its colour, from the first directional light.
     pub light: Option<(PVec3, PVec3)>,
+    /// Bevy's global ambient light as pelage's (colour x brightness x exposure), from above and
+    /// below alike.
+    pub ambient: Option<PVec3>,
     /// Frames in a row that posed at least one fur (0 while none is ready).
     pub ticks_posed: u32,
 }
@@ -283,6 +287,7 @@ fn pose_fur(
     globals: Query<&GlobalTransform>,
     lights: Query<(&DirectionalLight, &GlobalTransform)>,
     cameras: Query<Option<&bevy::camera::Exposure>, With<Camera3d>>,
+    ambient: Option<Res<GlobalAmbientLight>>,
     mut frame: ResMut<FurFrame>,
 ) {
     let exposure = (cameras.iter().next().flatten())
@@ -310,6 +315,10 @@ fn pose_fur(
     } else {
         frame.ticks_posed + 1
     };
+    frame.ambient = ambient.map(|a| {
+        let c = a.color.to_linear();
+        PVec3::new(c.red, c.green, c.blue) * (a.brightness * exposure)
+    });
     frame.light = lights.iter().next().map(|(l, g)| {
         let toward = -g.forward().as_vec3();
         let c = l.color.to_linear();
@@ -485,6 +494,9 @@ fn draw_fur(
         fog: PVec4::ZERO,
         shadow: None,
     };
+    if let Some(a) = frame.ambient {
+        (fur_view.sky, fur_view.ground) = (a, a);
+    }
     if let Some((toward, color)) = frame.light {
         fur_view.light.direction = toward.normalize_or(PVec3::Y);
         fur_view.light.color = color;
