@@ -123,6 +123,15 @@ try {
   report.firstFrameMs = await page.evaluate(() => window.pelage.firstFrameMs);
   report.wallToFirstFrameMs = Date.now() - started;
   log(`first frame drawn ${report.firstFrameMs.toFixed(0)} ms after the page was opened`);
+  // The status line's figures over the first frames after it (where a negative frame time was
+  // once seen): the mean frame time and the line itself, a few times.
+  report.statusSamples = [];
+  for (let i = 0; i < 4; i++) {
+    await settle(page, 3);
+    report.statusSamples.push(
+      await page.evaluate(() => ({ meanFrameMs: window.pelage.meanFrameMs, text: document.getElementById("status").textContent })),
+    );
+  }
   await settle(page, 10);
   // Frame time walking, after the first frames (which compile the pipelines).
   const [f0, t0] = await page.evaluate(() => [window.pelage.frames, performance.now()]);

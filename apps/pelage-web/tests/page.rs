@@ -318,6 +318,19 @@ fn page_in_chromium_draws_what_the_engine_draws() {
         num(&report["bakeMs"])
     );
     assert!(num(&report["walking"]["time"]) > 0.0, "the clip plays");
+    // The status line's frame time is a positive figure from the first frames on.
+    let samples = report["statusSamples"].as_array().cloned().unwrap_or_default();
+    assert!(samples.len() >= 4, "{report:#}");
+    for s in &samples {
+        let ms = num(&s["meanFrameMs"]);
+        let text = s["text"].as_str().unwrap_or("");
+        assert!(ms > 0.0 && ms.is_finite(), "mean frame time {ms}: {s}");
+        let line = text.lines().find(|l| l.contains("ms a frame"));
+        assert!(
+            line.is_none_or(|l| !l.trim_start().starts_with('-')),
+            "a negative frame time: {text:?}"
+        );
+    }
     let paused = &report["paused"];
     assert!(
         num(&paused["shells"]) >= 2.0 && num(&paused["fins"]) > 0.0,

@@ -107,15 +107,22 @@ async function main() {
   const startMs = performance.now() - t0;
   connect(page);
 
-  let last = performance.now();
+  // The time of the previous frame, as requestAnimationFrame gives it. Its timestamps are when
+  // their frame began, which can precede a performance.now() read before the first of them: the
+  // first frame only sets the baseline, so no interval is ever measured across the two clocks
+  // (that gave negative frame times in the status line).
+  let last = null;
   let playing = true;
   const intervals = [];
   const frame = (now) => {
     sizeCanvas();
-    const dt = Math.min((now - last) / 1000, 0.25);
-    intervals.push(now - last);
-    if (intervals.length > 30) intervals.shift();
-    pelage.meanFrameMs = intervals.reduce((a, b) => a + b, 0) / intervals.length;
+    const step = last === null ? 0 : Math.max(0, now - last);
+    const dt = Math.min(step / 1000, 0.25);
+    if (last !== null) {
+      intervals.push(step);
+      if (intervals.length > 30) intervals.shift();
+      pelage.meanFrameMs = intervals.reduce((a, b) => a + b, 0) / intervals.length;
+    }
     last = now;
     try {
       page.frame(dt);
@@ -149,7 +156,7 @@ async function main() {
       const first = pelage.firstFrameMs === null ? "…" : pelage.firstFrameMs.toFixed(0);
       status(
         `${r.subject}: ${r.triangles} triangles, ${r.shells} shells, ${r.fins} fins, ` +
-          `${r.strands} strands\n${pelage.meanFrameMs.toFixed(0)} ms a frame, first frame ${first} ms` +
+          `${r.strands} strands\n${pelage.meanFrameMs === null ? "…" : pelage.meanFrameMs.toFixed(0)} ms a frame, first frame ${first} ms` +
           `${bake}\n${pelage.adapter}`,
       );
     }
