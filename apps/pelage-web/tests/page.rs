@@ -319,7 +319,10 @@ fn page_in_chromium_draws_what_the_engine_draws() {
     );
     assert!(num(&report["walking"]["time"]) > 0.0, "the clip plays");
     // The status line's frame time is a positive figure from the first frames on.
-    let samples = report["statusSamples"].as_array().cloned().unwrap_or_default();
+    let samples = report["statusSamples"]
+        .as_array()
+        .cloned()
+        .unwrap_or_default();
     assert!(samples.len() >= 4, "{report:#}");
     for s in &samples {
         let ms = num(&s["meanFrameMs"]);
