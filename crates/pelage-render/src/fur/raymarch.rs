@@ -39,8 +39,8 @@ pub struct RaymarchPass {
     exit: Variants,
     /// The exit distances at the uploaded frame's size, while some fur is ray-marched.
     exits: Option<RaymarchExits>,
-    /// The host's depth is reversed (`TargetFormat::reversed_depth`): so is the exits'.
-    reversed_depth: bool,
+    /// What the exits' depth clears to: the host's far end (`TargetFormat::far_depth`).
+    far_depth: f32,
     /// Each instance's draw group reading `exits` (`None` for fur that is not ray-marched).
     groups: Vec<Option<wgpu::BindGroup>>,
 }
@@ -206,7 +206,7 @@ impl RaymarchPass {
             pipelines_a2c: each(true),
             exit,
             exits: None,
-            reversed_depth: target.reversed_depth,
+            far_depth: target.far_depth(),
             groups: Vec::new(),
         }
     }
@@ -282,8 +282,7 @@ impl RaymarchPass {
             return;
         }
         if self.exits.as_ref().is_none_or(|e| e.size != size) {
-            let far = if self.reversed_depth { 0.0 } else { 1.0 };
-            self.exits = Some(RaymarchExits::new(device, size, far));
+            self.exits = Some(RaymarchExits::new(device, size, self.far_depth));
         }
         let exits = self.exits.as_ref().expect("made above");
         self.groups = (draws.instances.iter())
