@@ -110,6 +110,44 @@ pub struct FrameRange {
     pub end: u32,
 }
 
+/// One of `count` shards of a frame range: frames `start + index`, `start + index + count`, ...
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    /// Which shard, 0-based (a Kubernetes Indexed Job's `JOB_COMPLETION_INDEX`).
+    pub index: u32,
+    /// How many shards split the range.
+    pub count: u32,
+}
+
+impl Shard {
+    /// Whether frame `f` of a range starting at `start` is this shard's.
+    pub fn holds(&self, start: u32, f: u32) -> bool {
+        (f - start) % self.count == self.index
+    }
+}
+
+/// Parses "I/N": shard I (0-based) of N, N at most 10,000.
+pub fn parse_shard(s: &str) -> Result<Shard, String> {
+    let (i, n) = s
+        .split_once('/')
+        .ok_or_else(|| format!("'{s}' is not I/N (for example 0/4: the first of four shards)"))?;
+    let num = |v: &str| {
+        v.trim()
+            .parse::<u32>()
+            .map_err(|_| format!("'{v}' in '{s}' is not a whole number"))
+    };
+    let (index, count) = (num(i)?, num(n)?);
+    if !(1..=10_000).contains(&count) {
+        return Err(format!("'{s}': the shard count must be 1..=10000"));
+    }
+    if index >= count {
+        return Err(format!(
+            "'{s}': shards are numbered from 0, so the index must be below {count}"
+        ));
+    }
+    Ok(Shard { index, count })
+}
+
 /// Most frames one `--frames` run may write.
 pub const MAX_FRAMES: u32 = 100_000;
 

@@ -9,6 +9,22 @@ use serde_json::{Value, json};
 use std::path::Path;
 use std::process::{Command, Output};
 
+fn main() -> std::process::ExitCode {
+    // Run by `pelage_test::harness`: without the glTF sample models the cases that read them
+    // are reported as ignored (with `CI=true`, as failed).
+    pelage_test::harness::run(
+        || pelage_test::harness::cli_probe(env!("CARGO_BIN_EXE_pelage")),
+        &[pelage_test::tests!(Nothing:
+            info_lists_meshes_skins_clips_and_materials,
+            pose_output_shape_and_clip_selection,
+            pose_out_writes_the_same_json_to_a_file,
+            bad_files_fail_with_the_file_name_and_exit_1,
+            info_lists_extensions_ignored_and_repairs,
+            info_refuses_a_required_extension_naming_it,
+        )],
+    )
+}
+
 fn pelage(args: &[&std::ffi::OsStr]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_pelage"))
         .args(args)
@@ -35,7 +51,6 @@ fn fox() -> std::path::PathBuf {
     pelage_test::gltf_assets().join("Fox/Fox.glb")
 }
 
-#[test]
 fn info_lists_meshes_skins_clips_and_materials() {
     let text = info_text(&fox());
     for needle in [
@@ -64,7 +79,6 @@ fn info_lists_meshes_skins_clips_and_materials() {
     assert_eq!(v["drawn_triangles"], json!(6384));
 }
 
-#[test]
 fn pose_output_shape_and_clip_selection() {
     let out = pelage(&[
         os("pose"),
@@ -120,7 +134,6 @@ fn pose_output_shape_and_clip_selection() {
     assert!(String::from_utf8_lossy(&bad.stderr).contains("Dance"));
 }
 
-#[test]
 fn pose_out_writes_the_same_json_to_a_file() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("pose.json");
@@ -167,7 +180,6 @@ fn fails_naming(path: &Path, cmd: &str) {
     assert!(!stderr.contains("panicked"), "{stderr}");
 }
 
-#[test]
 fn bad_files_fail_with_the_file_name_and_exit_1() {
     let dir = tempfile::tempdir().unwrap();
     let (mut doc, bin) = common::skinned_strip();
@@ -186,7 +198,6 @@ fn bad_files_fail_with_the_file_name_and_exit_1() {
     }
 }
 
-#[test]
 fn info_lists_extensions_ignored_and_repairs() {
     let dir = tempfile::tempdir().unwrap();
     let (mut doc, bin) = common::skinned_strip();
@@ -210,7 +221,6 @@ fn info_lists_extensions_ignored_and_repairs() {
     assert_eq!(v["repairs"].as_array().unwrap().len(), 2);
 }
 
-#[test]
 fn info_refuses_a_required_extension_naming_it() {
     let dir = tempfile::tempdir().unwrap();
     let (mut doc, bin) = common::skinned_strip();

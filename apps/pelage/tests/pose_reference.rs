@@ -12,6 +12,18 @@ use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+fn main() -> std::process::ExitCode {
+    // Run by `pelage_test::harness`: without the glTF sample models the cases that read them
+    // are reported as ignored (with `CI=true`, as failed).
+    pelage_test::harness::run(
+        || pelage_test::harness::cli_probe(env!("CARGO_BIN_EXE_pelage")),
+        &[pelage_test::tests!(Nothing:
+            every_sample_model_every_clip_matches_the_reference,
+            hand_made_strip_matches_the_reference,
+        )],
+    )
+}
+
 fn workspace_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
@@ -177,7 +189,6 @@ fn sample_models() -> Vec<PathBuf> {
     out
 }
 
-#[test]
 fn every_sample_model_every_clip_matches_the_reference() {
     let models = sample_models();
     assert!(
@@ -199,7 +210,6 @@ fn every_sample_model_every_clip_matches_the_reference() {
     });
 }
 
-#[test]
 fn hand_made_strip_matches_the_reference() {
     let dir = tempfile::tempdir().unwrap();
     let (doc, bin) = common::skinned_strip();

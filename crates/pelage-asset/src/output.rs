@@ -102,6 +102,93 @@ pub fn encode_png_rgba8(
     Ok(out)
 }
 
+/// Encodes tightly packed RGBA8 pixels as PNG bytes with `text` as tEXt chunks (keyword,
+/// Latin-1 text) before the image data: what a frame was drawn with, read back by [`read_png`].
+pub fn encode_png_rgba8_with_text(
+    path: &Path,
+    width: u32,
+    height: u32,
+    rgba: &[u8],
+    text: &[(&str, &str)],
+) -> Result<Vec<u8>, OutputError> {
+    let expected = width as usize * height as usize * 4;
+    if rgba.len() != expected {
+        return Err(OutputError::Size {
+            path: path.to_owned(),
+            width,
+            height,
+            expected,
+            actual: rgba.len(),
+        });
+    }
+    let encode = |e: png::EncodingError| OutputError::Encode {
+        path: path.to_owned(),
+        message: e.to_string(),
+    };
+    let mut out = Vec::new();
+    {
+        let mut encoder = png::Encoder::new(&mut out, width, height);
+        encoder.set_color(png::ColorType::Rgba);
+        encoder.set_depth(png::BitDepth::Eight);
+        for (key, value) in text {
+            encoder
+                .add_text_chunk(key.to_string(), value.to_string())
+                .map_err(encode)?;
+        }
+        let mut writer = encoder.write_header().map_err(encode)?;
+        writer.write_image_data(rgba).map_err(encode)?;
+        writer.finish().map_err(encode)?;
+    }
+    Ok(out)
+}
+
+/// A PNG read back whole: its size, its tEXt chunks and its pixels (RGBA8).
+#[derive(Debug, Clone)]
+pub struct PngFile {
+    /// Width, pixels.
+    pub width: u32,
+    /// Height, pixels.
+    pub height: u32,
+    /// The tEXt chunks before the image data, (keyword, text).
+    pub text: Vec<(String, String)>,
+    /// The pixels, tightly packed RGBA8.
+    pub rgba: Vec<u8>,
+}
+
+/// Decodes the whole of the PNG at `path` (every row: a damaged file is an error, not a
+/// partial image), 8-bit RGBA or RGB. For checking frames already written before drawing them
+/// again; at most `max_pixels` pixels are decoded.
+pub fn read_png(path: &Path, max_pixels: u64) -> Result<PngFile, String> {
+    let file = std::fs::File::open(path).map_err(|e| e.to_string())?;
+    let mut decoder = png::Decoder::new(std::io::BufReader::new(file));
+    decoder.set_transformations(png::Transformations::EXPAND);
+    let mut reader = decoder.read_info().map_err(|e| e.to_string())?;
+    let info = reader.info();
+    let (width, height) = (info.width, info.height);
+    if u64::from(width) * u64::from(height) > max_pixels {
+        return Err(format!("{width}x{height} is larger than expected"));
+    }
+    let text = (info.uncompressed_latin1_text.iter())
+        .map(|t| (t.keyword.clone(), t.text.clone()))
+        .collect();
+    let mut buf = vec![0; reader.output_buffer_size().ok_or("too large")?];
+    let frame = reader.next_frame(&mut buf).map_err(|e| e.to_string())?;
+    let rgba = match (frame.color_type, frame.bit_depth) {
+        (png::ColorType::Rgba, png::BitDepth::Eight) => buf[..frame.buffer_size()].to_vec(),
+        (png::ColorType::Rgb, png::BitDepth::Eight) => (buf[..frame.buffer_size()])
+            .chunks_exact(3)
+            .flat_map(|p| [p[0], p[1], p[2], 255])
+            .collect(),
+        (c, d) => return Err(format!("{c:?} at {d:?} bits, not 8-bit RGB(A)")),
+    };
+    Ok(PngFile {
+        width,
+        height,
+        text,
+        rgba,
+    })
+}
+
 /// Writes RGBA8 pixels to `path` as a PNG, atomically.
 pub fn write_png_rgba8(
     path: &Path,

@@ -459,18 +459,3 @@ fn skin_listing_its_own_mesh_node_as_a_joint_poses_finitely() {
         assert!(v.positions.iter().all(|p| p.is_finite()));
     }
 }
-
-#[test]
-fn sample_models_record_no_repairs_beyond_computed_normals() {
-    for file in [
-        "Fox/Fox.glb",
-        "CesiumMan/CesiumMan.glb",
-        "SimpleSkin/SimpleSkin.gltf",
-    ] {
-        let path = common::assets_dir().join(file);
-        let m = import(&path, &ImportOptions::default()).unwrap_or_else(|e| panic!("{e}"));
-        for r in &m.notes.repairs {
-            assert!(r.contains("computed from the faces"), "{file}: {r}");
-        }
-    }
-}

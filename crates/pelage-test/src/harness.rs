@@ -53,6 +53,13 @@ macro_rules! tests {
     };
 }
 
+/// A requirement a test found missing only once running: the glTF sample models, which live
+/// beside the checkout ([`crate::gltf_assets`] raises it with `std::panic::panic_any`). The
+/// harness reports the test as ignored with the reason, or with `CI=true` as failed, as it does
+/// a test whose adapter is missing.
+#[derive(Debug, Clone)]
+pub struct Missing(pub String);
+
 /// What a probe found.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Adapter {
@@ -67,6 +74,13 @@ pub enum Adapter {
 /// adapter starts, so a run filtered down to tests that need nothing never touches the GPU.
 pub fn run(probe: impl Fn() -> Adapter + Send + Sync + 'static, groups: &[&[Test]]) -> ExitCode {
     let args = Arguments::from_args();
+    // A `Missing` requirement is reported by the harness, not as a panic.
+    let default_hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        if info.payload().downcast_ref::<Missing>().is_none() {
+            default_hook(info);
+        }
+    }));
     let probe = Arc::new(Probe {
         found: OnceLock::new(),
         probe: Box::new(probe),
@@ -126,16 +140,24 @@ fn missing(probe: &Probe, needs: Needs) -> Option<String> {
 }
 
 fn run_one(probe: &Probe, test: Test) -> Result<Completion, Failed> {
-    if let Some(why) = missing(probe, test.needs) {
+    let lacking = |why: String| -> Result<Completion, Failed> {
         if crate::in_ci() {
             return Err(
                 format!("CI is set, so a missing requirement fails the test: {why}").into(),
             );
         }
-        return Ok(Completion::ignored_with(why));
+        Ok(Completion::ignored_with(why))
+    };
+    if let Some(why) = missing(probe, test.needs) {
+        return lacking(why);
     }
-    (test.run)();
-    Ok(Completion::Completed)
+    match std::panic::catch_unwind(test.run) {
+        Ok(()) => Ok(Completion::Completed),
+        Err(payload) => match payload.downcast::<Missing>() {
+            Ok(m) => lacking(m.0),
+            Err(other) => std::panic::resume_unwind(other),
+        },
+    }
 }
 
 /// The probe of the GPU test binary: the shared headless context of [`crate::with_gpu`],
@@ -222,6 +244,47 @@ mod tests {
     }
 
     fn pass() {}
+
+    fn lacks_the_models() {
+        std::panic::panic_any(Missing("no glTF sample models at /x".into()));
+    }
+
+    fn fails() {
+        panic!("a real failure");
+    }
+
+    #[test]
+    fn a_requirement_found_missing_while_running_is_ignored_or_fails_under_ci() {
+        let probe = Probe {
+            found: OnceLock::from(Adapter::Found("lavapipe".into())),
+            probe: Box::new(|| unreachable!("the probe result is given")),
+        };
+        let t = |run: fn()| Test {
+            name: "x",
+            needs: Needs::Nothing,
+            run,
+        };
+        match run_one(&probe, t(lacks_the_models)) {
+            Err(e) => {
+                assert!(crate::in_ci(), "failed outside CI: {e:?}");
+                assert!(
+                    format!("{e:?}").contains("no glTF sample models at /x"),
+                    "{e:?}"
+                );
+            }
+            Ok(Completion::Ignored { reason }) => {
+                assert!(!crate::in_ci(), "ignored under CI");
+                assert!(reason.unwrap().contains("no glTF sample models at /x"));
+            }
+            Ok(Completion::Completed) => panic!("reported as passed"),
+        }
+        // Any other panic is the test's failure, passed on as it was.
+        let other = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            run_one(&probe, t(fails)).is_ok()
+        }));
+        let payload = other.expect_err("the panic goes on");
+        assert_eq!(payload.downcast_ref::<&str>(), Some(&"a real failure"));
+    }
 
     #[test]
     fn a_missing_requirement_is_named() {

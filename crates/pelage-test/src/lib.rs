@@ -19,7 +19,18 @@ mod test_env;
 mod validator;
 
 pub use browser::{browser_missing, chromium};
-pub use test_env::{gltf_assets, in_ci, workspace_root};
+pub use test_env::{in_ci, sample_models_missing, workspace_root};
+
+/// Where the Khronos glTF sample models are: `$PELAGE_GLTF_ASSETS` when set and not empty, else
+/// `../shared/assets/gltf` beside the workspace root. They are not in the repository: when they
+/// are missing, a test of a [`harness`] binary that asks for them is reported as ignored with
+/// the folder named (with `CI=true`, as failed), as one without an adapter is.
+pub fn gltf_assets() -> PathBuf {
+    if let Some(why) = test_env::sample_models_missing() {
+        std::panic::panic_any(harness::Missing(why));
+    }
+    test_env::gltf_assets()
+}
 pub use validator::assert_valid_gltf;
 
 use pelage_render::{GpuContext, RenderError};

@@ -22,6 +22,21 @@ pub fn gltf_assets() -> PathBuf {
     }
 }
 
+/// Why the glTF sample models cannot be read, when they cannot: the folder [`gltf_assets`]
+/// names is missing or holds no `Fox/Fox.glb` (they are not in the repository; set
+/// `PELAGE_GLTF_ASSETS` to the folder of the Khronos glTF sample models).
+pub fn sample_models_missing() -> Option<String> {
+    let dir = gltf_assets();
+    (!dir.join("Fox/Fox.glb").is_file()).then(|| {
+        format!(
+            "no glTF sample models at {} (they are not in the repository: set \
+             PELAGE_GLTF_ASSETS to the folder of the Khronos glTF sample models, which holds \
+             Fox/Fox.glb)",
+            dir.display()
+        )
+    })
+}
+
 /// The workspace root: the nearest folder above the including crate's manifest that holds
 /// `Cargo.lock` (the same for every crate of the workspace).
 pub fn workspace_root() -> PathBuf {

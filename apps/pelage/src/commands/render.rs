@@ -1,7 +1,8 @@
 //! `pelage render`: one still image of a built-in mesh (later: a glTF character, with fur).
 
 use crate::cli::{
-    self, FrameRange, Size, parse_color, parse_direction, parse_frames, parse_size, parse_vector,
+    self, FrameRange, Shard, Size, parse_color, parse_direction, parse_frames, parse_shard,
+    parse_size, parse_vector,
 };
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
@@ -93,7 +94,7 @@ pub enum FurShadowArg {
     Hashed,
 }
 
-#[derive(Debug, Args)]
+#[derive(Debug, Clone, Args)]
 pub struct RenderArgs {
     /// A glTF 2.0 asset (.gltf or .glb) to render; without it, a built-in mesh (--mesh).
     pub asset: Option<PathBuf>,
@@ -120,6 +121,20 @@ pub struct RenderArgs {
     /// close-up of one part.
     #[arg(long, value_parser = parse_vector, allow_hyphen_values = true)]
     pub focus: Option<Vec3>,
+    /// The camera's position X,Y,Z (world space), in place of the framing that --view and
+    /// --zoom make: with --target and --fov, an exact camera (another renderer's, to compare).
+    #[arg(long, value_parser = parse_vector, allow_hyphen_values = true)]
+    pub eye: Option<Vec3>,
+    /// Where the --eye camera looks, X,Y,Z (default: the subject's centre).
+    #[arg(long, value_parser = parse_vector, allow_hyphen_values = true, requires = "eye")]
+    pub target: Option<Vec3>,
+    /// Vertical field of view, degrees.
+    #[arg(long, default_value_t = 40.0)]
+    pub fov: f32,
+    /// Ambient light from every direction, R,G,B linear (default: a hemisphere, bluish from
+    /// above and brown from below).
+    #[arg(long, value_parser = parse_color)]
+    pub ambient: Option<Vec3>,
     /// Animation clip of the asset, by name or index.
     #[arg(long)]
     pub clip: Option<String>,
@@ -129,6 +144,17 @@ pub struct RenderArgs {
     /// Render frames A..B (B exclusive) of the clip into the --out folder.
     #[arg(long, value_parser = parse_frames)]
     pub frames: Option<FrameRange>,
+    /// With --frames: draw only shard I of N (0-based): frames A+I, A+I+N, A+I+2N, ... of
+    /// A..B. N runs given I = 0..N-1 (machines, jobs of an array) write together the frames
+    /// one run writes, byte for byte; with dynamics each shard simulates the whole range up
+    /// to its frames (drawing only its own), so no frame depends on the split.
+    #[arg(long, value_parser = parse_shard, requires = "frames")]
+    pub shard: Option<Shard>,
+    /// With --frames: draw every frame again. Without it, a frame already in the folder,
+    /// whole and drawn with the same settings (recorded in the PNG), is kept: a run that
+    /// stopped part-way resumes where it stopped.
+    #[arg(long, requires = "frames")]
+    pub rerender: bool,
     /// Frames per second for --frames.
     #[arg(long, default_value_t = 30.0)]
     pub fps: f32,
@@ -335,9 +361,15 @@ pub fn render_shape(
         view,
         zoom: 1.0,
         focus: None,
+        eye: None,
+        target: None,
+        fov: 40.0,
+        ambient: None,
         clip: None,
         time: 0.0,
         frames: None,
+        shard: None,
+        rerender: false,
         fps: 30.0,
         gif: false,
         fur: None,
@@ -402,7 +434,24 @@ fn subject_bounds(subject: &Subject, time: f32) -> Aabb {
 
 /// The camera a frame of a subject with `bounds` is drawn with (and exported with).
 fn frame_camera(bounds: &Aabb, args: &RenderArgs) -> Camera {
-    let mut camera = Camera::framing(bounds, args.view, 40f32.to_radians()).zoomed(args.zoom);
+    let fov = args.fov.to_radians();
+    if let Some(eye) = args.eye {
+        // An exact camera: near and far planes hold the subject's bounding sphere.
+        let target = args.target.unwrap_or(bounds.center());
+        let radius = (bounds.diagonal() * 0.5).max(1e-3);
+        let distance = eye.distance(bounds.center());
+        // Straight up or down, +Y cannot be the camera's up.
+        let straight = (target - eye).normalize_or_zero().y.abs() > 0.9999;
+        return Camera {
+            eye,
+            target,
+            up: if straight { Vec3::Z } else { Vec3::Y },
+            fov_y: fov,
+            near: (distance - radius * 1.5).max(distance.max(radius) * 0.005),
+            far: distance + radius * 1.5,
+        };
+    }
+    let mut camera = Camera::framing(bounds, args.view, fov).zoomed(args.zoom);
     if let Some(f) = args.focus {
         let shift = bounds.min + (bounds.max - bounds.min) * f - bounds.center();
         camera.eye += shift;
@@ -437,6 +486,9 @@ fn render_frame(
         .fog(args.fog_color.unwrap_or(scene.clear), args.fog)
         .light(frame_light(args));
     stage.apply(&mut scene);
+    if let Some(a) = args.ambient {
+        (scene.sky, scene.ground) = (a, a);
+    }
     if let Some(g) = ground {
         // The ground sits under the subject's lowest point at this time.
         let mut o = SceneObject::new(&g.mesh, stage.ground_transform());
@@ -773,6 +825,22 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     {
         bail!("--focus {f}: not a finite point");
     }
+    if !(args.fov.is_finite() && (1.0..=170.0).contains(&args.fov)) {
+        bail!("--fov {} is out of range 1..=170 degrees", args.fov);
+    }
+    if let Some(eye) = args.eye {
+        if eye.abs().max_element() > 1e7 {
+            bail!("--eye {eye}: too far out (each coordinate within 1e7)");
+        }
+        if let Some(t) = args.target
+            && (t.distance(eye) < 1e-6 || t.abs().max_element() > 1e7)
+        {
+            bail!("--target {t}: not a point away from --eye {eye}");
+        }
+        if args.zoom != 1.0 || args.focus.is_some() {
+            bail!("--eye places the camera: --zoom and --focus do not apply");
+        }
+    }
     if !(args.fps.is_finite() && (0.1..=1000.0).contains(&args.fps)) {
         bail!("--fps {} is out of range 0.1..=1000", args.fps);
     }
@@ -787,6 +855,13 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     }
     if args.gif && args.frames.is_none() {
         bail!("--gif needs --frames (a GIF of one frame is a PNG)");
+    }
+    if args.gif && args.shard.is_some() {
+        bail!(
+            "--gif with --shard: a shard holds only some of the frames; when every shard is \
+             done, run the same command without --shard and with --gif (it draws no frame \
+             again, only reads them back)"
+        );
     }
     if let Some(w) = args.wind {
         // Checked before any GPU work: the same range the preset's [dynamics] wind has.
@@ -823,28 +898,31 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
         }
     }
     // Poses the subject at `t`, draws it and writes the PNG to `path`.
-    let mut frame_to = |t: f32, path: &std::path::Path| -> anyhow::Result<_> {
+    let frame_to = |subject: &mut Subject,
+                    renderer: &mut Renderer,
+                    t: f32,
+                    path: &std::path::Path,
+                    text: &[(&str, &str)]|
+     -> anyhow::Result<_> {
         subject.pose_at(&ctx, t, false);
         subject.advance(&ctx, t);
-        let (mut rgba, stats) = render_frame(
-            &ctx,
-            &mut renderer,
-            &subject,
-            ground.as_ref(),
-            &args,
-            &target,
-            t,
-        )?;
+        let (mut rgba, stats) =
+            render_frame(&ctx, renderer, subject, ground.as_ref(), &args, &target, t)?;
         if ss > 1 {
             rgba = pelage_asset::output::downsample_2x_srgb(&rgba, w * ss, h * ss);
         }
-        pelage_asset::output::write_png_rgba8(path, w, h, &rgba)
-            .with_context(|| format!("writing {}", path.display()))?;
+        if text.is_empty() {
+            pelage_asset::output::write_png_rgba8(path, w, h, &rgba)
+        } else {
+            pelage_asset::output::encode_png_rgba8_with_text(path, w, h, &rgba, text)
+                .and_then(|bytes| pelage_asset::output::write_atomic(path, &bytes))
+        }
+        .with_context(|| format!("writing {}", path.display()))?;
         Ok((stats, rgba))
     };
     match args.frames {
         None => {
-            let (stats, _) = frame_to(args.time, &args.out)?;
+            let (stats, _) = frame_to(&mut subject, &mut renderer, args.time, &args.out, &[])?;
             println!(
                 "wrote {} ({w}x{h}{}, {} triangles, {} shells, {} fins, {} strands, {}{}; {})",
                 args.out.display(),
@@ -878,11 +956,56 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
         Some(range) => {
             std::fs::create_dir_all(&args.out)
                 .with_context(|| format!("creating {}", args.out.display()))?;
-            let bar = cli::progress((range.end - range.start) as u64, "rendering", "frames");
-            let mut gif = Vec::new();
-            for f in range.start..range.end {
+            let settings = settings_fingerprint(&args)?;
+            let shard = args.shard.unwrap_or(Shard { index: 0, count: 1 });
+            // This run's frames; with dynamics every frame from the range's start is simulated
+            // (the state at a frame is the same whichever frames are drawn), without them only
+            // this run's frames are visited.
+            let mine: Vec<u32> = (range.start..range.end)
+                .filter(|&f| shard.holds(range.start, f))
+                .collect();
+            let last = mine.last().copied().unwrap_or(range.start);
+            let bar = cli::progress(mine.len() as u64, "rendering", "frames");
+            let (mut gif, mut drawn, mut kept) = (Vec::new(), 0u32, 0u32);
+            let text = |f: u32| {
+                [
+                    ("pelage:settings".to_string(), settings.clone()),
+                    ("pelage:frame".to_string(), f.to_string()),
+                ]
+            };
+            for f in range.start..=last {
                 let t = args.time + f as f32 / args.fps;
-                let (_, rgba) = frame_to(t, &args.out.join(format!("frame_{f:05}.png")))?;
+                if !shard.holds(range.start, f) {
+                    if simulated {
+                        subject.pose_at(&ctx, t, false);
+                        subject.advance(&ctx, t);
+                        subject.simulate(&ctx, &mut renderer)?;
+                    }
+                    continue;
+                }
+                let path = args.out.join(format!("frame_{f:05}.png"));
+                let done = (!args.rerender)
+                    .then(|| written_frame(&path, w, h, &text(f)))
+                    .flatten();
+                let rgba = match done {
+                    Some(rgba) => {
+                        if simulated {
+                            subject.pose_at(&ctx, t, false);
+                            subject.advance(&ctx, t);
+                            subject.simulate(&ctx, &mut renderer)?;
+                        }
+                        kept += 1;
+                        rgba
+                    }
+                    None => {
+                        let tags = text(f);
+                        let tags: Vec<(&str, &str)> =
+                            tags.iter().map(|(k, v)| (k.as_str(), v.as_str())).collect();
+                        let (_, rgba) = frame_to(&mut subject, &mut renderer, t, &path, &tags)?;
+                        drawn += 1;
+                        rgba
+                    }
+                };
                 if args.gif {
                     gif.push(rgba);
                 }
@@ -896,9 +1019,21 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
                     .with_context(|| format!("encoding {}", path.display()))?;
                 pelage_asset::output::write_atomic(&path, &bytes)?;
             }
+            let shard_text = match args.shard {
+                Some(s) => format!(
+                    " (shard {}/{}: every {}th frame)",
+                    s.index, s.count, s.count
+                ),
+                None => String::new(),
+            };
+            let kept_text = if kept > 0 {
+                format!(", kept {kept} already written with these settings")
+            } else {
+                String::new()
+            };
             println!(
-                "wrote {} frames to {}{}{}",
-                range.end - range.start,
+                "drew {drawn} frames{shard_text}{kept_text}; {} frames in {}{}{}",
+                mine.len(),
                 args.out.display(),
                 if args.gif { " and anim.gif" } else { "" },
                 dynamics_text(simulated, preroll)
@@ -906,4 +1041,67 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
         }
     }
     Ok(())
+}
+
+/// What a sequence's frames are drawn with, as one line recorded in each frame's PNG: the
+/// pelage version, every option but those that only choose which frames to draw, and a hash of
+/// the input files' bytes (the asset, a fur preset file). A frame whose line differs is drawn
+/// again. The hash is Rust's `DefaultHasher`, stable for one build of pelage: shards of one
+/// sequence run the same binary.
+fn settings_fingerprint(args: &RenderArgs) -> anyhow::Result<String> {
+    use std::hash::{Hash, Hasher};
+    let mut a = args.clone();
+    // Which frames, where, and the GIF do not change a frame. The range's start does (with
+    // dynamics the simulation starts there), so it stays.
+    a.out = PathBuf::new();
+    a.frames = args.frames.map(|r| FrameRange {
+        start: r.start,
+        end: r.start + 1,
+    });
+    a.shard = None;
+    a.rerender = false;
+    a.gif = false;
+    let mut hasher = std::collections::hash_map::DefaultHasher::new();
+    format!("{a:?}").hash(&mut hasher);
+    let files = [
+        args.asset.clone(),
+        args.fur.as_ref().map(PathBuf::from).filter(|p| p.is_file()),
+    ];
+    for path in files.into_iter().flatten() {
+        let bytes = std::fs::read(&path).with_context(|| format!("reading {}", path.display()))?;
+        bytes.hash(&mut hasher);
+    }
+    Ok(format!(
+        "pelage {} render {:016x}",
+        env!("CARGO_PKG_VERSION"),
+        hasher.finish()
+    ))
+}
+
+/// The pixels of the frame at `path` when it is whole (decodes to the end), `width` x
+/// `height`, and records exactly `text` (the settings and the frame number); `None` otherwise,
+/// so that it is drawn (again).
+fn written_frame(
+    path: &std::path::Path,
+    width: u32,
+    height: u32,
+    text: &[(String, String)],
+) -> Option<Vec<u8>> {
+    if !path.is_file() {
+        return None;
+    }
+    match pelage_asset::output::read_png(path, u64::from(width) * u64::from(height)) {
+        Ok(png) if png.width == width && png.height == height && png.text == text => Some(png.rgba),
+        Ok(_) => {
+            log::info!(
+                "{}: drawn with other settings; drawing it again",
+                path.display()
+            );
+            None
+        }
+        Err(e) => {
+            eprintln!("warning: {}: {e}; drawing it again", path.display());
+            None
+        }
+    }
 }

@@ -22,6 +22,16 @@ pub fn assets_dir() -> PathBuf {
     test_env::gltf_assets()
 }
 
+/// Whether the CI switch is on (`pelage_test::in_ci`, from the same file).
+pub fn in_ci() -> bool {
+    test_env::in_ci()
+}
+
+/// Why the sample models cannot be read, when they cannot (`test_env::sample_models_missing`).
+pub fn sample_models_missing() -> Option<String> {
+    test_env::sample_models_missing()
+}
+
 pub fn base64(bytes: &[u8]) -> String {
     const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     let mut s = String::new();
