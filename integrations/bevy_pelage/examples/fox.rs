@@ -2,14 +2,21 @@
 //! and animated by its `AnimationPlayer`.
 //!
 //! `cargo +nightly run --ignore-rust-version --example fox -- [--window] [--out DIR]
-//! [--frames N] [--size WxH] [--fur PRESET] [--no-fur] [--asset FILE.glb] [--clip N]`
+//! [--frames N] [--size WxH] [--fur PRESET] [--no-fur] [--asset FILE.glb] [--clip N]
+//! [--eye X,Y,Z [--target X,Y,Z]] [--fov DEG] [--light X,Y,Z] [--light-lux LUX]
+//! [--ambient BRIGHTNESS] [--plain]`
+//!
+//! `--fur carried` grows the fur the .glb carries (`pelage groom`'s PELAGE_fur: its groom and
+//! preset).
 //!
 //! Headless (the default) renders into an image and writes `DIR/frame-NNN.png` (default
 //! `fox-frames`, 8 frames at 15 fps of animation time, 384x384); `--window` opens a window with
 //! an orbiting camera instead. `--asset` takes any skinned .glb; the default is the Fox from the
 //! shared sample models (`PELAGE_GLTF_ASSETS`, else `../shared/assets/gltf` beside the
 //! checkout). The built-in wolf: `pelage export-creature wolf.glb`, then `--asset wolf.glb --fur
-//! wolf --clip 0` (its walk). The camera frames whatever skinned meshes the file has.
+//! wolf --clip 0` (its walk). The camera frames whatever skinned meshes the file has, unless
+//! `--eye` places it. `--plain` draws the frame as `pelage render --no-ground` does (no ground,
+//! no tonemapping, pelage's background), to compare the two renderers.
 
 use std::path::PathBuf;
 use std::time::Duration;
@@ -21,6 +28,7 @@ use bevy::render::gpu_readback::{Readback, ReadbackComplete};
 use bevy::render::render_resource::{TextureFormat, TextureUsages};
 use bevy::time::TimeUpdateStrategy;
 use bevy::window::ExitCondition;
+#[cfg(feature = "window")]
 use bevy::winit::WinitPlugin;
 use bevy_pelage::{Fur, FurPlugin};
 
@@ -41,6 +49,43 @@ pub struct Options {
     pub asset: PathBuf,
     /// Its animation clip.
     pub clip: usize,
+    /// A fixed camera (eye, target) in place of the framing on the character's bounds.
+    pub camera: Option<(Vec3, Vec3)>,
+    /// Vertical field of view, degrees.
+    pub fov: f32,
+    /// Toward the directional light (world space) and its illuminance, lux.
+    pub light: (Vec3, f32),
+    /// Bevy's global ambient light's brightness.
+    pub ambient: f32,
+    /// The frame as `pelage render --no-ground` draws it, to compare the two: no ground, no HDR,
+    /// tonemapping or dithering, pelage's background colour.
+    pub plain: bool,
+}
+
+/// `pelage render`'s background colour (linear RGB), for `--plain`.
+pub const PELAGE_BACKGROUND: [f32; 3] = [0.045, 0.05, 0.06];
+
+fn vector(flag: &str, s: &str) -> Result<Vec3, String> {
+    let v: Vec<f32> = s
+        .split(',')
+        .map(|c| c.trim().parse::<f32>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| format!("{flag} {s}: not X,Y,Z"))?;
+    match v[..] {
+        [x, y, z] if v.iter().all(|c| c.is_finite() && c.abs() < 1e7) => Ok(Vec3::new(x, y, z)),
+        _ => Err(format!("{flag} {s}: not X,Y,Z (three finite numbers)")),
+    }
+}
+
+fn number(flag: &str, s: &str, range: std::ops::RangeInclusive<f32>) -> Result<f32, String> {
+    s.parse::<f32>()
+        .ok()
+        .filter(|v| range.contains(v))
+        .ok_or(format!(
+            "{flag} {s}: a number in {}..={}",
+            range.start(),
+            range.end()
+        ))
 }
 
 /// The options of a command line (`args` without the program's name).
@@ -87,8 +132,37 @@ pub fn options(args: &[String]) -> Result<Options, String> {
         ));
     }
     let asset = asset.canonicalize().map_err(|e| e.to_string())?;
+    let camera = match (value("--eye"), value("--target")) {
+        (Some(e), t) => {
+            let eye = vector("--eye", &e)?;
+            let target = match t {
+                Some(t) => vector("--target", &t)?,
+                None => Vec3::ZERO,
+            };
+            if eye.distance(target) < 1e-6 {
+                return Err(format!("--eye {e}: at the target"));
+            }
+            Some((eye, target))
+        }
+        (None, Some(_)) => return Err("--target needs --eye".into()),
+        (None, None) => None,
+    };
+    let toward = match value("--light") {
+        Some(l) => vector("--light", &l)?
+            .try_normalize()
+            .ok_or(format!("--light {l}: zero length"))?,
+        None => Vec3::new(-120.0, 200.0, 150.0).normalize(),
+    };
+    let lux = match value("--light-lux") {
+        Some(l) => number("--light-lux", &l, 0.0..=1e6)?,
+        None => light_consts::lux::AMBIENT_DAYLIGHT,
+    };
+    let window = args.iter().any(|a| a == "--window");
+    if window && !cfg!(feature = "window") {
+        return Err("--window: this build has no window (build with the `window` feature)".into());
+    }
     Ok(Options {
-        window: args.iter().any(|a| a == "--window"),
+        window,
         out: PathBuf::from(value("--out").unwrap_or_else(|| "fox-frames".into())),
         frames,
         size,
@@ -102,6 +176,17 @@ pub fn options(args: &[String]) -> Result<Options, String> {
             Some(c) => c.parse().map_err(|_| format!("--clip {c}: not a number"))?,
             None => 2,
         },
+        camera,
+        fov: match value("--fov") {
+            Some(f) => number("--fov", &f, 1.0..=170.0)?,
+            None => 45.0,
+        },
+        light: (toward, lux),
+        ambient: match value("--ambient") {
+            Some(a) => number("--ambient", &a, 0.0..=1e6)?,
+            None => GlobalAmbientLight::default().brightness,
+        },
+        plain: args.iter().any(|a| a == "--plain"),
     })
 }
 
@@ -132,21 +217,19 @@ pub fn run(options: Options) -> AppExit {
     if options.window {
         app.add_plugins(DefaultPlugins.set(asset_plugin));
     } else {
-        app.add_plugins(
-            DefaultPlugins
-                .set(asset_plugin)
-                .set(WindowPlugin {
-                    primary_window: None,
-                    exit_condition: ExitCondition::DontExit,
-                    ..default()
-                })
-                .disable::<WinitPlugin>(),
-        )
-        .add_plugins(ScheduleRunnerPlugin::run_loop(Duration::ZERO))
-        // Animation time steps by the frame, not the wall clock: the same frames every run.
-        .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_secs_f64(
-            1.0 / 15.0,
-        )));
+        let plugins = DefaultPlugins.set(asset_plugin).set(WindowPlugin {
+            primary_window: None,
+            exit_condition: ExitCondition::DontExit,
+            ..default()
+        });
+        #[cfg(feature = "window")]
+        let plugins = plugins.disable::<WinitPlugin>();
+        app.add_plugins(plugins)
+            .add_plugins(ScheduleRunnerPlugin::run_loop(Duration::ZERO))
+            // Animation time steps by the frame, not the wall clock: the same frames every run.
+            .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_secs_f64(
+                1.0 / 15.0,
+            )));
     }
     app.add_plugins(FurPlugin)
         .insert_resource(options)
@@ -211,34 +294,56 @@ fn setup(
     let mut fox = commands.spawn(WorldAssetRoot(
         assets.load(GltfAssetLabel::Scene(0).from_asset(file)),
     ));
-    if let Some(preset) = &options.fur {
-        fox.insert(Fur::preset(preset.clone()));
+    match options.fur.as_deref() {
+        // The fur the file carries (`pelage groom`'s PELAGE_fur).
+        Some("carried") => {
+            fox.insert(Fur::carried_by(options.asset.clone()));
+        }
+        Some(preset) => {
+            fox.insert(Fur::preset(preset));
+        }
+        None => {}
     }
-    commands.spawn((
-        Mesh3d(meshes.add(Plane3d::default().mesh().size(1000.0, 1000.0))),
-        MeshMaterial3d(materials.add(StandardMaterial {
-            base_color: Color::srgb(0.35, 0.34, 0.32),
-            perceptual_roughness: 0.9,
-            ..default()
-        })),
-    ));
+    if !options.plain {
+        commands.spawn((
+            Mesh3d(meshes.add(Plane3d::default().mesh().size(1000.0, 1000.0))),
+            MeshMaterial3d(materials.add(StandardMaterial {
+                base_color: Color::srgb(0.35, 0.34, 0.32),
+                perceptual_roughness: 0.9,
+                ..default()
+            })),
+        ));
+    } else {
+        let [r, g, b] = PELAGE_BACKGROUND;
+        commands.insert_resource(ClearColor(Color::linear_rgb(r, g, b)));
+    }
+    commands.insert_resource(GlobalAmbientLight {
+        brightness: options.ambient,
+        ..default()
+    });
+    let (toward, lux) = options.light;
     commands.spawn((
         DirectionalLight {
-            illuminance: light_consts::lux::AMBIENT_DAYLIGHT,
+            illuminance: lux,
             ..default()
         },
-        Transform::from_xyz(-120.0, 200.0, 150.0).looking_at(Vec3::ZERO, Vec3::Y),
+        Transform::from_translation(toward).looking_at(Vec3::ZERO, Vec3::Y),
     ));
-    let camera =
-        Transform::from_xyz(160.0, 90.0, 160.0).looking_at(Vec3::new(0.0, 35.0, 0.0), Vec3::Y);
+    let camera = match options.camera {
+        Some((eye, target)) => Transform::from_translation(eye).looking_at(target, Vec3::Y),
+        None => {
+            Transform::from_xyz(160.0, 90.0, 160.0).looking_at(Vec3::new(0.0, 35.0, 0.0), Vec3::Y)
+        }
+    };
+    let projection = Projection::Perspective(PerspectiveProjection {
+        fov: options.fov.to_radians(),
+        ..default()
+    });
     if options.window {
-        commands.spawn((
-            Camera3d::default(),
-            bevy::camera::Hdr,
-            camera,
-            Orbit,
-            Framing::default(),
-        ));
+        let mut c = commands.spawn((Camera3d::default(), bevy::camera::Hdr, camera, projection));
+        if options.camera.is_none() {
+            c.insert((Orbit, Framing::default()));
+        }
     } else {
         let mut image = Image::new_target_texture(
             options.size.0,
@@ -248,14 +353,25 @@ fn setup(
         );
         image.texture_descriptor.usage |= TextureUsages::COPY_SRC;
         let handle = images.add(image);
-        commands.spawn((
+        let mut c = commands.spawn((
             Camera3d::default(),
-            // HDR: the fur goes through Bevy's tonemapping with the rest of the frame.
-            bevy::camera::Hdr,
             camera,
+            projection,
             RenderTarget::Image(handle.clone().into()),
-            Framing::default(),
         ));
+        if options.plain {
+            // Colour as pelage writes it: linear to sRGB, nothing between.
+            c.insert((
+                bevy::render::view::Tonemapping::None,
+                bevy::render::view::DebandDither::Disabled,
+            ));
+        } else {
+            // HDR: the fur goes through Bevy's tonemapping with the rest of the frame.
+            c.insert(bevy::camera::Hdr);
+        }
+        if options.camera.is_none() {
+            c.insert(Framing::default());
+        }
         capture.image = Some(handle);
     }
 }

@@ -36,8 +36,10 @@ use bevy::render::renderer::{RenderContext, RenderDevice, RenderQueue, ViewQuery
 use bevy::render::view::{ExtractedView, Msaa, ViewDepthStencilTexture, ViewTarget};
 use bevy::render::{Extract, ExtractSchedule, RenderApp};
 use glam::{Mat4 as PMat4, Vec3 as PVec3, Vec4 as PVec4};
+use pelage_asset::fur_extension;
 use pelage_asset::fur_preset::{self, FurPreset};
 use pelage_core::fur::FurBake;
+use pelage_core::groom::Groom;
 use pelage_core::mesh::{Aabb, Mesh as PMesh};
 use pelage_render::{
     FrameStats, FurDesc, FurDraws, FurInstance, FurRenderer, FurView, GpuFur, GpuFurTextures,
@@ -54,19 +56,66 @@ pub const LIGHT_SCALE: f32 = std::f32::consts::FRAC_1_PI;
 /// Why a bare primitive (fur length zero everywhere) has no fur: not an error, said nowhere.
 const BARE: &str = "bare: its vertex alpha (the fur's length) is zero everywhere";
 
-/// Fur from a pelage fur preset on this entity's meshes and every mesh below it.
-#[derive(Component, Debug, Clone, PartialEq)]
+/// Fur on this entity's meshes and every mesh below it: a pelage fur preset, or the fur a
+/// glTF file carries (its `PELAGE_fur` extension, written by `pelage groom`: the groom's
+/// painted maps and, usually, a preset).
+#[derive(Component, Debug, Clone, PartialEq, Default)]
 pub struct Fur {
-    /// A built-in preset (`fox`, `wolf`, `sphere`, a bake preset) or a fur preset TOML file.
-    pub preset: String,
+    /// A built-in preset (`fox`, `wolf`, `sphere`, a bake preset) or a fur preset TOML file;
+    /// `None`: the preset [`Fur::carried`] carries.
+    pub preset: Option<String>,
+    /// A .glb or .gltf file (a path as the program sees it, not an asset path) whose groom, and
+    /// preset unless [`Fur::preset`] is given, the fur takes: the file Bevy's loader loads the
+    /// character from, typically.
+    pub carried: Option<std::path::PathBuf>,
 }
 
 impl Fur {
     /// Fur from the preset `spec` (as `pelage render --fur` takes it).
     pub fn preset(spec: impl Into<String>) -> Fur {
         Fur {
-            preset: spec.into(),
+            preset: Some(spec.into()),
+            carried: None,
         }
+    }
+
+    /// The fur `file` carries (its groom and preset), as `pelage render FILE` grows it.
+    pub fn carried_by(file: impl Into<std::path::PathBuf>) -> Fur {
+        Fur {
+            preset: None,
+            carried: Some(file.into()),
+        }
+    }
+
+    /// This fur with the preset `spec` in place of the one the file carries (its groom stays).
+    pub fn with_preset(self, spec: impl Into<String>) -> Fur {
+        Fur {
+            preset: Some(spec.into()),
+            ..self
+        }
+    }
+
+    /// The preset and the groom this fur grows, read from its files.
+    pub fn resolve(&self) -> Result<(FurPreset, Option<Groom>), String> {
+        let carried = match &self.carried {
+            Some(path) => Some(
+                fur_extension::read_carried(path)
+                    .map_err(|e| e.to_string())?
+                    .ok_or_else(|| format!("{}: carries no fur (no PELAGE_fur)", path.display()))?,
+            ),
+            None => None,
+        };
+        let preset = match (&self.preset, &carried) {
+            (Some(spec), _) => fur_preset::load(spec).map_err(|e| format!("fur preset: {e}"))?,
+            (None, Some(c)) => c.preset.clone().ok_or_else(|| {
+                format!(
+                    "{}: carries a groom but no fur preset (give one: Fur::with_preset)",
+                    self.carried.as_ref().expect("carried").display()
+                )
+            })?,
+            (None, None) => return Err("no fur preset and no file carrying fur".into()),
+        };
+        Ok((preset, carried.map(|c| c.groom)))
     }
 }
 
@@ -107,6 +156,8 @@ pub struct PreparedFur {
     pub mesh: PMesh,
     /// The preset.
     pub preset: FurPreset,
+    /// The groom (painted maps in its UV set), when the fur is a file's.
+    pub groom: Option<Groom>,
     /// The preset's bake (volume and fin textures).
     pub bake: FurBake,
     /// Fur length in world units (look length times the rest diagonal).
@@ -117,9 +168,27 @@ pub struct PreparedFur {
     pub base_color: PVec4,
 }
 
-/// Per mesh entity: its prepared fur, or why it has none (said once).
+/// Every mesh entity under a [`Fur`] whose assets have loaded: its prepared fur, or why it is
+/// drawn without (also said once through Bevy's log). What an app's UI or a test reads to know
+/// why a mesh has no fur.
 #[derive(Resource, Default)]
-struct FurPrepared(HashMap<Entity, Result<Arc<PreparedFur>, String>>);
+pub struct FurPrepared(HashMap<Entity, (AssetId<Mesh>, Result<Arc<PreparedFur>, String>)>);
+
+impl FurPrepared {
+    /// The fur of mesh entity `e`: `Some(Ok(_))` ready, `Some(Err(why))` drawn bare and why,
+    /// `None` not (yet) prepared: its assets are loading, or it is under no [`Fur`].
+    pub fn get(&self, e: Entity) -> Option<Result<&PreparedFur, &str>> {
+        self.0.get(&e).map(|(_, r)| match r {
+            Ok(f) => Ok(f.as_ref()),
+            Err(why) => Err(why.as_str()),
+        })
+    }
+
+    /// Every prepared mesh entity and its fur or problem, in no particular order.
+    pub fn iter(&self) -> impl Iterator<Item = (Entity, Result<&PreparedFur, &str>)> {
+        (self.0.keys()).map(|&e| (e, self.get(e).expect("a key of the map")))
+    }
+}
 
 /// What the render world draws this frame (a main-world resource, extracted each frame): each
 /// furry mesh with this frame's joint matrices, and the key light.
@@ -167,16 +236,34 @@ fn prepare_fur(
     images: Res<Assets<Image>>,
     bindposes: Res<Assets<SkinnedMeshInverseBindposes>>,
     globals: Query<&GlobalTransform>,
+    mut mesh_events: MessageReader<AssetEvent<Mesh>>,
     mut prepared: ResMut<FurPrepared>,
 ) {
+    // A mesh asset changed in place: the fur of every entity drawing it is prepared again.
+    let modified: HashSet<AssetId<Mesh>> = (mesh_events.read())
+        .filter_map(|e| match e {
+            AssetEvent::Modified { id } => Some(*id),
+            _ => None,
+        })
+        .collect();
+    // Fur whose entity left is dropped.
+    prepared.0.retain(|e, _| meshes.contains(*e));
     for (root, fur) in &furs {
         for e in std::iter::once(root).chain(children.iter_descendants(root)) {
-            if prepared.0.contains_key(&e) {
-                continue;
-            }
             let Ok((_, mesh3d, skin, material, global)) = meshes.get(e) else {
                 continue;
             };
+            if let Some((id, _)) = prepared.0.get(&e) {
+                let (changed, edited) = (*id != mesh3d.0.id(), modified.contains(id));
+                if !changed && !edited {
+                    continue;
+                }
+                info!(
+                    "pelage fur on entity {e}: its mesh {}; the fur is prepared again",
+                    if changed { "changed" } else { "was edited" }
+                );
+                prepared.0.remove(&e);
+            }
             let Some(mesh) = mesh_assets.get(&mesh3d.0) else {
                 continue;
             };
@@ -199,7 +286,7 @@ fn prepare_fur(
                 }
                 Ok(_) => {}
             }
-            prepared.0.insert(e, result.map(Arc::new));
+            prepared.0.insert(e, (mesh3d.0.id(), result.map(Arc::new)));
         }
     }
 }
@@ -214,6 +301,10 @@ fn prepare_one(
     images: &Assets<Image>,
 ) -> Result<PreparedFur, String> {
     let mut mesh = skinning::pelage_mesh(mesh).map_err(|e| e.to_string())?;
+    // Shells are pushed out along normals smoothed across welded vertices, as pelage's own
+    // models are: along a flat-shaded mesh's face normals (the Fox's) the coat would crack open
+    // at every edge and show the skin in streaks.
+    mesh.normals = pelage_core::edges::welded_normals(&mesh);
     if !mesh.colors.is_empty() && mesh.colors.iter().all(|c| c.w <= 0.0) {
         // Vertex alpha is the fur's length: zero everywhere (the creature's eyes and nose) is a
         // bare primitive, as pelage render draws it.
@@ -223,12 +314,39 @@ fn prepare_one(
         // One joint: the entity's transform, every vertex bound to it.
         mesh.joints = vec![[0; 4]; mesh.vertex_count()];
         mesh.weights = vec![[1.0, 0.0, 0.0, 0.0]; mesh.vertex_count()];
+    } else if mesh.joints.is_empty() {
+        return Err("it has a skin but no joint indices and weights (JOINTS_0, WEIGHTS_0)".into());
+    } else if let Some(j) = (mesh.joints.iter().zip(&mesh.weights))
+        .flat_map(|(j, w)| j.iter().zip(w))
+        .find(|&(&j, &w)| w > 0.0 && usize::from(j) >= joints.len())
+        .map(|(j, _)| *j)
+    {
+        return Err(format!(
+            "a vertex is bound to joint {j} but the skin has {} joints",
+            joints.len()
+        ));
     }
-    let preset = fur_preset::load(&fur.preset).map_err(|e| format!("fur preset: {e}"))?;
+    let (preset, groom) = fur.resolve()?;
+    if let Some(g) = &groom
+        && g.tex_coord == 1
+        && mesh.uvs1.is_empty()
+    {
+        return Err("its groom is in UV set 1 (TEXCOORD_1), which the mesh lacks".into());
+    }
     let bake = pelage_core::fur::bake(&preset.params).map_err(|e| format!("fur bake: {e}"))?;
     let rest = Aabb::from_points(&skinning::skin_positions(&mesh, joints));
     let length = preset.look.length * rest.diagonal();
     let material = material.and_then(|m| materials.get(&m.0));
+    // Tangents as pelage's importer makes them (glTF 2.0 section 3.7.2.1): for a normal-mapped
+    // material only. Made for every mesh, they would turn the coat's hair direction face by
+    // face on a flat-shaded mesh such as the Fox (seen as streaks across the coat).
+    if mesh.tangents.is_empty()
+        && !mesh.uvs.is_empty()
+        && material.is_some_and(|m| m.normal_map_texture.is_some())
+    {
+        pelage_core::tangents::generate_tangents(&mut mesh)
+            .map_err(|e| format!("tangents: {e}"))?;
+    }
     let base_color = material.map_or(PVec4::ONE, |m| {
         let c = m.base_color.to_linear();
         PVec4::new(c.red, c.green, c.blue, c.alpha)
@@ -244,6 +362,7 @@ fn prepare_one(
     Ok(PreparedFur {
         mesh,
         preset,
+        groom,
         bake,
         length,
         color_map,
@@ -295,7 +414,7 @@ fn pose_fur(
         .unwrap_or_default()
         .exposure();
     frame.items.clear();
-    for (&e, fur) in &prepared.0 {
+    for (&e, (_, fur)) in &prepared.0 {
         let Ok(fur) = fur else { continue };
         let Ok((_, _, skin, _, global)) = meshes.get(e) else {
             continue;
@@ -337,6 +456,8 @@ fn extract_fur(mut commands: Commands, frame: Extract<Res<FurFrame>>) {
 /// One fur on the GPU: its skinned vertex buffer, skin, textures and fur.
 struct GpuItem {
     fur: Arc<PreparedFur>,
+    /// The joints its skin was made for.
+    joints: usize,
     skin: GpuSkin,
     _vertices: wgpu::Buffer,
     _textures: GpuFurTextures,
@@ -348,8 +469,9 @@ struct GpuItem {
 struct FurGpu {
     renderer: Option<(TargetFormat, FurRenderer, SkinPass)>,
     items: HashMap<Entity, GpuItem>,
-    /// Meshes whose GPU fur failed (said once).
-    failed: HashSet<Entity>,
+    /// Meshes whose GPU fur failed (said once), with the fur that failed: fur prepared anew
+    /// is tried again.
+    failed: HashMap<Entity, Arc<PreparedFur>>,
 }
 
 fn gpu_item(
@@ -388,20 +510,37 @@ fn gpu_item(
     let mut gpu = renderer
         .create_fur(device, queue, &desc, &vertices)
         .map_err(|e| e.to_string())?;
+    if fur.groom.is_some() {
+        gpu.set_groom(
+            device,
+            queue,
+            renderer.layouts(),
+            &textures,
+            fur.groom.as_ref(),
+            mesh,
+        );
+    }
     let look = &fur.preset.look;
     if look.strands > 0 {
-        let strands = pelage_core::fur::strands::grow(
+        let params = &fur.bake.params;
+        let options = pelage_core::fur::strands::GrowOptions {
+            groom: fur.groom.as_ref(),
+            clump_cell: pelage_core::fur::strands::clump_cell(params, fur.length),
+        };
+        let strands = pelage_core::fur::strands::grow_groomed(
             mesh,
-            &fur.bake.params,
+            params,
             look.strands,
             look.strand_segments,
-            fur.bake.params.seed,
+            params.seed,
+            &options,
         )
         .map_err(|e| format!("strands: {e}"))?;
         gpu.set_strands(device, renderer.layouts(), mesh, Some(&strands));
     }
     Ok(GpuItem {
         fur: fur.clone(),
+        joints: joint_count as usize,
         skin,
         _vertices: vertices,
         _textures: textures,
@@ -455,8 +594,10 @@ fn draw_fur(
     items.retain(|e, item| {
         (frame.items.iter()).any(|i| i.entity == *e && Arc::ptr_eq(&i.fur, &item.fur))
     });
+    failed
+        .retain(|e, fur| (frame.items.iter()).any(|i| i.entity == *e && Arc::ptr_eq(&i.fur, fur)));
     for item in &frame.items {
-        if items.contains_key(&item.entity) || failed.contains(&item.entity) {
+        if items.contains_key(&item.entity) || failed.contains_key(&item.entity) {
             continue;
         }
         let joints = item.joints.len() as u32;
@@ -469,7 +610,7 @@ fn draw_fur(
                     "pelage fur on entity {}: {problem}; it is drawn without fur",
                     item.entity
                 );
-                failed.insert(item.entity);
+                failed.insert(item.entity, item.fur.clone());
             }
         }
     }
@@ -507,6 +648,20 @@ fn draw_fur(
         let Some(g) = items.get(&item.entity) else {
             continue;
         };
+        if item.joints.len() != g.joints {
+            // The skin's joints changed under the same mesh: drawn bare until it is prepared
+            // again, never with joint matrices of another skin.
+            if failed.insert(item.entity, item.fur.clone()).is_none() {
+                error!(
+                    "pelage fur on entity {}: its skin has {} joints, its fur was made for {}; \
+                     it is drawn without fur",
+                    item.entity,
+                    item.joints.len(),
+                    g.joints
+                );
+            }
+            continue;
+        }
         g.skin.update_joints(queue, &item.joints);
         skins.push(&g.skin);
         let centre =

@@ -76,8 +76,10 @@ pub enum MeshError {
     Malformed(String),
 }
 
-/// The Bevy mesh as pelage's (positions, normals, tangents, UV sets 0 and 1, colours, joints,
-/// weights, triangles; tangents generated with MikkTSpace where it has none and has UVs).
+/// The Bevy mesh as pelage's (positions, normals, the tangents it has, UV sets 0 and 1, colours,
+/// joints, weights, triangles). No tangents are made here: the fur's hair direction follows
+/// tangents where a mesh has them, so a mesh gets them as pelage's importer gives them (see
+/// the plugin's preparation: only under a normal-mapped material, glTF's rule).
 pub fn pelage_mesh(m: &bevy::mesh::Mesh) -> Result<Mesh, MeshError> {
     use bevy::mesh::{Indices, PrimitiveTopology, VertexAttributeValues as V};
     if m.primitive_topology() != PrimitiveTopology::TriangleList {
@@ -110,7 +112,7 @@ pub fn pelage_mesh(m: &bevy::mesh::Mesh) -> Result<Mesh, MeshError> {
         Some(Indices::U32(i)) => i.clone(),
         None => (0..positions.len() as u32).collect(),
     };
-    let mut mesh = Mesh {
+    let mesh = Mesh {
         positions,
         normals,
         tangents: f4(bevy::mesh::Mesh::ATTRIBUTE_TANGENT),
@@ -123,10 +125,6 @@ pub fn pelage_mesh(m: &bevy::mesh::Mesh) -> Result<Mesh, MeshError> {
     };
     mesh.validate()
         .map_err(|e| MeshError::Malformed(e.to_string()))?;
-    if mesh.tangents.is_empty() && !mesh.uvs.is_empty() {
-        pelage_core::tangents::generate_tangents(&mut mesh)
-            .map_err(|e| MeshError::Malformed(format!("tangents: {e}")))?;
-    }
     Ok(mesh)
 }
 

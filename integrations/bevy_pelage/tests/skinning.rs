@@ -4,26 +4,13 @@
 //! scene loads, the animation player poses it, and the plugin rebuilds the joint matrices from
 //! `SkinnedMesh` and the joints' global transforms, as it does each frame before drawing.
 
-use std::path::PathBuf;
+mod common;
+
 use std::time::Duration;
 
-use bevy::app::ScheduleRunnerPlugin;
 use bevy::prelude::*;
-use bevy::render::RenderPlugin;
-use bevy::render::settings::{RenderCreation, WgpuSettings};
-use bevy::time::TimeUpdateStrategy;
-use bevy::window::ExitCondition;
-use bevy::winit::WinitPlugin;
-use bevy_pelage::{Fur, FurFrame, FurPlugin, skinning};
-
-fn fox() -> PathBuf {
-    std::env::var_os("PELAGE_GLTF_ASSETS")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| {
-            PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/assets/gltf")
-        })
-        .join("Fox/Fox.glb")
-}
+use bevy_pelage::{Fur, FurFrame, skinning};
+use common::fox;
 
 #[derive(Resource)]
 struct Clip(Handle<AnimationGraph>, AnimationNodeIndex, f32);
@@ -49,34 +36,8 @@ fn bevy_pose(clip: usize, time: f32) -> Vec<glam::Vec3> {
         "{}: the shared Fox is missing (PELAGE_GLTF_ASSETS)",
         path.display()
     );
-    let mut app = App::new();
-    app.add_plugins(
-        DefaultPlugins
-            .set(AssetPlugin {
-                file_path: path.parent().unwrap().display().to_string(),
-                ..default()
-            })
-            .set(WindowPlugin {
-                primary_window: None,
-                exit_condition: ExitCondition::DontExit,
-                ..default()
-            })
-            .set(RenderPlugin {
-                render_creation: RenderCreation::Automatic(Box::new(WgpuSettings {
-                    backends: None,
-                    ..default()
-                })),
-                ..default()
-            })
-            .disable::<WinitPlugin>(),
-    )
-    .add_plugins(ScheduleRunnerPlugin::run_once())
-    .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::ZERO))
-    .add_plugins(FurPlugin)
-    .add_systems(Update, seek);
-    // Driven by hand rather than by App::run: the plugins' finish and clean-up steps first.
-    app.finish();
-    app.cleanup();
+    let mut app = common::app_without_gpu(path.parent().unwrap());
+    app.add_systems(Update, seek);
     let file = "Fox.glb";
     let (graph, node) = AnimationGraph::from_clip(
         app.world()
