@@ -22,7 +22,7 @@ pub fn gltf_assets() -> PathBuf {
     }
 }
 
-/// Why the glTF sample models cannot be read, when they cannot: the folder [`gltf_assets`]
+/// Why the glTF sample models cannot be read, when they cannot: the folder `gltf_assets`
 /// names is missing or holds no `Fox/Fox.glb` (they are not in the repository; set
 /// `PELAGE_GLTF_ASSETS` to the folder of the Khronos glTF sample models).
 pub fn sample_models_missing() -> Option<String> {

@@ -4,8 +4,9 @@
 //! `cargo +nightly run --ignore-rust-version --example fox -- [--window] [--out DIR]
 //! [--frames N] [--size WxH] [--fur PRESET] [--no-fur] [--asset FILE.glb] [--clip N]
 //! [--eye X,Y,Z [--target X,Y,Z]] [--fov DEG] [--light X,Y,Z] [--light-lux LUX]
-//! [--ambient BRIGHTNESS] [--plain]`
+//! [--ambient BRIGHTNESS] [--plain] [--bench N]`
 //!
+//! `--bench N` times N frames after the warm-up (writing none) and prints the median.
 //! `--fur carried` grows the fur the .glb carries (`pelage groom`'s PELAGE_fur: its groom and
 //! preset).
 //!
@@ -60,6 +61,9 @@ pub struct Options {
     /// The frame as `pelage render --no-ground` draws it, to compare the two: no ground, no HDR,
     /// tonemapping or dithering, pelage's background colour.
     pub plain: bool,
+    /// Headless: time this many frames after the warm-up (no frames written) and print the
+    /// median frame time.
+    pub bench: Option<u32>,
 }
 
 /// `pelage render`'s background colour (linear RGB), for `--plain`.
@@ -187,6 +191,15 @@ pub fn options(args: &[String]) -> Result<Options, String> {
             None => GlobalAmbientLight::default().brightness,
         },
         plain: args.iter().any(|a| a == "--plain"),
+        bench: match value("--bench") {
+            Some(n) => Some(
+                n.parse::<u32>()
+                    .ok()
+                    .filter(|n| (1..=100_000).contains(n))
+                    .ok_or(format!("--bench {n}: 1..=100000 frames"))?,
+            ),
+            None => None,
+        },
     })
 }
 
@@ -247,6 +260,8 @@ struct Capture {
     ready: Option<std::time::Instant>,
     /// The image target (headless).
     image: Option<Handle<Image>>,
+    /// `--bench`: when the last timed frame began, and the frame times so far (s).
+    timed: Option<(std::time::Instant, Vec<f64>)>,
 }
 
 /// Headless: frames run after the scene spawned before the first is written, and the least
@@ -271,6 +286,7 @@ struct Framing {
 #[derive(Component)]
 struct Orbit;
 
+#[allow(clippy::too_many_arguments)] // a Bevy system: one parameter per query and resource
 fn setup(
     mut commands: Commands,
     assets: Res<AssetServer>,
@@ -480,6 +496,27 @@ fn capture(
     }
     let frame = capture.ticks - WARM_UP_TICKS;
     capture.ticks += 1;
+    if let Some(n) = options.bench {
+        let now = std::time::Instant::now();
+        let (last, times) = capture.timed.get_or_insert_with(|| (now, Vec::new()));
+        if frame > 0 {
+            times.push(now.duration_since(*last).as_secs_f64());
+        }
+        *last = now;
+        if times.len() as u32 >= n {
+            let mut t = times.clone();
+            t.sort_by(f64::total_cmp);
+            println!(
+                "bench: median frame {:.2} ms over {n} frames ({}x{}, fur {})",
+                t[t.len() / 2] * 1e3,
+                options.size.0,
+                options.size.1,
+                options.fur.as_deref().unwrap_or("none")
+            );
+            exit.write(AppExit::Success);
+        }
+        return;
+    }
     if frame < options.frames {
         let (out, size) = (options.out.clone(), options.size);
         commands.spawn(Readback::texture(image)).observe(

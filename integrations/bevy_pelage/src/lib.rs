@@ -172,7 +172,10 @@ pub struct PreparedFur {
 /// drawn without (also said once through Bevy's log). What an app's UI or a test reads to know
 /// why a mesh has no fur.
 #[derive(Resource, Default)]
-pub struct FurPrepared(HashMap<Entity, (AssetId<Mesh>, Result<Arc<PreparedFur>, String>)>);
+pub struct FurPrepared(HashMap<Entity, Prepared>);
+
+/// The mesh asset a fur was prepared from, and the fur or why there is none.
+type Prepared = (AssetId<Mesh>, Result<Arc<PreparedFur>, String>);
 
 impl FurPrepared {
     /// The fur of mesh entity `e`: `Some(Ok(_))` ready, `Some(Err(why))` drawn bare and why,
@@ -399,6 +402,7 @@ fn joint_matrices(
 }
 
 /// This frame's joint matrices of every prepared fur, and the key light.
+#[allow(clippy::too_many_arguments)] // a Bevy system: one parameter per query and resource
 fn pose_fur(
     prepared: Res<FurPrepared>,
     meshes: Query<MeshEntity<'_>>,
