@@ -8,6 +8,7 @@ use std::process::ExitCode;
 
 pub mod cli;
 pub mod commands;
+pub mod soak;
 
 /// Real-time fur on animated characters.
 #[derive(Debug, Parser)]

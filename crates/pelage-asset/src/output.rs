@@ -159,8 +159,14 @@ pub struct PngFile {
 /// partial image), 8-bit RGBA or RGB. For checking frames already written before drawing them
 /// again; at most `max_pixels` pixels are decoded.
 pub fn read_png(path: &Path, max_pixels: u64) -> Result<PngFile, String> {
-    let file = std::fs::File::open(path).map_err(|e| e.to_string())?;
-    let mut decoder = png::Decoder::new(std::io::BufReader::new(file));
+    let bytes = std::fs::read(path).map_err(|e| e.to_string())?;
+    decode_png(&bytes, max_pixels)
+}
+
+/// [`read_png`] of bytes. Never panics; refuses an image of more than `max_pixels` pixels
+/// before allocating for it.
+pub fn decode_png(bytes: &[u8], max_pixels: u64) -> Result<PngFile, String> {
+    let mut decoder = png::Decoder::new(std::io::Cursor::new(bytes));
     decoder.set_transformations(png::Transformations::EXPAND);
     let mut reader = decoder.read_info().map_err(|e| e.to_string())?;
     let info = reader.info();

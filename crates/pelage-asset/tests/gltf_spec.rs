@@ -5,7 +5,7 @@
 mod common;
 
 use common::{Builder, FLOAT, I8, I16, U8, U16};
-use glam::{Mat4, Vec2, Vec3};
+use glam::{Mat4, Vec2, Vec3, Vec4};
 use pelage_asset::gltf::{ImportOptions, import, import_slice};
 use pelage_core::model::Model;
 use serde_json::{Value, json};
@@ -458,4 +458,116 @@ fn skin_listing_its_own_mesh_node_as_a_joint_poses_finitely() {
     for v in m.pose_node(3, &mats) {
         assert!(v.positions.iter().all(|p| p.is_finite()));
     }
+}
+
+/// A quad's four corners with normals (so that no "computed normals" repair joins the list).
+fn quad(b: &mut Builder) -> Value {
+    let pos = b.f32s(&[0., 0., 0., 1., 0., 0., 0., 1., 0., 1., 1., 0.], "VEC3");
+    let nrm = b.f32s(&[0., 0., 1., 0., 0., 1., 0., 0., 1., 0., 0., 1.], "VEC3");
+    json!({
+        "asset": {"version": "2.0"},
+        "scene": 0,
+        "scenes": [{"nodes": [0]}],
+        "nodes": [{"mesh": 0}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": pos, "NORMAL": nrm}}]}],
+    })
+}
+
+#[test]
+fn primitive_restart_values_are_strip_breaks_or_dropped_and_said() {
+    // A strip 0 1 2, restart, 1 2 3 (u16 0xFFFF, past the four vertices): two triangles.
+    let mut b = Builder::default();
+    let mut doc = quad(&mut b);
+    let idx = b.u16s(&[0, 1, 2, 0xFFFF, 1, 3, 2], "SCALAR");
+    doc["meshes"][0]["primitives"][0]["indices"] = json!(idx);
+    doc["meshes"][0]["primitives"][0]["mode"] = json!(5);
+    let (doc, bin) = finish(doc, b);
+    let m = load(&doc, &bin);
+    assert_eq!(m.meshes[0].primitives[0].mesh.indices, [0, 1, 2, 1, 3, 2]);
+    assert_eq!(
+        m.notes.repairs,
+        [
+            "mesh 0 primitive 0 indices: 1 primitive-restart values (0xffff, which glTF does not \
+          allow); read as breaks between strips"
+        ]
+    );
+    // In a list, the triangle holding it is dropped.
+    let mut b = Builder::default();
+    let mut doc = quad(&mut b);
+    let idx = b.u8s(&[0, 1, 2, 1, 0xFF, 2, 1, 3, 2], "SCALAR");
+    doc["meshes"][0]["primitives"][0]["indices"] = json!(idx);
+    let (doc, bin) = finish(doc, b);
+    let m = load(&doc, &bin);
+    assert_eq!(m.meshes[0].primitives[0].mesh.indices, [0, 1, 2, 1, 3, 2]);
+    assert!(
+        m.notes.repairs[0].contains("the triangles holding them dropped"),
+        "{:?}",
+        m.notes.repairs
+    );
+}
+
+#[test]
+fn degenerate_triangles_are_dropped_and_said() {
+    let mut b = Builder::default();
+    let mut doc = quad(&mut b);
+    let idx = b.u16s(&[0, 1, 2, 1, 1, 3, 2, 3, 2, 1, 3, 2], "SCALAR");
+    doc["meshes"][0]["primitives"][0]["indices"] = json!(idx);
+    let (doc, bin) = finish(doc, b);
+    let m = load(&doc, &bin);
+    assert_eq!(m.meshes[0].primitives[0].mesh.indices, [0, 1, 2, 1, 3, 2]);
+    assert_eq!(
+        m.notes.repairs,
+        ["mesh 0 primitive 0 indices: 2 degenerate triangles (a vertex named twice) dropped"]
+    );
+}
+
+#[test]
+fn colours_out_of_range_are_clamped_and_said() {
+    let mut b = Builder::default();
+    let mut doc = quad(&mut b);
+    let col = b.f32s(
+        &[
+            0.5, 0.5, 0.5, 1.0, 2.0, 0.5, 0.5, 1.0, 0.5, -0.25, 0.5, 1.0, 0.5, 0.5, 0.5, 1.5,
+        ],
+        "VEC4",
+    );
+    doc["meshes"][0]["primitives"][0]["attributes"]["COLOR_0"] = json!(col);
+    let (doc, bin) = finish(doc, b);
+    let m = load(&doc, &bin);
+    let c = &m.meshes[0].primitives[0].mesh.colors;
+    assert_eq!(c[1].x, 1.0);
+    assert_eq!(c[2].y, 0.0);
+    assert_eq!(c[3].w, 1.0);
+    assert_eq!(c[0], Vec4::new(0.5, 0.5, 0.5, 1.0));
+    assert_eq!(
+        m.notes.repairs,
+        ["mesh 0 primitive 0 COLOR_0: 3 colours were outside 0..1; clamped"]
+    );
+}
+
+#[test]
+fn normals_not_unit_length_are_normalised_and_said() {
+    let mut b = Builder::default();
+    let pos = b.f32s(&[0., 0., 0., 1., 0., 0., 0., 1., 0.], "VEC3");
+    let nrm = b.f32s(&[0., 0., 2., 0., 0., 1., 0., 0., 0.5], "VEC3");
+    let doc = json!({
+        "asset": {"version": "2.0"},
+        "scene": 0,
+        "scenes": [{"nodes": [0]}],
+        "nodes": [{"mesh": 0}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": pos, "NORMAL": nrm}}]}],
+    });
+    let (doc, bin) = finish(doc, b);
+    let m = load(&doc, &bin);
+    assert!(
+        m.meshes[0].primitives[0]
+            .mesh
+            .normals
+            .iter()
+            .all(|n| (n.length() - 1.0).abs() < 1e-6)
+    );
+    assert_eq!(
+        m.notes.repairs,
+        ["mesh 0 primitive 0 NORMAL: 2 normals were not unit length; normalised"]
+    );
 }

@@ -40,7 +40,7 @@ pub use frame::scene::{DEFAULT_GROUND, DEFAULT_SKY, FrameScene, FurToggles, Scen
 pub use fur::FurRenderer;
 pub use fur::deep_opacity::support as deep_opacity_support;
 pub use gpu::context::{
-    AdapterChoice, GpuContext, instance_descriptor, rank_adapters, ranked_adapters,
+    AdapterChoice, GpuContext, ResourceCounts, instance_descriptor, rank_adapters, ranked_adapters,
 };
 pub use gpu::error::RenderError;
 pub use gpu::readback::read_buffer;

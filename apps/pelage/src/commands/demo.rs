@@ -284,6 +284,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
     let mut strands = 0;
     let mut culled = 0;
     let mut coarse = 0;
+    let mut soak = crate::soak::SoakLog::from_env();
     for f in 0..args.frames {
         let t = f as f32 / args.fps;
         let pose = model.pose(Some(clip), t);
@@ -361,6 +362,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         if !args.no_gif && f % args.gif_every == 0 {
             gif_frames.push(rgba);
         }
+        soak.frame(u64::from(f), &ctx);
         bar.inc(1);
     }
     bar.finish_and_clear();

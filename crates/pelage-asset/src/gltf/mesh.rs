@@ -10,7 +10,7 @@
 //! normals computed, joints past the skin dropped) are logged.
 
 use glam::{Vec2, Vec3, Vec4};
-use gltf::json::accessor::Type as Dimensions;
+use gltf::json::accessor::{ComponentType as DataType, Type as Dimensions};
 use gltf::json::mesh::{Mode, Semantic};
 use gltf::json::validation::Checked;
 use pelage_core::material::Material;
@@ -115,7 +115,25 @@ fn primitive(
                 )?
                 .into_iter()
                 .map(Vec4::from)
-                .collect()
+                .collect();
+                // Colours are 0..1 (§3.7.2.1); float data can hold anything.
+                let mut clamped = 0;
+                for c in &mut mesh.colors {
+                    let fixed = Vec4::from_array(
+                        c.to_array()
+                            .map(|x| if x.is_nan() { 1.0 } else { x.clamp(0.0, 1.0) }),
+                    );
+                    if fixed != *c {
+                        *c = fixed;
+                        clamped += 1;
+                    }
+                }
+                if clamped > 0 {
+                    log.repair(format!(
+                        "{}: {clamped} colours were outside 0..1; clamped",
+                        place("COLOR_0")
+                    ));
+                }
             }
             Semantic::Joints(set) => {
                 let j =
@@ -181,7 +199,25 @@ fn primitive(
             .collect(),
         None => (0..n as u32).collect(),
     };
-    if let Some((at, &index)) = order.iter().enumerate().find(|(_, i)| **i as usize >= n) {
+    // The primitive-restart value (all ones in the index type), which glTF forbids but exporters
+    // write: when it lies past the vertices it can only be a restart, read as a strip break
+    // (a list's triangles holding it are dropped).
+    let restart = p
+        .indices
+        .and_then(|a| cx.root.accessors.get(a.value()))
+        .and_then(|acc| match acc.component_type {
+            Checked::Valid(t) => Some(match t.0 {
+                DataType::U8 => 0xFF,
+                DataType::U16 => 0xFFFF,
+                _ => u32::MAX,
+            }),
+            Checked::Invalid => None,
+        })
+        .filter(|&r| r as usize >= n);
+    let restarts = restart.map_or(0, |r| order.iter().filter(|&&i| i == r).count());
+    if let Some((at, &index)) =
+        (order.iter().enumerate()).find(|(_, i)| **i as usize >= n && Some(**i) != restart)
+    {
         return Err(invalid(format!(
             "index {index} at position {at} is out of range (vertex count {n})"
         )));
@@ -195,6 +231,11 @@ fn primitive(
         _ => order.len(),
     };
     cx.spend(&place("indices"), triangles as u64 * 4)?;
+    // Strips and fans restart at each restart value; a list drops the triangles holding one.
+    let runs: Vec<&[u32]> = match restart {
+        Some(r) if restarts > 0 && mode != Mode::Triangles => order.split(|&i| i == r).collect(),
+        _ => vec![&order[..]],
+    };
     mesh.indices = match mode {
         Mode::Triangles => {
             if !order.len().is_multiple_of(3) {
@@ -205,20 +246,26 @@ fn primitive(
                 ));
             }
             let whole = order.len() / 3 * 3;
-            order[..whole].to_vec()
+            (order[..whole].chunks_exact(3))
+                .filter(|t| restart.is_none_or(|r| !t.contains(&r)))
+                .flatten()
+                .copied()
+                .collect()
         }
-        Mode::TriangleStrip => (2..order.len())
-            .flat_map(|i| {
-                // Every other triangle is flipped to keep the winding (§3.7.2.1).
-                if i.is_multiple_of(2) {
-                    [order[i - 2], order[i - 1], order[i]]
-                } else {
-                    [order[i - 1], order[i - 2], order[i]]
-                }
+        Mode::TriangleStrip => (runs.iter())
+            .flat_map(|run| {
+                (2..run.len()).flat_map(move |i| {
+                    // Every other triangle is flipped to keep the winding (§3.7.2.1).
+                    if i.is_multiple_of(2) {
+                        [run[i - 2], run[i - 1], run[i]]
+                    } else {
+                        [run[i - 1], run[i - 2], run[i]]
+                    }
+                })
             })
             .collect(),
-        Mode::TriangleFan => (2..order.len())
-            .flat_map(|i| [order[0], order[i - 1], order[i]])
+        Mode::TriangleFan => (runs.iter())
+            .flat_map(|run| (2..run.len()).flat_map(move |i| [run[0], run[i - 1], run[i]]))
             .collect(),
         other => {
             log.warn(format!(
@@ -228,6 +275,33 @@ fn primitive(
             Vec::new()
         }
     };
+    if restarts > 0 {
+        log.repair(format!(
+            "{}: {restarts} primitive-restart values ({:#x}, which glTF does not allow); {}",
+            place("indices"),
+            restart.unwrap_or_default(),
+            if mode == Mode::Triangles {
+                "the triangles holding them dropped"
+            } else {
+                "read as breaks between strips"
+            }
+        ));
+    }
+    // Triangles that name one vertex twice cover nothing: dropped, and said.
+    let before = mesh.indices.len() / 3;
+    let kept: Vec<u32> = (mesh.indices.chunks_exact(3))
+        .filter(|t| t[0] != t[1] && t[1] != t[2] && t[0] != t[2])
+        .flatten()
+        .copied()
+        .collect();
+    if kept.len() / 3 < before {
+        log.repair(format!(
+            "{}: {} degenerate triangles (a vertex named twice) dropped",
+            place("indices"),
+            before - kept.len() / 3
+        ));
+        mesh.indices = kept;
+    }
     let normals_are_unit = mesh.normals.iter().all(|v| (v.length() - 1.0).abs() < 0.05);
     if !mesh.normals.is_empty() && !normals_are_unit {
         let mut fixed = 0;

@@ -140,7 +140,40 @@ pub fn rank_adapters(
     adapters
 }
 
+/// How many GPU objects of a kind the context's instance holds alive now ([`GpuContext::resources`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct ResourceCounts {
+    /// Buffers.
+    pub buffers: usize,
+    /// Textures.
+    pub textures: usize,
+    /// Texture views.
+    pub texture_views: usize,
+    /// Bind groups.
+    pub bind_groups: usize,
+    /// Render and compute pipelines.
+    pub pipelines: usize,
+}
+
 impl GpuContext {
+    /// The GPU objects alive now, from wgpu's own registry report (`None` on a backend without
+    /// one, such as the browser's WebGPU): what a long session watches for leaks.
+    pub fn resources(&self) -> Option<ResourceCounts> {
+        #[cfg(target_arch = "wasm32")]
+        return None;
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            let r = self.instance.generate_report()?.hub;
+            Some(ResourceCounts {
+                buffers: r.buffers.num_allocated,
+                textures: r.textures.num_allocated,
+                texture_views: r.texture_views.num_allocated,
+                bind_groups: r.bind_groups.num_allocated,
+                pipelines: r.render_pipelines.num_allocated + r.compute_pipelines.num_allocated,
+            })
+        }
+    }
+
     /// Features requested on the device when the adapter offers them, and only then (so no
     /// adapter is refused for lacking one): the queries of frame profiling
     /// ([`crate::frame::profile`]). Nothing else depends on them.

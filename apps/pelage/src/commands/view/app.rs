@@ -134,7 +134,12 @@ pub struct ViewerApp {
     stats: FrameStats,
     frame_ms: f64,
     render_ms: f64,
-    frame_intervals: Vec<f64>,
+    /// Frame intervals since the first bake, ms: their sum and count (a running sum, not a
+    /// list: a viewer left open for hours must not grow).
+    frame_intervals: (f64, u64),
+    /// Frames drawn, and the long-session log (`PELAGE_SOAK_LOG`, see `crate::soak`).
+    frames_drawn: u64,
+    soak: crate::soak::SoakLog,
     last_frame: Option<Instant>,
     status: String,
     error: Option<String>,
@@ -238,7 +243,9 @@ impl ViewerApp {
             stats: FrameStats::default(),
             frame_ms: 0.0,
             render_ms: 0.0,
-            frame_intervals: Vec::new(),
+            frame_intervals: (0.0, 0),
+            frames_drawn: 0,
+            soak: crate::soak::SoakLog::from_env(),
             last_frame: None,
             status: format!("fur: {}", startup.preset_source),
             error: None,
@@ -359,7 +366,7 @@ impl ViewerApp {
         };
         if !self.first_bake_done {
             // Frame times are reported from the first bake on.
-            self.frame_intervals.clear();
+            self.frame_intervals = (0.0, 0);
         }
         self.first_bake_done = true;
         match done.result {
@@ -634,11 +641,12 @@ impl ViewerApp {
                 let Some(st) = self.script.as_mut() else {
                     return;
                 };
-                let n = self.frame_intervals.len().max(1) as f64;
+                let (sum, n) = self.frame_intervals;
+                let n = n.max(1) as f64;
                 let report = result.map(|()| ScriptReport {
                     log: st.runner.log.clone(),
                     frames: st.runner.frames,
-                    mean_frame_ms: self.frame_intervals.iter().sum::<f64>() / n,
+                    mean_frame_ms: sum / n,
                     bake_ms: self.first_bake_ms,
                     stats: self.stats,
                 });
@@ -680,8 +688,11 @@ impl eframe::App for ViewerApp {
             } else {
                 self.frame_ms * 0.9 + ms * 0.1
             };
-            self.frame_intervals.push(ms);
+            self.frame_intervals.0 += ms;
+            self.frame_intervals.1 += 1;
         }
+        self.frames_drawn += 1;
+        self.soak.frame(self.frames_drawn, &self.gpu);
         self.poll_bake();
         self.poll_export(false);
         if self.debounce.due(now) {

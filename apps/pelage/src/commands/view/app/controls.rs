@@ -157,14 +157,18 @@ impl ViewerApp {
                 .and_then(|c| clips.get(c).cloned())
                 .unwrap_or_else(|| "rest pose".into());
             let before = self.clip;
-            egui::ComboBox::from_id_salt("clip")
+            // Named for scripts: "clip" opens the list, "clip NAME" (or "clip rest pose") picks.
+            let combo = egui::ComboBox::from_id_salt("clip")
                 .selected_text(label)
                 .show_ui(ui, |ui| {
-                    ui.selectable_value(&mut self.clip, None, "rest pose");
+                    let r = ui.selectable_value(&mut self.clip, None, "rest pose");
+                    named(ui, "clip rest pose", &r);
                     for (i, name) in clips.iter().enumerate() {
-                        ui.selectable_value(&mut self.clip, Some(i), name);
+                        let r = ui.selectable_value(&mut self.clip, Some(i), name);
+                        named(ui, &format!("clip {name}"), &r);
                     }
                 });
+            named(ui, "clip", &combo.response);
             if self.clip != before {
                 self.time_jumped();
             }
