@@ -2,8 +2,9 @@
 objects stay flat after the warm-up, and writes soak.json and soak-memory.png (stdlib only: the
 PNG is written by hand with zlib, so the check runs wherever Python does).
 
-Flat means: after the first fifth of the samples, resident memory never rises more than 5 %
-above its value at the end of that warm-up, and no kind of GPU object ever counts more than
+Flat means: after the warm-up (the demo's first fifth of the samples; the viewer's script
+warm-up, whose groom strokes fill the undo history to its bound), resident memory never rises
+more than 5 % above its value at the end of the warm-up, and no kind of GPU object ever counts more than
 at the end of the warm-up plus a little slack (a bake in flight holds its old textures for a
 frame or two)."""
 import json
@@ -12,23 +13,34 @@ import sys
 import zlib
 
 out, demo_s, viewer_s = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+# The viewer's warm-up ends when its script has done this many steps (scripts/soak).
+warm_steps = int(sys.argv[4]) if len(sys.argv) > 4 else None
 KINDS = ["buffers", "textures", "texture_views", "bind_groups", "pipelines"]
 
 
 def read(path):
-    rows = []
+    """The samples, and the frame at which each count of script steps was reached."""
+    rows, steps = [], {}
     for line in open(path):
+        if line.startswith("# steps "):
+            f = line.split()
+            steps.setdefault(int(f[2]), int(f[5]))
+            continue
         if line.startswith("#") or not line.strip():
             continue
         f = line.split()
         rows.append([int(f[0]), int(f[1])] + [int(x) if x != "-" else -1 for x in f[2:7]])
-    return rows
+    return rows, steps
 
 
-def judge(name, rows, seconds):
+def judge(name, rows, seconds, warm_frame=None):
     if len(rows) < 5:
         return {"name": name, "ok": False, "why": f"only {len(rows)} samples"}
     warm = max(2, len(rows) // 5)
+    if warm_frame is not None:
+        warm = max(2, next((i for i, r in enumerate(rows) if r[0] >= warm_frame), len(rows) - 3))
+    if warm > len(rows) - 3:
+        return {"name": name, "ok": False, "why": f"too few samples after the warm-up ({len(rows)} in all)"}
     base = rows[warm - 1]
     after = rows[warm:]
     rss_base, rss_max, rss_end = base[1], max(r[1] for r in after), rows[-1][1]
@@ -54,6 +66,7 @@ def judge(name, rows, seconds):
         "frames": rows[-1][0],
         "seconds": seconds,
         "samples": len(rows),
+        "warm_up_frames": rows[warm - 1][0],
         "rss_kib": {"start": rows[0][1], "at_warm_up": rss_base, "max_after": rss_max,
                     "end": rss_end, "growth_after_warm_up": round(growth, 4),
                     "slope_kib_per_1000_frames": round(slope, 1)},
@@ -112,8 +125,13 @@ def plot(series, path, w=720, h=300):
     open(path, "wb").write(png)
 
 
-demo, viewer = read(f"{out}/demo.log"), read(f"{out}/viewer.log")
-report = [judge("demo", demo, demo_s), judge("viewer", viewer, viewer_s)]
+demo, _ = read(f"{out}/demo.log")
+viewer, steps = read(f"{out}/viewer.log")
+warm_frame = None
+if warm_steps is not None:
+    reached = [f for n, f in steps.items() if n >= warm_steps]
+    warm_frame = min(reached) if reached else None
+report = [judge("demo", demo, demo_s), judge("viewer", viewer, viewer_s, warm_frame)]
 json.dump(report, open(f"{out}/soak.json", "w"), indent=2)
 plot([("demo", demo), ("viewer", viewer)], f"{out}/soak-memory.png")
 for r in report:

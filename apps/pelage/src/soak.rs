@@ -65,6 +65,16 @@ impl SoakLog {
     }
 }
 
+impl SoakLog {
+    /// Notes that a viewer script has done `steps` steps by frame `frame` (a `# steps` line),
+    /// so that a soak can tell its warm-up from the session after it.
+    pub fn steps_done(&mut self, steps: usize, frame: u64) {
+        if let Some(file) = self.file.as_mut() {
+            let _ = writeln!(file, "# steps {steps} at frame {frame}");
+        }
+    }
+}
+
 /// The process's resident memory, KiB (`VmRSS`), where the system says it.
 fn resident_kib() -> Option<u64> {
     let status = std::fs::read_to_string("/proc/self/status").ok()?;

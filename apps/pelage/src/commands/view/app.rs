@@ -140,6 +140,8 @@ pub struct ViewerApp {
     /// Frames drawn, and the long-session log (`PELAGE_SOAK_LOG`, see `crate::soak`).
     frames_drawn: u64,
     soak: crate::soak::SoakLog,
+    /// Script steps done, as last noted in the soak log.
+    soak_steps: usize,
     last_frame: Option<Instant>,
     status: String,
     error: Option<String>,
@@ -246,6 +248,7 @@ impl ViewerApp {
             frame_intervals: (0.0, 0),
             frames_drawn: 0,
             soak: crate::soak::SoakLog::from_env(),
+            soak_steps: 0,
             last_frame: None,
             status: format!("fur: {}", startup.preset_source),
             error: None,
@@ -693,6 +696,12 @@ impl eframe::App for ViewerApp {
         }
         self.frames_drawn += 1;
         self.soak.frame(self.frames_drawn, &self.gpu);
+        if let Some(st) = self.script.as_ref()
+            && st.runner.log.len() != self.soak_steps
+        {
+            self.soak_steps = st.runner.log.len();
+            self.soak.steps_done(self.soak_steps, self.frames_drawn);
+        }
         self.poll_bake();
         self.poll_export(false);
         if self.debounce.due(now) {
