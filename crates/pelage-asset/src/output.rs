@@ -69,13 +69,8 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
     result.map_err(io)
 }
 
-/// Encodes tightly packed RGBA8 pixels as PNG bytes.
-pub fn encode_png_rgba8(
-    path: &Path,
-    width: u32,
-    height: u32,
-    rgba: &[u8],
-) -> Result<Vec<u8>, OutputError> {
+/// That `rgba` holds `width` x `height` RGBA8 pixels, tightly packed.
+fn check_rgba(path: &Path, width: u32, height: u32, rgba: &[u8]) -> Result<(), OutputError> {
     let expected = width as usize * height as usize * 4;
     if rgba.len() != expected {
         return Err(OutputError::Size {
@@ -86,6 +81,17 @@ pub fn encode_png_rgba8(
             actual: rgba.len(),
         });
     }
+    Ok(())
+}
+
+/// Encodes tightly packed RGBA8 pixels as PNG bytes.
+pub fn encode_png_rgba8(
+    path: &Path,
+    width: u32,
+    height: u32,
+    rgba: &[u8],
+) -> Result<Vec<u8>, OutputError> {
+    check_rgba(path, width, height, rgba)?;
     let mut out = Vec::new();
     let encoder = image::codecs::png::PngEncoder::new(&mut out);
     image::ImageEncoder::write_image(
@@ -111,16 +117,7 @@ pub fn encode_png_rgba8_with_text(
     rgba: &[u8],
     text: &[(&str, &str)],
 ) -> Result<Vec<u8>, OutputError> {
-    let expected = width as usize * height as usize * 4;
-    if rgba.len() != expected {
-        return Err(OutputError::Size {
-            path: path.to_owned(),
-            width,
-            height,
-            expected,
-            actual: rgba.len(),
-        });
-    }
+    check_rgba(path, width, height, rgba)?;
     let encode = |e: png::EncodingError| OutputError::Encode {
         path: path.to_owned(),
         message: e.to_string(),
