@@ -15,6 +15,10 @@ import zlib
 out, demo_s, viewer_s = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
 # The viewer's warm-up ends when its script has done this many steps (scripts/soak).
 warm_steps = int(sys.argv[4]) if len(sys.argv) > 4 else None
+# How far resident memory may rise after the warm-up: 5 %, or 10 % for the short run, whose
+# few hundred frames after the warm-up leave one re-bake's transient allocations a larger share
+# (its sharper check is the GPU objects').
+limit = float(sys.argv[5]) if len(sys.argv) > 5 else 0.05
 KINDS = ["buffers", "textures", "texture_views", "bind_groups", "pipelines"]
 
 
@@ -51,7 +55,7 @@ def judge(name, rows, seconds, warm_frame=None):
     var = sum((x - mx) ** 2 for x in xs) or 1
     slope = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / var * 1000
     gpu = {}
-    ok = growth <= 0.05
+    ok = growth <= limit
     why = [] if ok else [f"resident memory rose {growth:.1%} after the warm-up"]
     for i, kind in enumerate(KINDS):
         b = base[2 + i]
