@@ -2,24 +2,28 @@
 //!
 //! Put `Fur::preset("fox")` (any spec `pelage render --fur` takes: a built-in preset or a TOML
 //! file) on an entity, typically the `WorldAssetRoot` of a glTF character loaded by Bevy's own
-//! loader; every mesh under it grows that fur. Each frame the plugin rebuilds the skin's joint
-//! matrices from the mesh's `SkinnedMesh` and its joints' global transforms (Bevy skins in its
-//! vertex shader and keeps no skinned positions), runs pelage's compute skinning into the fur's
-//! vertex buffer, and draws the fur (shells, fins, strands where the preset grows them) in
-//! Bevy's 3D frame between the opaque and the transparent pass, with Bevy's camera, its
-//! reversed depth, MSAA and view target format, and the first `DirectionalLight` as the key.
+//! loader; every mesh under it grows that fur. `Fur::carried_by("fox-groomed.glb")` grows the
+//! fur a file carries instead (`pelage groom`'s PELAGE_fur: its painted maps and preset). Each
+//! frame the plugin rebuilds the skin's joint matrices from the mesh's `SkinnedMesh` and its
+//! joints' global transforms (Bevy skins in its vertex shader and keeps no skinned positions),
+//! runs pelage's compute skinning into the fur's vertex buffer, and draws the fur (shells, fins,
+//! strands where the preset grows them) in Bevy's 3D frame between the opaque and the
+//! transparent pass, with Bevy's camera, its reversed depth, MSAA and view target format, and
+//! the first `DirectionalLight` as the key.
 //!
-//! The fur's length is the preset's look length times the character's rest diagonal, as in
-//! `pelage render`. What is not yet carried over from pelage's own frame: the fur dynamics, the
-//! ray march, the deep opacity map and shadows (the fur is lit, not shadowed), a groom carried in
-//! the .glb, an ambient light per camera (Bevy's `GlobalAmbientLight` is the fur's sky and
-//! ground alike), and more than
-//! one camera (the fur's uniforms are written once a view, before any is drawn: the last view's
-//! win).
+//! The mesh is prepared for fur as pelage prepares its own models (normals welded for the
+//! shells, tangents only under a normal-mapped material), and the fur's length is the preset's
+//! look length times the mesh's rest diagonal, so the fur is the fur `pelage render` draws (the
+//! `fidelity` test compares the two frames). What is not yet carried over from pelage's own
+//! frame: the fur dynamics, the ray march, the deep opacity map and shadows (the fur is lit, not
+//! shadowed), an ambient light per camera (Bevy's `GlobalAmbientLight` is the fur's sky and
+//! ground alike), and more than one camera (the fur's uniforms are written once a view, before
+//! any is drawn: the last view's win).
 //!
-//! Bad input never panics the render world: a preset that does not parse, a mesh without normals
-//! or of another topology is logged once through Bevy's log (naming the entity and the problem)
-//! and that mesh is drawn without fur.
+//! Bad input never panics the render world: a preset that does not parse, a file that carries
+//! no fur, a mesh without normals or of another topology, joints past the skin, is logged once
+//! through Bevy's log (naming the entity and the problem), kept in [`FurPrepared`], and that
+//! mesh is drawn without fur; a mesh that is swapped or edited is prepared again.
 
 pub mod skinning;
 
