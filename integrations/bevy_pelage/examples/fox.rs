@@ -248,7 +248,11 @@ pub fn run(options: Options) -> AppExit {
         .insert_resource(options)
         .init_resource::<Capture>()
         .add_systems(Startup, setup)
-        .add_systems(Update, (start_animation, frame, orbit, capture).chain());
+        .add_systems(Update, (start_animation, frame, orbit, capture).chain())
+        .add_systems(
+            Update,
+            fail_on_load_error.run_if(resource_exists::<Character>),
+        );
     app.run()
 }
 
@@ -274,6 +278,32 @@ const FRAME_TIME: f32 = 1.0 / 15.0;
 
 #[derive(Resource)]
 struct Walk(Handle<AnimationGraph>, AnimationNodeIndex);
+
+/// The character's file as Bevy loads it, and its path (for the message when it fails).
+#[derive(Resource)]
+struct Character(Handle<Gltf>, PathBuf);
+
+/// A file Bevy cannot load (an image format its features leave out, a broken file) ends the
+/// run with the loader's reason and a non-zero exit, rather than waiting for a character that
+/// never comes.
+fn fail_on_load_error(
+    character: Res<Character>,
+    assets: Res<AssetServer>,
+    mut exit: MessageWriter<AppExit>,
+    mut said: Local<bool>,
+) {
+    if *said {
+        return;
+    }
+    if let bevy::asset::LoadState::Failed(e) = assets.load_state(&character.0) {
+        eprintln!(
+            "error: {}: Bevy could not load it: {e}",
+            character.1.display()
+        );
+        *said = true;
+        exit.write(AppExit::from_code(1));
+    }
+}
 
 /// The camera, framed on the character once its meshes have bounds: where it looks and how far
 /// it stands (the Fox is in centimetres, the wolf from `pelage export-creature` in metres).
@@ -307,9 +337,9 @@ fn setup(
         assets.load(GltfAssetLabel::Animation(options.clip).from_asset(file.clone())),
     );
     commands.insert_resource(Walk(graphs.add(graph), node));
-    let mut fox = commands.spawn(WorldAssetRoot(
-        assets.load(GltfAssetLabel::Scene(0).from_asset(file)),
-    ));
+    let scene = assets.load(GltfAssetLabel::Scene(0).from_asset(file.clone()));
+    commands.insert_resource(Character(assets.load(file), options.asset.clone()));
+    let mut fox = commands.spawn(WorldAssetRoot(scene));
     match options.fur.as_deref() {
         // The fur the file carries (`pelage groom`'s PELAGE_fur).
         Some("carried") => {
