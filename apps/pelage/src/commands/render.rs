@@ -331,6 +331,21 @@ impl Subject {
         }
     }
 
+    /// A frame at `t` that is not drawn (a pre-roll frame, `wrap` taking times before a loop's
+    /// start from its end; or a sequence's frame that another shard draws or that is already
+    /// written): posed, advanced and simulated, so the fur's state goes on as if it were.
+    fn step_undrawn(
+        &mut self,
+        ctx: &GpuContext,
+        renderer: &mut Renderer,
+        t: f32,
+        wrap: bool,
+    ) -> anyhow::Result<()> {
+        self.pose_at(ctx, t, wrap);
+        self.advance(ctx, t);
+        self.simulate(ctx, renderer)
+    }
+
     /// Simulates (skinning and dynamics) without drawing: a pre-roll frame.
     fn simulate(&self, ctx: &GpuContext, renderer: &mut Renderer) -> anyhow::Result<()> {
         match self {
@@ -892,9 +907,7 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     let simulated = subject.simulated();
     if simulated {
         for t in pelage_core::dynamics::preroll_times(first, preroll, args.fps) {
-            subject.pose_at(&ctx, t, true);
-            subject.advance(&ctx, t);
-            subject.simulate(&ctx, &mut renderer)?;
+            subject.step_undrawn(&ctx, &mut renderer, t, true)?;
         }
     }
     // Poses the subject at `t`, draws it and writes the PNG to `path`.
@@ -975,25 +988,22 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
             };
             for f in range.start..=last {
                 let t = args.time + f as f32 / args.fps;
-                if !shard.holds(range.start, f) {
-                    if simulated {
-                        subject.pose_at(&ctx, t, false);
-                        subject.advance(&ctx, t);
-                        subject.simulate(&ctx, &mut renderer)?;
-                    }
-                    continue;
-                }
                 let path = args.out.join(format!("frame_{f:05}.png"));
-                let done = (!args.rerender)
+                let mine = shard.holds(range.start, f);
+                let done = (mine && !args.rerender)
                     .then(|| written_frame(&path, w, h, &text(f)))
                     .flatten();
+                if !mine || done.is_some() {
+                    // Not drawn here: the fur's simulation still steps through it.
+                    if simulated {
+                        subject.step_undrawn(&ctx, &mut renderer, t, false)?;
+                    }
+                }
+                if !mine {
+                    continue;
+                }
                 let rgba = match done {
                     Some(rgba) => {
-                        if simulated {
-                            subject.pose_at(&ctx, t, false);
-                            subject.advance(&ctx, t);
-                            subject.simulate(&ctx, &mut renderer)?;
-                        }
                         kept += 1;
                         rgba
                     }
