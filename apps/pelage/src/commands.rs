@@ -3,6 +3,7 @@
 pub mod adapters;
 pub mod bake;
 pub mod bench;
+pub mod compare;
 pub mod demo;
 pub mod export_creature;
 pub mod groom;

@@ -32,6 +32,9 @@ pub enum Command {
     Demo(commands::demo::DemoArgs),
     /// Time frames on the current adapter: fur on/off, the 2002 way, shell counts, fill rate.
     Bench(commands::bench::BenchArgs),
+    /// How far one picture is from another: FLIP over the frame and the subject's footprint,
+    /// and the mean colour of each there.
+    Compare(commands::compare::CompareArgs),
     /// List the GPU adapters wgpu can see and which one pelage would choose.
     Adapters(commands::adapters::AdaptersArgs),
     /// Write the built-in procedural creature (skinned mesh, skeleton, clips) as a .glb file.
@@ -64,6 +67,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Bake(a) => commands::bake::run(a),
         Command::Info(a) => commands::info::run(a),
         Command::Pose(a) => commands::pose::run(a),
+        Command::Compare(a) => commands::compare::run(a),
         Command::Adapters(a) => commands::adapters::run(a),
         Command::Bench(a) => commands::bench::run(a),
         Command::Demo(a) => commands::demo::run(a),

@@ -51,6 +51,23 @@ pub fn fit(points: &[(f64, f64)]) -> (f64, f64) {
 
 /// FLIP mean of `test` against `reference` (RGBA8 sRGB, same size).
 pub fn flip_mean(width: u32, height: u32, reference: &[u8], test: &[u8]) -> f64 {
+    let err = flip_image(width, height, reference, test);
+    nv_flip::FlipPool::from_image(&err).mean() as f64
+}
+
+/// FLIP error of every pixel of `test` against `reference` (RGBA8 sRGB, same size; alpha is
+/// ignored), row by row, 0..=1.
+pub fn flip_map(width: u32, height: u32, reference: &[u8], test: &[u8]) -> Vec<f32> {
+    flip_image(width, height, reference, test).to_vec()
+}
+
+/// The FLIP error map of `test` against `reference`, coloured by the magma scale (RGB8).
+pub fn flip_heatmap(width: u32, height: u32, reference: &[u8], test: &[u8]) -> Vec<u8> {
+    let err = flip_image(width, height, reference, test);
+    err.apply_color_lut(&nv_flip::magma_lut()).to_vec()
+}
+
+fn flip_image(width: u32, height: u32, reference: &[u8], test: &[u8]) -> nv_flip::FlipImageFloat {
     let rgb = |rgba: &[u8]| -> Vec<u8> {
         rgba.chunks_exact(4)
             .flat_map(|p| [p[0], p[1], p[2]])
@@ -58,8 +75,7 @@ pub fn flip_mean(width: u32, height: u32, reference: &[u8], test: &[u8]) -> f64 
     };
     let r = nv_flip::FlipImageRgb8::with_data(width, height, &rgb(reference));
     let t = nv_flip::FlipImageRgb8::with_data(width, height, &rgb(test));
-    let err = nv_flip::flip(r, t, nv_flip::DEFAULT_PIXELS_PER_DEGREE);
-    nv_flip::FlipPool::from_image(&err).mean() as f64
+    nv_flip::flip(r, t, nv_flip::DEFAULT_PIXELS_PER_DEGREE)
 }
 
 impl PassTimes {

@@ -164,6 +164,18 @@ pub const MIN_STRAND_PIXELS: f32 = 1.0;
 /// drawn ([`FurLook::fins_at`]).
 pub const MIN_FIN_PIXELS: f32 = 1.0;
 
+/// The fewest shells the level of detail draws (or the look's shells, if fewer) where the fur
+/// is at least [`LOD_FLOOR_PIXELS`] long on screen, whatever `shell_lod` asks for. A shell
+/// samples one slice of the volume, so fewer shells show fewer slices' dots of hair: under about
+/// 8 the coat turns blotchy wherever its texture is not minified away, most of all on a bright
+/// coat (the Khronos Duck at 256x256: FLIP 0.031 from every shell with 4 of 16 drawn, 0.017 with
+/// 8), while the shells' parallax, which `shell_lod` follows, is already under a pixel there.
+pub const MIN_LOD_SHELLS: u32 = 8;
+
+/// The fur length on screen, pixels, from which [`MIN_LOD_SHELLS`] holds (faded in from 1 px:
+/// shorter fur's texture is minified, its dots averaged away).
+pub const LOD_FLOOR_PIXELS: f32 = 2.0;
+
 /// The least share of strands [`FurLook::strand_thinning`] keeps.
 pub const MIN_STRAND_SHARE: f32 = 1.0 / 16.0;
 
@@ -463,8 +475,9 @@ impl FurLook {
     }
 
     /// The shells drawn when the fur is `pixels` long on screen ([`ShellLod`]): about
-    /// `shell_lod * pixels` of them, in levels of halves of `shells` (as far as it divides by
-    /// two, down to 2 shells), cross-faded on a log scale.
+    /// `shell_lod * pixels` of them but at least [`MIN_LOD_SHELLS`] from [`LOD_FLOOR_PIXELS`]
+    /// on, in levels of halves of `shells` (as far as it divides by two, down to 2 shells),
+    /// cross-faded on a log scale.
     pub fn shell_lod(&self, pixels: f32) -> ShellLod {
         let all = ShellLod {
             drawn: self.shells,
@@ -479,7 +492,10 @@ impl FurLook {
         while self.shells.is_multiple_of(2 << levels) && self.shells / (2 << levels) >= 2 {
             levels += 1;
         }
-        let wanted = (self.shell_lod * pixels.max(0.0)).max(1e-3);
+        let px = pixels.max(0.0);
+        let floor = MIN_LOD_SHELLS.min(self.shells) as f32
+            * ((px - 1.0) / (LOD_FLOOR_PIXELS - 1.0)).clamp(0.0, 1.0);
+        let wanted = (self.shell_lod * px).max(floor).max(1e-3);
         let level = (self.shells as f32 / wanted)
             .log2()
             .clamp(0.0, levels as f32);
@@ -682,11 +698,11 @@ mod tests {
                 fine: 1.0
             }
         );
-        // 12 px want 6: between 8 and 4 shells, drawn as 8 part-way to 4.
-        let lod = look.shell_lod(12.0);
-        assert_eq!((lod.drawn, lod.step), (8, 2));
+        // 20 px want 10: between 16 and 8 shells, drawn as 16 part-way to 8.
+        let lod = look.shell_lod(20.0);
+        assert_eq!((lod.drawn, lod.step), (16, 1));
         assert!(
-            (lod.fine - (1.0 - (16.0f32 / 6.0).log2().fract())).abs() < 1e-6,
+            (lod.fine - (1.0 - (16.0f32 / 10.0).log2().fract())).abs() < 1e-6,
             "{lod:?}"
         );
         // The drawn shells stand for all 16 at any fade: half of them step * (2 - fine), half
@@ -694,6 +710,23 @@ mod tests {
         let total = lod.drawn as f32 / 2.0 * lod.step as f32 * (2.0 - lod.fine)
             + lod.drawn as f32 / 2.0 * lod.step as f32 * lod.fine;
         assert!((total - 16.0).abs() < 1e-4, "{total}");
+        // 12 px want 6, but from LOD_FLOOR_PIXELS on at least MIN_LOD_SHELLS are drawn.
+        assert_eq!(
+            look.shell_lod(12.0),
+            ShellLod {
+                drawn: 8,
+                step: 2,
+                fine: 1.0
+            }
+        );
+        // The floor fades in from 1 px: at 1.5 px it is 4 shells.
+        assert_eq!(look.shell_lod(1.5).drawn, 4);
+        // A look of fewer shells than the floor draws them all there.
+        let few = FurLook {
+            shells: 4,
+            ..look
+        };
+        assert_eq!(few.shell_lod(3.0).drawn, 4);
         // Tiny fur: 2 shells, no further level to fade to.
         assert_eq!(
             look.shell_lod(0.5),

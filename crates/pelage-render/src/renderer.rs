@@ -284,14 +284,11 @@ impl Renderer {
                 } else {
                     o.transform.w_axis.truncate()
                 };
-                let scale = o.transform.x_axis.truncate().length();
+                // The fur's length is in world units already: the shells push out along the
+                // world normal after the object's transform, so its scale is not applied again.
                 let distance = scene.camera.eye.distance(at);
                 let pixels = crate::frame::draws::fur_pixels(
-                    &view_proj,
-                    &view,
-                    fur.length * scale,
-                    distance,
-                    height,
+                    &view_proj, &view, fur.length, distance, height,
                 );
                 instances.push(FurInstance::new(fur, o.transform, pixels));
             }

@@ -285,13 +285,10 @@ impl DeepOpacity {
         {
             return glam::Vec4::ZERO;
         }
+        // The fur's length is in world units (the shells push out along the world normal
+        // after the object's transform): the transform's scale is not applied to it again.
         let longest = (draws.instances.iter())
-            .map(|d| {
-                let scale = (d.transform.x_axis.truncate().length())
-                    .max(d.transform.y_axis.truncate().length())
-                    .max(d.transform.z_axis.truncate().length());
-                d.fur.length * scale
-            })
+            .map(|d| d.fur.length)
             .fold(0.0f32, f32::max);
         let z_per_world = uniforms.key_range.w;
         let layer = (longest * z_per_world).max(1e-6);

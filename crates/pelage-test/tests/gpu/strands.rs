@@ -278,17 +278,17 @@ fn a_dolly_through_the_hybrid_band_does_not_pop() {
     });
 }
 
-/// The shells' level of detail (`shell_lod`: half a shell per pixel of fur, 16 shells at most)
-/// on the same dolly: far away it draws 2 to 8 shells, each standing for those it replaces, and
-/// the mean colour stays near that of all 16 shells, with no step between frames beyond a
-/// share of that small difference.
+/// The shells' level of detail (`shell_lod`: a shell per pixel of fur, 32 shells at most, at
+/// least `MIN_LOD_SHELLS`) on the same dolly: far away it draws 8 to 16 shells, each standing
+/// for those it replaces, and the mean colour stays near that of all 32 shells, with no step
+/// between frames beyond a share of that small difference.
 fn a_dolly_with_the_shell_level_of_detail_stays_close_and_smooth() {
     let full = FurLook {
-        shells: 16,
+        shells: 32,
         ..look(0, (6.0, 18.0))
     };
     let lod = FurLook {
-        shell_lod: 0.5,
+        shell_lod: 1.0,
         ..full.clone()
     };
     // The fur's length on screen over the dolly, as the renderer measures it, spans levels.
@@ -299,7 +299,7 @@ fn a_dolly_with_the_shell_level_of_detail_stays_close_and_smooth() {
     let jump = largest_jump(&fewer, &all);
     let most = diff.iter().copied().fold(0.0, f64::max);
     eprintln!(
-        "mean colour, LOD against 16 shells, far to near: {diff:.3?}; largest step {jump:.3}"
+        "mean colour, LOD against 32 shells, far to near: {diff:.3?}; largest step {jump:.3}"
     );
     // The shells drawn over the dolly (the renderer's measure of the fur on screen).
     let drawn: Vec<u32> = (0..16)
@@ -321,7 +321,7 @@ fn a_dolly_with_the_shell_level_of_detail_stays_close_and_smooth() {
         .collect();
     eprintln!("shells drawn, far to near: {drawn:?}");
     assert!(
-        drawn[0] <= 4 && drawn[15] >= 8,
+        drawn[0] <= 8 && drawn[15] >= 16,
         "the dolly does not cross levels: {drawn:?}"
     );
     assert!(most > 0.0, "the level of detail changed nothing");
