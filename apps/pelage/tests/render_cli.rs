@@ -18,6 +18,8 @@ fn main() -> std::process::ExitCode {
                 fur_modes_draw_strands_or_not,
                 raymarch_mode_draws_one_marched_layer,
                 an_exported_scene_validates_and_reads_back,
+                an_exported_reference_holds_every_hair_the_skin_the_ground_and_the_light,
+                a_reference_export_is_refused_without_fur_or_for_frames,
             ),
             pelage_test::tests!(Nothing:
                 an_out_of_range_lighting_field_names_it_and_its_range,
@@ -503,4 +505,124 @@ fn help_and_version() {
     assert!(String::from_utf8_lossy(&o.stdout).contains(env!("CARGO_PKG_VERSION")));
     let o = pelage().args(["render", "--help"]).output().unwrap();
     assert!(String::from_utf8_lossy(&o.stdout).contains("--size"));
+}
+
+/// `--export-reference`: every hair asked for is placed (the strands' expansion, which places
+/// only those toward the silhouette, is run from three far cameras), rooted on the unit sphere
+/// and reaching out from it, coloured (not black), with the skin, the ground and its map, the
+/// camera at the picture's size and the sun at pi times pelage's light.
+fn an_exported_reference_holds_every_hair_the_skin_the_ground_and_the_light() {
+    let dir = tempfile::tempdir().unwrap();
+    let reference = dir.path().join("ref");
+    let o = pelage()
+        .args([
+            "render", "--mesh", "sphere", "--fur", "sphere", "--size", "48x40",
+        ])
+        .args([
+            "--light-color",
+            "2,2,1",
+            "--reference-hairs",
+            "500",
+            "--out",
+        ])
+        .arg(dir.path().join("frame.png"))
+        .arg("--export-reference")
+        .arg(&reference)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{stderr}");
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(stdout.contains("500 hairs of"), "{stdout}");
+    let json: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(reference.join("reference.json")).unwrap()).unwrap();
+    let hair = &json["hair"];
+    assert_eq!(hair["curves"], 500, "{hair}");
+    // The bake's density over the sphere's texture area is more than the 500 asked for.
+    assert!(hair["groom_hairs"].as_u64().unwrap() > 500, "{hair}");
+    let per = hair["points_per_curve"].as_u64().unwrap() as usize;
+    assert!(per >= 2);
+    let floats = |name: &str| -> Vec<f32> {
+        let bytes = std::fs::read(reference.join(name)).unwrap();
+        bytes
+            .chunks_exact(4)
+            .map(|b| f32::from_le_bytes(b.try_into().unwrap()))
+            .collect()
+    };
+    let positions = floats(hair["positions"]["file"].as_str().unwrap());
+    assert_eq!(positions.len(), 500 * per * 3);
+    let radius = |i: usize| {
+        let p = &positions[i * 3..i * 3 + 3];
+        (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt()
+    };
+    for c in 0..500 {
+        let (root, tip) = (radius(c * per), radius(c * per + per - 1));
+        assert!(
+            (root - 1.0).abs() < 0.02,
+            "curve {c}: root {root} off the unit sphere"
+        );
+        assert!(
+            tip > root + 0.01,
+            "curve {c}: tip {tip} not out from its root {root}"
+        );
+    }
+    let colours = floats(hair["colors"]["file"].as_str().unwrap());
+    let mean = colours.iter().sum::<f32>() / colours.len() as f32;
+    assert!(
+        mean > 0.1 && colours.iter().all(|c| c.is_finite() && *c >= 0.0),
+        "mean {mean}"
+    );
+    let radii = floats(hair["radii"]["file"].as_str().unwrap());
+    // Thinned to 500, each hair stands for several and is drawn the wider; tapering to the tip.
+    assert!(radii.iter().all(|r| r.is_finite() && *r >= 0.0), "radii");
+    for c in 0..500 {
+        let (root, tip) = (radii[c * per], radii[c * per + per - 1]);
+        assert!(
+            root > 0.0 && tip <= root,
+            "curve {c}: radius {root} to {tip}"
+        );
+    }
+    assert_eq!(json["meshes"].as_array().unwrap().len(), 1);
+    let ground = &json["ground"];
+    assert!(
+        reference
+            .join(ground["base_color_map"].as_str().unwrap())
+            .exists(),
+        "{ground}"
+    );
+    assert_eq!(
+        (
+            json["camera"]["width"].as_u64(),
+            json["camera"]["height"].as_u64()
+        ),
+        (Some(48), Some(40))
+    );
+    let sun = json["light"]["sun_strength"].as_f64().unwrap();
+    assert!((sun - 2.0 * std::f64::consts::PI).abs() < 1e-4, "{sun}");
+}
+
+fn a_reference_export_is_refused_without_fur_or_for_frames() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |extra: &[&str]| {
+        pelage()
+            .args(["render", "--mesh", "sphere", "--size", "32x32", "--out"])
+            .arg(dir.path().join("x.png"))
+            .arg("--export-reference")
+            .arg(dir.path().join("ref"))
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    let o = run(&[]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("needs fur"), "{err}");
+    let o = run(&["--fur", "sphere", "--frames", "0..2"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("writes one frame"), "{err}");
+    let o = run(&["--fur", "sphere", "--reference-hairs", "0"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("at least one hair"), "{err}");
 }

@@ -28,6 +28,7 @@ const BUILTIN: &[(&str, &str)] = &[
     ("wolf", include_str!("../../../presets/wolf.toml")),
     ("fox", include_str!("../../../presets/fox.toml")),
     ("sphere", include_str!("../../../presets/sphere.toml")),
+    ("cream", include_str!("../../../presets/cream.toml")),
 ];
 
 /// The TOML text of the built-in fur preset `name` (bake + look), if there is one.

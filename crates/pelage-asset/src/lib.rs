@@ -14,4 +14,5 @@ pub mod gltf;
 pub mod groom_maps;
 pub mod ktx2_writer;
 pub mod output;
+pub mod reference_scene;
 pub mod scene_export;

@@ -722,10 +722,7 @@ mod tests {
         // The floor fades in from 1 px: at 1.5 px it is 4 shells.
         assert_eq!(look.shell_lod(1.5).drawn, 4);
         // A look of fewer shells than the floor draws them all there.
-        let few = FurLook {
-            shells: 4,
-            ..look
-        };
+        let few = FurLook { shells: 4, ..look };
         assert_eq!(few.shell_lod(3.0).drawn, 4);
         // Tiny fur: 2 shells, no further level to fade to.
         assert_eq!(

@@ -65,7 +65,7 @@ pub use resources::skin::GpuSkin;
 pub use resources::strands::GpuStrands;
 pub use scene::dress::{Coat, DressError, units_per_metre};
 pub use scene::herd::{GpuHerd, HerdStats, HerdVariant};
-pub use scene::model::{GpuModel, material_of, posed_bounds};
+pub use scene::model::{GpuModel, base_color_image, material_of, posed_bounds};
 pub use scene::stage::Stage;
 
 /// The structs the GPU reads, byte for byte as WGSL declares them: exposed so that tests (and a

@@ -19,6 +19,8 @@ use pelage_render::{
 };
 use std::path::PathBuf;
 
+mod reference;
+
 /// The built-in meshes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum MeshArg {
@@ -227,6 +229,18 @@ pub struct RenderArgs {
     /// the camera, the light (KHR_lights_punctual) and the strands as lines. A lone frame only.
     #[arg(long)]
     pub export_scene: Option<PathBuf>,
+    /// Also write what a path tracer needs to draw the same frame into this folder (made if
+    /// missing): every hair of the groom as a curve at its posed place (as many as the bake's
+    /// density grows over the model's texture area), with its colour and width; the skin with
+    /// its base-colour map; the ground with its texture; the key light and the ambient in
+    /// physical units; the camera. `scripts/cycles-reference DIR OUT.png` renders it in
+    /// Blender's Cycles. A lone frame only.
+    #[arg(long)]
+    pub export_reference: Option<PathBuf>,
+    /// The most hairs `--export-reference` writes (at most 1,000,000 a furry part): past it the
+    /// hairs are thinned and widened so that they cover as much.
+    #[arg(long, default_value_t = 1_000_000)]
+    pub reference_hairs: u32,
 }
 
 /// How the fur is drawn, for `render` and `demo`.
@@ -411,6 +425,8 @@ pub fn render_shape(
             lod: crate::cli::Lod::On,
         },
         export_scene: None,
+        export_reference: None,
+        reference_hairs: 1_000_000,
     };
     let mut renderer = Renderer::new(ctx, RendererSettings::default());
     let subject = shape_subject(ctx, &renderer, shape);
@@ -538,12 +554,13 @@ fn render_frame(
 }
 
 /// Loads the asset (or builds the shape) and grows fur on it as the arguments say.
-/// Also returns the seconds to simulate before the first frame (the preset's pre-roll).
+/// Also returns the seconds to simulate before the first frame (the preset's pre-roll) and,
+/// when it has fur, what the fur was grown from.
 fn build_subject(
     ctx: &GpuContext,
     renderer: &Renderer,
     args: &RenderArgs,
-) -> anyhow::Result<(Subject, f32)> {
+) -> anyhow::Result<(Subject, f32, Option<Grown>)> {
     // The fur an asset carries (PELAGE_fur): its preset unless --fur says another, its groom
     // whatever the preset.
     let carried = match &args.asset {
@@ -601,7 +618,7 @@ fn build_subject(
                 dynamics: pelage_core::dynamics::FurDynamics::default(),
             }
         }
-        (None, None) => return Ok((subject, 0.0)),
+        (None, None) => return Ok((subject, 0.0, None)),
     };
     if args.reference {
         preset.look.shells = pelage_core::fur_look::FurLook::MAX_SHELLS;
@@ -713,7 +730,17 @@ fn build_subject(
             gpu.dress(ctx, renderer, model, &coat, &rest)?;
         }
     }
-    Ok((subject, dynamics.preroll))
+    let grown = Grown {
+        params: bake.params.clone(),
+        groom,
+    };
+    Ok((subject, dynamics.preroll, Some(grown)))
+}
+
+/// What the fur was grown from, for `--export-reference` (which grows every hair again).
+struct Grown {
+    params: pelage_core::fur::FurParams,
+    groom: Option<pelage_core::groom::Groom>,
 }
 
 /// How the frame's fur cast its shadows, in words.
@@ -868,6 +895,12 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     if args.export_scene.is_some() && args.frames.is_some() {
         bail!("--export-scene writes one frame: give --time, not --frames");
     }
+    if args.export_reference.is_some() && args.frames.is_some() {
+        bail!("--export-reference writes one frame: give --time, not --frames");
+    }
+    if args.export_reference.is_some() && args.reference_hairs == 0 {
+        bail!("--reference-hairs 0: the reference needs at least one hair");
+    }
     if args.gif && args.frames.is_none() {
         bail!("--gif needs --frames (a GIF of one frame is a PNG)");
     }
@@ -889,7 +922,7 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     let ctx = GpuContext::headless()?;
     log::info!("rendering on {}", ctx.choice);
     let mut renderer = Renderer::new(&ctx, RendererSettings::default());
-    let (mut subject, preroll) = build_subject(&ctx, &renderer, &args)?;
+    let (mut subject, preroll, grown) = build_subject(&ctx, &renderer, &args)?;
     let (w, h) = (args.size.width, args.size.height);
     // The reference draws at twice the size and averages 2x2 pixels down.
     let ss = if args.reference { 2 } else { 1 };
@@ -963,6 +996,36 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
                     (scene.strands.iter())
                         .map(|s| s.positions.len() / s.points.max(1))
                         .sum::<usize>()
+                );
+            }
+            if let Some(dir) = &args.export_reference {
+                let Some(grown) = &grown else {
+                    bail!("--export-reference needs fur: give --fur");
+                };
+                let scene = reference::export(
+                    &ctx,
+                    &mut renderer,
+                    &mut subject,
+                    ground.as_ref(),
+                    &args,
+                    grown,
+                    &target,
+                )?;
+                scene
+                    .write(dir)
+                    .with_context(|| format!("writing the reference scene {}", dir.display()))?;
+                println!(
+                    "wrote {} ({} hairs of {} at the bake's density, {} meshes{}, camera, sun {:.2} W/m2)",
+                    dir.display(),
+                    scene.hair.positions.len() / scene.hair.points_per_curve.max(1) as usize,
+                    scene.hair.groom_hairs,
+                    scene.meshes.len(),
+                    if scene.ground.is_some() {
+                        ", ground"
+                    } else {
+                        ""
+                    },
+                    scene.light.sun_strength
                 );
             }
         }
