@@ -2,7 +2,7 @@
 # wrote and renders it with Cycles. Run by scripts/cycles-reference:
 #
 #   blender -b --factory-startup --python scripts/cycles_reference.py -- DIR OUT.png \
-#       [--samples N] [--blend OUT.blend] [--hair-model principled|none]
+#       [--samples N] [--blend OUT.blend] [--hair-model principled|diffuse|flat] [--hair on|off]
 #
 # Every hair becomes a curve (a mesh of the hairs' polylines turned into curves by a geometry
 # node group, so millions of them are made with numpy, not one by one), rendered as real 3D
@@ -30,7 +30,7 @@ if len(argv) < 2:
     print("usage: blender -b --python cycles_reference.py -- DIR OUT.png [--samples N]", file=sys.stderr)
     sys.exit(2)
 folder, out = argv[0], os.path.abspath(argv[1])
-opts = {"--samples": "64", "--blend": None, "--hair-model": "principled"}
+opts = {"--samples": "64", "--blend": None, "--hair-model": "principled", "--hair": "on"}
 rest = argv[2:]
 while rest:
     key = rest.pop(0)
@@ -199,6 +199,10 @@ if opts["--hair-model"] == "principled":
     hb.inputs["IOR"].default_value = 1.55
     hb.inputs["Offset"].default_value = math.radians(2.0)
     nt.links.new(attr.outputs["Color"], hb.inputs["Color"])
+elif opts["--hair-model"] == "flat":
+    # Each hair's colour as it is, unlit: for checking what the hairs carry.
+    hb = nt.nodes.new("ShaderNodeEmission")
+    nt.links.new(attr.outputs["Color"], hb.inputs["Color"])
 else:
     hb = nt.nodes.new("ShaderNodeBsdfDiffuse")
     nt.links.new(attr.outputs["Color"], hb.inputs["Color"])
@@ -226,7 +230,9 @@ set_mat = ng.nodes.new("GeometryNodeSetMaterial")
 set_mat.inputs["Material"].default_value = hair_mat
 ng.links.new(info.outputs["Geometry"], to_curve.inputs["Mesh"])
 ng.links.new(to_curve.outputs["Curve"], set_radius.inputs["Curve"])
-ng.links.new(named.outputs["Attribute"], set_radius.inputs["Radius"])
+# The Named Attribute node has an output per data type, all called "Attribute": the float one.
+float_out = next(o for o in named.outputs if o.enabled and o.type == "VALUE")
+ng.links.new(float_out, set_radius.inputs["Radius"])
 ng.links.new(set_radius.outputs["Curve"], set_mat.inputs["Geometry"])
 ng.links.new(set_mat.outputs["Geometry"], gout.inputs["Geometry"])
 hair_curves = bpy.data.hair_curves.new("hair")
@@ -234,7 +240,11 @@ hair_curves.materials.append(hair_mat)
 hair_obj = bpy.data.objects.new("hair", hair_curves)
 mod = hair_obj.modifiers.new("pelage hair", "NODES")
 mod.node_group = ng
-scene.collection.objects.link(hair_obj)
+if opts["--hair"] == "on":
+    scene.collection.objects.link(hair_obj)
+else:
+    # The bare skin (for checking the light's units against pelage's bare frame).
+    scene.collection.objects.unlink(lines)
 
 # The camera: pelage's look-at (Blender's camera looks down its -Z with +Y up).
 c = ref["camera"]
@@ -304,7 +314,7 @@ if opts["--blend"]:
 # What Blender made of it: the hair object's evaluated curves (what Cycles draws as hair).
 depsgraph = bpy.context.evaluated_depsgraph_get()
 evaluated = hair_obj.evaluated_get(depsgraph)
-hair_curves_made = len(evaluated.data.curves) if hasattr(evaluated.data, "curves") else 0
+hair_curves_made = len(evaluated.data.curves) if opts["--hair"] == "on" and hasattr(evaluated.data, "curves") else 0
 colour_attr = evaluated.data.attributes.get("pelage_color") if hasattr(evaluated.data, "attributes") else None
 scene.render.filepath = out
 start = time.time()

@@ -11,6 +11,12 @@ OUT/contact-sheet.png (a row per coat and angle; columns: Cycles, shells, hybrid
 
     python3 scripts/fidelity.py PELAGE OUT [--tiny] [--samples N] [--size N]
 
+--reuse-cycles: keep the Cycles pictures (and their reference scenes) already in OUT and draw
+only pelage's again: for trying a change to pelage's lighting against the same references.
+
+--presets DIR: the coats' fur from DIR/wolf.toml and DIR/cream.toml instead of the built-in
+presets (for trying a look against the same references).
+
 --tiny: the CI case: the built-in sphere with its cream fur, 64x64, one angle (45), a few
 thousand hairs, 8 samples, shells and hybrid only: it checks that the pipeline works, not the
 figures.
@@ -32,6 +38,7 @@ if len(args) < 2:
     sys.exit(2)
 pelage, out = os.path.abspath(args[0]), os.path.abspath(args[1])
 tiny = "--tiny" in args
+reuse = "--reuse-cycles" in args
 
 
 def option(name, default):
@@ -65,15 +72,26 @@ if tiny:
 else:
     wolf = os.path.join(out, "wolf.glb")
     run([pelage, "export-creature", wolf])
+    presets = option("--presets", None)
+    fur = (lambda name: os.path.join(os.path.abspath(presets), f"{name}.toml")) if presets else (lambda name: name)
     coats = [
-        ("wolf", [wolf, "--fur", "wolf"], ["--zoom", "1.6"]),
-        ("cream wolf", [wolf, "--fur", "cream"], ["--zoom", "1.6"]),
+        ("wolf", [wolf, "--fur", fur("wolf")], ["--zoom", "1.6"]),
+        ("cream wolf", [wolf, "--fur", fur("cream")], ["--zoom", "1.6"]),
     ]
     angles = [0, 45, 90, 180]
     modes = {"shells": ["--fur-mode", "shells"], "hybrid": [], "raymarch": ["--fur-mode", "raymarch"]}
     hairs = []
 
 common = ["--size", f"{size}x{size}", "--no-ground", "--time", "0.4"]
+# The Cycles figures of an earlier run, for --reuse-cycles.
+before = {}
+if reuse and os.path.exists(os.path.join(out, "fidelity.json")):
+    for c in json.load(open(os.path.join(out, "fidelity.json")))["cases"]:
+        before[(c["coat"], c["angle"])] = {
+            "render_seconds": c["cycles"]["render_seconds"],
+            "curves": c["cycles"]["curves"],
+            "wall_seconds": c["cycles"]["seconds"],
+        }
 cases = []
 for coat, subject, framing in coats:
     slug = coat.replace(" ", "-")
@@ -101,12 +119,19 @@ for coat, subject, framing in coats:
                               "--light", light_arg, "--out", png])
             pictures[mode] = png
             case["modes"][mode] = {"seconds": round(seconds, 2)}
-        run([pelage, "render", *subject, *common, *framing, "--light", light_arg,
-             "--out", stem + "-exported.png", "--export-reference", ref_dir, *hairs])
         cycles_png = stem + "-cycles.png"
-        report, seconds = run(["bash", os.path.join(here, "cycles-reference"), ref_dir, cycles_png,
-                               "--samples", str(samples)])
-        report = json.loads(report.strip().splitlines()[-1])
+        kept = os.path.join(ref_dir, "cycles.json")
+        if reuse and os.path.exists(cycles_png) and (os.path.exists(kept) or (coat, angle) in before):
+            report = json.load(open(kept)) if os.path.exists(kept) else before[(coat, angle)]
+            seconds = report.get("wall_seconds", 0.0)
+        else:
+            run([pelage, "render", *subject, *common, *framing, "--light", light_arg,
+                 "--out", stem + "-exported.png", "--export-reference", ref_dir, *hairs])
+            report, seconds = run(["bash", os.path.join(here, "cycles-reference"), ref_dir,
+                                   cycles_png, "--samples", str(samples)])
+            report = json.loads(report.strip().splitlines()[-1])
+            report["wall_seconds"] = round(seconds, 2)
+            json.dump(report, open(kept, "w"))
         case["cycles"] = {"seconds": round(seconds, 2), "render_seconds": report["render_seconds"],
                           "curves": report["curves"], "samples": samples}
         for mode, png in pictures.items():

@@ -35,7 +35,9 @@ pub struct FurLook {
     pub density: f32,
     /// Tint multiplied with the fur colour (linear RGB).
     pub tint: [f32; 3],
-    /// Kajiya-Kay coefficients: ambient, diffuse, specular, exponent.
+    /// Kajiya-Kay coefficients: ambient, diffuse, specular, exponent. The 2002 lighting's
+    /// (`kajiya_kay`) only: the two-lobe model takes the ambient and its diffuse at full
+    /// weight, as the skin does.
     pub ka: f32,
     /// Kajiya-Kay diffuse coefficient.
     pub kd: f32,

@@ -211,7 +211,10 @@ fn shade_fur_lit(s: HairSample, world_pos: vec3<f32>, shadow: vec2<f32>) -> vec3
     let forward = clamp(sqrt(dot(albedo, vec3<f32>(0.3, 0.59, 0.11))), 0.0, 0.95);
     // Ambient light falls off with the fur above the point, the same way.
     let occlusion = exp(-fur.tip.w * (1.0 - s.h) * (1.0 - forward));
-    let ambient = fur.lighting.x * hemisphere_ambient(n) * occlusion;
+    // Ambient and diffuse at full weight, as the skin takes them: the look's ka and kd are the
+    // 2002 model's split of one light (NVIDIA's 0.3 and 0.7), which left the coat at about half
+    // the brightness Cycles gives the same hairs (scripts/fidelity: FLIP 0.144 to 0.122).
+    let ambient = hemisphere_ambient(n) * occlusion;
     var c = albedo * ambient + hair_light(s, albedo, v, key.l, key.color * shadow.x, shadow.y, forward);
     for (var i = 0u; i < lamp_count(); i = i + 1u) {
         let lamp = lamp_light(i, world_pos);
@@ -246,7 +249,7 @@ fn hair_light(s: HairSample, albedo: vec3<f32>, v: vec3<f32>, l: vec3<f32>, ligh
     let direct = exp(-tau) * light;
     let scattered = exp(-tau * (1.0 - forward)) * light;
     let sin_tl = sqrt(max(1.0 - dot(s.t, l) * dot(s.t, l), 0.0));
-    let diffuse = fur.lighting.y * sin_tl * wrap;
+    let diffuse = sin_tl * wrap;
     let lobes = marschner(s.t, l, v, vec3<f32>(fur.hair.x, fur.coat.zw), fur.hair.y);
     // The highlights need the light on the near side of the surface; transmission reaches
     // through the coat's edge, where N.L is about 0, but not through the body.

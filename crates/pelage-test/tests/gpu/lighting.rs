@@ -189,8 +189,10 @@ fn golden_backlit_fur_glows_at_the_rim() {
         ring.iter().map(|&i| luminance(&img[i * 4..])).sum::<f64>() / ring.len() as f64
     };
     let (with, without) = (mean(&rim), mean(&none));
+    // (The coat takes its ambient and diffuse at full weight, which raised the ring without
+    // transmission from about 80 to 114: the glow is the same, a smaller share of it.)
     assert!(
-        with > without * 1.3 + 3.0,
+        with > without * 1.15 + 3.0,
         "the rim is {with:.1} with transmission, {without:.1} without"
     );
 }

@@ -64,10 +64,32 @@ fn uv_area(mesh: &Mesh) -> f64 {
         .sum()
 }
 
-/// One furry part: its fur and the mesh it grew on.
+/// One furry part: its fur, the mesh it grew on, and how wide one tile of the fur volume is on
+/// it in the world (the shells' scale: the mesh's world size per unit of UV over the tiling).
 struct Part<'a> {
     fur: &'a mut GpuFur,
     mesh: &'a Mesh,
+    tile: f32,
+}
+
+/// World units per unit of UV on `mesh` placed at `positions` (its posed vertices): the square
+/// root of its world area over its UV area; `None` without UVs.
+fn world_per_uv(positions: &[Vec3], mesh: &Mesh) -> Option<f32> {
+    let uv = uv_area(mesh);
+    if uv <= 0.0 || positions.len() != mesh.positions.len() {
+        return None;
+    }
+    let area: f64 = (mesh.indices.chunks_exact(3))
+        .map(|t| {
+            let (a, b, c) = (
+                positions[t[0] as usize],
+                positions[t[1] as usize],
+                positions[t[2] as usize],
+            );
+            f64::from((b - a).cross(c - a).length()) * 0.5
+        })
+        .sum();
+    Some((area / uv).sqrt() as f32)
 }
 
 /// The hairs a bake's density puts on `mesh`.
@@ -115,7 +137,12 @@ pub(super) fn export(
                 roughness: 0.7,
             });
             if let Some(f) = fur.as_mut() {
-                parts.push(Part { fur: f, mesh });
+                let tile = world_per_uv(&mesh.positions, mesh).map(|w| w / f.look.tiling);
+                parts.push(Part {
+                    tile: tile.unwrap_or(f.length / grown.params.shell_height.max(1e-6)),
+                    fur: f,
+                    mesh,
+                });
             }
         }
         Subject::Model {
@@ -148,10 +175,12 @@ pub(super) fn export(
                     roughness: material.map_or(0.7, |m| m.roughness_factor.clamp(0.0, 1.0)),
                 });
             }
-            for part in &mut gpu.parts {
+            for (part, posed) in gpu.parts.iter_mut().zip(&meshes) {
                 let p = &model.meshes[part.mesh_index].primitives[part.primitive];
                 if let Some(f) = part.fur.as_mut() {
+                    let tile = world_per_uv(&posed.positions, &p.mesh).map(|w| w / f.look.tiling);
                     parts.push(Part {
+                        tile: tile.unwrap_or(f.length / grown.params.shell_height.max(1e-6)),
                         fur: f,
                         mesh: &p.mesh,
                     });
@@ -201,7 +230,7 @@ pub(super) fn export(
         } else {
             1.0
         };
-        grown_parts.push((strands, widen));
+        grown_parts.push((strands, widen, part.tile));
         bar.inc(1);
     }
     bar.finish_and_clear();
@@ -212,7 +241,7 @@ pub(super) fn export(
     let centre = bounds.center();
     let far = bounds.diagonal().max(1e-3) * 20.0;
     let mut placed: Vec<Vec<Option<Vec<Vec3>>>> = (grown_parts.iter())
-        .map(|(s, _)| vec![None; s.roots.len()])
+        .map(|(s, ..)| vec![None; s.roots.len()])
         .collect();
     for axis in [Vec3::X, Vec3::Y, Vec3::Z] {
         let mut view = args.clone();
@@ -240,7 +269,7 @@ pub(super) fn export(
         ..Default::default()
     };
     let parts = subject_parts(subject);
-    for (((fur, mesh, map), (strands, widen)), points) in
+    for (((fur, mesh, map), (strands, widen, tile)), points) in
         parts.into_iter().zip(&grown_parts).zip(&placed)
     {
         hair.points_per_curve = strands.points;
@@ -274,10 +303,18 @@ pub(super) fn export(
             for (k, p) in strand.iter().enumerate() {
                 let h = k as f32 / last;
                 hair.positions.push(*p);
-                hair.colors
-                    .push((albedo * Vec3::ONE.lerp(tip, h)).max(Vec3::ZERO).to_array());
+                // An albedo is at most 1 (pelage draws past it, a path tracer cannot).
+                hair.colors.push(
+                    (albedo * Vec3::ONE.lerp(tip, h))
+                        .clamp(Vec3::ZERO, Vec3::ONE)
+                        .to_array(),
+                );
                 let w = shape.get(k).map_or(0.0, |s| s[3]);
-                hair.radii.push(w * fur.length * look.strand_width * widen);
+                // The shape's radius is in fur lengths, a tile being `shell_height` fur lengths
+                // wide (the strands' scale): in tile widths it is w * shell_height, and a tile
+                // is `tile` wide on this mesh, as the shells lay it.
+                hair.radii
+                    .push(w * grown.params.shell_height * tile * widen);
             }
         }
     }
