@@ -146,7 +146,7 @@ fn unknown_builtin_name_lists_the_builtins() {
     let err = stderr(&o);
     assert!(
         err.contains("wolfmann")
-            && err.contains("built-ins: wolf, fox, sphere, underfur, guard, curly, wolfman"),
+            && err.contains("built-ins: wolf, fox, sphere, cream, underfur, guard, curly, wolfman"),
         "{err}"
     );
 }

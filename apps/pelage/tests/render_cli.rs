@@ -212,6 +212,21 @@ fn covered(img: &image::RgbaImage) -> usize {
         .count()
 }
 
+/// How far from the picture's centre each of its covered pixels (as `covered` counts them) is.
+fn distances(img: &image::RgbaImage) -> Vec<f64> {
+    let bg = img.get_pixel(0, 0).0;
+    let (cx, cy) = (img.width() as f64 / 2.0, img.height() as f64 / 2.0);
+    (img.enumerate_pixels())
+        .filter(|(_, _, p)| {
+            (0..3)
+                .map(|c| (p[c] as i32 - bg[c] as i32).abs())
+                .sum::<i32>()
+                > 24
+        })
+        .map(|(x, y, _)| ((x as f64 + 0.5 - cx).powi(2) + (y as f64 + 0.5 - cy).powi(2)).sqrt())
+        .collect()
+}
+
 /// A small, quick fur preset (8 shells over a 64 x 64 volume of 8 slices) in `dir`.
 fn small_fur_preset(dir: &std::path::Path) -> std::path::PathBuf {
     let preset = dir.join("fur.toml");
@@ -292,11 +307,17 @@ fn fur_modes_draw_strands_or_not() {
     assert!((1..=3000).contains(&drawn), "{text}");
     let (shells, text) = run(&["--fur-mode", "shells", "--strands", "3000"], "shells.png");
     assert!(text.contains(" 0 strands"), "{text}");
+    // Single hairs stand out past the shells' silhouette: pixels of the strands' picture lie
+    // farther from the centre than any the shells cover (the shells' fins make a ring about as
+    // many pixels wide as the strands' hairs cover, so the count alone does not tell them apart).
+    let edge = distances(&shells).into_iter().fold(0.0, f64::max);
+    let past = distances(&strands)
+        .into_iter()
+        .filter(|&d| d > edge)
+        .count();
     assert!(
-        covered(&strands) > covered(&shells),
-        "strands {} vs shells {} pixels",
-        covered(&strands),
-        covered(&shells)
+        past >= 20,
+        "{past} pixels of the strands past the shells' edge {edge:.1} px from the centre"
     );
     // Far away (a small image), the hybrid draws none: the fur is a few pixels long.
     let (_, text) = furry_sphere(

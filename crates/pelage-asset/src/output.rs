@@ -152,6 +152,16 @@ pub struct PngFile {
     pub rgba: Vec<u8>,
 }
 
+/// An 8-bit sRGB channel value in linear light, 0..=1.
+pub fn srgb8_to_linear(c: u8) -> f32 {
+    let c = f32::from(c) / 255.0;
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
 /// Decodes the whole of the PNG at `path` (every row: a damaged file is an error, not a
 /// partial image), 8-bit RGBA or RGB. For checking frames already written before drawing them
 /// again; at most `max_pixels` pixels are decoded.

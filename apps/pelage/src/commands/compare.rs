@@ -66,12 +66,7 @@ fn load(path: &Path) -> anyhow::Result<pelage_asset::output::PngFile> {
 }
 
 fn linear(c: u8) -> f64 {
-    let c = f64::from(c) / 255.0;
-    if c <= 0.04045 {
-        c / 12.92
-    } else {
-        ((c + 0.055) / 1.055).powf(2.4)
-    }
+    f64::from(pelage_asset::output::srgb8_to_linear(c))
 }
 
 fn luminance(c: [f64; 3]) -> f64 {

@@ -22,15 +22,6 @@ use pelage_render::{FrameScene, GpuContext, GpuFur, OffscreenTarget, Renderer, S
 /// An RGBA8 sRGB map, owned.
 type Map = (u32, u32, Vec<u8>);
 
-fn srgb_to_linear(c: u8) -> f32 {
-    let c = f32::from(c) / 255.0;
-    if c <= 0.04045 {
-        c / 12.92
-    } else {
-        ((c + 0.055) / 1.055).powf(2.4)
-    }
-}
-
 /// The map's linear RGB at `uv` (repeating, nearest texel).
 fn sample(map: &Map, uv: Vec2) -> Vec3 {
     let (w, h, rgba) = map;
@@ -38,9 +29,9 @@ fn sample(map: &Map, uv: Vec2) -> Vec3 {
     let y = (uv.y.rem_euclid(1.0) * *h as f32) as u32 % h;
     let i = ((y * w + x) * 4) as usize;
     Vec3::new(
-        srgb_to_linear(rgba[i]),
-        srgb_to_linear(rgba[i + 1]),
-        srgb_to_linear(rgba[i + 2]),
+        pelage_asset::output::srgb8_to_linear(rgba[i]),
+        pelage_asset::output::srgb8_to_linear(rgba[i + 1]),
+        pelage_asset::output::srgb8_to_linear(rgba[i + 2]),
     )
 }
 
@@ -407,6 +398,6 @@ mod tests {
         let map: Map = (2, 1, vec![255, 255, 255, 255, 0, 0, 0, 255]);
         assert_eq!(sample(&map, Vec2::new(0.25, 0.5)), Vec3::ONE);
         assert_eq!(sample(&map, Vec2::new(1.75, 0.5)), Vec3::ZERO);
-        assert!((srgb_to_linear(128) - 0.2159).abs() < 1e-3);
+        assert!((pelage_asset::output::srgb8_to_linear(128) - 0.2159).abs() < 1e-3);
     }
 }
