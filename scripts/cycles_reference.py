@@ -99,27 +99,26 @@ def skin_material(name, m):
     colour = nt.nodes.new("ShaderNodeRGB")
     colour.outputs[0].default_value = (*m["base_color"], 1.0)
     out = colour.outputs[0]
+
+    def times(socket):
+        mul = nt.nodes.new("ShaderNodeMixRGB")
+        mul.blend_type = "MULTIPLY"
+        mul.inputs["Fac"].default_value = 1.0
+        nt.links.new(out, mul.inputs["Color1"])
+        nt.links.new(socket, mul.inputs["Color2"])
+        return mul.outputs["Color"]
+
     if m.get("base_color_map"):
         img = bpy.data.images.load(os.path.abspath(os.path.join(folder, m["base_color_map"])))
         img.colorspace_settings.name = "sRGB"
         tex = nt.nodes.new("ShaderNodeTexImage")
         tex.image = img
         tex.interpolation = "Linear"
-        mul = nt.nodes.new("ShaderNodeMixRGB")
-        mul.blend_type = "MULTIPLY"
-        mul.inputs["Fac"].default_value = 1.0
-        nt.links.new(out, mul.inputs["Color1"])
-        nt.links.new(tex.outputs["Color"], mul.inputs["Color2"])
-        out = mul.outputs["Color"]
+        out = times(tex.outputs["Color"])
     if m.get("colors"):
         attr = nt.nodes.new("ShaderNodeAttribute")
         attr.attribute_name = "pelage_color"
-        mul = nt.nodes.new("ShaderNodeMixRGB")
-        mul.blend_type = "MULTIPLY"
-        mul.inputs["Fac"].default_value = 1.0
-        nt.links.new(out, mul.inputs["Color1"])
-        nt.links.new(attr.outputs["Color"], mul.inputs["Color2"])
-        out = mul.outputs["Color"]
+        out = times(attr.outputs["Color"])
     nt.links.new(out, bsdf.inputs["Base Color"])
     return mat
 

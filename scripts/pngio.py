@@ -1,6 +1,7 @@
 """PNG reading and writing with the standard library alone (zlib), for the scripts that make
 pictures of pictures (scripts/fidelity's contact sheet): 8-bit RGB or RGBA, grey or grey+alpha,
 non-interlaced, every filter type. Pixels are lists of rows of (r, g, b) tuples."""
+import os
 import struct
 import zlib
 
@@ -77,6 +78,4 @@ def write_png(path, rows):
     tmp = path + ".tmp"
     with open(tmp, "wb") as f:
         f.write(png)
-    import os
-
     os.replace(tmp, path)

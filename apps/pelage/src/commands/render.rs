@@ -500,6 +500,44 @@ fn frame_light(args: &RenderArgs) -> DirectionalLight {
     }
 }
 
+/// The frame's scene before its objects (camera, light, ambient, fog, shadows) for a subject
+/// with `bounds`, and the stage that placed them (and places the ground).
+fn frame_stage<'a>(bounds: Aabb, args: &RenderArgs) -> (FrameScene<'a>, Stage) {
+    let mut scene = FrameScene::new(frame_camera(&bounds, args));
+    let stage = Stage::around(bounds)
+        .shadows(!args.no_shadows)
+        .fog(args.fog_color.unwrap_or(scene.clear), args.fog)
+        .light(frame_light(args));
+    stage.apply(&mut scene);
+    if let Some(a) = args.ambient {
+        (scene.sky, scene.ground) = (a, a);
+    }
+    (scene, stage)
+}
+
+/// The model's drawn parts posed at `time` in world space, in `gpu.parts` order: each its
+/// node's name (else "node N") and its primitive's posed vertices. Each node is posed once.
+fn posed_parts(
+    model: &Model,
+    gpu: &GpuModel,
+    clip: Option<usize>,
+    time: f32,
+) -> Vec<(String, pelage_core::skinning::SkinnedVertices)> {
+    let matrices = model.evaluate(&model.pose(clip, time));
+    let mut posed: Vec<Option<Vec<pelage_core::skinning::SkinnedVertices>>> =
+        vec![None; model.hierarchy.nodes().len()];
+    (gpu.parts.iter())
+        .map(|part| {
+            let node =
+                posed[part.node].get_or_insert_with(|| model.pose_node(part.node, &matrices));
+            let name = (model.hierarchy.nodes()[part.node].name.clone())
+                .unwrap_or_else(|| format!("node {}", part.node));
+            // A part is one primitive of its node: each is taken once.
+            (name, std::mem::take(&mut node[part.primitive]))
+        })
+        .collect()
+}
+
 /// Draws `subject` at `time` and reads the image back; also returns the frame's stats.
 fn render_frame(
     ctx: &GpuContext,
@@ -511,15 +549,7 @@ fn render_frame(
     time: f32,
 ) -> anyhow::Result<(Vec<u8>, pelage_render::FrameStats)> {
     let bounds = subject_bounds(subject, time);
-    let mut scene = FrameScene::new(frame_camera(&bounds, args));
-    let stage = Stage::around(bounds)
-        .shadows(!args.no_shadows)
-        .fog(args.fog_color.unwrap_or(scene.clear), args.fog)
-        .light(frame_light(args));
-    stage.apply(&mut scene);
-    if let Some(a) = args.ambient {
-        (scene.sky, scene.ground) = (a, a);
-    }
+    let (mut scene, stage) = frame_stage(bounds, args);
     if let Some(g) = ground {
         // The ground sits under the subject's lowest point at this time.
         let mut o = SceneObject::new(&g.mesh, stage.ground_transform());
@@ -785,21 +815,16 @@ fn export_scene(
         Subject::Model {
             model, gpu, clip, ..
         } => {
-            let matrices = model.evaluate(&model.pose(*clip, time));
-            for part in &gpu.parts {
+            for (part, (name, posed)) in gpu.parts.iter().zip(posed_parts(model, gpu, *clip, time))
+            {
                 let p = &model.meshes[part.mesh_index].primitives[part.primitive];
-                let posed = &model.pose_node(part.node, &matrices)[part.primitive];
                 let mesh = pelage_core::mesh::Mesh {
-                    positions: posed.positions.clone(),
-                    normals: posed.normals.clone(),
+                    positions: posed.positions,
+                    normals: posed.normals,
                     colors: p.mesh.colors.clone(),
                     indices: p.mesh.indices.clone(),
                     ..Default::default()
                 };
-                let name = model.hierarchy.nodes()[part.node]
-                    .name
-                    .clone()
-                    .unwrap_or_else(|| format!("node {}", part.node));
                 meshes.push((name, mesh));
                 furs.extend(part.fur.iter());
             }

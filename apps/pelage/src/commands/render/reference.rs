@@ -5,10 +5,12 @@
 //! as the strands are drawn (posed, combed, groomed, clumped) and read back; each hair's colour
 //! is the fur's albedo at its root (the look's tint, the material's factor and base-colour map,
 //! the vertex colour, the per-hair variation) toward the look's tip colour, and its radius the
-//! bake's hair shape times the fur's length.
+//! bake's (its shape's taper, its thickness in tile widths) on a tile as wide as the shells lay
+//! it on the mesh.
 
 use super::{
-    Ground, Grown, RenderArgs, Subject, frame_camera, frame_light, render_frame, subject_bounds,
+    Ground, Grown, RenderArgs, Subject, frame_light, frame_stage, posed_parts, render_frame,
+    subject_bounds,
 };
 use anyhow::Context;
 use glam::{Vec2, Vec3};
@@ -17,16 +19,13 @@ use pelage_asset::reference_scene::{
 };
 use pelage_core::fur::strands::{GrowOptions, MAX_STRANDS, clump_cell, grow_groomed};
 use pelage_core::mesh::Mesh;
-use pelage_render::{FrameScene, GpuContext, GpuFur, OffscreenTarget, Renderer, Stage};
-
-/// An RGBA8 sRGB map, owned.
-type Map = (u32, u32, Vec<u8>);
+use pelage_render::{GpuContext, GpuFur, ImageRef, OffscreenTarget, Renderer};
 
 /// The map's linear RGB at `uv` (repeating, nearest texel).
-fn sample(map: &Map, uv: Vec2) -> Vec3 {
-    let (w, h, rgba) = map;
-    let x = (uv.x.rem_euclid(1.0) * *w as f32) as u32 % w;
-    let y = (uv.y.rem_euclid(1.0) * *h as f32) as u32 % h;
+fn sample(map: &ImageRef<'_>, uv: Vec2) -> Vec3 {
+    let (w, h, rgba) = (map.width, map.height, map.rgba);
+    let x = (uv.x.rem_euclid(1.0) * w as f32) as u32 % w;
+    let y = (uv.y.rem_euclid(1.0) * h as f32) as u32 % h;
     let i = ((y * w + x) * 4) as usize;
     Vec3::new(
         pelage_asset::output::srgb8_to_linear(rgba[i]),
@@ -101,14 +100,8 @@ pub(super) fn export(
 ) -> anyhow::Result<ReferenceScene> {
     let time = args.time;
     let bounds = subject_bounds(subject, time);
-    let camera = frame_camera(&bounds, args);
-    let light = frame_light(args);
-    let mut scene = FrameScene::new(camera);
-    let stage = Stage::around(bounds).light(light);
-    stage.apply(&mut scene);
-    if let Some(a) = args.ambient {
-        (scene.sky, scene.ground) = (a, a);
-    }
+    let (scene, stage) = frame_stage(bounds, args);
+    let (camera, light) = (scene.camera, frame_light(args));
     let (sky, ground_light, background) = (scene.sky, scene.ground, scene.clear);
 
     // The skin, posed, and the furry parts.
@@ -139,18 +132,16 @@ pub(super) fn export(
         Subject::Model {
             model, gpu, clip, ..
         } => {
-            let matrices = model.evaluate(&model.pose(*clip, time));
-            for part in &gpu.parts {
+            for (part, (name, posed)) in gpu.parts.iter().zip(posed_parts(model, gpu, *clip, time))
+            {
                 let p = &model.meshes[part.mesh_index].primitives[part.primitive];
-                let posed = &model.pose_node(part.node, &matrices)[part.primitive];
                 let material = p.material.and_then(|m| model.materials.get(m));
                 let map = pelage_render::base_color_image(model, p.material)
                     .map(|i| (i.width, i.height, i.rgba.to_vec()));
                 meshes.push(RefMesh {
-                    name: (model.hierarchy.nodes()[part.node].name.clone())
-                        .unwrap_or_else(|| format!("node {}", part.node)),
-                    positions: posed.positions.clone(),
-                    normals: posed.normals.clone(),
+                    name,
+                    positions: posed.positions,
+                    normals: posed.normals,
                     uvs: if p.mesh.uvs.len() == p.mesh.positions.len() {
                         p.mesh.uvs.iter().map(|u| u.to_array()).collect()
                     } else {
@@ -366,14 +357,13 @@ pub(super) fn export(
 }
 
 /// The subject's furry parts (in the order [`export`] grew them): fur, mesh, colour map.
-fn subject_parts(subject: &Subject) -> Vec<(&GpuFur, &Mesh, Option<Map>)> {
+fn subject_parts(subject: &Subject) -> Vec<(&GpuFur, &Mesh, Option<ImageRef<'_>>)> {
     match subject {
         Subject::Shape { mesh, fur, .. } => fur.iter().map(|f| (f, mesh, None)).collect(),
         Subject::Model { model, gpu, .. } => (gpu.parts.iter())
             .filter_map(|part| {
                 let p = &model.meshes[part.mesh_index].primitives[part.primitive];
-                let map = pelage_render::base_color_image(model, p.material)
-                    .map(|i| (i.width, i.height, i.rgba.to_vec()));
+                let map = pelage_render::base_color_image(model, p.material);
                 part.fur.as_ref().map(|f| (f, &p.mesh, map))
             })
             .collect(),
@@ -395,7 +385,11 @@ mod tests {
 
     #[test]
     fn maps_repeat_and_are_read_in_linear_light() {
-        let map: Map = (2, 1, vec![255, 255, 255, 255, 0, 0, 0, 255]);
+        let map = ImageRef {
+            width: 2,
+            height: 1,
+            rgba: &[255, 255, 255, 255, 0, 0, 0, 255],
+        };
         assert_eq!(sample(&map, Vec2::new(0.25, 0.5)), Vec3::ONE);
         assert_eq!(sample(&map, Vec2::new(1.75, 0.5)), Vec3::ZERO);
         assert!((pelage_asset::output::srgb8_to_linear(128) - 0.2159).abs() < 1e-3);
