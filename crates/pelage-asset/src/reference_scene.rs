@@ -98,6 +98,9 @@ pub struct RefHair {
     pub groom_hairs: u64,
     /// Roughness of the hair lobes (Principled Hair's longitudinal roughness), 0..1.
     pub roughness: f32,
+    /// Each curve's root UV on the skin (TEXCOORD_0, glTF's v down), where the mesh has one:
+    /// for hair written as curves (`--export-hair`); the folder does not hold it.
+    pub root_uvs: Vec<[f32; 2]>,
 }
 
 /// A whole reference frame.
@@ -408,6 +411,7 @@ mod tests {
                 radii: vec![0.01, 0.008, 0.002],
                 groom_hairs: 1,
                 roughness: 0.3,
+                root_uvs: vec![],
             },
             source: "test".into(),
         }

@@ -165,12 +165,12 @@ impl GroomMap {
         }
     }
 
-    fn put(&mut self, index: usize, rgba: Vec4) {
+    pub(crate) fn put(&mut self, index: usize, rgba: Vec4) {
         let b = (rgba * 255.0).round().clamp(Vec4::ZERO, Vec4::splat(255.0));
         self.texels[index * 4..index * 4 + 4].copy_from_slice(&b.to_array().map(|c| c as u8));
     }
 
-    fn get(&self, index: usize) -> Vec4 {
+    pub(crate) fn get(&self, index: usize) -> Vec4 {
         let t = &self.texels[index * 4..index * 4 + 4];
         Vec4::new(t[0] as f32, t[1] as f32, t[2] as f32, t[3] as f32) / 255.0
     }
@@ -633,7 +633,7 @@ impl GroomCanvas {
     /// bilinear filtering and the coarser mip levels at an island's edge read what was painted
     /// inside it, not the neutral texels between the islands (a bald patch across a seam would
     /// show a line of fur along it).
-    fn dilate(&self, map: &mut GroomMap) {
+    pub(crate) fn dilate(&self, map: &mut GroomMap) {
         let (w, h) = (self.width as usize, self.height as usize);
         let mut known: Vec<bool> = self.texels.iter().map(Option::is_some).collect();
         for _ in 0..DILATE_RINGS {

@@ -17,6 +17,7 @@ pub mod fur;
 pub mod fur_look;
 pub mod groom;
 pub mod groom_pick;
+pub mod guides;
 pub mod hair_lighting;
 pub mod herd;
 pub mod material;

@@ -34,6 +34,7 @@ use pelage_core::groom::{
     Brush, Falloff, Groom, GroomCanvas, MAX_LENGTH_SCALE, MAX_MAP_SIZE, MapKind, Stroke,
 };
 use pelage_core::groom_pick::{rest_diagonal, rest_meshes};
+use pelage_core::guides::{DensitySource, Guide, GuideGroom, GuideOptions, groom_from_guides};
 use pelage_core::model::Model;
 
 use crate::cli::{Size, parse_size};
@@ -91,6 +92,43 @@ pub struct GroomArgs {
     /// ...).
     #[arg(long)]
     pub export_maps: Option<PathBuf>,
+    /// Hair curves groomed in another tool (USD: .usda, .usdc, .usdz; BasisCurves of any basis,
+    /// in the model's space after the stage's upAxis and metersPerUnit): each is bound to the
+    /// furry surface at rest by its root, and the direction, length and density maps (clump
+    /// where guides and the hairs grown from them both come; colour with --guide-colors) are
+    /// interpolated from the nearest ones. The preset's length becomes the curves' median
+    /// length (the length map holds the rest); its own comb, the bake's lean (inclination) and
+    /// droop (gravity) are turned off, as the curves give them. Given maps and strokes apply on
+    /// top.
+    #[arg(long, conflicts_with = "length_max")]
+    pub guides: Option<PathBuf>,
+    /// Curves blended at each texel of the maps (--guides).
+    #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u32).range(1..=64))]
+    pub guide_neighbours: u32,
+    /// Where the density map comes from (--guides): auto (the roots' own density for a full
+    /// groom, coverage when curves are marked guides), coverage (fur wherever a curve is near),
+    /// roots.
+    #[arg(long, value_enum, default_value_t = GuideDensity::Auto)]
+    pub guide_density: GuideDensity,
+    /// The farthest a root may lie from the surface, a fraction of the model's rest diagonal
+    /// (--guides); curves rooted farther are dropped, and said.
+    #[arg(long, default_value_t = 0.02)]
+    pub max_root_distance: f32,
+    /// Tint the coat with the curves' colours (groom_color or displayColor) as a colour map
+    /// (--guides).
+    #[arg(long)]
+    pub guide_colors: bool,
+}
+
+/// `--guide-density`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum GuideDensity {
+    /// Roots for a full groom, coverage for guides.
+    Auto,
+    /// Fur wherever a curve is near.
+    Coverage,
+    /// The roots' own density.
+    Roots,
 }
 
 /// One `[[stroke]]` of a strokes file (and of a viewer script's `stroke` step).
@@ -340,6 +378,78 @@ pub fn map_size(groom: &Groom) -> (u32, u32) {
     groom_size(groom).unwrap_or((DEFAULT_MAP_SIZE, DEFAULT_MAP_SIZE))
 }
 
+/// The groom the curves of `path` make on the furry meshes of `model` (`furry`, at rest), in
+/// maps of `size` in UV set `tex_coord`; prints the reader's notes and timing.
+fn groom_from_curves(
+    args: &GroomArgs,
+    path: &Path,
+    model: &Model,
+    furry: &[pelage_core::mesh::Mesh],
+    size: (u32, u32),
+    tex_coord: u32,
+) -> anyhow::Result<GuideGroom> {
+    if !(args.max_root_distance.is_finite() && args.max_root_distance > 0.0) {
+        bail!(
+            "--max-root-distance {} must be above 0 (a fraction of the rest diagonal)",
+            args.max_root_distance
+        );
+    }
+    let start = std::time::Instant::now();
+    let set = pelage_curves::read_usd(path, &pelage_curves::ReadOptions::default())?;
+    let read = start.elapsed();
+    for n in &set.notes {
+        eprintln!("note: {}: {n}", path.display());
+    }
+    let guides: Vec<Guide> = set
+        .hairs
+        .into_iter()
+        .map(|h| Guide {
+            points: h.points,
+            color: h.color,
+            group: h.group,
+            guide: h.guide,
+        })
+        .collect();
+    let canvas = pelage_core::groom_pick::canvas(
+        furry,
+        size.0,
+        size.1,
+        tex_coord,
+        &args.asset.display().to_string(),
+    )
+    .map_err(anyhow::Error::msg)?;
+    let options = GuideOptions {
+        neighbours: args.guide_neighbours as usize,
+        max_root_distance: args.max_root_distance,
+        density: match args.guide_density {
+            GuideDensity::Auto => DensitySource::Auto,
+            GuideDensity::Coverage => DensitySource::Coverage,
+            GuideDensity::Roots => DensitySource::Roots,
+        },
+        colors: args.guide_colors,
+    };
+    let g = groom_from_guides(
+        furry,
+        &canvas,
+        tex_coord,
+        &guides,
+        rest_diagonal(model),
+        &options,
+    )
+    .with_context(|| format!("{}: {} curves", path.display(), guides.len()))?;
+    for n in &g.notes {
+        eprintln!("note: {}: {n}", path.display());
+    }
+    eprintln!(
+        "read {} curves from {} in {:.2} s, groomed in {:.2} s",
+        guides.len(),
+        path.display(),
+        read.as_secs_f64(),
+        (start.elapsed() - read).as_secs_f64()
+    );
+    Ok(g)
+}
+
 /// Whether `a` and `b` are the same file (or, for one that does not exist yet, the same path).
 fn same_file(a: &Path, b: &Path) -> bool {
     match (a.canonicalize(), b.canonicalize()) {
@@ -416,6 +526,39 @@ pub fn run(args: GroomArgs) -> anyhow::Result<()> {
             }
         }
     }
+    let preset_spec = match (&args.preset, &args.fur) {
+        (Some(p), _) => Some(p.display().to_string()),
+        (None, Some(f)) => Some(f.clone()),
+        (None, None) => None,
+    };
+    if let Some(spec) = preset_spec {
+        preset = Some(fur_preset::load(&spec)?);
+    }
+    let mut guided = None;
+    if let Some(path) = &args.guides {
+        let Some(p) = preset.as_mut() else {
+            bail!(
+                "{}: --guides sets the fur preset's length, and the file carries no preset: give \
+                 --fur NAME or --preset FILE",
+                input.display()
+            );
+        };
+        let (w, h) = size.unwrap_or((DEFAULT_MAP_SIZE, DEFAULT_MAP_SIZE));
+        let g = groom_from_curves(&args, path, &model, &furry, (w, h), groom.tex_coord)?;
+        p.look.length = g.look_length;
+        p.look.comb_strength = 0.0;
+        p.look.groom = 0.0;
+        // The curves lean and bend the hair: the bake's own lean and droop would add to them.
+        p.params.inclination = 0.0;
+        p.params.gravity = 0.0;
+        groom.length_max = g.groom.length_max;
+        for kind in MapKind::ALL {
+            if let Some(m) = g.groom.map(kind) {
+                *groom.map_mut(kind) = Some(m.clone());
+            }
+        }
+        guided = Some(g);
+    }
     for (kind, map) in given {
         groom.set_map(kind, map, size);
     }
@@ -443,18 +586,34 @@ pub fn run(args: GroomArgs) -> anyhow::Result<()> {
             painted.push((s.brush.map(), canvas.paint(&mut groom, s)));
         }
     }
-    let preset_spec = match (&args.preset, &args.fur) {
-        (Some(p), _) => Some(p.display().to_string()),
-        (None, Some(f)) => Some(f.clone()),
-        (None, None) => None,
-    };
-    if let Some(spec) = preset_spec {
-        preset = Some(fur_preset::load(&spec)?);
-    }
     let fur = CarriedFur { groom, preset };
     fur_extension::write_with_fur(input, &args.out, &fur)?;
     if let Some(dir) = &args.export_maps {
         export_maps(dir, &fur.groom)?;
+    }
+    if let Some(g) = &guided {
+        println!(
+            "guides: {} curves bound (median root distance {:.2e}, spacing {:.2e}), median \
+             length {:.4} ({:.4} of the rest diagonal, the preset's length now; lengthMax {:.2}), \
+             median angle from the normal {:.1} degrees, density from {}; the maps grow the \
+             curves within {:.1} degrees (median; 95% within {:.1}) and {:.1}% of their length \
+             (95% within {:.1}%)",
+            g.bound,
+            g.median_root_distance,
+            g.spacing,
+            g.median_length,
+            g.look_length,
+            g.groom.length_max,
+            g.median_angle,
+            match g.density {
+                DensitySource::Roots => "the roots (a full groom)",
+                _ => "the guides' coverage",
+            },
+            g.fit.median_angle,
+            g.fit.p95_angle,
+            g.fit.median_length_error * 100.0,
+            g.fit.p95_length_error * 100.0
+        );
     }
     let maps: Vec<String> = MapKind::ALL
         .iter()

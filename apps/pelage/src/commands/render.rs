@@ -237,10 +237,17 @@ pub struct RenderArgs {
     /// Blender's Cycles. A lone frame only.
     #[arg(long)]
     pub export_reference: Option<PathBuf>,
-    /// The most hairs `--export-reference` writes (at most 1,000,000 a furry part): past it the
-    /// hairs are thinned and widened so that they cover as much.
+    /// The most hairs `--export-reference` and `--export-hair` write (at most 1,000,000 a
+    /// furry part): past it the hairs are thinned and widened so that they cover as much.
     #[arg(long, default_value_t = 1_000_000)]
     pub reference_hairs: u32,
+    /// Also write every hair of the groom (as many as the bake's density grows, up to
+    /// --reference-hairs) as curves at the frame's pose (`--clip` at `--time`; without
+    /// `--clip`, the rest pose), for other tools: USD (.usda text, .usdc binary) linear BasisCurves with
+    /// widths, root UVs (`groom_root_uv`), colours (`displayColor`, `groom_color`) and group
+    /// ids, after Unreal's groom schema; Y up, metres. A lone frame only.
+    #[arg(long)]
+    pub export_hair: Option<PathBuf>,
 }
 
 /// How the fur is drawn, for `render` and `demo`.
@@ -427,6 +434,7 @@ pub fn render_shape(
         export_scene: None,
         export_reference: None,
         reference_hairs: 1_000_000,
+        export_hair: None,
     };
     let mut renderer = Renderer::new(ctx, RendererSettings::default());
     let subject = shape_subject(ctx, &renderer, shape);
@@ -923,8 +931,22 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     if args.export_reference.is_some() && args.frames.is_some() {
         bail!("--export-reference writes one frame: give --time, not --frames");
     }
-    if args.export_reference.is_some() && args.reference_hairs == 0 {
-        bail!("--reference-hairs 0: the reference needs at least one hair");
+    if args.export_hair.is_some() && args.frames.is_some() {
+        bail!("--export-hair writes one frame's hair: give --time, not --frames");
+    }
+    if (args.export_reference.is_some() || args.export_hair.is_some()) && args.reference_hairs == 0
+    {
+        bail!("--reference-hairs 0: the export needs at least one hair");
+    }
+    if let Some(p) = &args.export_hair {
+        let ext = p.extension().and_then(|e| e.to_str()).unwrap_or("");
+        if !matches!(ext, "usda" | "usdc") {
+            bail!(
+                "--export-hair {}: write .usda (text) or .usdc (binary) USD; Alembic (.abc) \
+                 is not written",
+                p.display()
+            );
+        }
     }
     if args.gif && args.frames.is_none() {
         bail!("--gif needs --frames (a GIF of one frame is a PNG)");
@@ -1023,9 +1045,9 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
                         .sum::<usize>()
                 );
             }
-            if let Some(dir) = &args.export_reference {
+            if args.export_reference.is_some() || args.export_hair.is_some() {
                 let Some(grown) = &grown else {
-                    bail!("--export-reference needs fur: give --fur");
+                    bail!("--export-reference and --export-hair need fur: give --fur");
                 };
                 let scene = reference::export(
                     &ctx,
@@ -1036,22 +1058,35 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
                     grown,
                     &target,
                 )?;
-                scene
-                    .write(dir)
-                    .with_context(|| format!("writing the reference scene {}", dir.display()))?;
-                println!(
-                    "wrote {} ({} hairs of {} at the bake's density, {} meshes{}, camera, sun {:.2} W/m2)",
-                    dir.display(),
-                    scene.hair.positions.len() / scene.hair.points_per_curve.max(1) as usize,
-                    scene.hair.groom_hairs,
-                    scene.meshes.len(),
-                    if scene.ground.is_some() {
-                        ", ground"
-                    } else {
-                        ""
-                    },
-                    scene.light.sun_strength
-                );
+                if let Some(path) = &args.export_hair {
+                    let set = reference::hair_curves(&scene.hair);
+                    pelage_curves::write_usd(path, &set, &pelage_curves::WriteOptions::default())
+                        .with_context(|| format!("writing the hair {}", path.display()))?;
+                    println!(
+                        "wrote {} ({} hairs of {} points as USD BasisCurves)",
+                        path.display(),
+                        set.hairs.len(),
+                        scene.hair.points_per_curve
+                    );
+                }
+                if let Some(dir) = &args.export_reference {
+                    scene.write(dir).with_context(|| {
+                        format!("writing the reference scene {}", dir.display())
+                    })?;
+                    println!(
+                        "wrote {} ({} hairs of {} at the bake's density, {} meshes{}, camera, sun {:.2} W/m2)",
+                        dir.display(),
+                        scene.hair.positions.len() / scene.hair.points_per_curve.max(1) as usize,
+                        scene.hair.groom_hairs,
+                        scene.meshes.len(),
+                        if scene.ground.is_some() {
+                            ", ground"
+                        } else {
+                            ""
+                        },
+                        scene.light.sun_strength
+                    );
+                }
             }
         }
         Some(range) => {

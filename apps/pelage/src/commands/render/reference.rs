@@ -281,6 +281,10 @@ pub(super) fn export(
             let random =
                 (pelage_core::dynamics::noise::hash_u32(i as u32) >> 8) as f32 / 16_777_216.0;
             albedo *= 1.0 + look.hair_variation * (random * 2.0 - 1.0) * 0.5;
+            if mesh.uvs.len() == mesh.positions.len() {
+                let uv = mesh.uvs[v(0)] * b0 + mesh.uvs[v(1)] * b1 + mesh.uvs[v(2)] * b2;
+                hair.root_uvs.push(uv.to_array());
+            }
             let shape = strands.shape(root.shape);
             for (k, p) in strand.iter().enumerate() {
                 let h = k as f32 / last;
@@ -354,6 +358,33 @@ pub(super) fn export(
             std::env::args().skip(2).collect::<Vec<_>>().join(" ")
         ),
     })
+}
+
+/// The reference's hairs as curves for other tools: each hair its polyline, its diameter at
+/// every point, its root UV and its root's colour; one group.
+pub(super) fn hair_curves(hair: &RefHair) -> pelage_curves::HairSet {
+    let n = hair.points_per_curve.max(1) as usize;
+    let curves = hair.positions.len() / n;
+    let with_uv = hair.root_uvs.len() == curves;
+    let hairs = (0..curves)
+        .map(|i| {
+            let span = i * n..(i + 1) * n;
+            pelage_curves::Hair {
+                points: hair.positions[span.clone()].to_vec(),
+                widths: hair.radii[span.clone()].iter().map(|r| r * 2.0).collect(),
+                root_uv: with_uv.then(|| Vec2::from(hair.root_uvs[i])),
+                color: Some(Vec3::from(hair.colors[span.start])),
+                group: 0,
+                guide: false,
+            }
+        })
+        .collect();
+    pelage_curves::HairSet {
+        hairs,
+        notes: vec![],
+        source: "pelage".into(),
+        prims: vec![],
+    }
 }
 
 /// The subject's furry parts (in the order [`export`] grew them): fur, mesh, colour map.
