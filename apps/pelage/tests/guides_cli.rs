@@ -25,6 +25,7 @@ fn main() -> std::process::ExitCode {
         &[
             pelage_test::tests!(Adapter:
                 exported_hair_reads_back_and_grooms_the_fox_again,
+                curves_are_drawn_as_the_strands,
             ),
             pelage_test::tests!(Nothing:
                 blender_guides_groom_the_fox_as_they_were_combed,
@@ -273,6 +274,69 @@ fn exported_hair_reads_back_and_grooms_the_fox_again() {
         assert!(median < 10.0 && p95 < 30.0, "angles {median} / {p95}");
         assert!(len_median < 0.1, "lengths {len_median}");
     }
+}
+
+fn curves_are_drawn_as_the_strands() {
+    let dir = tempfile::tempdir().unwrap();
+    let guided = dir.path().join("fox-guided.glb");
+    ok(&pelage([
+        "groom".as_ref(),
+        fox().as_os_str(),
+        "--guides".as_ref(),
+        guides().as_os_str(),
+        "--fur".as_ref(),
+        "fox".as_ref(),
+        "--map-size".as_ref(),
+        "128x128".as_ref(),
+        "--out".as_ref(),
+        guided.as_os_str(),
+    ]));
+    let frame = |curves: bool, out: &Path| {
+        let mut args: Vec<std::ffi::OsString> = vec![
+            "render".into(),
+            guided.clone().into(),
+            "--fur-mode".into(),
+            "strands".into(),
+            "--size".into(),
+            "96x96".into(),
+            "--eye".into(),
+            "110,95,95".into(),
+            "--target".into(),
+            "0,42,-5".into(),
+            "--no-ground".into(),
+            // Every strand (the level of detail would draw a share of them at this size).
+            "--lod".into(),
+            "off".into(),
+            "--out".into(),
+            out.into(),
+        ];
+        if curves {
+            args.extend(["--hair-curves".into(), guides().into()]);
+        }
+        let text = ok(&pelage(args));
+        (text, image::open(out).unwrap().to_rgba8())
+    };
+    let (text, drawn) = frame(true, &dir.path().join("curves.png"));
+    assert!(text.contains("1000 curves drawn as strands"), "{text}");
+    let (_, grown) = frame(false, &dir.path().join("grown.png"));
+    let changed = (drawn.pixels().zip(grown.pixels()))
+        .filter(|(p, q)| (0..3).any(|c| p[c].abs_diff(q[c]) > 12))
+        .count();
+    println!("{changed} pixels differ between the curves and the grown strands");
+    assert!(changed > 96 * 96 / 50, "{changed}");
+    // On a shape, or with the fur off, it is refused.
+    let e = refused(&pelage([
+        "render",
+        "--mesh",
+        "sphere",
+        "--fur",
+        "sphere",
+        "--hair-curves",
+        guides().to_str().unwrap(),
+        "--out",
+        dir.path().join("x.png").to_str().unwrap(),
+    ]));
+    assert!(e.contains("--hair-curves"), "{e}");
 }
 
 fn bad_curve_files_are_refused_naming_the_file() {

@@ -833,6 +833,7 @@ pub fn groom_from_guides(
             ])
         })
         .collect();
+    let mut texels = texels;
     if density == DensitySource::Roots {
         // Root density over its 90th percentile.
         let mut d: Vec<f32> = texels.iter().flatten().map(|t| t[2].x).collect();
@@ -847,45 +848,16 @@ pub fn groom_from_guides(
             "density from the roots' own density (a full groom): 1 at its 90th percentile, \
              {p90:.2} roots a kernel"
         ));
-        let texels: Vec<Option<[Vec4; 4]>> = texels
-            .into_iter()
-            .map(|t| {
-                t.map(|mut t| {
-                    let v = (t[2].x / p90).min(1.0);
-                    t[2] = Vec4::new(v, v, v, 1.0);
-                    t
-                })
-            })
-            .collect();
-        return Ok(finish(
-            canvas,
-            &texels,
-            &bound,
-            options,
-            GuideGroom {
-                groom: Groom {
-                    tex_coord,
-                    length_max,
-                    ..Groom::default()
-                },
-                look_length,
-                bound: bound.len(),
-                median_length,
-                median_angle: median(angles),
-                median_root_distance: median(hairs.iter().map(|h| h.1.distance).collect()),
-                spacing,
-                density,
-                fit: Fit::default(),
-                notes,
-            },
-        )
-        .with_fit(meshes, &hairs, look_units));
+        for t in texels.iter_mut().flatten() {
+            let v = (t[2].x / p90).min(1.0);
+            t[2] = Vec4::new(v, v, v, 1.0);
+        }
+    } else {
+        notes.push(format!(
+            "density from the guides' coverage: fur within {COVER_SPACINGS} spacings ({reach:.4}) \
+             of a guide"
+        ));
     }
-    notes.push(format!(
-        "density from the guides' coverage: fur within {COVER_SPACINGS} spacings ({:.4}) of a \
-         guide",
-        reach
-    ));
     Ok(finish(
         canvas,
         &texels,
@@ -922,6 +894,191 @@ impl GuideGroom {
         self.fit = fit(meshes, &self.groom, hairs, look_units);
         self
     }
+}
+
+/// A furry part as the strand expansion sees it at rest (strands_expand.wgsl's `strand_root`),
+/// for [`strands_from_guides`].
+pub struct StrandSurface<'a> {
+    /// The part's mesh at rest in the model's space (vertex for vertex the primitive the
+    /// strands root on): positions, normals, tangents, colours (alpha: the local length).
+    pub world: &'a Mesh,
+    /// Per vertex, the groom's comb (x along T, y along B) and length (look lengths), as the
+    /// renderer samples the groom at each vertex.
+    pub lay: Vec<Vec3>,
+    /// The look's own comb (direction times strength, world).
+    pub comb: Vec3,
+    /// The look's groom strength along the bitangent.
+    pub groom: f32,
+    /// The fur's full length (model units).
+    pub length: f32,
+}
+
+impl StrandSurface<'_> {
+    /// Each vertex's lay from `groom` (neutral where the mesh lacks its UV set).
+    pub fn lay_of(groom: Option<&Groom>, mesh: &Mesh) -> Vec<Vec3> {
+        match groom {
+            Some(g) if !g.is_empty() && g.uvs(mesh).len() == mesh.positions.len() => (g.uvs(mesh))
+                .iter()
+                .map(|&uv| {
+                    let s = g.at(uv);
+                    Vec3::new(s.comb.x, s.comb.y, s.length)
+                })
+                .collect(),
+            _ => vec![Vec3::new(0.0, 0.0, 1.0); mesh.positions.len()],
+        }
+    }
+
+    /// Where a root bound on triangle `tri` at `bary` lies, and the frame and length a strand
+    /// is placed with there: (position, tangent, bitangent, combed direction, length).
+    fn frame(&self, tri: usize, bary: Vec3) -> Option<(Vec3, Vec3, Vec3, Vec3, f32)> {
+        let m = self.world;
+        let ix = &m.indices[tri * 3..tri * 3 + 3];
+        let w = [bary.x, bary.y, bary.z];
+        let mix =
+            |f: &dyn Fn(usize) -> Vec3| (0..3).map(|k| f(ix[k] as usize) * w[k]).sum::<Vec3>();
+        let p = mix(&|i| m.positions[i]);
+        let n = mix(&|i| m.normals[i]).try_normalize()?;
+        let tw = mix(&|i| m.tangents[i].truncate());
+        let t = (tw - n * tw.dot(n) + Vec3::new(1e-7, 0.0, 0.0)).try_normalize()?;
+        let sign = if m.tangents[ix[0] as usize].w < 0.0 {
+            -1.0
+        } else {
+            1.0
+        };
+        let b = n.cross(t) * sign;
+        let lay = mix(&|i| self.lay[i]);
+        // vertex.wgsl's groomed_direction.
+        let bl = b.length_squared();
+        let mut along = Vec3::ZERO;
+        let mut laid = Vec3::ZERO;
+        if bl > 1e-12 {
+            along = b * (self.groom / bl.sqrt());
+            if lay.x != 0.0 || lay.y != 0.0 {
+                laid = (t * lay.x + b * (lay.y / bl.sqrt())) * COMB_LAY;
+            }
+        }
+        let dir = (n + self.comb + along + laid).try_normalize()?;
+        let alpha = if m.colors.len() == m.positions.len() {
+            (0..3)
+                .map(|k| m.colors[ix[k] as usize].w * w[k])
+                .sum::<f32>()
+        } else {
+            1.0
+        };
+        Some((p, t, b, dir, self.length * alpha * lay.z))
+    }
+}
+
+/// `points` points spaced evenly along the polyline `line` by arc length.
+fn resample(line: &[Vec3], points: usize) -> Vec<Vec3> {
+    let total: f32 = line.windows(2).map(|w| w[0].distance(w[1])).sum();
+    let mut out = Vec::with_capacity(points);
+    let (mut seg, mut walked) = (0usize, 0.0f32);
+    for k in 0..points {
+        let at = total * k as f32 / (points - 1).max(1) as f32;
+        while seg + 1 < line.len() - 1 && walked + line[seg].distance(line[seg + 1]) < at {
+            walked += line[seg].distance(line[seg + 1]);
+            seg += 1;
+        }
+        let l = line[seg].distance(line[seg + 1]).max(1e-12);
+        out.push(line[seg].lerp(line[seg + 1], ((at - walked) / l).clamp(0.0, 1.0)));
+    }
+    out
+}
+
+/// Strands that draw `guides` as they are (an artist's full groom): each curve bound to the
+/// nearest of the `parts` at rest (within `limit`), resampled to `points` points by arc length,
+/// and expressed in the frame the strand expansion places a shape in at its root (tangent,
+/// bitangent and the combed direction, in fur lengths), so that at rest the expansion puts
+/// every point back where the curve has it; skinned, they move with the body. `radius`: the
+/// radius at each of the `points`, in fur lengths (the look's hair profile). The strands are
+/// shuffled by `seed` (the first n are a uniform sample, as the level of detail takes them);
+/// no clumping (the curves are where they are). Returns one [`Strands`] per part (`None` where
+/// no curve bound to it) and how many curves were dropped (too far, or of no length).
+pub fn strands_from_guides(
+    parts: &[StrandSurface<'_>],
+    guides: &[Guide],
+    points: u32,
+    radius: &[f32],
+    limit: f32,
+    seed: u64,
+) -> Result<(Vec<Option<crate::fur::strands::Strands>>, usize), GuideError> {
+    use crate::fur::strands::{StrandRoot, Strands};
+    if guides.len() > MAX_GUIDES {
+        return Err(GuideError::TooMany(guides.len()));
+    }
+    let meshes: Vec<Mesh> = parts.iter().map(|p| p.world.clone()).collect();
+    let index = SurfaceIndex::new(&meshes)?;
+    let n = points.clamp(2, 33) as usize;
+    // Per curve: its part, its root and its shape.
+    type Placed = (usize, StrandRoot, Vec<[f32; 4]>);
+    let placed: Vec<Option<Placed>> = guides
+        .par_iter()
+        .map(|g| {
+            if g.points.len() < 2 {
+                return None;
+            }
+            let b = index.nearest(g.points[0], limit)?;
+            let part = &parts[b.mesh];
+            let (p, t, bt, dir, len) = part.frame(b.triangle, b.bary)?;
+            if !(len > 0.0 && len.is_finite()) {
+                return None;
+            }
+            let basis = glam::Mat3::from_cols(t, bt, dir);
+            if basis.determinant().abs() < 1e-6 {
+                return None;
+            }
+            let inverse = basis.inverse();
+            // The curve moved onto the surface by its root's offset.
+            let shift = p - g.points[0];
+            let shape = resample(&g.points, n)
+                .into_iter()
+                .zip(radius.iter().copied().chain(std::iter::repeat(0.0)))
+                .map(|(q, r)| {
+                    let s = inverse * ((q + shift - p) / len);
+                    [s.x, s.y, s.z, r]
+                })
+                .collect();
+            Some((
+                b.mesh,
+                StrandRoot {
+                    triangle: b.triangle as u32,
+                    bary: [b.bary.y, b.bary.z],
+                    shape: 0,
+                },
+                shape,
+            ))
+        })
+        .collect();
+    let dropped = placed.iter().filter(|p| p.is_none()).count();
+    if dropped == guides.len() {
+        return Err(GuideError::Empty);
+    }
+    // A shuffled order, the same for the same seed.
+    let mut order: Vec<usize> = (0..placed.len()).collect();
+    let mut rng = crate::fur::rng::SplitMix64::new(seed);
+    for i in (1..order.len()).rev() {
+        let j = (rng.next_u64() % (i as u64 + 1)) as usize;
+        order.swap(i, j);
+    }
+    let mut out: Vec<Option<Strands>> = vec![None; parts.len()];
+    for &i in &order {
+        let Some((part, mut root, shape)) = placed[i].clone() else {
+            continue;
+        };
+        let s = out[part].get_or_insert_with(|| Strands {
+            roots: Vec::new(),
+            shapes: Vec::new(),
+            points: n as u32,
+            clumps: Vec::new(),
+            clumping: 0.0,
+        });
+        root.shape = s.roots.len() as u32;
+        s.clumps.push(s.roots.len() as u32);
+        s.roots.push(root);
+        s.shapes.extend(shape);
+    }
+    Ok((out, dropped))
 }
 
 /// sRGB-encodes a linear 0..1 value.
@@ -1126,6 +1283,67 @@ mod tests {
             "lengths off by up to {:.1}%",
             worst_length * 100.0
         );
+    }
+
+    #[test]
+    fn strands_from_curves_are_placed_back_where_the_curves_are() {
+        let sphere = procedural::uv_sphere(1.0, 32, 16);
+        let groom = Groom::default();
+        let part = StrandSurface {
+            world: &sphere,
+            lay: StrandSurface::lay_of(Some(&groom), &sphere),
+            comb: Vec3::new(0.0, -0.2, 0.0),
+            groom: 0.1,
+            length: 0.1,
+        };
+        let mut guides = sphere_guides(300, 40.0, 0.1);
+        // A curved one too.
+        for g in guides.iter_mut().step_by(3) {
+            let n = g.points[0].normalize();
+            let side = n.cross(Vec3::Y).normalize_or(Vec3::X);
+            for (k, p) in g.points.iter_mut().enumerate() {
+                *p += side * (k as f32 * 0.01).powi(2) * 20.0;
+            }
+        }
+        let (strands, dropped) =
+            strands_from_guides(&[part], &guides, 9, &[0.01; 9], 0.1, 7).unwrap();
+        assert_eq!(dropped, 0);
+        let s = strands[0].as_ref().unwrap();
+        assert_eq!(s.roots.len(), 300);
+        let part = StrandSurface {
+            world: &sphere,
+            lay: StrandSurface::lay_of(Some(&groom), &sphere),
+            comb: Vec3::new(0.0, -0.2, 0.0),
+            groom: 0.1,
+            length: 0.1,
+        };
+        // Placed as strands_expand.wgsl's strand_point places them (at rest: no tip, no pull),
+        // every curve's resampled points come back, moved by its root's offset to the surface.
+        let index_of = |root: &crate::fur::strands::StrandRoot| {
+            let b = Vec3::new(
+                1.0 - root.bary[0] - root.bary[1],
+                root.bary[0],
+                root.bary[1],
+            );
+            part.frame(root.triangle as usize, b).unwrap()
+        };
+        let mut worst = 0.0f32;
+        for (i, root) in s.roots.iter().enumerate() {
+            let (p, t, b, dir, len) = index_of(root);
+            let shape = s.shape(root.shape);
+            let first = p + (t * shape[0][0] + b * shape[0][1]) * len + dir * (shape[0][2] * len);
+            assert!(first.distance(p) < 1e-5, "strand {i} starts on the surface");
+            let tip = shape[8];
+            let tip = p + (t * tip[0] + b * tip[1]) * len + dir * (tip[2] * len);
+            // Which curve: the one whose root is nearest this strand's.
+            let g = guides
+                .iter()
+                .min_by(|a, c| a.points[0].distance(p).total_cmp(&c.points[0].distance(p)))
+                .unwrap();
+            let want = *g.points.last().unwrap() + (p - g.points[0]);
+            worst = worst.max(tip.distance(want));
+        }
+        assert!(worst < 1e-3, "tips off by up to {worst}");
     }
 
     #[test]

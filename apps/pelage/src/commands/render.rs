@@ -17,7 +17,7 @@ use pelage_render::{
     Coat, FrameScene, GpuContext, GpuFur, GpuFurSim, GpuFurTextures, GpuMesh, GpuModel,
     MaterialDesc, OffscreenTarget, Renderer, RendererSettings, SceneObject, Stage, posed_bounds,
 };
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 mod reference;
 
@@ -248,6 +248,12 @@ pub struct RenderArgs {
     /// ids, after Unreal's groom schema; Y up, metres. A lone frame only.
     #[arg(long)]
     pub export_hair: Option<PathBuf>,
+    /// Draw these curves as the strands, as they are (an artist's full groom: USD, as
+    /// `pelage groom --guides` reads it): each bound to the skin at rest by its root and
+    /// skinned with it, in place of grown strands (the shells and fins still draw the coat from
+    /// the groom's maps; `--fur-mode strands` draws the curves alone). A model (.glb) only.
+    #[arg(long)]
+    pub hair_curves: Option<PathBuf>,
 }
 
 /// How the fur is drawn, for `render` and `demo`.
@@ -435,6 +441,7 @@ pub fn render_shape(
         export_reference: None,
         reference_hairs: 1_000_000,
         export_hair: None,
+        hair_curves: None,
     };
     let mut renderer = Renderer::new(ctx, RendererSettings::default());
     let subject = shape_subject(ctx, &renderer, shape);
@@ -766,6 +773,18 @@ fn build_subject(
             };
             let rest = posed_bounds(model, &model.pose(*clip, args.time));
             gpu.dress(ctx, renderer, model, &coat, &rest)?;
+            if let Some(path) = &args.hair_curves {
+                curves_as_strands(
+                    ctx,
+                    renderer,
+                    model,
+                    gpu,
+                    path,
+                    &bake.params,
+                    &preset.look,
+                    groom.as_ref(),
+                )?;
+            }
         }
     }
     let grown = Grown {
@@ -773,6 +792,131 @@ fn build_subject(
         groom,
     };
     Ok((subject, dynamics.preroll, Some(grown)))
+}
+
+/// Each furry part of `gpu` (its index) at rest in the world, normals welded as the fur's are:
+/// vertex for vertex what the strand expansion roots on at the rest pose.
+fn rest_fur_parts(model: &Model, gpu: &GpuModel) -> Vec<(usize, pelage_core::mesh::Mesh)> {
+    let m = model.evaluate(&model.pose(None, 0.0));
+    (gpu.parts.iter().enumerate())
+        .filter(|(_, part)| part.fur.is_some())
+        .map(|(i, part)| {
+            let node = &model.hierarchy.nodes()[part.node];
+            let p = &model.meshes[part.mesh_index].primitives[part.primitive];
+            let welded = pelage_core::mesh::Mesh {
+                normals: pelage_core::edges::welded_normals(&p.mesh),
+                ..p.mesh.clone()
+            };
+            let mut out = pelage_core::skinning::SkinnedVertices::default();
+            match node.skin {
+                Some(s) if model.is_skinned(part.node, p) => {
+                    pelage_core::skinning::skin(&welded, &m.joints[s], &mut out)
+                }
+                _ => pelage_core::skinning::transform_rigid(&welded, &m.world[part.node], &mut out),
+            }
+            (
+                i,
+                pelage_core::mesh::Mesh {
+                    positions: out.positions,
+                    normals: out.normals,
+                    tangents: out.tangents,
+                    ..welded
+                },
+            )
+        })
+        .collect()
+}
+
+/// `--hair-curves`: the curves of `path` as the strands of the model's furry parts, in place of
+/// the grown ones; their radius is pelage's hair profile (the bake's thickness and taper).
+#[allow(clippy::too_many_arguments)]
+fn curves_as_strands(
+    ctx: &GpuContext,
+    renderer: &Renderer,
+    model: &Model,
+    gpu: &mut GpuModel,
+    path: &Path,
+    params: &pelage_core::fur::FurParams,
+    look: &pelage_core::fur_look::FurLook,
+    groom: Option<&pelage_core::groom::Groom>,
+) -> anyhow::Result<()> {
+    use pelage_core::guides::{Guide, StrandSurface, strands_from_guides};
+    let set = pelage_curves::read_usd(path, &pelage_curves::ReadOptions::default())?;
+    for n in &set.notes {
+        eprintln!("note: {}: {n}", path.display());
+    }
+    let guides: Vec<Guide> = (set.hairs.into_iter())
+        .map(|h| Guide {
+            points: h.points,
+            color: h.color,
+            group: h.group,
+            guide: h.guide,
+        })
+        .collect();
+    let parts = rest_fur_parts(model, gpu);
+    let Some(&(first, _)) = parts.first() else {
+        bail!("--hair-curves: the model has no fur to draw the curves as");
+    };
+    let primitive = |i: usize| {
+        let part = &gpu.parts[i];
+        &model.meshes[part.mesh_index].primitives[part.primitive].mesh
+    };
+    let segments = look.strand_segments.clamp(1, 32);
+    // pelage's own hairs' radius along their length, as the bake grows them.
+    let sample = pelage_core::fur::strands::grow_groomed(
+        primitive(first),
+        params,
+        64,
+        segments,
+        params.seed,
+        &pelage_core::fur::strands::GrowOptions::default(),
+    )?;
+    let points = segments + 1;
+    let profile: Vec<f32> = (0..points as usize)
+        .map(|k| {
+            let sum: f32 = (0..sample.roots.len() as u32)
+                .map(|s| sample.shape(s)[k][3])
+                .sum();
+            sum / sample.roots.len().max(1) as f32
+        })
+        .collect();
+    let comb = Vec3::from(look.comb).normalize_or_zero() * look.comb_strength;
+    let surfaces: Vec<StrandSurface<'_>> = (parts.iter())
+        .map(|(i, world)| StrandSurface {
+            world,
+            lay: StrandSurface::lay_of(groom, primitive(*i)),
+            comb,
+            groom: look.groom,
+            length: gpu.parts[*i].fur.as_ref().map_or(0.0, |f| f.length),
+        })
+        .collect();
+    let limit = 0.02 * pelage_core::groom_pick::rest_diagonal(model);
+    let (strands, dropped) =
+        strands_from_guides(&surfaces, &guides, points, &profile, limit, params.seed)
+            .with_context(|| format!("{}: {} curves", path.display(), guides.len()))?;
+    drop(surfaces);
+    let mut drawn = 0;
+    for ((i, _), s) in parts.iter().zip(&strands) {
+        let part = &mut gpu.parts[*i];
+        let mesh = &model.meshes[part.mesh_index].primitives[part.primitive].mesh;
+        if let (Some(f), Some(s)) = (part.fur.as_mut(), s) {
+            f.set_strands(&ctx.device, &renderer.layouts, mesh, Some(s));
+            drawn += s.len();
+        }
+    }
+    eprintln!(
+        "{}: {drawn} curves drawn as strands{}",
+        path.display(),
+        if dropped > 0 {
+            format!(
+                " ({dropped} dropped: rooted farther than 2% of the model's size from the fur, \
+                 or of no length)"
+            )
+        } else {
+            String::new()
+        }
+    );
+    Ok(())
 }
 
 /// What the fur was grown from, for `--export-reference` (which grows every hair again).
@@ -930,6 +1074,9 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     }
     if args.export_reference.is_some() && args.frames.is_some() {
         bail!("--export-reference writes one frame: give --time, not --frames");
+    }
+    if args.hair_curves.is_some() && (args.asset.is_none() || args.no_fur) {
+        bail!("--hair-curves draws curves on a model's fur: give a .glb (and not --no-fur)");
     }
     if args.export_hair.is_some() && args.frames.is_some() {
         bail!("--export-hair writes one frame's hair: give --time, not --frames");
