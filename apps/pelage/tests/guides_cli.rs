@@ -68,6 +68,21 @@ fn ok(o: &Output) -> String {
     )
 }
 
+/// `pelage groom Fox.glb --guides CURVES --fur fox --map-size SIZE --out OUT EXTRA...`; what it
+/// printed.
+fn groom_fox(curves: &Path, size: &str, out: &Path, extra: &[&str]) -> String {
+    let mut args: Vec<std::ffi::OsString> = vec!["groom".into(), fox().into()];
+    args.extend([
+        "--guides".into(),
+        curves.into(),
+        "--fur".into(),
+        "fox".into(),
+    ]);
+    args.extend(["--map-size".into(), size.into(), "--out".into(), out.into()]);
+    args.extend(extra.iter().map(Into::into));
+    ok(&pelage(args))
+}
+
 /// A refusal: non-zero, no panic, and the message (returned).
 fn refused(o: &Output) -> String {
     let err = String::from_utf8_lossy(&o.stderr).into_owned();
@@ -164,20 +179,12 @@ fn blender_guides_groom_the_fox_as_they_were_combed() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("fox-guided.glb");
     let maps = dir.path().join("maps");
-    let text = ok(&pelage([
-        "groom".as_ref(),
-        fox().as_os_str(),
-        "--guides".as_ref(),
-        guides().as_os_str(),
-        "--fur".as_ref(),
-        "fox".as_ref(),
-        "--map-size".as_ref(),
-        "256x256".as_ref(),
-        "--export-maps".as_ref(),
-        maps.as_os_str(),
-        "--out".as_ref(),
-        out.as_os_str(),
-    ]));
+    let text = groom_fox(
+        &guides(),
+        "256x256",
+        &out,
+        &["--export-maps", maps.to_str().unwrap()],
+    );
     println!("{text}");
     assert!(text.contains("upAxis"), "the Z-up stage is said: {text}");
     assert!(text.contains("1000 curves bound"), "{text}");
@@ -201,18 +208,7 @@ fn blender_guides_groom_the_fox_as_they_were_combed() {
 fn exported_hair_reads_back_and_grooms_the_fox_again() {
     let dir = tempfile::tempdir().unwrap();
     let guided = dir.path().join("fox-guided.glb");
-    ok(&pelage([
-        "groom".as_ref(),
-        fox().as_os_str(),
-        "--guides".as_ref(),
-        guides().as_os_str(),
-        "--fur".as_ref(),
-        "fox".as_ref(),
-        "--map-size".as_ref(),
-        "256x256".as_ref(),
-        "--out".as_ref(),
-        guided.as_os_str(),
-    ]));
+    groom_fox(&guides(), "256x256", &guided, &[]);
     for ext in ["usda", "usdc"] {
         let hair = dir.path().join(format!("hair.{ext}"));
         let text = ok(&pelage([
@@ -244,23 +240,13 @@ fn exported_hair_reads_back_and_grooms_the_fox_again() {
         );
         // Grown from the groom at rest, they groom the Fox again as Blender's curves did.
         let again = dir.path().join(format!("again-{ext}.glb"));
-        let text = ok(&pelage([
-            "groom".as_ref(),
-            fox().as_os_str(),
-            "--guides".as_ref(),
-            hair.as_os_str(),
-            "--guide-density".as_ref(),
-            "coverage".as_ref(),
-            // Each drawn hair leans within the bake's spread: more of them average it out.
-            "--guide-neighbours".as_ref(),
-            "16".as_ref(),
-            "--fur".as_ref(),
-            "fox".as_ref(),
-            "--map-size".as_ref(),
-            "256x256".as_ref(),
-            "--out".as_ref(),
-            again.as_os_str(),
-        ]));
+        // Each drawn hair leans within the bake's spread: more of them average it out.
+        let text = groom_fox(
+            &hair,
+            "256x256",
+            &again,
+            &["--guide-density", "coverage", "--guide-neighbours", "16"],
+        );
         println!("{text}");
         let (median, p95, len_median, _) = against_the_rule(&again, &guides());
         println!(
@@ -279,18 +265,7 @@ fn exported_hair_reads_back_and_grooms_the_fox_again() {
 fn curves_are_drawn_as_the_strands() {
     let dir = tempfile::tempdir().unwrap();
     let guided = dir.path().join("fox-guided.glb");
-    ok(&pelage([
-        "groom".as_ref(),
-        fox().as_os_str(),
-        "--guides".as_ref(),
-        guides().as_os_str(),
-        "--fur".as_ref(),
-        "fox".as_ref(),
-        "--map-size".as_ref(),
-        "128x128".as_ref(),
-        "--out".as_ref(),
-        guided.as_os_str(),
-    ]));
+    groom_fox(&guides(), "128x128", &guided, &[]);
     let frame = |curves: bool, out: &Path| {
         let mut args: Vec<std::ffi::OsString> = vec![
             "render".into(),

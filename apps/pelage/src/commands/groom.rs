@@ -378,6 +378,23 @@ pub fn map_size(groom: &Groom) -> (u32, u32) {
     groom_size(groom).unwrap_or((DEFAULT_MAP_SIZE, DEFAULT_MAP_SIZE))
 }
 
+/// The curves of the USD file `path` as the guides pelage-core binds and interpolates; the
+/// reader's notes (repairs, assumptions) go to stderr.
+pub fn read_guides(path: &Path) -> anyhow::Result<Vec<Guide>> {
+    let set = pelage_curves::read_usd(path, &pelage_curves::ReadOptions::default())?;
+    for n in &set.notes {
+        eprintln!("note: {}: {n}", path.display());
+    }
+    Ok((set.hairs.into_iter())
+        .map(|h| Guide {
+            points: h.points,
+            color: h.color,
+            group: h.group,
+            guide: h.guide,
+        })
+        .collect())
+}
+
 /// The groom the curves of `path` make on the furry meshes of `model` (`furry`, at rest), in
 /// maps of `size` in UV set `tex_coord`; prints the reader's notes and timing.
 fn groom_from_curves(
@@ -395,21 +412,8 @@ fn groom_from_curves(
         );
     }
     let start = std::time::Instant::now();
-    let set = pelage_curves::read_usd(path, &pelage_curves::ReadOptions::default())?;
+    let guides = read_guides(path)?;
     let read = start.elapsed();
-    for n in &set.notes {
-        eprintln!("note: {}: {n}", path.display());
-    }
-    let guides: Vec<Guide> = set
-        .hairs
-        .into_iter()
-        .map(|h| Guide {
-            points: h.points,
-            color: h.color,
-            group: h.group,
-            guide: h.guide,
-        })
-        .collect();
     let canvas = pelage_core::groom_pick::canvas(
         furry,
         size.0,

@@ -840,19 +840,8 @@ fn curves_as_strands(
     look: &pelage_core::fur_look::FurLook,
     groom: Option<&pelage_core::groom::Groom>,
 ) -> anyhow::Result<()> {
-    use pelage_core::guides::{Guide, StrandSurface, strands_from_guides};
-    let set = pelage_curves::read_usd(path, &pelage_curves::ReadOptions::default())?;
-    for n in &set.notes {
-        eprintln!("note: {}: {n}", path.display());
-    }
-    let guides: Vec<Guide> = (set.hairs.into_iter())
-        .map(|h| Guide {
-            points: h.points,
-            color: h.color,
-            group: h.group,
-            guide: h.guide,
-        })
-        .collect();
+    use pelage_core::guides::{StrandSurface, strands_from_guides};
+    let guides = crate::commands::groom::read_guides(path)?;
     let parts = rest_fur_parts(model, gpu);
     let Some(&(first, _)) = parts.first() else {
         bail!("--hair-curves: the model has no fur to draw the curves as");
@@ -1194,7 +1183,12 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
             }
             if args.export_reference.is_some() || args.export_hair.is_some() {
                 let Some(grown) = &grown else {
-                    bail!("--export-reference and --export-hair need fur: give --fur");
+                    let option = if args.export_reference.is_some() {
+                        "--export-reference"
+                    } else {
+                        "--export-hair"
+                    };
+                    bail!("{option} needs fur: give --fur");
                 };
                 let scene = reference::export(
                     &ctx,
