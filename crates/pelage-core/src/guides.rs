@@ -993,7 +993,7 @@ fn resample(line: &[Vec3], points: usize) -> Vec<Vec3> {
 /// every point back where the curve has it; skinned, they move with the body. `radius`: the
 /// radius at each of the `points`, in fur lengths (the look's hair profile). The strands are
 /// shuffled by `seed` (the first n are a uniform sample, as the level of detail takes them);
-/// no clumping (the curves are where they are). Returns one [`Strands`] per part (`None` where
+/// no clumping (the curves are where they are). Returns one [`Strands`](crate::fur::strands::Strands) per part (`None` where
 /// no curve bound to it) and how many curves were dropped (too far, or of no length).
 pub fn strands_from_guides(
     parts: &[StrandSurface<'_>],
