@@ -9,6 +9,7 @@ pub mod export_creature;
 pub mod groom;
 pub mod info;
 pub mod pose;
+pub mod read_curves;
 pub mod render;
 #[cfg(feature = "viewer")]
 pub mod view;

@@ -45,6 +45,10 @@ pub enum Command {
     /// Open the interactive viewer and fur design tool (a window).
     #[cfg(feature = "viewer")]
     View(commands::view::ViewArgs),
+    /// Read a USD curve file and write its hairs to standard output (the child process that
+    /// `groom --guides` and `render --hair-curves` read curves in).
+    #[command(hide = true)]
+    ReadCurves(commands::read_curves::ReadCurvesArgs),
 }
 
 /// Exit status when no GPU adapter could be had (2 is clap's, for usage errors).
@@ -73,6 +77,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Demo(a) => commands::demo::run(a),
         Command::ExportCreature(a) => commands::export_creature::run(a),
         Command::Groom(a) => commands::groom::run(a),
+        Command::ReadCurves(a) => commands::read_curves::run(a),
         #[cfg(feature = "viewer")]
         Command::View(a) => commands::view::run(a),
     }

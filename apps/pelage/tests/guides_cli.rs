@@ -83,11 +83,12 @@ fn groom_fox(curves: &Path, size: &str, out: &Path, extra: &[&str]) -> String {
     ok(&pelage(args))
 }
 
-/// A refusal: non-zero, no panic, and the message (returned).
+/// A refusal: exit status 1 (not a crash), no panic of pelage's own (the panic hook's "thread
+/// '...' panicked at"), and the message (returned).
 fn refused(o: &Output) -> String {
     let err = String::from_utf8_lossy(&o.stderr).into_owned();
-    assert!(!o.status.success(), "accepted: {err}");
-    assert!(!err.contains("panicked"), "panicked: {err}");
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(!err.contains("' panicked at"), "panicked: {err}");
     err
 }
 
@@ -368,6 +369,16 @@ fn bad_curve_files_are_refused_naming_the_file() {
     std::fs::write(&abc, b"Ogawa\0\0\0").unwrap();
     let e = refused(&groom_with(&abc, &["--fur", "fox"]));
     assert!(e.contains("groom.abc"), "{e}");
+    // Files on which openusd 0.6 panics (caught) or asks for 65 TB and aborts (the reader runs
+    // in a child process, so the command says so and names the file): fuzzing's finds.
+    let data = pelage_test::workspace_root().join("crates/pelage-curves/tests/data");
+    for (file, said) in [
+        ("openusd_panic_paths.usdc", "panicked"),
+        ("openusd_huge_alloc.usdc", "died on this file"),
+    ] {
+        let e = refused(&groom_with(&data.join(file), &["--fur", "fox"]));
+        assert!(e.contains(file) && e.contains(said), "{e}");
+    }
     // A bad option.
     let e = refused(&groom_with(
         &guides(),

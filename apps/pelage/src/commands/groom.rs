@@ -378,10 +378,11 @@ pub fn map_size(groom: &Groom) -> (u32, u32) {
     groom_size(groom).unwrap_or((DEFAULT_MAP_SIZE, DEFAULT_MAP_SIZE))
 }
 
-/// The curves of the USD file `path` as the guides pelage-core binds and interpolates; the
+/// The curves of the USD file `path` (read in a child process:
+/// [`crate::commands::read_curves`]) as the guides pelage-core binds and interpolates; the
 /// reader's notes (repairs, assumptions) go to stderr.
 pub fn read_guides(path: &Path) -> anyhow::Result<Vec<Guide>> {
-    let set = pelage_curves::read_usd(path, &pelage_curves::ReadOptions::default())?;
+    let set = crate::commands::read_curves::read_curves(path)?;
     for n in &set.notes {
         eprintln!("note: {}: {n}", path.display());
     }
