@@ -163,8 +163,8 @@ pub fn read_curves(path: &Path) -> anyhow::Result<HairSet> {
         if let Some(e) = stderr.lines().find_map(|l| l.strip_prefix("error: ")) {
             bail!("{e}");
         }
-        let last = (stderr.lines().rev())
-            .find(|l| !l.trim().is_empty() && !l.starts_with("note: "));
+        let last =
+            (stderr.lines().rev()).find(|l| !l.trim().is_empty() && !l.starts_with("note: "));
         bail!(
             "{}: the USD reader died on this file ({}{}): a corrupt or crafted file (openusd \
              0.6 sizes a binary .usdc's buffers by counts in the file before checking them)",
