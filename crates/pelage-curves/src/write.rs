@@ -2,7 +2,7 @@
 //! openusd's own format writers (text, crate, package), then put in place atomically.
 
 use std::io::{Cursor, Write};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use glam::Vec3;
 use openusd::gf;
@@ -310,29 +310,24 @@ impl Attrs<'_> {
     }
 }
 
-/// `bytes` to `path` through a temporary file in the same folder and a rename.
+/// `bytes` to `path` through a temporary file in the same folder (`tempfile`, removed if the
+/// write fails) and a rename.
 fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), CurvesError> {
     let io = |source| CurvesError::Io {
         path: path.to_owned(),
         source,
     };
-    let tmp = temp_name(path);
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result.map_err(io)
-}
-
-fn temp_name(path: &Path) -> PathBuf {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    path.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let mut tmp = tempfile::Builder::new()
+        .prefix(".pelage-curves-")
+        .suffix(".tmp")
+        .tempfile_in(dir)
+        .map_err(io)?;
+    tmp.write_all(bytes).map_err(io)?;
+    tmp.as_file().sync_all().map_err(io)?;
+    tmp.persist(path).map_err(|e| io(e.error))?;
+    Ok(())
 }
