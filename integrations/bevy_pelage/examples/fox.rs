@@ -25,6 +25,7 @@ use std::time::Duration;
 use bevy::app::ScheduleRunnerPlugin;
 use bevy::camera::RenderTarget;
 use bevy::prelude::*;
+use bevy::render::RenderPlugin;
 use bevy::render::gpu_readback::{Readback, ReadbackComplete};
 use bevy::render::render_resource::{TextureFormat, TextureUsages};
 use bevy::time::TimeUpdateStrategy;
@@ -230,11 +231,21 @@ pub fn run(options: Options) -> AppExit {
     if options.window {
         app.add_plugins(DefaultPlugins.set(asset_plugin));
     } else {
-        let plugins = DefaultPlugins.set(asset_plugin).set(WindowPlugin {
-            primary_window: None,
-            exit_condition: ExitCondition::DontExit,
-            ..default()
-        });
+        let plugins = DefaultPlugins
+            .set(asset_plugin)
+            .set(WindowPlugin {
+                primary_window: None,
+                exit_condition: ExitCondition::DontExit,
+                ..default()
+            })
+            // Every pipeline compiled when first asked for, not in the background: a frame
+            // written after the warm-up has them all however slow the machine (on a software
+            // driver, with the tests running two apps at once, a bare Fox's PBR pipeline was
+            // once not ready after three seconds and the frame showed no Fox).
+            .set(RenderPlugin {
+                synchronous_pipeline_compilation: true,
+                ..default()
+            });
         #[cfg(feature = "window")]
         let plugins = plugins.disable::<WinitPlugin>();
         app.add_plugins(plugins)
