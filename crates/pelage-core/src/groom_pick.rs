@@ -13,7 +13,7 @@ use glam::{Mat4, Vec2, Vec3};
 use crate::animation::Pose;
 use crate::groom::GroomCanvas;
 use crate::mesh::Mesh;
-use crate::model::{Model, bare, posed_bounds};
+use crate::model::{Model, PoseMatrices, bare, posed_bounds};
 
 /// The furry primitives of the default scene at the rest pose, in world space (skinned at rest
 /// where skinned), normals welded as the fur's are: what a [`GroomCanvas`] is made of.
@@ -29,30 +29,43 @@ pub fn posed_furry_meshes(model: &Model, pose: &Pose) -> Vec<Mesh> {
     for node in model.drawn_nodes() {
         let n = &model.hierarchy.nodes()[node];
         let Some(mi) = n.mesh else { continue };
-        for p in &model.meshes[mi].primitives {
+        for (pi, p) in model.meshes[mi].primitives.iter().enumerate() {
             if p.mesh.triangle_count() == 0 || bare(&p.mesh) {
                 continue;
             }
-            let welded = Mesh {
-                normals: crate::edges::welded_normals(&p.mesh),
-                ..p.mesh.clone()
-            };
-            let mut posed = crate::skinning::SkinnedVertices::default();
-            match n.skin {
-                Some(s) if model.is_skinned(node, p) => {
-                    crate::skinning::skin(&welded, &m.joints[s], &mut posed)
-                }
-                _ => crate::skinning::transform_rigid(&welded, &m.world[node], &mut posed),
-            }
-            out.push(Mesh {
-                positions: posed.positions,
-                normals: posed.normals,
-                tangents: posed.tangents,
-                ..welded
-            });
+            out.push(posed_fur_primitive(model, node, pi, &m));
         }
     }
     out
+}
+
+/// Primitive `primitive` of `node`'s mesh posed by `matrices` (skinned where skinned), in world
+/// space, normals welded as the fur's are: vertex for vertex the primitive.
+pub fn posed_fur_primitive(
+    model: &Model,
+    node: usize,
+    primitive: usize,
+    matrices: &PoseMatrices,
+) -> Mesh {
+    let n = &model.hierarchy.nodes()[node];
+    let p = &model.meshes[n.mesh.expect("a node with a mesh")].primitives[primitive];
+    let welded = Mesh {
+        normals: crate::edges::welded_normals(&p.mesh),
+        ..p.mesh.clone()
+    };
+    let mut posed = crate::skinning::SkinnedVertices::default();
+    match n.skin {
+        Some(s) if model.is_skinned(node, p) => {
+            crate::skinning::skin(&welded, &matrices.joints[s], &mut posed)
+        }
+        _ => crate::skinning::transform_rigid(&welded, &matrices.world[node], &mut posed),
+    }
+    Mesh {
+        positions: posed.positions,
+        normals: posed.normals,
+        tangents: posed.tangents,
+        ..welded
+    }
 }
 
 /// The model's rest bounding-box diagonal: what a stroke's radius is a fraction of.

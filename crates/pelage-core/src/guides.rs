@@ -147,7 +147,7 @@ pub enum GuideError {
 
 /// The furry surface's triangles in a uniform grid, for nearest-point queries.
 pub struct SurfaceIndex<'a> {
-    meshes: &'a [Mesh],
+    meshes: Vec<&'a Mesh>,
     grid: Grid,
     /// (mesh, triangle) per entry of the grid's lists.
     triangles: Vec<(u32, u32)>,
@@ -326,6 +326,12 @@ fn closest_on_triangle(p: Vec3, a: Vec3, b: Vec3, c: Vec3) -> Vec3 {
 impl<'a> SurfaceIndex<'a> {
     /// Indexes the triangles of `meshes` (positions and normals in one space: the rest pose).
     pub fn new(meshes: &'a [Mesh]) -> Result<SurfaceIndex<'a>, GuideError> {
+        SurfaceIndex::of(meshes.iter())
+    }
+
+    /// [`SurfaceIndex::new`] over meshes held elsewhere (mesh `i` of the index is the `i`-th).
+    pub fn of(meshes: impl IntoIterator<Item = &'a Mesh>) -> Result<SurfaceIndex<'a>, GuideError> {
+        let meshes: Vec<&'a Mesh> = meshes.into_iter().collect();
         let mut triangles = Vec::new();
         let mut boxes = Vec::new();
         let (mut lo, mut hi) = (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN));
@@ -1007,8 +1013,7 @@ pub fn strands_from_guides(
     if guides.len() > MAX_GUIDES {
         return Err(GuideError::TooMany(guides.len()));
     }
-    let meshes: Vec<Mesh> = parts.iter().map(|p| p.world.clone()).collect();
-    let index = SurfaceIndex::new(&meshes)?;
+    let index = SurfaceIndex::of(parts.iter().map(|p| p.world))?;
     let n = points.clamp(2, 33) as usize;
     // Per curve: its part, its root and its shape.
     type Placed = (usize, StrandRoot, Vec<[f32; 4]>);

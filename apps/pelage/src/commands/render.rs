@@ -801,28 +801,9 @@ fn rest_fur_parts(model: &Model, gpu: &GpuModel) -> Vec<(usize, pelage_core::mes
     (gpu.parts.iter().enumerate())
         .filter(|(_, part)| part.fur.is_some())
         .map(|(i, part)| {
-            let node = &model.hierarchy.nodes()[part.node];
-            let p = &model.meshes[part.mesh_index].primitives[part.primitive];
-            let welded = pelage_core::mesh::Mesh {
-                normals: pelage_core::edges::welded_normals(&p.mesh),
-                ..p.mesh.clone()
-            };
-            let mut out = pelage_core::skinning::SkinnedVertices::default();
-            match node.skin {
-                Some(s) if model.is_skinned(part.node, p) => {
-                    pelage_core::skinning::skin(&welded, &m.joints[s], &mut out)
-                }
-                _ => pelage_core::skinning::transform_rigid(&welded, &m.world[part.node], &mut out),
-            }
-            (
-                i,
-                pelage_core::mesh::Mesh {
-                    positions: out.positions,
-                    normals: out.normals,
-                    tangents: out.tangents,
-                    ..welded
-                },
-            )
+            let mesh =
+                pelage_core::groom_pick::posed_fur_primitive(model, part.node, part.primitive, &m);
+            (i, mesh)
         })
         .collect()
 }
@@ -879,7 +860,8 @@ fn curves_as_strands(
             length: gpu.parts[*i].fur.as_ref().map_or(0.0, |f| f.length),
         })
         .collect();
-    let limit = 0.02 * pelage_core::groom_pick::rest_diagonal(model);
+    let limit = pelage_core::guides::GuideOptions::default().max_root_distance
+        * pelage_core::groom_pick::rest_diagonal(model);
     let (strands, dropped) =
         strands_from_guides(&surfaces, &guides, points, &profile, limit, params.seed)
             .with_context(|| format!("{}: {} curves", path.display(), guides.len()))?;
